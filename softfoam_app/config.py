@@ -1,0 +1,293 @@
+"""The case schema: every key, its type, its range and its default, in one place.
+
+A case file is YAML with the sections geometry, mesh, material, loading, solver and
+output. Units are those of the model's scales: lengths in units of the intrinsic length
+r, energies and stresses in units of Wc, time in units of 1/(m Wc), as long as the
+material keeps its defaults ``fracture_energy_density = intrinsic_length = mobility = 1``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from .errors import CaseError
+
+Positive = Annotated[float, Field(gt=0)]
+NonNegative = Annotated[float, Field(ge=0)]
+Fraction = Annotated[float, Field(gt=0, lt=1)]
+
+
+class Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+# ---------------------------------------------------------------------------- geometry
+class BulkStrip(Section):
+    """A strip of solid without pores, pre-cracked from its left edge along the mid-line."""
+
+    kind: Literal["bulk_strip"] = "bulk_strip"
+    height: Positive = 20.0
+    """Undeformed height H of the whole strip (G = W_eff H uses it, also in a half model)."""
+    length: Positive = 60.0
+    precrack_length: Positive = 10.0
+    half_model: bool = True
+    """Model the upper half with u_y = 0 on the crack line ahead of the pre-crack."""
+
+    @model_validator(mode="after")
+    def _precrack_inside(self) -> BulkStrip:
+        if self.precrack_length >= self.length:
+            raise ValueError(
+                f"precrack_length ({self.precrack_length}) must be shorter than "
+                f"length ({self.length})"
+            )
+        return self
+
+
+Geometry = Annotated[BulkStrip, Field(discriminator="kind")]
+GEOMETRY_KINDS = ("bulk_strip",)
+
+
+# ---------------------------------------------------------------------------- mesh
+class MeshSpec(Section):
+    size_band: Positive = 0.5
+    """Element size in the band along the crack path."""
+    band_half_height: Positive = 3.0
+    """The refined band spans this far on each side of the crack line."""
+    size_far: Positive = 4.0
+    """Element size far from the band."""
+    transition: Positive = 10.0
+    """Distance over which the size grows from size_band to size_far."""
+    cache_dir: str = "meshes"
+    """Generated meshes are cached here, keyed by a hash of the geometry and mesh sections."""
+
+    @model_validator(mode="after")
+    def _sizes_ordered(self) -> MeshSpec:
+        if self.size_far < self.size_band:
+            raise ValueError(
+                f"size_far ({self.size_far}) must not be smaller than size_band ({self.size_band})"
+            )
+        return self
+
+
+# ---------------------------------------------------------------------------- material
+class Scatter(Section):
+    """Spatial scatter of mu and of the intrinsic fracture energy sqrt(kappa Wc)."""
+
+    relative_std: NonNegative = 0.01
+    correlation_length: Positive = 1.0
+    seed: Annotated[int, Field(ge=0)] = 1
+    modes: Annotated[int, Field(ge=16, le=4096)] = 256
+    """Number of random Fourier modes that synthesise each field."""
+
+
+class Foam(Section):
+    """Chapter-2 model: neo-Hookean solid, g = 4 phi^3 - 3 phi^4, phi = 1 intact."""
+
+    shear_modulus: Positive = 0.2
+    bulk_modulus: Positive = 200.0
+    fracture_energy_density: Positive = 1.0
+    """Wc, the energy density that breaking costs."""
+    intrinsic_length: Positive = 1.0
+    """r = sqrt(kappa / Wc)."""
+    mobility: Positive = 1.0
+    viscosity: NonNegative = 1.0e-4
+    """eta in s = dW/dF + (eta/2) Grad(dx/dt)."""
+    initial_phase: Annotated[float, Field(gt=0, le=1)] = 0.999
+    """phi everywhere at t = 0; exactly 1 can never nucleate damage (g'(1) = 0)."""
+    scatter: Scatter = Scatter()
+
+    @property
+    def kappa(self) -> float:
+        return self.fracture_energy_density * self.intrinsic_length**2
+
+
+# ---------------------------------------------------------------------------- loading
+class Loading(Section):
+    """Top edge ramped to each hold stretch, then held; one simulation per level."""
+
+    hold_stretches: Annotated[list[Annotated[float, Field(gt=1)]], Field(min_length=1)] = [
+        1.8,
+        1.9,
+        2.0,
+    ]
+    ramp_time: Positive = 1.0
+    max_time: Positive = 400.0
+    """Hold each level at most this long (from t = 0)."""
+    stop_before_end: NonNegative = 5.0
+    """Stop a level once the crack tip is this close to the far end."""
+    arrest_time: Positive = 40.0
+    """A crack whose tip advanced less than arrest_distance in this long has arrested."""
+    arrest_distance: Positive = 1.0
+    steady_window: tuple[float, float] = (0.3, 0.85)
+    """Fractions of the path from pre-crack tip to the far end between which v is fitted."""
+    tip_threshold: Fraction = 0.5
+    """The tip is the farthest point of the crack line where phi is below this value."""
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Loading:
+        lo, hi = self.steady_window
+        if not 0 <= lo < hi <= 1:
+            raise ValueError(f"steady_window {list(self.steady_window)} must satisfy 0 <= a < b <= 1")
+        if self.ramp_time >= self.max_time:
+            raise ValueError(f"ramp_time ({self.ramp_time}) must be shorter than max_time")
+        if len(set(self.hold_stretches)) != len(self.hold_stretches):
+            raise ValueError(f"hold_stretches {self.hold_stretches} repeats a value")
+        return self
+
+
+# ---------------------------------------------------------------------------- solver
+class Solver(Section):
+    elements: Literal["P1P1", "P2P1"] = "P1P1"
+    """Degrees of (u, p); phi is always P1."""
+    dt_initial: Positive = 0.01
+    dt_min: Positive = 1.0e-7
+    dt_max: Positive = 2.0
+    damage_increment: Fraction = 0.1
+    """Step control: the largest drop of phi at a node allowed in one step."""
+    target_iterations: Annotated[int, Field(ge=1, le=50)] = 5
+    max_iterations: Annotated[int, Field(ge=2, le=200)] = 12
+    rtol: Positive = 1.0e-9
+    atol: Positive = 1.0e-9
+    petsc_options: dict[str, str | int | float | bool] = {}
+    """Extra PETSc options merged over the defaults (prefix-free keys)."""
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Solver:
+        if not self.dt_min <= self.dt_initial <= self.dt_max:
+            raise ValueError(
+                f"need dt_min <= dt_initial <= dt_max, got {self.dt_min}, "
+                f"{self.dt_initial}, {self.dt_max}"
+            )
+        if self.target_iterations >= self.max_iterations:
+            raise ValueError("target_iterations must be smaller than max_iterations")
+        return self
+
+
+# ---------------------------------------------------------------------------- output
+class Output(Section):
+    directory: str = "results/{name}"
+    """Results folder; {name} is replaced by the case name (the file's stem)."""
+    field_interval: Positive = 10.0
+    """Write fields every this much simulated time (and at the end of each level)."""
+    fields: bool = True
+
+
+class Case(Section):
+    name: str = "case"
+    geometry: Geometry
+    mesh: MeshSpec
+    material: Foam
+    loading: Loading
+    solver: Solver
+    output: Output
+
+    @model_validator(mode="after")
+    def _cross_checks(self) -> Case:
+        if self.mesh.band_half_height >= self.geometry.height / 2:
+            raise ValueError(
+                f"mesh.band_half_height ({self.mesh.band_half_height}) must be smaller than "
+                f"half the geometry height ({self.geometry.height / 2})"
+            )
+        return self
+
+    def mesh_key(self) -> str:
+        """A stable hash of what determines the mesh (geometry and mesh sections)."""
+        payload = {
+            "geometry": self.geometry.model_dump(mode="json"),
+            "mesh": self.mesh.model_dump(mode="json", exclude={"cache_dir"}),
+            "degree": 1,
+        }
+        text = json.dumps(payload, sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+SECTIONS = ("geometry", "mesh", "material", "loading", "solver", "output")
+
+
+# ---------------------------------------------------------------------------- loading files
+def _parse_override(item: str) -> tuple[list[str], Any]:
+    if "=" not in item:
+        raise CaseError(f"--set {item!r}: expected KEY=VALUE, e.g. loading.ramp_time=2")
+    key, raw = item.split("=", 1)
+    try:
+        value = yaml.safe_load(raw)
+    except yaml.YAMLError as exc:
+        raise CaseError(f"--set {key}: value {raw!r} is not valid YAML ({exc})") from None
+    return key.strip().split("."), value
+
+
+def apply_overrides(data: dict, overrides: list[str], source: str) -> dict:
+    for item in overrides:
+        path, value = _parse_override(item)
+        node = data
+        for depth, part in enumerate(path[:-1]):
+            child = node.get(part)
+            if child is None:
+                child = node[part] = {}
+            if not isinstance(child, dict):
+                where = ".".join(path[: depth + 1])
+                raise CaseError(f"{source}: --set {'.'.join(path)}: {where} is not a section")
+            node = child
+        node[path[-1]] = value
+    return data
+
+
+def _format_error(source: str, err: dict) -> str:
+    loc = [str(p) for p in err["loc"] if not str(p).startswith("function-after")]
+    # Drop the discriminator tag pydantic inserts into the path of tagged unions.
+    if len(loc) >= 2 and loc[0] == "geometry" and loc[1] in ("bulk_strip",):
+        loc = [loc[0]] + loc[2:]
+    key = ".".join(loc) or "(top level)"
+    msg = err["msg"].removeprefix("Value error, ")
+    if err["type"] == "missing":
+        msg = "required key is missing"
+    elif err["type"] == "extra_forbidden":
+        msg = "unknown key"
+    elif "input" in err and not isinstance(err["input"], dict):
+        msg += f" (got {err['input']!r})"
+    return f"{source}: {key}: {msg}"
+
+
+def case_from_dict(data: Any, source: str = "<case>", overrides: list[str] | None = None) -> Case:
+    if not isinstance(data, dict):
+        raise CaseError(f"{source}: expected a mapping of sections {', '.join(SECTIONS)}")
+    data = apply_overrides(data, list(overrides or []), source)
+    missing = [s for s in SECTIONS if s not in data]
+    if missing:
+        raise CaseError(f"{source}: missing section(s) {', '.join(missing)} (write `{missing[0]}: {{}}` to take every default)")
+    for section in SECTIONS:
+        if data[section] is None:
+            data[section] = {}
+    if isinstance(data["geometry"], dict) and "kind" not in data["geometry"]:
+        kinds = ", ".join(GEOMETRY_KINDS)
+        raise CaseError(f"{source}: geometry.kind: required key is missing (one of {kinds})")
+    try:
+        return Case.model_validate(data)
+    except ValidationError as exc:
+        lines = [_format_error(source, e) for e in exc.errors()]
+        raise CaseError("\n".join(lines)) from None
+
+
+def load_case(path: str | Path, overrides: list[str] | None = None) -> Case:
+    """Read, override and validate a case file. Raises CaseError with file and key path."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise CaseError(f"{path}: cannot read the case file ({exc.strerror})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise CaseError(f"{path}: YAML syntax error{where}: {problem}") from None
+    if isinstance(data, dict):
+        data.setdefault("name", path.stem)
+    return case_from_dict(data, str(path), overrides)

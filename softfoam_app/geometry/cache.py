@@ -1,0 +1,86 @@
+"""Generate a case's mesh once (gmsh, rank 0), cache it as .msh, distribute it.
+
+The cache key is a stable hash of the geometry and mesh sections, so a rerun, a sweep
+point with the same geometry, or a run on another number of ranks reuses the file.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from mpi4py import MPI
+
+from ..config import Case
+from ..errors import MeshError
+from . import bulk_strip
+
+GENERATORS = {"bulk_strip": bulk_strip}
+
+
+@dataclass
+class Domain:
+    mesh: object
+    facet_tags: object
+    markers: dict[str, int]
+    mesh_file: Path
+    generated: bool
+    seconds: float
+
+
+def _generate_file(case: Case, path: Path) -> None:
+    import gmsh
+
+    module = GENERATORS[case.geometry.kind]
+    gmsh.initialize(interruptible=False)
+    try:
+        gmsh.option.setNumber("General.Terminal", 0)
+        gmsh.model.add(case.geometry.kind)
+        module.generate(gmsh, case.geometry, case.mesh)
+        tmp = path.with_suffix(f".tmp{os.getpid()}.msh")
+        gmsh.write(str(tmp))
+        tmp.replace(path)
+    finally:
+        gmsh.finalize()
+
+
+def _read(path: Path, comm: MPI.Comm):
+    """Read a .msh on rank 0 (quietly) and distribute it."""
+    import gmsh
+    from dolfinx.io import gmsh as dolfinx_gmsh
+
+    if comm.rank == 0:
+        gmsh.initialize(interruptible=False)
+        gmsh.option.setNumber("General.Terminal", 0)
+        gmsh.open(str(path))
+    try:
+        return dolfinx_gmsh.model_to_mesh(gmsh.model if comm.rank == 0 else None, comm, 0, gdim=2)
+    finally:
+        if comm.rank == 0:
+            gmsh.finalize()
+
+
+def build_domain(case: Case, comm: MPI.Comm = MPI.COMM_WORLD) -> Domain:
+    """The distributed mesh of a case, generated into the cache on first use."""
+    start = time.perf_counter()
+    cache = Path(case.mesh.cache_dir)
+    path = cache / f"{case.geometry.kind}-{case.mesh_key()}.msh"
+    error = None
+    generated = False
+    if comm.rank == 0 and not path.exists():
+        try:
+            cache.mkdir(parents=True, exist_ok=True)
+            _generate_file(case, path)
+            generated = True
+        except Exception as exc:  # reported on every rank below
+            error = f"mesh generation failed for {case.geometry.kind}: {exc}"
+    error = comm.bcast(error, root=0)
+    generated = comm.bcast(generated, root=0)
+    if error:
+        raise MeshError(error)
+    data = _read(path, comm)
+    markers = GENERATORS[case.geometry.kind].MARKERS
+    return Domain(data.mesh, data.facet_tags, markers, path, generated,
+                  time.perf_counter() - start)

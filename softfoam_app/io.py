@@ -1,0 +1,105 @@
+"""The results folder: resolved case, fields (XDMF/HDF5) and summary.json.
+
+Layout of a run's folder:
+    case.resolved.yaml       the case with every default filled in
+    summary.json             versions, mesh, solver statistics, measurements (see README)
+    level_NN/fields.xdmf/.h5 u, p, phi and W/Wc of hold level NN over time
+    level_NN/history.csv     t, tip position, energies at every accepted step
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+from pathlib import Path
+
+import numpy as np
+import yaml
+from mpi4py import MPI
+
+from . import __version__
+
+
+def versions() -> dict[str, str]:
+    import basix
+    import dolfinx
+    import ufl
+    from petsc4py import PETSc
+
+    return {
+        "softfoam": __version__,
+        "dolfinx": dolfinx.__version__,
+        "basix": basix.__version__,
+        "ufl": ufl.__version__,
+        "petsc": ".".join(str(v) for v in PETSc.Sys.getVersion()),
+        "python": platform.python_version(),
+    }
+
+
+def write_json_atomic(path: Path, data: dict, comm: MPI.Comm = MPI.COMM_WORLD) -> None:
+    """Write on rank 0 through a temporary file, so a reader never sees half a file."""
+    if comm.rank == 0:
+        tmp = path.with_suffix(path.suffix + ".tmp")
+        tmp.write_text(json.dumps(data, indent=2, default=_jsonable) + "\n")
+        os.replace(tmp, path)
+    comm.Barrier()
+
+
+def _jsonable(obj):
+    if isinstance(obj, (np.floating, np.integer)):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, Path):
+        return str(obj)
+    raise TypeError(f"cannot write {type(obj).__name__} to JSON")
+
+
+def prepare_folder(path: Path, case_dump: dict, comm: MPI.Comm = MPI.COMM_WORLD) -> None:
+    if comm.rank == 0:
+        path.mkdir(parents=True, exist_ok=True)
+        (path / "case.resolved.yaml").write_text(yaml.safe_dump(case_dump, sort_keys=False))
+    comm.Barrier()
+
+
+def write_history(path: Path, columns: dict[str, list[float]], comm=MPI.COMM_WORLD) -> None:
+    if comm.rank == 0:
+        names = list(columns)
+        data = np.column_stack([np.asarray(columns[n], float) for n in names])
+        tmp = path.with_suffix(".tmp")
+        np.savetxt(tmp, data, delimiter=",", header=",".join(names), comments="")
+        os.replace(tmp, path)
+
+
+class FieldWriter:
+    """XDMF time series of u, p, phi and W/Wc, interpolated to P1 for output only."""
+
+    def __init__(self, path: Path, model):
+        from dolfinx import fem, io
+
+        msh = model.mesh
+        self.model = model
+        self.file = io.XDMFFile(msh.comm, str(path), "w")
+        self.file.write_mesh(msh)
+        V1 = fem.functionspace(msh, ("Lagrange", 1))
+        V1v = fem.functionspace(msh, ("Lagrange", 1, (2,)))
+        self.u = fem.Function(V1v, name="u")
+        self.p = fem.Function(V1, name="p")
+        self.phi = fem.Function(V1, name="phi")
+        self.energy = fem.Function(V1, name="W_over_Wc")
+        Wc = model.case.material.fracture_energy_density
+        self._energy_expr = fem.Expression(model.strain_density / Wc,
+                                           V1.element.interpolation_points)
+
+    def write(self, t: float) -> None:
+        w = self.model.w
+        self.u.interpolate(w.sub(0))
+        self.p.interpolate(w.sub(1))
+        self.phi.interpolate(w.sub(2))
+        self.energy.interpolate(self._energy_expr)
+        for f in (self.u, self.p, self.phi, self.energy):
+            self.file.write_function(f, t)
+
+    def close(self) -> None:
+        self.file.close()

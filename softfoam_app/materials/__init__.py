@@ -1,0 +1,1 @@
+"""Material energies: small pure functions of (F, phi, parameters) returning UFL."""

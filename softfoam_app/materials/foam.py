@@ -1,0 +1,43 @@
+"""The chapter-2 energy (MODEL.md section 1, Eq. 2.2-2.4), written once.
+
+    W = g(phi) Ws0(F) + (1 - g(phi)) Wc + kappa/2 |Grad phi|^2
+        - p g(phi) (det F - 1) - p^2 / (2 K)
+
+F is the plane-strain deformation gradient given as its in-plane 2x2 block (F33 = 1).
+With Ws0 = mu/2 (F:F - 3) the reference state carries a small prestress (stress-free at
+det F = 1 - mu/K); that is the source's form and the default.
+"""
+
+from __future__ import annotations
+
+import ufl
+
+
+def degradation(phi):
+    """g(phi) = 4 phi^3 - 3 phi^4: g(0) = 0, g(1) = 1, g'(0) = g'(1) = 0."""
+    return 4 * phi**3 - 3 * phi**4
+
+
+def neo_hookean(F2, mu):
+    """Ws0 = mu/2 (F:F - 3) of the 3x3 plane-strain F = diag(F2, 1)."""
+    return mu / 2 * (ufl.inner(F2, F2) + 1 - 3)
+
+
+def pressure_term(F2, p, phi, K):
+    """-p g(phi) (det F - 1) - p^2/(2K): stationarity in p gives p = -g K (J - 1)."""
+    return -p * degradation(phi) * (ufl.det(F2) - 1) - p**2 / (2 * K)
+
+
+def crack_energy(phi, Wc, kappa):
+    """(1 - g) Wc + kappa/2 |Grad phi|^2: what broken material and its gradient cost."""
+    return (1 - degradation(phi)) * Wc + kappa / 2 * ufl.inner(ufl.grad(phi), ufl.grad(phi))
+
+
+def strain_energy(F2, p, phi, mu, K):
+    """The stored elastic part g Ws0 plus the pressure term."""
+    return degradation(phi) * neo_hookean(F2, mu) + pressure_term(F2, p, phi, K)
+
+
+def free_energy(F2, p, phi, mu, K, Wc, kappa):
+    """The whole density W of Eq. 2.2-2.4."""
+    return strain_energy(F2, p, phi, mu, K) + crack_energy(phi, Wc, kappa)

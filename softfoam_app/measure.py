@@ -1,0 +1,130 @@
+"""Measurements on recorded histories: crack tip, steady window, v, G, Gamma_0 fits.
+
+Pure numpy, no solver imports: every function here is tested on synthetic data.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def crack_tip(x: np.ndarray, phi: np.ndarray, threshold: float) -> float:
+    """Farthest point of the crack line where phi < threshold, interpolated between nodes.
+
+    x must be sorted. Returns 0 when nothing on the line is below the threshold.
+    """
+    below = np.nonzero(phi < threshold)[0]
+    if below.size == 0:
+        return 0.0
+    i = below[-1]
+    if i + 1 >= x.size:
+        return float(x[i])
+    p0, p1 = phi[i], phi[i + 1]
+    frac = (threshold - p0) / (p1 - p0) if p1 != p0 else 0.0
+    return float(x[i] + frac * (x[i + 1] - x[i]))
+
+
+def linear_fit(x: np.ndarray, y: np.ndarray) -> dict:
+    """Least-squares y = a + b x with standard errors and the rms residual."""
+    x = np.asarray(x, float)
+    y = np.asarray(y, float)
+    n = x.size
+    if n < 2 or np.ptp(x) == 0:
+        raise ValueError("a linear fit needs at least two distinct abscissae")
+    A = np.vstack([np.ones(n), x]).T
+    coef, *_ = np.linalg.lstsq(A, y, rcond=None)
+    resid = y - A @ coef
+    rms = float(math.sqrt(np.mean(resid**2)))
+    out = {"intercept": float(coef[0]), "slope": float(coef[1]), "rms_residual": rms,
+           "points": n, "intercept_stderr": None, "slope_stderr": None}
+    if n > 2:
+        sigma2 = float(resid @ resid) / (n - 2)
+        cov = sigma2 * np.linalg.inv(A.T @ A)
+        out["intercept_stderr"] = float(math.sqrt(cov[0, 0]))
+        out["slope_stderr"] = float(math.sqrt(cov[1, 1]))
+    return out
+
+
+def steady_window(start: float, end: float, fractions: tuple[float, float]) -> tuple[float, float]:
+    """The part of the crack path [start, end] between the two fractions."""
+    lo, hi = fractions
+    return start + lo * (end - start), start + hi * (end - start)
+
+
+def crack_velocity(times, tips, window: tuple[float, float], min_points: int = 5) -> dict:
+    """v from a linear fit of tip position against time over the tip positions in window."""
+    times = np.asarray(times, float)
+    tips = np.asarray(tips, float)
+    inside = (tips >= window[0]) & (tips <= window[1])
+    result = {"window": list(window), "points": int(inside.sum())}
+    if inside.sum() < min_points or np.ptp(tips[inside]) == 0:
+        result["status"] = "too few points in the steady window"
+        return result
+    fit = linear_fit(times[inside], tips[inside])
+    result.update(status="ok", v=fit["slope"], v_stderr=fit["slope_stderr"],
+                  rms_residual=fit["rms_residual"],
+                  t_range=[float(times[inside].min()), float(times[inside].max())])
+    return result
+
+
+def energy_per_length(tips, energies, window: tuple[float, float], min_points: int = 5):
+    """d(energy)/d(tip) over the window: the band energy left behind per unit crack length."""
+    tips = np.asarray(tips, float)
+    energies = np.asarray(energies, float)
+    inside = (tips >= window[0]) & (tips <= window[1])
+    if inside.sum() < min_points or np.ptp(tips[inside]) == 0:
+        return None
+    fit = linear_fit(tips[inside], energies[inside])
+    return {"value": fit["slope"], "stderr": fit["slope_stderr"], "points": fit["points"]}
+
+
+def arrested(times, tips, arrest_time: float, arrest_distance: float) -> bool:
+    """True when the tip moved less than arrest_distance over the last arrest_time."""
+    times = np.asarray(times, float)
+    if times.size < 2 or times[-1] - times[0] < arrest_time:
+        return False
+    earlier = np.nonzero(times <= times[-1] - arrest_time)[0]
+    return bool(tips[-1] - tips[earlier[-1]] < arrest_distance)
+
+
+def fracture_energy_fit(levels: list[dict]) -> dict:
+    """Gamma_0 and slope c of G = Gamma_0 + c v over the levels that ran steadily."""
+    used = [lv for lv in levels if lv.get("status") == "steady"]
+    out = {"levels_used": [lv["stretch"] for lv in used]}
+    if len(used) < 2:
+        out["status"] = f"needs at least two steady levels, got {len(used)}"
+        return out
+    v = np.array([lv["v"] for lv in used])
+    G = np.array([lv["G"] for lv in used])
+    try:
+        fit = linear_fit(v, G)
+    except ValueError as exc:
+        out["status"] = str(exc)
+        return out
+    out.update(status="ok", gamma_0=fit["intercept"], gamma_0_stderr=fit["intercept_stderr"],
+               slope=fit["slope"], slope_stderr=fit["slope_stderr"],
+               rms_residual=fit["rms_residual"])
+    return out
+
+
+def richardson(sizes, values) -> dict:
+    """Extrapolate values(h) = v0 + C h^q to h -> 0 from three sizes with a constant ratio."""
+    h = np.asarray(sizes, float)
+    f = np.asarray(values, float)
+    order = np.argsort(h)[::-1]
+    h, f = h[order], f[order]
+    if h.size != 3:
+        raise ValueError("Richardson extrapolation here uses exactly three resolutions")
+    ratio = h[0] / h[1]
+    if not math.isclose(ratio, h[1] / h[2], rel_tol=1e-6):
+        raise ValueError("the three sizes must have a constant refinement ratio")
+    d1, d2 = f[0] - f[1], f[1] - f[2]
+    if d1 * d2 <= 0 or d2 == 0:
+        return {"status": "not in the asymptotic range (differences change sign)",
+                "value": float(f[2]), "order": None, "error_estimate": abs(float(d2))}
+    q = math.log(d1 / d2) / math.log(ratio)
+    extrap = f[2] - d2 / (ratio**q - 1)
+    return {"status": "ok", "value": float(extrap), "order": float(q),
+            "error_estimate": abs(float(f[2] - extrap))}

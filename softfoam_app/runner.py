@@ -1,0 +1,195 @@
+"""One case: mesh -> model -> integrator -> measurements -> results folder.
+
+Every hold level is its own simulation from the undeformed state. summary.json is
+rewritten after each level, so a run that stops keeps every level it finished.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from mpi4py import MPI
+
+from . import io, log, measure
+from .config import Case
+from .geometry import build_domain
+from .integrator import StepTooSmall, TimeIntegrator
+from .materials.closed_form import bulk_fracture_energy, uniaxial_state
+from .model import FoamModel
+
+
+def effective_energy_density(case: Case, stretch: float) -> float:
+    """W_eff of the uncracked bulk strip in plane-strain uniaxial tension (closed form)."""
+    mat = case.material
+    return uniaxial_state(stretch, mat.shear_modulus, mat.bulk_modulus)["energy_density"]
+
+
+def results_dir(case: Case, out: str | None) -> Path:
+    return Path(out) if out else Path(case.output.directory.format(name=case.name))
+
+
+def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, folder: Path) -> dict:
+    """Ramp to stretch, hold, track the tip until it nears the far end or arrests."""
+    case = model.case
+    load, geo = case.loading, case.geometry
+    comm = model.mesh.comm
+    model.initial_state()
+    integrator.dt = case.solver.dt_initial
+    writer = io.FieldWriter(folder / "fields.xdmf", model) if case.output.fields else None
+    history = {"t": [], "tip": [], "crack_energy": [], "strain_energy": []}
+    end = geo.length - load.stop_before_end
+    t, next_output, status, message = 0.0, 0.0, "max_time", None
+
+    def record(t: float) -> float:
+        tip = measure.crack_tip(*model.crack_line(), load.tip_threshold)
+        history["t"].append(t)
+        history["tip"].append(max(tip, geo.precrack_length))
+        history["crack_energy"].append(model.assemble_scalar(model.crack_energy_form))
+        history["strain_energy"].append(model.assemble_scalar(model.strain_energy_form))
+        return tip
+
+    record(0.0)
+    if writer:
+        writer.write(0.0)
+        next_output = case.output.field_interval
+    while t < load.max_time - 1e-12:
+        t_stop = min(load.max_time, next_output if writer else load.max_time)
+        if t < load.ramp_time:
+            t_stop = min(t_stop, load.ramp_time)
+        try:
+            t, _ = integrator.advance(t, stretch, t_stop)
+        except StepTooSmall as exc:
+            status, message = "solver_failed", str(exc)
+            break
+        start = time.perf_counter()
+        tip = record(t)
+        integrator.stats.add_time("measure", time.perf_counter() - start)
+        if writer and t >= next_output - 1e-12:
+            start = time.perf_counter()
+            writer.write(t)
+            next_output += case.output.field_interval
+            integrator.stats.add_time("output", time.perf_counter() - start)
+        if tip >= end:
+            status = "reached_end"
+            break
+        if t > load.ramp_time and measure.arrested(
+                [s for s in history["t"] if s >= load.ramp_time],
+                history["tip"][-len([s for s in history["t"] if s >= load.ramp_time]):],
+                load.arrest_time, load.arrest_distance):
+            status = "arrested"
+            break
+    if writer:
+        writer.write(t)
+        writer.close()
+    io.write_history(folder / "history.csv", history, comm)
+    return summarise_level(case, stretch, history, status, message)
+
+
+def summarise_level(case: Case, stretch: float, history: dict, status: str, message) -> dict:
+    geo, load = case.geometry, case.loading
+    w_eff = effective_energy_density(case, stretch)
+    level = {"stretch": stretch, "W_eff": w_eff, "G": w_eff * geo.height,
+             "end_time": history["t"][-1], "final_tip": history["tip"][-1],
+             "run_status": status}
+    if message:
+        level["message"] = message
+    window = measure.steady_window(geo.precrack_length, geo.length, load.steady_window)
+    if status == "arrested":
+        level["status"] = "arrested"
+        return level
+    vel = measure.crack_velocity(history["t"], history["tip"], window)
+    level["velocity_fit"] = vel
+    if vel["status"] != "ok":
+        level["status"] = "no_steady_window" if status != "solver_failed" else "solver_failed"
+        return level
+    level["v"] = vel["v"]
+    band = measure.energy_per_length(history["tip"], history["crack_energy"], window)
+    if band:
+        sides = 2 if geo.half_model else 1
+        level["band_energy"] = band["value"] * sides
+        level["band_energy_stderr"] = (band["stderr"] or 0.0) * sides
+    level["status"] = "steady"
+    return level
+
+
+def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD) -> dict:
+    start = time.perf_counter()
+    folder = results_dir(case, out)
+    io.prepare_folder(folder, case.model_dump(mode="json"), comm)
+    domain = build_domain(case, comm)
+    log.info(f"mesh {domain.mesh_file} ({'generated' if domain.generated else 'cached'}, "
+             f"{domain.seconds:.1f} s)")
+    t0 = time.perf_counter()
+    model = FoamModel(domain, case)
+    integrator = TimeIntegrator(model)
+    setup_seconds = time.perf_counter() - t0
+    mat = case.material
+    summary = {
+        "softfoam_summary_version": 1,
+        "versions": io.versions(),
+        "case": case.model_dump(mode="json"),
+        "ranks": comm.size,
+        "mesh": {"file": str(domain.mesh_file), "cells": model.num_cells(),
+                 "dofs": model.num_dofs()},
+        "units": "lengths in r, energies in Wc, time in 1/(m Wc); Gamma in r Wc",
+        "gamma_bulk_analytic": bulk_fracture_energy(1.0, 1.0) * mat.intrinsic_length
+        * mat.fracture_energy_density,
+        "levels": [],
+        "status": "running",
+    }
+    log.info(f"{model.num_cells()} cells, {model.num_dofs()} dofs on {comm.size} rank(s)")
+    for index, stretch in enumerate(case.loading.hold_stretches):
+        level_dir = folder / f"level_{index:02d}"
+        if comm.rank == 0:
+            level_dir.mkdir(parents=True, exist_ok=True)
+        comm.Barrier()
+        t_level = time.perf_counter()
+        integrator.stats = type(integrator.stats)()
+        level = run_level(model, integrator, stretch, level_dir)
+        level["solver"] = integrator.stats.as_dict()
+        level["wall_seconds"] = time.perf_counter() - t_level
+        level["folder"] = level_dir.name
+        summary["levels"].append(level)
+        log.info(_describe(level))
+        _finish(summary, case, start, setup_seconds, domain.seconds)
+        io.write_json_atomic(folder / "summary.json", summary, comm)
+    summary["status"] = "done"
+    _finish(summary, case, start, setup_seconds, domain.seconds)
+    io.write_json_atomic(folder / "summary.json", summary, comm)
+    if summary.get("gamma_0") is not None:
+        log.info(f"Gamma_0 = {summary['gamma_0']:.4f} r Wc "
+                 f"(error against the bulk analytic {summary['gamma_0_error']:+.1%}); "
+                 f"results in {folder}")
+    else:
+        log.info(f"no Gamma_0: {summary['fit']['status']}; results in {folder}")
+    return summary
+
+
+def _finish(summary: dict, case: Case, start: float, setup: float, meshing: float) -> None:
+    fit = measure.fracture_energy_fit(summary["levels"])
+    summary["fit"] = fit
+    summary["gamma_0"] = fit.get("gamma_0")
+    summary["gamma_0_stderr"] = fit.get("gamma_0_stderr")
+    summary["slope"] = fit.get("slope")
+    exact = summary["gamma_bulk_analytic"]
+    summary["gamma_0_error"] = (fit["gamma_0"] / exact - 1) if fit.get("gamma_0") else None
+    bands = [lv["band_energy"] for lv in summary["levels"] if "band_energy" in lv]
+    summary["band_energy_mean"] = sum(bands) / len(bands) if bands else None
+    totals = {"meshing": meshing, "setup": setup}
+    for level in summary["levels"]:
+        for phase, sec in level["solver"]["seconds"].items():
+            totals[phase] = totals.get(phase, 0.0) + sec
+    totals["total"] = time.perf_counter() - start
+    summary["wall_seconds"] = totals
+
+
+def _describe(level: dict) -> str:
+    text = f"stretch {level['stretch']:.3f}: G = {level['G']:.3f}, {level['status']}"
+    if "v" in level:
+        text += f", v = {level['v']:.4g}"
+    if "band_energy" in level:
+        text += f", band energy {level['band_energy']:.4f}"
+    s = level["solver"]
+    return text + (f" ({s['accepted_steps']} steps, {s['rejected_steps']} rejected, "
+                   f"{level['wall_seconds']:.0f} s)")
