@@ -28,6 +28,15 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                      help="override a case key, e.g. --set loading.hold_stretches=[1.9,2.0]")
     run.add_argument("--quiet", action="store_true", help="print errors only")
+    converge = sub.add_parser(
+        "converge", help="rerun a case at several crack-band sizes and extrapolate Gamma_0")
+    converge.add_argument("case")
+    converge.add_argument("--sizes", type=float, nargs="+", default=[0.5, 0.25, 0.125],
+                          help="mesh.size_band values (three, constant ratio, to extrapolate)")
+    converge.add_argument("--out", help="study folder (default: results/NAME_convergence)")
+    converge.add_argument("--set", dest="overrides", action="append", default=[],
+                          metavar="KEY=VALUE")
+    converge.add_argument("--quiet", action="store_true")
     validate = sub.add_parser("validate", help="check case files without running them")
     validate.add_argument("cases", nargs="+")
     validate.add_argument("--set", dest="overrides", action="append", default=[],
@@ -54,6 +63,13 @@ def main(argv: list[str] | None = None) -> int:
         case = load_case(args.case, args.overrides)
         log.set_quiet(args.quiet)
         _import_dolfinx_stack()
+        if args.command == "converge":
+            from .studies import convergence
+
+            for size in args.sizes:  # every size must make a valid case before any run
+                load_case(args.case, [*args.overrides, f"mesh.size_band={size}"])
+            convergence(args.case, args.sizes, args.out, args.overrides)
+            return 0
         from .runner import run_case
 
         summary = run_case(case, args.out)

@@ -239,28 +239,103 @@ def apply_overrides(data: dict, overrides: list[str], source: str) -> dict:
 
 
 def _format_error(source: str, err: dict) -> str:
+    """One line per pydantic error: "FILE: dotted.key: what was expected (got X)"."""
+    import difflib
+    import re
+    import typing
+
     loc = [str(p) for p in err["loc"] if not str(p).startswith("function-after")]
     # Drop the discriminator tag pydantic inserts into the path of tagged unions.
-    if len(loc) >= 2 and loc[0] == "geometry" and loc[1] in ("bulk_strip",):
-        loc = [loc[0]] + loc[2:]
-    key = ".".join(loc) or "(top level)"
+    tag = None
+    if len(loc) >= 2 and loc[0] == "geometry" and loc[1] in GEOMETRY_KINDS:
+        tag, loc = loc[1], [loc[0]] + loc[2:]
+
+    def model_at(path: list[str]) -> type[BaseModel] | None:
+        """The section class that the dotted path points into (None: not a section)."""
+        cls: type[BaseModel] = Case
+        for part in path:
+            field = cls.model_fields.get(part)
+            if field is None:
+                return None
+            ann = field.annotation
+            subs = [t for t in (ann, *typing.get_args(ann))
+                    if isinstance(t, type) and issubclass(t, BaseModel)]
+            if len(subs) > 1 and tag is not None:  # a tagged union: pick the kind written
+                subs = [t for t in subs if t.model_fields.get("kind")
+                        and t.model_fields["kind"].default == tag] or subs
+            if not subs:
+                return None
+            cls = subs[0]
+        return cls
+
     msg = err["msg"].removeprefix("Value error, ")
-    if err["type"] == "missing":
+    kind = err["type"]
+    if kind == "missing":
         msg = "required key is missing"
-    elif err["type"] == "extra_forbidden":
+    elif kind == "extra_forbidden":
+        parent = model_at(loc[:-1])
+        allowed = list(parent.model_fields) if parent else []
+        close = difflib.get_close_matches(loc[-1], allowed, n=1)
         msg = "unknown key"
+        if close:
+            msg += f"; did you mean {close[0]!r}?"
+        if allowed:
+            msg += f" (allowed: {', '.join(allowed)})"
+    elif kind == "union_tag_invalid" and loc == ["geometry"]:
+        loc.append("kind")
+        msg = (f"unknown geometry kind, expected one of {', '.join(GEOMETRY_KINDS)} "
+               f"(got {err['ctx']['tag']!r})")
+    elif kind == "value_error" and isinstance(err.get("input"), dict):
+        # A cross-field check of a whole section: name the key it is about, preferring
+        # one the file sets itself, e.g. solver.dt_min for "need dt_min <= dt_initial".
+        section = model_at(loc)
+        given = err["input"]
+        candidates = []
+        for word in re.findall(r"[A-Za-z_][A-Za-z0-9_.]*[A-Za-z0-9_]", msg):
+            parts = word.split(".")
+            if section and len(parts) == 1 and parts[0] in section.model_fields:
+                candidates.append((parts[0] in given, loc + parts))
+            elif len(parts) > 1:  # a dotted key, e.g. mesh.band_half_height at the top
+                parent = model_at(loc + parts[:-1])
+                if parent is None or parts[-1] not in parent.model_fields:
+                    continue
+                node = given
+                for part in parts:
+                    node = node.get(part) if isinstance(node, dict) else None
+                candidates.append((node is not None, loc + parts))
+        if candidates:
+            loc = next((c for written, c in candidates if written), candidates[0][1])
     elif "input" in err and not isinstance(err["input"], dict):
         msg += f" (got {err['input']!r})"
+    key = ".".join(loc) or "(top level)"
     return f"{source}: {key}: {msg}"
 
 
 def case_from_dict(data: Any, source: str = "<case>", overrides: list[str] | None = None) -> Case:
     if not isinstance(data, dict):
-        raise CaseError(f"{source}: expected a mapping of sections {', '.join(SECTIONS)}")
-    data = apply_overrides(data, list(overrides or []), source)
+        raise CaseError(f"{source}: expected a mapping of sections {', '.join(SECTIONS)}"
+                        f" (got {type(data).__name__})")
+    for item in overrides or []:  # report a bad --set as FILE: KEY: ..., on one line
+        key, eq, raw = item.partition("=")
+        if not eq or not key.strip():
+            raise CaseError(f"{source}: {key.strip() or '(no key)'}: --set expects KEY=VALUE, "
+                            f"e.g. --set loading.ramp_time=2 (got {item!r})")
+        try:
+            yaml.safe_load(raw)
+        except yaml.YAMLError as exc:
+            problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+            raise CaseError(f"{source}: {key.strip()}: --set value is not valid YAML, {problem} "
+                            f"(got {raw!r})") from None
+    try:
+        data = apply_overrides(data, list(overrides or []), source)
+    except CaseError as exc:
+        text = str(exc)
+        raise CaseError(text if text.startswith(f"{source}: ") else f"{source}: {text}") from None
     missing = [s for s in SECTIONS if s not in data]
     if missing:
-        raise CaseError(f"{source}: missing section(s) {', '.join(missing)} (write `{missing[0]}: {{}}` to take every default)")
+        raise CaseError("\n".join(
+            f"{source}: {s}: required section is missing (write `{s}: {{}}` to take every "
+            f"default)" for s in missing))
     for section in SECTIONS:
         if data[section] is None:
             data[section] = {}

@@ -106,6 +106,12 @@ def fracture_energy_fit(levels: list[dict]) -> dict:
     out.update(status="ok", gamma_0=fit["intercept"], gamma_0_stderr=fit["intercept_stderr"],
                slope=fit["slope"], slope_stderr=fit["slope_stderr"],
                rms_residual=fit["rms_residual"])
+    # The band energy left behind grows with v too: its v -> 0 intercept is what the
+    # discretisation leaves of the exact fracture energy.
+    if all("band_energy" in lv for lv in used):
+        band = linear_fit(v, [lv["band_energy"] for lv in used])
+        out["band_energy_0"] = band["intercept"]
+        out["band_energy_0_stderr"] = band["intercept_stderr"]
     return out
 
 

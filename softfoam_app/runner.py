@@ -40,6 +40,7 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
     history = {"t": [], "tip": [], "crack_energy": [], "strain_energy": []}
     end = geo.length - load.stop_before_end
     t, next_output, status, message = 0.0, 0.0, "max_time", None
+    hold_start = None  # index of the first record of the hold
 
     def record(t: float) -> float:
         tip = measure.crack_tip(*model.crack_line(), load.tip_threshold)
@@ -73,9 +74,10 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
         if tip >= end:
             status = "reached_end"
             break
-        if t > load.ramp_time and measure.arrested(
-                [s for s in history["t"] if s >= load.ramp_time],
-                history["tip"][-len([s for s in history["t"] if s >= load.ramp_time]):],
+        if hold_start is None and t >= load.ramp_time:
+            hold_start = len(history["t"]) - 1
+        if hold_start is not None and measure.arrested(
+                history["t"][hold_start:], history["tip"][hold_start:],
                 load.arrest_time, load.arrest_distance):
             status = "arrested"
             break

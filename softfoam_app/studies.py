@@ -1,0 +1,100 @@
+"""Studies built from whole runs: the crack-band resolution study.
+
+`softfoam converge CASE --sizes 0.5 0.25 0.125` reruns a case with mesh.size_band set to
+each size (everything else as in the case), one results folder per size, and compares
+Gamma_0 and the band energy (both at v -> 0) against the bulk analytic value, then
+extrapolates them to h -> 0 (Richardson) with the observed order. Finished sizes are
+reused, so an interrupted study resumes where it stopped.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+from mpi4py import MPI
+
+from . import io, log, measure
+from .config import Case, load_case
+
+
+def _finished(folder: Path, case: Case) -> dict | None:
+    path = folder / "summary.json"
+    if not path.exists():
+        return None
+    summary = json.loads(path.read_text())
+    if summary.get("status") != "done" or summary.get("case") != case.model_dump(mode="json"):
+        return None
+    return summary
+
+
+def convergence(case_file: str, sizes: list[float], out: str | None,
+                overrides: list[str], comm: MPI.Comm = MPI.COMM_WORLD) -> dict:
+    from .runner import results_dir, run_case
+
+    base = load_case(case_file, overrides)
+    folder = Path(out) if out else results_dir(base, None).with_name(base.name + "_convergence")
+    rows = []
+    exact = None
+    for size in sizes:
+        case = load_case(case_file, [*overrides, f"mesh.size_band={size}"])
+        sub = folder / f"h_{size:g}"
+        summary = _finished(sub, case) if comm.rank == 0 else None
+        summary = comm.bcast(summary, root=0)
+        if summary is None:
+            log.info(f"size_band {size:g}: running")
+            start = time.perf_counter()
+            summary = run_case(case, str(sub), comm)
+            wall = time.perf_counter() - start
+        else:
+            log.info(f"size_band {size:g}: reusing {sub}")
+            wall = summary["wall_seconds"]["total"]
+        exact = summary["gamma_bulk_analytic"]
+        rows.append({
+            "size_band": size, "dofs": summary["mesh"]["dofs"],
+            "gamma_0": summary["gamma_0"], "gamma_0_stderr": summary["gamma_0_stderr"],
+            "gamma_0_error": _rel(summary["gamma_0"], exact),
+            "band_energy_0": summary["fit"].get("band_energy_0"),
+            "band_energy_error": _rel(summary["fit"].get("band_energy_0"), exact),
+            "wall_seconds": wall, "folder": str(sub),
+        })
+    result = {"case": str(case_file), "gamma_bulk_analytic": exact, "rows": rows}
+    for key in ("gamma_0", "band_energy_0"):
+        values = [r[key] for r in rows]
+        if len(rows) == 3 and all(v is not None for v in values):
+            ext = measure.richardson(sizes, values)
+            ext["error"] = _rel(ext["value"], exact)
+            result[f"{key}_extrapolated"] = ext
+    if comm.rank == 0:
+        folder.mkdir(parents=True, exist_ok=True)
+    io.write_json_atomic(folder / "convergence.json", result, comm)
+    if comm.rank == 0:
+        print(format_table(result))
+    return result
+
+
+def _rel(value, exact):
+    return None if value is None else value / exact - 1
+
+
+def format_table(result: dict) -> str:
+    lines = [f"{'h_band':>7} {'dofs':>7} {'Gamma_0':>9} {'err':>7} {'band_0':>8} {'err':>7} "
+             f"{'wall_s':>8}"]
+
+    def num(v, fmt):
+        return format(v, fmt) if v is not None else "-"
+
+    for r in result["rows"]:
+        lines.append(f"{r['size_band']:7g} {r['dofs']:7d} {num(r['gamma_0'], '9.4f')} "
+                     f"{num(r['gamma_0_error'], '+7.1%')} {num(r['band_energy_0'], '8.4f')} "
+                     f"{num(r['band_energy_error'], '+7.1%')} {r['wall_seconds']:8.0f}")
+    for key, label in (("gamma_0", "Gamma_0"), ("band_energy_0", "band energy")):
+        ext = result.get(f"{key}_extrapolated")
+        if ext:
+            order = f"{ext['order']:.2f}" if ext["order"] is not None else "-"
+            lines.append(f"extrapolated {label}: {ext['value']:.4f} "
+                         f"(error {num(ext['error'], '+.2%')}, estimate +-{ext['error_estimate']:.4f}, "
+                         f"observed order {order}; {ext['status']})")
+    lines.append(f"analytic bulk value: {result['gamma_bulk_analytic']:.4f} r Wc")
+    return "\n".join(lines)
