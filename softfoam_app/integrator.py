@@ -7,6 +7,7 @@ and 0 <= phi <= phi_n as SNES variable bounds (vinewtonrsls). Step control:
   rejected and retried at the size that would have met the target;
 - otherwise it is accepted and the next size is chosen from the two targets (Newton
   iterations and phi drop), at most doubling and not below half;
+- a failed size caps the following steps at 0.7 of it, the cap growing 5 % a step;
 - below dt_min the level stops cleanly and reports why.
 """
 
@@ -22,6 +23,10 @@ from petsc4py import PETSc
 from .model import FoamModel
 
 UNBOUNDED = 1.0e20
+# A step size that failed is likely to fail again soon (the next ligament or node snaps
+# through the same way): cap later steps below it and lift the cap slowly.
+CAP_AFTER_FAILURE = 0.7
+CAP_RECOVERY = 1.05
 
 DEFAULT_PETSC = {
     "snes_type": "vinewtonrsls",
@@ -76,8 +81,13 @@ class TimeIntegrator:
         self.snes = self.problem.solver
         self.lower = self.problem.x.duplicate()
         self.upper = self.problem.x.duplicate()
+        self.reset()
+
+    def reset(self) -> None:
+        """Start a new simulation: initial step size, no cap, fresh statistics."""
+        self.dt = self.model.case.solver.dt_initial
+        self.dt_cap = np.inf
         self.stats = Statistics()
-        self.dt = solver.dt_initial
 
     def _set_bounds(self) -> None:
         model = self.model
@@ -115,7 +125,7 @@ class TimeIntegrator:
         cfg = model.case.solver
         model.w_old.x.array[:] = model.w.x.array
         while True:
-            dt = min(self.dt, cfg.dt_max, t_stop - t)
+            dt = min(self.dt, self.dt_cap, cfg.dt_max, t_stop - t)
             if dt < cfg.dt_min * (1 - 1e-12) and t_stop - t > cfg.dt_min:
                 raise StepTooSmall(t, self.dt)
             converged, its = self.step(t, dt, stretch)
@@ -123,6 +133,7 @@ class TimeIntegrator:
                 self.stats.rejected_failed += 1
                 model.w.x.array[:] = model.w_old.x.array
                 self.dt = dt / 4
+                self.dt_cap = CAP_AFTER_FAILURE * dt
                 continue
             drop = model.max_damage_increment()
             target = cfg.damage_increment
@@ -132,6 +143,7 @@ class TimeIntegrator:
                 self.dt = dt * 0.9 * target / drop
                 continue
             self.stats.accepted += 1
+            self.dt_cap *= CAP_RECOVERY
             by_damage = 0.9 * target / drop if drop > 0 else 2.0
             by_newton = (cfg.target_iterations / max(its, 1)) ** 0.5
             growth = min(2.0, max(0.5, min(by_damage, by_newton)))

@@ -88,11 +88,15 @@ class FieldWriter:
         self.p = fem.Function(V1, name="p")
         self.phi = fem.Function(V1, name="phi")
         self.energy = fem.Function(V1, name="W_over_Wc")
+        self.last_time = None
         Wc = model.case.material.fracture_energy_density
         self._energy_expr = fem.Expression(model.strain_density / Wc,
                                            V1.element.interpolation_points)
 
     def write(self, t: float) -> None:
+        if t == self.last_time:  # the end of a level can fall on an output time
+            return
+        self.last_time = t
         w = self.model.w
         self.u.interpolate(w.sub(0))
         self.p.interpolate(w.sub(1))

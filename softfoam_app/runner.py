@@ -35,7 +35,7 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
     load, geo = case.loading, case.geometry
     comm = model.mesh.comm
     model.initial_state()
-    integrator.dt = case.solver.dt_initial
+    integrator.reset()
     writer = io.FieldWriter(folder / "fields.xdmf", model) if case.output.fields else None
     history = {"t": [], "tip": [], "crack_energy": [], "strain_energy": []}
     end = geo.length - load.stop_before_end
@@ -147,7 +147,6 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
             level_dir.mkdir(parents=True, exist_ok=True)
         comm.Barrier()
         t_level = time.perf_counter()
-        integrator.stats = type(integrator.stats)()
         level = run_level(model, integrator, stretch, level_dir)
         level["solver"] = integrator.stats.as_dict()
         level["wall_seconds"] = time.perf_counter() - t_level

@@ -20,8 +20,11 @@ class RandomField:
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
         """Values at points x of shape (3, n) or (2, n), as dolfinx interpolation passes them."""
-        arg = self.wavevectors @ x[:2] + self.phases[:, None]
-        return self.amplitude * np.cos(arg).sum(axis=0)
+        k = self.wavevectors
+        # Elementwise, summed per point over a contiguous row: bitwise independent of how
+        # many points are passed and in which order (a BLAS product is not).
+        arg = x[0][:, None] * k[None, :, 0] + x[1][:, None] * k[None, :, 1] + self.phases[None, :]
+        return self.amplitude * np.cos(arg).sum(axis=1)
 
 
 def scatter_factor(seed: int, correlation_length: float, modes: int, relative_std: float,

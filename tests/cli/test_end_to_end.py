@@ -1,0 +1,67 @@
+"""`softfoam run` on a tiny case, end to end, through the installed entry point."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import h5py
+import pytest
+import yaml
+
+CASE = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
+
+
+@pytest.fixture(scope="module")
+def finished_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run")
+    cmd = [sys.executable, "-m", "softfoam_app.cli", "run", str(CASE), "--out", str(out / "res"),
+           "--set", f"mesh.cache_dir={out / 'meshes'}"]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    return out, proc
+
+
+def test_summary_has_the_headline_and_every_level(finished_run):
+    out, proc = finished_run
+    summary = json.loads((out / "res" / "summary.json").read_text())
+    assert summary["status"] == "done"
+    assert summary["ranks"] == 1
+    assert summary["mesh"]["cells"] > 0 and summary["mesh"]["dofs"] > summary["mesh"]["cells"]
+    assert set(summary["versions"]) >= {"softfoam", "dolfinx", "petsc"}
+    statuses = [lv["status"] for lv in summary["levels"]]
+    assert statuses == ["arrested", "steady", "steady"]
+    arrested = summary["levels"][0]
+    assert "v" not in arrested and arrested["stretch"] not in summary["fit"]["levels_used"]
+    # Gamma_0 of this coarse mesh lies above the exact bulk value (the tip excess), and
+    # G rises with v.
+    assert 1.0 < summary["gamma_0"] / summary["gamma_bulk_analytic"] < 1.6
+    assert summary["gamma_0_stderr"] is None  # two steady levels: no uncertainty claimed
+    assert summary["slope"] > 0
+    for level in summary["levels"][1:]:
+        assert level["solver"]["accepted_steps"] > 10
+        assert level["velocity_fit"]["points"] >= 5
+    assert "Gamma_0" in proc.stderr
+
+
+def test_resolved_case_reloads_to_the_same_case(finished_run):
+    from softfoam_app.config import case_from_dict
+
+    out, _ = finished_run
+    resolved = yaml.safe_load((out / "res" / "case.resolved.yaml").read_text())
+    summary = json.loads((out / "res" / "summary.json").read_text())
+    assert case_from_dict(resolved).model_dump(mode="json") == summary["case"]
+
+
+def test_fields_are_written_for_paraview(finished_run):
+    out, _ = finished_run
+    level = out / "res" / "level_02"
+    assert (level / "fields.xdmf").exists()
+    with h5py.File(level / "fields.h5") as f:
+        assert set(f["Function"]) == {"u", "p", "phi", "W_over_Wc"}
+        times = sorted(f["Function/phi"])
+        assert len(times) >= 2
+        phi_end = f[f"Function/phi/{times[-1]}"][...]
+        assert phi_end.min() < 0.05 and phi_end.max() <= 1.0
+    history = (level / "history.csv").read_text().splitlines()
+    assert history[0] == "t,tip,crack_energy,strain_energy"

@@ -1,0 +1,50 @@
+"""The same small run on all ranks and on one rank gives the same results.
+
+Run under `mpiexec -n 2 python -m mpi4py -m pytest -m mpi tests/mpi`; serially it still
+checks that a run on COMM_WORLD and one on COMM_SELF agree.
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from mpi4py import MPI
+
+pytestmark = pytest.mark.mpi
+
+CASE = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
+
+
+@pytest.fixture
+def shared_tmp(tmp_path):
+    """One temporary folder for all ranks: rank 0's, broadcast."""
+    return Path(MPI.COMM_WORLD.bcast(str(tmp_path), root=0))
+
+
+def _run(comm, folder: Path):
+    import dolfinx_solver  # noqa: F401
+    from softfoam_app.config import load_case
+    from softfoam_app.runner import run_case
+
+    case = load_case(CASE, ["loading.hold_stretches=[1.8, 2.6]", "output.fields=false",
+                            f"mesh.cache_dir={folder / 'meshes'}"])
+    summary = run_case(case, str(folder / "out"), comm)
+    history = np.loadtxt(folder / "out" / "level_01" / "history.csv", delimiter=",",
+                         skiprows=1) if comm.rank == 0 else None
+    return summary, history
+
+
+def test_parallel_run_matches_serial(shared_tmp):
+    world = MPI.COMM_WORLD
+    parallel, hist_par = _run(world, shared_tmp / "world")
+    if world.rank == 0:
+        serial, hist_ser = _run(MPI.COMM_SELF, shared_tmp / "self")
+        assert parallel["ranks"] == world.size
+        assert parallel["mesh"] == {**serial["mesh"], "file": parallel["mesh"]["file"]}
+        assert [lv["status"] for lv in parallel["levels"]] == ["arrested", "steady"]
+        assert [lv["status"] for lv in serial["levels"]] == ["arrested", "steady"]
+        # The same steps, tip positions and energies up to solver tolerance.
+        assert hist_par.shape == hist_ser.shape
+        np.testing.assert_allclose(hist_par, hist_ser, rtol=1e-6, atol=1e-8)
+        assert parallel["levels"][1]["v"] == pytest.approx(serial["levels"][1]["v"], rel=1e-6)
+    world.Barrier()

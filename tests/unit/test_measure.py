@@ -1,0 +1,71 @@
+"""Measurements on synthetic histories with known answers."""
+
+import numpy as np
+import pytest
+
+from softfoam_app import measure
+
+
+def test_crack_tip_interpolates_between_nodes():
+    x = np.array([0.0, 1.0, 2.0, 3.0])
+    phi = np.array([0.0, 0.2, 0.8, 1.0])
+    # phi crosses 0.5 halfway between x = 1 (0.2) and x = 2 (0.8).
+    assert measure.crack_tip(x, phi, 0.5) == pytest.approx(1.5)
+    assert measure.crack_tip(x, np.ones(4), 0.5) == 0.0
+
+
+def test_velocity_from_steady_window_ignores_transients():
+    t = np.linspace(0, 20, 201)
+    tip = np.where(t < 5, 10 + 0.1 * t, 10.5 + 2.0 * (t - 5))  # slow start, then v = 2
+    tip = np.minimum(tip, 50.0)  # stops at the far end
+    vel = measure.crack_velocity(t, tip, measure.steady_window(10.0, 60.0, (0.3, 0.7)))
+    assert vel["status"] == "ok"
+    assert vel["v"] == pytest.approx(2.0, rel=1e-9)
+    assert vel["rms_residual"] < 1e-9
+
+
+def test_velocity_reports_too_few_points():
+    vel = measure.crack_velocity([0, 1, 2], [10, 10, 10], (20, 40))
+    assert vel["status"] != "ok" and "v" not in vel
+
+
+def test_arrest_detection():
+    t = np.linspace(0, 100, 101)
+    assert measure.arrested(t, 10 + 0.001 * t, arrest_time=40, arrest_distance=1)
+    assert not measure.arrested(t, 10 + 0.1 * t, arrest_time=40, arrest_distance=1)
+    assert not measure.arrested(t[:10], 10 + 0 * t[:10], arrest_time=40, arrest_distance=1)
+
+
+def test_fracture_energy_fit_recovers_line_and_skips_arrested_levels():
+    levels = [{"stretch": s, "status": "steady", "v": v, "G": 2.0 + 0.5 * v, "band_energy": 2.0}
+              for s, v in ((1.8, 1.0), (1.9, 2.0), (2.0, 4.0))]
+    levels.append({"stretch": 1.5, "status": "arrested", "G": 1.0})
+    fit = measure.fracture_energy_fit(levels)
+    assert fit["status"] == "ok"
+    assert fit["levels_used"] == [1.8, 1.9, 2.0]
+    assert fit["gamma_0"] == pytest.approx(2.0)
+    assert fit["slope"] == pytest.approx(0.5)
+    assert fit["gamma_0_stderr"] == pytest.approx(0.0, abs=1e-9)
+    assert fit["band_energy_0"] == pytest.approx(2.0)
+    assert measure.fracture_energy_fit(levels[:1])["status"].startswith("needs at least two")
+
+
+def test_linear_fit_stderr_matches_textbook():
+    rng = np.random.default_rng(3)
+    x = np.linspace(0, 1, 50)
+    y = 1.0 + 2.0 * x + rng.normal(0, 0.1, x.size)
+    fit = measure.linear_fit(x, y)
+    sxx = ((x - x.mean()) ** 2).sum()
+    sigma = np.sqrt(((y - fit["intercept"] - fit["slope"] * x) ** 2).sum() / (x.size - 2))
+    assert fit["slope_stderr"] == pytest.approx(sigma / np.sqrt(sxx))
+
+
+def test_richardson_recovers_limit_and_order():
+    h = [0.5, 0.25, 0.125]
+    values = [2.0 + 0.7 * hh**1.33 for hh in h]
+    ext = measure.richardson(h, values)
+    assert ext["status"] == "ok"
+    assert ext["value"] == pytest.approx(2.0, rel=1e-9)
+    assert ext["order"] == pytest.approx(1.33, rel=1e-9)
+    with pytest.raises(ValueError):
+        measure.richardson([0.5, 0.3, 0.125], values)
