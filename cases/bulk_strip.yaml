@@ -1,6 +1,6 @@
 # Bulk solid (no pores): pure-shear-like fracture test of MODEL.md section 1.
 # Half model of a strip H = 20 r high and L = 60 r long, pre-broken pre-crack of 10 r on the
-# symmetry line. Three hold levels, each its own simulation; G = W_eff H; Gamma_0 from the
+# symmetry line. Four hold levels, each its own simulation; G = W_eff H; Gamma_0 from the
 # linear fit G = Gamma_0 + c v. Analytic bulk value: 2.0268 r Wc (reached as h -> 0).
 name: bulk_strip
 geometry:
@@ -18,7 +18,7 @@ material:
   bulk_modulus: 200.0
   viscosity: 1.0e-4
 loading:
-  hold_stretches: [1.8, 1.9, 2.0]
+  hold_stretches: [1.75, 1.8, 1.9, 2.0]
 solver: {}
 output:
   field_interval: 10.0

@@ -9,14 +9,6 @@ from . import __version__
 from .errors import SoftfoamError
 
 
-def _import_dolfinx_stack() -> None:
-    # The PyPI wheel orders its MPI libraries on import; the Docker image has no such module.
-    try:
-        import dolfinx_solver  # noqa: F401
-    except ImportError:
-        pass
-
-
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="softfoam", description="Finite-strain phase-field fracture of soft foams.")
@@ -37,6 +29,7 @@ def _parser() -> argparse.ArgumentParser:
     converge.add_argument("--set", dest="overrides", action="append", default=[],
                           metavar="KEY=VALUE")
     converge.add_argument("--quiet", action="store_true")
+    sub.add_parser("defaults", help="print every case key with its default and meaning")
     validate = sub.add_parser("validate", help="check case files without running them")
     validate.add_argument("cases", nargs="+")
     validate.add_argument("--set", dest="overrides", action="append", default=[],
@@ -50,6 +43,11 @@ def main(argv: list[str] | None = None) -> int:
     from .config import load_case
 
     try:
+        if args.command == "defaults":
+            from .config import describe_defaults
+
+            print(describe_defaults())
+            return 0
         if args.command == "validate":
             failed = 0
             for path in args.cases:
@@ -62,7 +60,6 @@ def main(argv: list[str] | None = None) -> int:
             return 1 if failed else 0
         case = load_case(args.case, args.overrides)
         log.set_quiet(args.quiet)
-        _import_dolfinx_stack()
         if args.command == "converge":
             from .studies import convergence
 

@@ -24,7 +24,7 @@ Fraction = Annotated[float, Field(gt=0, lt=1)]
 
 
 class Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, use_attribute_docstrings=True)
 
 
 # ---------------------------------------------------------------------------- geometry
@@ -35,7 +35,9 @@ class BulkStrip(Section):
     height: Positive = 20.0
     """Undeformed height H of the whole strip (G = W_eff H uses it, also in a half model)."""
     length: Positive = 60.0
+    """Undeformed length L; the crack runs from the pre-crack tip towards x = L."""
     precrack_length: Positive = 10.0
+    """Length of the pre-broken line (phi = 0) from the left edge along y = 0."""
     half_model: bool = True
     """Model the upper half with u_y = 0 on the crack line ahead of the pre-crack."""
 
@@ -80,8 +82,11 @@ class Scatter(Section):
     """Spatial scatter of mu and of the intrinsic fracture energy sqrt(kappa Wc)."""
 
     relative_std: NonNegative = 0.01
+    """Standard deviation of both fields relative to their mean."""
     correlation_length: Positive = 1.0
+    """Correlation length of the Gaussian covariance (in the units of lengths)."""
     seed: Annotated[int, Field(ge=0)] = 1
+    """Same seed, same fields, on any mesh and any number of ranks."""
     modes: Annotated[int, Field(ge=16, le=4096)] = 256
     """Number of random Fourier modes that synthesise each field."""
 
@@ -90,12 +95,15 @@ class Foam(Section):
     """Chapter-2 model: neo-Hookean solid, g = 4 phi^3 - 3 phi^4, phi = 1 intact."""
 
     shear_modulus: Positive = 0.2
+    """mu, initial shear modulus of the intact solid."""
     bulk_modulus: Positive = 200.0
+    """K of the pressure term -p g (J - 1) - p^2/(2K); K >> mu makes it nearly incompressible."""
     fracture_energy_density: Positive = 1.0
     """Wc, the energy density that breaking costs."""
     intrinsic_length: Positive = 1.0
     """r = sqrt(kappa / Wc)."""
     mobility: Positive = 1.0
+    """m in dphi/dt = -m <dW/dphi - kappa Lap phi>_+."""
     viscosity: NonNegative = 1.0e-4
     """eta in s = dW/dF + (eta/2) Grad(dx/dt)."""
     initial_phase: Annotated[float, Field(gt=0, le=1)] = 0.999
@@ -116,7 +124,9 @@ class Loading(Section):
         1.9,
         2.0,
     ]
+    """Stretches of the top edge (whole-strip height), each held in its own simulation."""
     ramp_time: Positive = 1.0
+    """The top edge reaches the hold stretch linearly over this time."""
     max_time: Positive = 400.0
     """Hold each level at most this long (from t = 0)."""
     stop_before_end: NonNegative = 5.0
@@ -124,6 +134,7 @@ class Loading(Section):
     arrest_time: Positive = 40.0
     """A crack whose tip advanced less than arrest_distance in this long has arrested."""
     arrest_distance: Positive = 1.0
+    """See arrest_time."""
     steady_window: tuple[float, float] = (0.3, 0.85)
     """Fractions of the path from pre-crack tip to the far end between which v is fitted."""
     tip_threshold: Fraction = 0.5
@@ -146,14 +157,21 @@ class Solver(Section):
     elements: Literal["P1P1", "P2P1"] = "P1P1"
     """Degrees of (u, p); phi is always P1."""
     dt_initial: Positive = 0.01
+    """First step of each level."""
     dt_min: Positive = 1.0e-7
+    """A level stops (status solver_failed, results kept) when steps must shrink below this."""
     dt_max: Positive = 2.0
+    """Largest step."""
     damage_increment: Fraction = 0.1
     """Step control: the largest drop of phi at a node allowed in one step."""
     target_iterations: Annotated[int, Field(ge=1, le=50)] = 5
+    """Steps grow while Newton needs fewer iterations than this and shrink above it."""
     max_iterations: Annotated[int, Field(ge=2, le=200)] = 12
+    """Newton iterations before a step counts as failed (and is retried smaller)."""
     rtol: Positive = 1.0e-9
+    """SNES relative tolerance on the residual norm."""
     atol: Positive = 1.0e-9
+    """SNES absolute tolerance on the residual norm."""
     petsc_options: dict[str, str | int | float | bool] = {}
     """Extra PETSc options merged over the defaults (prefix-free keys)."""
 
@@ -176,10 +194,12 @@ class Output(Section):
     field_interval: Positive = 10.0
     """Write fields every this much simulated time (and at the end of each level)."""
     fields: bool = True
+    """Write fields.xdmf/.h5 for each level (history.csv and summary.json always)."""
 
 
 class Case(Section):
     name: str = "case"
+    """Names the results folder; defaults to the case file's stem."""
     geometry: Geometry
     mesh: MeshSpec
     material: Foam
@@ -208,6 +228,23 @@ class Case(Section):
 
 
 SECTIONS = ("geometry", "mesh", "material", "loading", "solver", "output")
+
+
+def describe_defaults(model: type[BaseModel] = Case, indent: int = 0) -> str:
+    """Every key with its default and its description, as commented YAML."""
+    lines = []
+    pad = "  " * indent
+    for name, info in model.model_fields.items():
+        sub = BulkStrip if (model is Case and name == "geometry") else info.annotation
+        comment = f"  # {info.description}" if info.description else ""
+        if isinstance(sub, type) and issubclass(sub, BaseModel):
+            lines.append(f"{pad}{name}:{comment}")
+            lines.append(describe_defaults(sub, indent + 1))
+            continue
+        value = yaml.safe_dump(info.get_default(), default_flow_style=True)
+        value = value.strip().removesuffix("...").strip()
+        lines.append(f"{pad}{name}: {value}{comment}")
+    return "\n".join(lines)
 
 
 # ---------------------------------------------------------------------------- loading files

@@ -22,5 +22,7 @@ def info(message: str) -> None:
 
 
 def error(message: str) -> None:
+    """One line per problem, each prefixed, so every line can be read on its own."""
     if MPI.COMM_WORLD.rank == 0:
-        print(f"softfoam: error: {message}", file=sys.stderr, flush=True)
+        for line in message.splitlines():
+            print(f"softfoam: error: {line}", file=sys.stderr, flush=True)

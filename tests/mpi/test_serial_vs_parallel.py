@@ -22,7 +22,6 @@ def shared_tmp(tmp_path):
 
 
 def _run(comm, folder: Path):
-    import dolfinx_solver  # noqa: F401
     from softfoam_app.config import load_case
     from softfoam_app.runner import run_case
 

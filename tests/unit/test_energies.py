@@ -5,7 +5,7 @@ the assembled value is the density itself; the closed forms below are written in
 of foam.py (from MODEL.md section 1).
 """
 
-import dolfinx_solver  # noqa: F401  (must precede dolfinx)
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
 
 import numpy as np
 import pytest

@@ -1,6 +1,6 @@
 """FoamModel.jacobian against central finite differences of FoamModel.residual."""
 
-import dolfinx_solver  # noqa: F401  (must precede dolfinx)
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
 
 import numpy as np
 import pytest

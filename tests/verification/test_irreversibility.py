@@ -6,7 +6,7 @@ field at every node must satisfy 0 <= phi_new <= phi_old (to 1e-14), and some no
 actually decrease (so the check is not vacuous).
 """
 
-import dolfinx_solver  # noqa: F401  (must precede dolfinx)
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
 
 import numpy as np
 import pytest

@@ -17,7 +17,7 @@ Which discretisation gives those numbers (checked when this test was written):
 So the tested discretisation is: P1, default (= exact) quadrature, 0 <= phi <= 1 enforced.
 """
 
-import dolfinx_solver  # noqa: F401  (must precede dolfinx)
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
 
 import math
 

@@ -6,7 +6,7 @@ F = diag(lx, ly), so the mixed (u, p) FE solution must reproduce it to solver pr
 The energy is foam.strain_energy with phi = 1 (the (1 - g) Wc and gradient terms vanish).
 """
 
-import dolfinx_solver  # noqa: F401  (must precede dolfinx)
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
 
 import math
 
