@@ -70,7 +70,7 @@ def main(argv: list[str] | None = None) -> int:
         from .runner import run_case
 
         summary = run_case(case, args.out)
-        return 0 if summary["status"] == "done" else 1
+        return 0 if summary["status"] == "done" else 3
     except SoftfoamError as exc:
         log.error(str(exc))
         return 2

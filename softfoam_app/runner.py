@@ -141,23 +141,44 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
         "status": "running",
     }
     log.info(f"{model.num_cells()} cells, {model.num_dofs()} dofs on {comm.size} rank(s)")
-    for index, stretch in enumerate(case.loading.hold_stretches):
-        level_dir = folder / f"level_{index:02d}"
-        if comm.rank == 0:
-            level_dir.mkdir(parents=True, exist_ok=True)
-        comm.Barrier()
-        t_level = time.perf_counter()
-        level = run_level(model, integrator, stretch, level_dir)
-        level["solver"] = integrator.stats.as_dict()
-        level["wall_seconds"] = time.perf_counter() - t_level
-        level["folder"] = level_dir.name
-        summary["levels"].append(level)
-        log.info(_describe(level))
+    stretches = case.loading.hold_stretches
+    try:
+        for index, stretch in enumerate(stretches):
+            level_dir = folder / f"level_{index:02d}"
+            if comm.rank == 0:
+                level_dir.mkdir(parents=True, exist_ok=True)
+            comm.Barrier()
+            t_level = time.perf_counter()
+            level = run_level(model, integrator, stretch, level_dir)
+            level["solver"] = integrator.stats.as_dict()
+            level["wall_seconds"] = time.perf_counter() - t_level
+            level["folder"] = level_dir.name
+            summary["levels"].append(level)
+            log.info(_describe(level))
+            _finish(summary, case, start, setup_seconds, domain.seconds)
+            io.write_json_atomic(folder / "summary.json", summary, comm)
+    except BaseException as exc:  # keep what finished, say how to go on, re-raise
+        done = len(summary["levels"])
+        remaining = list(stretches[done:])
+        summary["status"] = "interrupted"
+        summary["message"] = (f"stopped during level {done} ({type(exc).__name__}: {exc}); "
+                              f"levels 0-{done - 1} are complete. To run the rest: softfoam run "
+                              f"CASE --set 'loading.hold_stretches={remaining}' --out OTHER_DIR")
         _finish(summary, case, start, setup_seconds, domain.seconds)
         io.write_json_atomic(folder / "summary.json", summary, comm)
-    summary["status"] = "done"
+        log.error(summary["message"])
+        raise
+    failed = [lv["stretch"] for lv in summary["levels"] if lv["run_status"] == "solver_failed"]
+    summary["status"] = "incomplete" if failed else "done"
+    if failed:
+        summary["message"] = (
+            f"the time step fell below solver.dt_min at stretch(es) {failed}; their results so "
+            f"far are kept. Rerun them with --set 'loading.hold_stretches={failed}' and a "
+            f"smaller solver.dt_min or other solver settings.")
     _finish(summary, case, start, setup_seconds, domain.seconds)
     io.write_json_atomic(folder / "summary.json", summary, comm)
+    if failed:
+        log.error(summary["message"])
     if summary.get("gamma_0") is not None:
         log.info(f"Gamma_0 = {summary['gamma_0']:.4f} r Wc "
                  f"(error against the bulk analytic {summary['gamma_0_error']:+.1%}); "

@@ -65,3 +65,24 @@ def test_fields_are_written_for_paraview(finished_run):
         assert phi_end.min() < 0.05 and phi_end.max() <= 1.0
     history = (level / "history.csv").read_text().splitlines()
     assert history[0] == "t,tip,crack_energy,strain_energy"
+
+
+def test_a_level_that_cannot_go_on_stops_cleanly_with_results(tmp_path):
+    from softfoam_app.cli import main
+
+    out = tmp_path / "res"
+    code = main(["run", str(CASE), "--out", str(out), "--quiet",
+                 "--set", f"mesh.cache_dir={tmp_path / 'meshes'}",
+                 "--set", "loading.hold_stretches=[2.6]",
+                 # Two Newton iterations can never converge a step: cut back to dt_min.
+                 "--set", "solver.max_iterations=2", "--set", "solver.target_iterations=1",
+                 "--set", "solver.dt_min=1e-3", "--set", "solver.dt_initial=0.01"])
+    assert code == 3
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "incomplete"
+    assert "hold_stretches=[2.6]" in summary["message"]
+    level = summary["levels"][0]
+    assert level["run_status"] == "solver_failed" and "dt_min" in level["message"]
+    assert level["solver"]["rejected_not_converged"] >= 2  # 0.01 -> 0.0025 -> below 1e-3
+    assert (out / "level_00" / "history.csv").exists()
+    assert (out / "level_00" / "fields.xdmf").exists()
