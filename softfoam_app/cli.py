@@ -42,6 +42,7 @@ def main(argv: list[str] | None = None) -> int:
     from . import log
     from .config import load_case
 
+    log.set_quiet(getattr(args, "quiet", False))
     try:
         if args.command == "defaults":
             from .config import describe_defaults
@@ -59,7 +60,6 @@ def main(argv: list[str] | None = None) -> int:
                     failed += 1
             return 1 if failed else 0
         case = load_case(args.case, args.overrides)
-        log.set_quiet(args.quiet)
         if args.command == "converge":
             from .studies import convergence
 
