@@ -1,7 +1,12 @@
-# Bulk solid (no pores): pure-shear-like fracture test of MODEL.md section 1.
+# Bulk solid (no pores): the pure-shear-like fracture test of MODEL.md section 1.
 # Half model of a strip H = 20 r high and L = 60 r long, pre-broken pre-crack of 10 r on the
-# symmetry line. Four hold levels, each its own simulation; G = W_eff H; Gamma_0 from the
-# linear fit G = Gamma_0 + c v. Analytic bulk value: 2.0268 r Wc (reached as h -> 0).
+# symmetry line. Each hold stretch is its own simulation from the undeformed state;
+# G = W_eff H; Gamma_0 from the linear fit G = Gamma_0 + c v over the levels that ran
+# steadily. Analytic bulk value 2.0268 r Wc, approached as size_band -> 0: at 0.5 r this mesh
+# gives about 1.3x (the excess is made at the crack tip; see README, "Crack-band resolution").
+#
+# Hold levels: at size_band 0.5 the effective toughness is about 2.6 r Wc, so 1.7
+# (G = 2.47) arrests and is reported as such, not fitted; 1.8-2.0 run at v of about 0.8-2.9.
 name: bulk_strip
 geometry:
   kind: bulk_strip
@@ -18,7 +23,7 @@ material:
   bulk_modulus: 200.0
   viscosity: 1.0e-4
 loading:
-  hold_stretches: [1.75, 1.8, 1.9, 2.0]
+  hold_stretches: [1.7, 1.8, 1.85, 1.9, 2.0]
 solver: {}
 output:
   field_interval: 10.0
