@@ -65,7 +65,8 @@ def crack_velocity(times, tips, window: tuple[float, float], min_points: int = 5
     fit = linear_fit(times[inside], tips[inside])
     result.update(status="ok", v=fit["slope"], v_stderr=fit["slope_stderr"],
                   rms_residual=fit["rms_residual"],
-                  t_range=[float(times[inside].min()), float(times[inside].max())])
+                  t_range=[float(times[inside].min()), float(times[inside].max())],
+                  t_used=times[inside].tolist(), tip_used=tips[inside].tolist())
     return result
 
 
