@@ -34,7 +34,14 @@ DEFAULT_PETSC = {
     "ksp_type": "preonly",
     "pc_type": "lu",
     "pc_factor_mat_solver_type": "mumps",
+    # AMF fill-reducing ordering: about 20 % less time per Newton iteration than MUMPS's
+    # automatic choice on the bulk strip at 0.25 r (17.7k dofs), where the reduced VI
+    # system is analysed afresh every iteration.
+    "mat_mumps_icntl_7": 2,
 }
+# Options of the MUMPS factor, created after SNES set-up: they must stay in the options
+# database (NonlinearProblem removes the options it is given once the SNES has read them).
+PERSISTENT_PREFIXES = ("mat_mumps_",)
 
 
 @dataclass
@@ -74,6 +81,9 @@ class TimeIntegrator:
             "snes_error_if_not_converged": False,
         })
         options.update(solver.petsc_options)
+        database = PETSc.Options()
+        for key in [k for k in options if k.startswith(PERSISTENT_PREFIXES)]:
+            database[f"{prefix}{key}"] = options.pop(key)
         self.problem = fem_petsc.NonlinearProblem(
             model.residual, model.w, bcs=model.bcs, J=model.jacobian,
             petsc_options_prefix=prefix, petsc_options=options,
