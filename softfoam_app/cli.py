@@ -30,6 +30,8 @@ def _parser() -> argparse.ArgumentParser:
                           metavar="KEY=VALUE")
     converge.add_argument("--quiet", action="store_true")
     sub.add_parser("defaults", help="print every case key with its default and meaning")
+    rep = sub.add_parser("report", help="print the level table and fit of a results folder")
+    rep.add_argument("folder")
     validate = sub.add_parser("validate", help="check case files without running them")
     validate.add_argument("cases", nargs="+")
     validate.add_argument("--set", dest="overrides", action="append", default=[],
@@ -48,6 +50,11 @@ def main(argv: list[str] | None = None) -> int:
             from .config import describe_defaults
 
             print(describe_defaults())
+            return 0
+        if args.command == "report":
+            from .report import report
+
+            print(report(args.folder))
             return 0
         if args.command == "validate":
             failed = 0

@@ -86,3 +86,13 @@ def test_a_level_that_cannot_go_on_stops_cleanly_with_results(tmp_path):
     assert level["solver"]["rejected_not_converged"] >= 2  # 0.01 -> 0.0025 -> below 1e-3
     assert (out / "level_00" / "history.csv").exists()
     assert (out / "level_00" / "fields.xdmf").exists()
+
+
+def test_report_prints_the_level_table(finished_run, capsys):
+    from softfoam_app.cli import main
+
+    out, _ = finished_run
+    assert main(["report", str(out / "res")]) == 0
+    text = capsys.readouterr().out
+    assert "arrested" in text and "Gamma_0 = " in text
+    assert main(["report", str(out / "missing")]) == 2
