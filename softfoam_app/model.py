@@ -13,7 +13,7 @@ from __future__ import annotations
 import basix.ufl
 import numpy as np
 import ufl
-from dolfinx import fem, mesh as dmesh
+from dolfinx import fem
 from mpi4py import MPI
 
 from .config import Case
@@ -95,7 +95,6 @@ class FoamModel:
         order = np.argsort(coords[on_line, 0])
         self.line_dofs = self.phi_dofs[on_line][order]
         self.line_x = coords[on_line, 0][order]
-        self.phi_coords = coords
 
     def _boundary_conditions(self) -> list[fem.DirichletBC]:
         msh, tags, markers = self.mesh, self.domain.facet_tags, self.domain.markers
@@ -161,7 +160,3 @@ class FoamModel:
     def num_cells(self) -> int:
         return self.mesh.topology.index_map(self.mesh.topology.dim).size_global
 
-
-def locate_boundary(msh, predicate) -> np.ndarray:
-    """Facets on the boundary where predicate(x) holds (helper for tests and scenes)."""
-    return dmesh.locate_entities_boundary(msh, msh.topology.dim - 1, predicate)
