@@ -1,4 +1,4 @@
-"""The `softfoam` command: run, validate, --version. main(argv) -> exit code."""
+"""The `softfoam` command: run, validate, converge, sweep, --version. main(argv) -> exit code."""
 
 from __future__ import annotations
 
@@ -29,6 +29,14 @@ def _parser() -> argparse.ArgumentParser:
     converge.add_argument("--set", dest="overrides", action="append", default=[],
                           metavar="KEY=VALUE")
     converge.add_argument("--quiet", action="store_true")
+    sweep = sub.add_parser("sweep", help="run a base case at every point of a sweep file")
+    sweep.add_argument("sweep", help="sweep file (YAML: base, set, vary or points, x, group, out)")
+    sweep.add_argument("--out", help="sweep folder (default: out of the sweep file)")
+    sweep.add_argument("--set", dest="overrides", action="append", default=[],
+                       metavar="KEY=VALUE", help="override a case key at every point")
+    sweep.add_argument("--dry-run", action="store_true",
+                       help="check every point and print the table of points, run nothing")
+    sweep.add_argument("--quiet", action="store_true")
     sub.add_parser("defaults", help="print every case key with its default and meaning")
     rep = sub.add_parser("report", help="print the level table and fit of a results folder")
     rep.add_argument("folder")
@@ -66,6 +74,16 @@ def main(argv: list[str] | None = None) -> int:
                     log.error(str(exc))
                     failed += 1
             return 1 if failed else 0
+        if args.command == "sweep":
+            from .sweep import sweep
+
+            try:
+                result = sweep(args.sweep, args.out, args.overrides, dry_run=args.dry_run)
+            except KeyboardInterrupt:
+                log.error("sweep interrupted; sweep.json keeps every finished point, and the "
+                          "same command goes on from there")
+                return 130
+            return 0 if args.dry_run or result["status"] == "done" else 3
         case = load_case(args.case, args.overrides)
         if args.command == "converge":
             from .studies import convergence
