@@ -51,14 +51,85 @@ class BulkStrip(Section):
         return self
 
 
-Geometry = Annotated[BulkStrip, Field(discriminator="kind")]
-GEOMETRY_KINDS = ("bulk_strip",)
+LATTICE_KINDS = ("honeycomb_zigzag", "honeycomb_armchair", "triangle", "square", "square45")
+# Lattices whose crack line is a mirror line of the structure (a half model is exact).
+SYMMETRIC_CRACK_LINE = ("honeycomb_zigzag", "square")
+
+
+class Lattice(Section):
+    """A strip of a periodic foam of straight ligaments, pre-cracked from its left edge.
+
+    The pores are the regular polygons of the tiling (hexagons, triangles or squares)
+    inset by half the wall thickness, every corner rounded with the fillet radius. The
+    crack line y = 0 crosses ligaments at their middle; the strip's edges lie on mirror
+    lines of the lattice. Length, height and pre-crack are whole numbers of cells; the
+    cell widths and heights of each kind are listed in the README.
+    """
+
+    kind: Literal["honeycomb_zigzag", "honeycomb_armchair", "triangle", "square", "square45"]
+    ligament_length: Positive = 4.2
+    """l, node-to-node length of a ligament."""
+    volume_fraction: Fraction = 0.09
+    """Target solid area fraction of the lattice, fillets included; sets the wall thickness."""
+    fillet_radius: NonNegative = 1.0
+    """Radius at every corner of every pore (reduced, with a warning, where a pore is too
+    small for it)."""
+    cells_x: Annotated[int, Field(ge=2, le=400)] = 12
+    """Strip length in cells along the crack line."""
+    cells_y: Annotated[int, Field(ge=1, le=200)] = 3
+    """Strip half-height in cell rows above the crack line."""
+    precrack_cells: Annotated[int, Field(ge=1)] = 2
+    """Pre-broken length from the left edge, in cells along the crack line."""
+    half_model: bool = True
+    """Model the upper half with u_y = 0 on the crack line; only where the crack line is a
+    mirror line (honeycomb_zigzag, square)."""
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Lattice:
+        if self.precrack_cells >= self.cells_x:
+            raise ValueError(f"precrack_cells ({self.precrack_cells}) must be smaller than "
+                             f"cells_x ({self.cells_x})")
+        if self.half_model and self.kind not in SYMMETRIC_CRACK_LINE:
+            raise ValueError(
+                f"half_model: the crack line of {self.kind} is not a mirror line of the "
+                f"lattice; set half_model: false (a half model is exact only for "
+                f"{', '.join(SYMMETRIC_CRACK_LINE)})")
+        return self
+
+    @property
+    def _cell(self) -> tuple[float, float]:
+        from .geometry.lattice import cell_size
+
+        return cell_size(self.kind, self.ligament_length)
+
+    @property
+    def length(self) -> float:
+        return self.cells_x * self._cell[0]
+
+    @property
+    def height(self) -> float:
+        """Undeformed height H of the whole strip (both halves)."""
+        from .geometry.lattice import strip_height
+
+        return strip_height(self.kind, self.ligament_length, self.cells_y)
+
+    @property
+    def precrack_length(self) -> float:
+        return self.precrack_cells * self._cell[0]
+
+
+Geometry = Annotated[BulkStrip | Lattice, Field(discriminator="kind")]
+GEOMETRY_KINDS = ("bulk_strip", *LATTICE_KINDS)
 
 
 # ---------------------------------------------------------------------------- mesh
 class MeshSpec(Section):
     size_band: Positive = 0.5
-    """Element size in the band along the crack path."""
+    """Element size in the band along the crack path (an upper bound for lattices)."""
+    elements_across: Annotated[float, Field(ge=1, le=20)] = 3.0
+    """Lattices: at least this many elements across a wall inside the band."""
+    elements_across_far: Annotated[float, Field(ge=1, le=20)] = 1.5
+    """Lattices: at least this many elements across a wall outside the band."""
     band_half_height: Positive = 3.0
     """The refined band spans this far on each side of the crack line."""
     size_far: Positive = 4.0
@@ -222,6 +293,8 @@ class Case(Section):
             "geometry": self.geometry.model_dump(mode="json"),
             "mesh": self.mesh.model_dump(mode="json", exclude={"cache_dir"}),
             "degree": 1,
+            # Bump when a generator draws or meshes differently, to retire cached meshes.
+            "generator_version": 2,
         }
         text = json.dumps(payload, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
@@ -299,7 +372,7 @@ def _format_error(source: str, err: dict) -> str:
                     if isinstance(t, type) and issubclass(t, BaseModel)]
             if len(subs) > 1 and tag is not None:  # a tagged union: pick the kind written
                 subs = [t for t in subs if t.model_fields.get("kind")
-                        and t.model_fields["kind"].default == tag] or subs
+                        and tag in typing.get_args(t.model_fields["kind"].annotation)] or subs
             if not subs:
                 return None
             cls = subs[0]

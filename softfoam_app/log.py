@@ -26,3 +26,9 @@ def error(message: str) -> None:
     if MPI.COMM_WORLD.rank == 0:
         for line in message.splitlines():
             print(f"softfoam: error: {line}", file=sys.stderr, flush=True)
+
+
+def warn(message: str) -> None:
+    """A warning is printed even with --quiet: it says the run is not what was asked."""
+    if MPI.COMM_WORLD.rank == 0:
+        print(f"softfoam: warning: {message}", file=sys.stderr, flush=True)

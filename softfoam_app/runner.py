@@ -17,25 +17,64 @@ from .geometry import build_domain
 from .integrator import StepTooSmall, TimeIntegrator
 from .materials.closed_form import bulk_fracture_energy, uniaxial_state
 from .model import FoamModel
+from .ruptures import RuptureTracker, front_events
 
 
-def effective_energy_density(case: Case, stretch: float) -> float:
-    """W_eff of the uncracked bulk strip in plane-strain uniaxial tension (closed form)."""
+def effective_energies(case: Case, comm: MPI.Comm) -> dict:
+    """W_eff at every hold stretch: plane-strain uniaxial tension of the uncracked structure.
+
+    Closed form for the bulk strip; for a lattice, solved on its mirror cell.
+    """
     mat = case.material
-    return uniaxial_state(stretch, mat.shear_modulus, mat.bulk_modulus)["energy_density"]
+    stretches = sorted(case.loading.hold_stretches)
+    if case.geometry.kind == "bulk_strip":
+        values = [uniaxial_state(s, mat.shear_modulus, mat.bulk_modulus)["energy_density"]
+                  for s in stretches]
+        return {"method": "closed form", "stretch": stretches, "W_eff": values}
+    from .effective import effective_energy_curve
+    from .geometry import lattice
+
+    cell = build_domain(case, comm, part="cell")
+    _, _, width, height = lattice.mirror_cell(case.geometry.kind, case.geometry.ligament_length)
+    curve = effective_energy_curve(cell.mesh, cell.facet_tags, cell.markers, mat, stretches,
+                                   (width, height), elements=case.solver.elements)
+    return {"method": "mirror cell", "mesh": str(cell.mesh_file), **curve}
+
+
+def lattice_report(case: Case, model: FoamModel) -> dict:
+    """Wall thickness, fillet and solid fraction: the target, the exact and the meshed one."""
+    import ufl
+    from dolfinx import fem
+
+    from .geometry import lattice
+
+    geo = case.geometry
+    lay = lattice.layout(geo, warn_fillet=False)
+    area = model.assemble_scalar(fem.form(fem.Constant(model.mesh, 1.0) * ufl.dx(model.mesh)))
+    strip = geo.length * (lay.top - lay.bottom)
+    h_in, h_out = lattice.element_sizes(lay, case.mesh)
+    return {"wall_thickness": lay.thickness, "fillet_radius": lay.fillet_radius,
+            "volume_fraction_target": geo.volume_fraction,
+            "volume_fraction_lattice": lay.volume_fraction,
+            "volume_fraction_meshed": area / strip, "meshed_area": area,
+            "length": geo.length, "height": geo.height, "precrack_length": geo.precrack_length,
+            "element_size_band": h_in, "element_size_far": h_out}
 
 
 def results_dir(case: Case, out: str | None) -> Path:
     return Path(out) if out else Path(case.output.directory.format(name=case.name))
 
 
-def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, folder: Path) -> dict:
+def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, folder: Path,
+              w_eff: float, tracker: RuptureTracker | None = None) -> dict:
     """Ramp to stretch, hold, track the tip until it nears the far end or arrests."""
     case = model.case
     load, geo = case.loading, case.geometry
     comm = model.mesh.comm
     model.initial_state()
     integrator.reset()
+    if tracker:
+        tracker.reset()
     writer = io.FieldWriter(folder / "fields.xdmf", model) if case.output.fields else None
     history = {"t": [], "tip": [], "crack_energy": [], "strain_energy": []}
     end = geo.length - load.stop_before_end
@@ -43,7 +82,11 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
     hold_start = None  # index of the first record of the hold
 
     def record(t: float) -> float:
-        tip = measure.crack_tip(*model.crack_line(), load.tip_threshold)
+        if tracker:
+            tracker.update(t)
+            tip = tracker.tip()
+        else:
+            tip = measure.crack_tip(*model.crack_line(), load.tip_threshold)
         history["t"].append(t)
         history["tip"].append(max(tip, geo.precrack_length))
         history["crack_energy"].append(model.assemble_scalar(model.crack_energy_form))
@@ -85,29 +128,37 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
         writer.write(t)
         writer.close()
     io.write_history(folder / "history.csv", history, comm)
-    return summarise_level(case, stretch, history, status, message)
+    events = tracker.events if tracker else None
+    return summarise_level(case, stretch, w_eff, history, status, message, events)
 
 
-def summarise_level(case: Case, stretch: float, history: dict, status: str, message) -> dict:
+def summarise_level(case: Case, stretch: float, w_eff: float, history: dict, status: str,
+                    message, events: list[dict] | None = None) -> dict:
     geo, load = case.geometry, case.loading
-    w_eff = effective_energy_density(case, stretch)
     level = {"stretch": stretch, "W_eff": w_eff, "G": w_eff * geo.height,
              "end_time": history["t"][-1], "final_tip": history["tip"][-1],
              "run_status": status}
     if message:
         level["message"] = message
     window = measure.steady_window(geo.precrack_length, geo.length, load.steady_window)
+    if events is not None:
+        level["ruptures"] = events
     if status == "arrested":
         level["status"] = "arrested"
         return level
-    vel = measure.crack_velocity(history["t"], history["tip"], window)
+    if events is not None:  # a lattice: v from the ruptures that advanced the crack
+        front = front_events(events)
+        vel = measure.crack_velocity([e["t"] for e in front], [e["x"] for e in front],
+                                     window, min_points=3)
+    else:
+        vel = measure.crack_velocity(history["t"], history["tip"], window)
     level["velocity_fit"] = vel
     if vel["status"] != "ok":
         level["status"] = "no_steady_window" if status != "solver_failed" else "solver_failed"
         return level
     level["v"] = vel["v"]
     band = measure.energy_per_length(history["tip"], history["crack_energy"], window)
-    if band:
+    if band and events is None:
         sides = 2 if geo.half_model else 1
         level["band_energy"] = band["value"] * sides
         level["band_energy_stderr"] = (band["stderr"] or 0.0) * sides
@@ -123,7 +174,14 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
     log.info(f"mesh {domain.mesh_file} ({'generated' if domain.generated else 'cached'}, "
              f"{domain.seconds:.1f} s)")
     t0 = time.perf_counter()
+    effective = effective_energies(case, comm)
+    w_eff = dict(zip(effective["stretch"], effective["W_eff"]))
+    log.info(f"W_eff ({effective['method']}): " + ", ".join(
+        f"{s:g}: {w:.4g}" for s, w in w_eff.items()))
     model = FoamModel(domain, case)
+    tracker = None
+    if case.geometry.kind != "bulk_strip":
+        tracker = RuptureTracker(model, case.loading.tip_threshold, case.mesh.band_half_height)
     integrator = TimeIntegrator(model)
     setup_seconds = time.perf_counter() - t0
     mat = case.material
@@ -137,9 +195,12 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
         "units": "lengths in r, energies in Wc, time in 1/(m Wc); Gamma in r Wc",
         "gamma_bulk_analytic": bulk_fracture_energy(1.0, 1.0) * mat.intrinsic_length
         * mat.fracture_energy_density,
+        "effective_energy": effective,
         "levels": [],
         "status": "running",
     }
+    if tracker:
+        summary["lattice"] = lattice_report(case, model)
     log.info(f"{model.num_cells()} cells, {model.num_dofs()} dofs on {comm.size} rank(s)")
     stretches = case.loading.hold_stretches
     try:
@@ -149,7 +210,7 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
                 level_dir.mkdir(parents=True, exist_ok=True)
             comm.Barrier()
             t_level = time.perf_counter()
-            level = run_level(model, integrator, stretch, level_dir)
+            level = run_level(model, integrator, stretch, level_dir, w_eff[stretch], tracker)
             level["solver"] = integrator.stats.as_dict()
             level["wall_seconds"] = time.perf_counter() - t_level
             level["folder"] = level_dir.name

@@ -15,9 +15,10 @@ from mpi4py import MPI
 
 from ..config import Case
 from ..errors import MeshError
-from . import bulk_strip
+from ..config import LATTICE_KINDS
+from . import bulk_strip, lattice
 
-GENERATORS = {"bulk_strip": bulk_strip}
+GENERATORS = {"bulk_strip": bulk_strip, **{kind: lattice for kind in LATTICE_KINDS}}
 
 
 @dataclass
@@ -30,7 +31,7 @@ class Domain:
     seconds: float
 
 
-def _generate_file(case: Case, path: Path) -> None:
+def _generate_file(case: Case, path: Path, part: str) -> None:
     import gmsh
 
     module = GENERATORS[case.geometry.kind]
@@ -38,7 +39,10 @@ def _generate_file(case: Case, path: Path) -> None:
     try:
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.model.add(case.geometry.kind)
-        module.generate(gmsh, case.geometry, case.mesh)
+        if part == "strip":
+            module.generate(gmsh, case.geometry, case.mesh)
+        else:
+            module.generate_cell(gmsh, case.geometry, case.mesh)
         tmp = path.with_suffix(f".tmp{os.getpid()}.msh")
         gmsh.write(str(tmp))
         tmp.replace(path)
@@ -62,17 +66,22 @@ def _read(path: Path, comm: MPI.Comm):
             gmsh.finalize()
 
 
-def build_domain(case: Case, comm: MPI.Comm = MPI.COMM_WORLD) -> Domain:
-    """The distributed mesh of a case, generated into the cache on first use."""
+def build_domain(case: Case, comm: MPI.Comm = MPI.COMM_WORLD, part: str = "strip") -> Domain:
+    """The distributed mesh of a case, generated into the cache on first use.
+
+    part "strip" is the fracture specimen; "cell" the mirror cell of an uncracked
+    lattice (for W_eff).
+    """
     start = time.perf_counter()
     cache = Path(case.mesh.cache_dir)
-    path = cache / f"{case.geometry.kind}-{case.mesh_key()}.msh"
+    suffix = "" if part == "strip" else f"-{part}"
+    path = cache / f"{case.geometry.kind}-{case.mesh_key()}{suffix}.msh"
     error = None
     generated = False
     if comm.rank == 0 and not path.exists():
         try:
             cache.mkdir(parents=True, exist_ok=True)
-            _generate_file(case, path)
+            _generate_file(case, path, part)
             generated = True
         except Exception as exc:  # reported on every rank below
             error = f"mesh generation failed for {case.geometry.kind}: {exc}"

@@ -1,0 +1,119 @@
+"""Ligament ruptures of a lattice strip: when, and where in the undeformed frame.
+
+A ligament counts as ruptured when one of its cross-sections is broken through: every
+node of the section, across the whole wall thickness, has phi below the threshold. The
+sections are slices of the straight part of the wall (the fillets at its two ends
+excluded), one element size wide, perpendicular to its centre-line. Each rank bins its
+own nodes; a max-reduction gives every rank the same verdict.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from mpi4py import MPI
+
+from .geometry.cache import GENERATORS
+
+
+@dataclass(frozen=True)
+class Segment:
+    """A straight piece of a ligament whose cross-sections are watched.
+
+    Several segments may share a position (a curved ligament drawn as straight pieces):
+    the ligament ruptures when any of them is broken through.
+    """
+
+    start: tuple[float, float]
+    end: tuple[float, float]
+    thickness: float
+    end_trim: float  # length at each end left out (fillets and junctions)
+    position: tuple[float, float]  # undeformed (x, y) reported for the ligament
+
+
+class RuptureTracker:
+    def __init__(self, model, threshold: float, band: float):
+        case = model.case
+        geo = case.geometry
+        segments, section_width = GENERATORS[geo.kind].rupture_segments(geo, case.mesh)
+        self.comm = model.mesh.comm
+        self.threshold = threshold
+        self.precrack = geo.precrack_length
+        V_phi, _ = model.W.sub(2).collapse()
+        coords = V_phi.tabulate_dof_coordinates()[:, :2]
+        owned = model.phi_dofs < model.W.dofmap.index_map.size_local * model.W.dofmap.index_map_bs
+        self._dofs = model.phi_dofs[owned]
+        X = coords[owned]
+        self._w = model.w
+
+        self.ligaments = []  # (x, y of the reported position, first section, sections)
+        bins = np.full(X.shape[0], -1, dtype=np.int64)
+        n_bins = 0
+        for seg in segments:
+            xm, ym = seg.position
+            if abs(ym) > band or not 0.0 <= xm <= geo.length:
+                continue
+            p0 = np.asarray(seg.start, float)
+            d = np.asarray(seg.end, float) - p0
+            length = float(np.hypot(*d))
+            d /= length
+            s0 = min(seg.end_trim, length / 2 - section_width / 2)
+            count = max(1, int((length - 2 * s0) // section_width))
+            rel = X - p0
+            s = rel @ d
+            across = np.abs(rel[:, 0] * d[1] - rel[:, 1] * d[0])
+            inside = (s >= s0) & (s <= length - s0) & (across <= seg.thickness / 2 * 1.01)
+            index = np.minimum(((s[inside] - s0) / (length - 2 * s0) * count).astype(np.int64),
+                               count - 1)
+            bins[np.nonzero(inside)[0]] = n_bins + index
+            self.ligaments.append((xm, ym, n_bins, count))
+            n_bins += count
+        self._node_bins = bins
+        self._n_bins = n_bins
+        nodes = np.zeros(n_bins, dtype=np.int64)
+        np.add.at(nodes, bins[bins >= 0], 1)
+        self._populated = self.comm.allreduce(nodes, op=MPI.SUM) > 0
+        self.ruptured = np.zeros(len(self.ligaments), dtype=bool)
+        self.events: list[dict] = []
+
+    def reset(self) -> None:
+        self.ruptured[:] = False
+        self.events = []
+
+    def update(self, t: float) -> list[dict]:
+        """Record the ligaments that broke since the last call; returns the new events."""
+        section_max = np.full(self._n_bins, -np.inf)
+        mask = self._node_bins >= 0
+        np.maximum.at(section_max, self._node_bins[mask], self._w.x.array[self._dofs[mask]])
+        section_max = self.comm.allreduce(section_max, op=MPI.MAX)
+        broken = (section_max < self.threshold) & self._populated
+        new = []
+        ruptured_now = {}
+        for xm, ym, first, count in self.ligaments:
+            key = (xm, ym)
+            ruptured_now[key] = ruptured_now.get(key, False) or bool(
+                broken[first:first + count].any())
+        for k, (xm, ym, _, _) in enumerate(self.ligaments):
+            if not self.ruptured[k] and ruptured_now[(xm, ym)]:
+                self.ruptured[k] = True
+                event = {"t": t, "x": xm, "y": ym, "ligament": k,
+                         "precracked": bool(xm < self.precrack and abs(ym) < 1e-9)}
+                new.append(event)
+                self.events.append(event)
+        return new
+
+    def tip(self) -> float:
+        """The farthest undeformed x of a ruptured ligament (the pre-crack tip at least)."""
+        xs = [x for (x, _, _, _), r in zip(self.ligaments, self.ruptured) if r]
+        return max([self.precrack, *xs])
+
+
+def front_events(events: list[dict]) -> list[dict]:
+    """The ruptures that advanced the crack: each farther than every earlier one."""
+    front, farthest = [], -np.inf
+    for event in sorted(events, key=lambda e: e["t"]):
+        if event["x"] > farthest:
+            front.append(event)
+            farthest = event["x"]
+    return front
