@@ -1,0 +1,45 @@
+"""W_eff of a lattice: the mirror cell against a larger, independently meshed block."""
+
+from __future__ import annotations
+
+import pytest
+from mpi4py import MPI
+
+from softfoam_app.config import case_from_dict
+from softfoam_app.effective import effective_energy_curve
+from softfoam_app.geometry import lattice
+
+
+def block_curve(case, rows, columns, stretches):
+    import gmsh
+    from dolfinx.io import gmsh as dolfinx_gmsh
+
+    gmsh.initialize(interruptible=False)
+    gmsh.option.setNumber("General.Terminal", 0)
+    gmsh.model.add("block")
+    try:
+        size = lattice.generate_cell(gmsh, case.geometry, case.mesh, rows=rows, columns=columns)
+        data = dolfinx_gmsh.model_to_mesh(gmsh.model, MPI.COMM_SELF, 0, gdim=2)
+    finally:
+        gmsh.finalize()
+    return effective_energy_curve(data.mesh, data.facet_tags, lattice.MARKERS,
+                                  case.material, stretches, size)
+
+
+@pytest.mark.parametrize("kind", ["honeycomb_zigzag", "square45"])
+def test_mirror_cell_equals_a_block_of_cells(kind):
+    """Four by two cells, meshed on their own, store the same energy per area (1 %)."""
+    case = case_from_dict({
+        "geometry": {"kind": kind, "half_model": False, "volume_fraction": 0.2},
+        "mesh": {"band_half_height": 1.0, "elements_across_far": 3.0}, "material": {"scatter": {"relative_std": 0.0}},
+        "loading": {}, "solver": {}, "output": {}})
+    stretches = [1.3, 2.0]
+    cell = block_curve(case, 1, 1, stretches)
+    block = block_curve(case, 2, 4, stretches)
+    for w_cell, w_block in zip(cell["W_eff"], block["W_eff"]):
+        assert w_block == pytest.approx(w_cell, rel=0.01)
+    # A foam is softer than its solid, which is softer than nothing.
+    from softfoam_app.materials.closed_form import uniaxial_state
+
+    bulk = uniaxial_state(2.0, 0.2, 200.0)["energy_density"]
+    assert 0 < cell["W_eff"][1] < 0.2 * bulk
