@@ -118,8 +118,70 @@ class Lattice(Section):
         return self.precrack_cells * self._cell[0]
 
 
-Geometry = Annotated[BulkStrip | Lattice, Field(discriminator="kind")]
-GEOMETRY_KINDS = ("bulk_strip", *LATTICE_KINDS)
+class Serpentine(Section):
+    """A strip of serpentine foam, pre-cracked from its left edge along a mirror line.
+
+    A square lattice of node blocks (w x w squares, w the serpentine width) whose
+    ligaments are meanders of constant wall thickness with rounded folds: each band
+    segment between two blocks is cut by `folds` slits from alternating sides. The
+    serpentine width is solved from the volume fraction. Length, height and pre-crack are
+    whole numbers of cells; drawings and the choices made are in
+    softfoam_app/geometry/serpentine.py and the README.
+    """
+
+    kind: Literal["serpentine"]
+    cell_size: Positive = 18.8
+    """a, node-to-node spacing of the square lattice (the source's unit cell)."""
+    ligament_thickness: Positive = 1.0
+    """t, wall thickness of the serpentine, runs and folds alike."""
+    volume_fraction: Fraction = 0.5
+    """Target solid area fraction, fillets included; sets the serpentine width w."""
+    folds: Annotated[int, Field(ge=3, le=15)] = 3
+    """Folds (slits) per ligament; odd, so that the middle fold lies on the mirror line."""
+    fillet_radius: NonNegative = 1.0
+    """Radius of the node blocks' convex corners (their re-entrant ones are rounded into
+    the folds with half the slit width)."""
+    cells_x: Annotated[int, Field(ge=2, le=200)] = 6
+    """Strip length in cells along the crack line."""
+    cells_y: Annotated[int, Field(ge=1, le=100)] = 1
+    """Strip half-height in cells above the crack line."""
+    precrack_cells: Annotated[int, Field(ge=1)] = 2
+    """Pre-broken length from the left edge, in cells along the crack line."""
+    half_model: bool = True
+    """Model the upper half with u_y = 0 on the crack line (exact: it is a mirror line)."""
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Serpentine:
+        from .geometry.serpentine import check_fillet, solve_width
+
+        if self.folds % 2 == 0:
+            raise ValueError(f"folds ({self.folds}) must be odd: the middle fold of each "
+                             f"ligament lies on its mirror line, the crack line")
+        if self.precrack_cells >= self.cells_x:
+            raise ValueError(f"precrack_cells ({self.precrack_cells}) must be smaller than "
+                             f"cells_x ({self.cells_x})")
+        width = solve_width(self.cell_size, self.ligament_thickness, self.folds,
+                            self.volume_fraction, self.fillet_radius)
+        check_fillet(self.cell_size, self.ligament_thickness, self.folds, width,
+                     self.fillet_radius)
+        return self
+
+    @property
+    def length(self) -> float:
+        return self.cells_x * self.cell_size
+
+    @property
+    def height(self) -> float:
+        """Undeformed height H of the whole strip (both halves)."""
+        return 2 * self.cells_y * self.cell_size
+
+    @property
+    def precrack_length(self) -> float:
+        return self.precrack_cells * self.cell_size
+
+
+Geometry = Annotated[BulkStrip | Lattice | Serpentine, Field(discriminator="kind")]
+GEOMETRY_KINDS = ("bulk_strip", *LATTICE_KINDS, "serpentine")
 
 
 # ---------------------------------------------------------------------------- mesh

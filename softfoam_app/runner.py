@@ -32,10 +32,10 @@ def effective_energies(case: Case, comm: MPI.Comm) -> dict:
                   for s in stretches]
         return {"method": "closed form", "stretch": stretches, "W_eff": values}
     from .effective import effective_energy_curve
-    from .geometry import lattice
+    from .curves import mirror_rectangle
 
     cell = build_domain(case, comm, part="cell")
-    _, _, width, height = lattice.mirror_cell(case.geometry.kind, case.geometry.ligament_length)
+    _, _, width, height = mirror_rectangle(case.geometry)
     curve = effective_energy_curve(cell.mesh, cell.facet_tags, cell.markers, mat, stretches,
                                    (width, height), elements=case.solver.elements)
     return {"method": "mirror cell", "mesh": str(cell.mesh_file), **curve}
@@ -49,6 +49,11 @@ def lattice_report(case: Case, model: FoamModel) -> dict:
     from .geometry import lattice
 
     geo = case.geometry
+    if geo.kind == "serpentine":
+        from .geometry import serpentine
+
+        area = model.assemble_scalar(fem.form(fem.Constant(model.mesh, 1.0) * ufl.dx(model.mesh)))
+        return serpentine.report(geo, case.mesh, area)
     lay = lattice.layout(geo, warn_fillet=False)
     area = model.assemble_scalar(fem.form(fem.Constant(model.mesh, 1.0) * ufl.dx(model.mesh)))
     strip = geo.length * (lay.top - lay.bottom)

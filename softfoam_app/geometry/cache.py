@@ -16,9 +16,10 @@ from mpi4py import MPI
 from ..config import Case
 from ..errors import MeshError
 from ..config import LATTICE_KINDS
-from . import bulk_strip, lattice
+from . import bulk_strip, lattice, serpentine
 
-GENERATORS = {"bulk_strip": bulk_strip, **{kind: lattice for kind in LATTICE_KINDS}}
+GENERATORS = {"bulk_strip": bulk_strip, **{kind: lattice for kind in LATTICE_KINDS},
+              "serpentine": serpentine}
 
 
 @dataclass
