@@ -37,6 +37,15 @@ def _parser() -> argparse.ArgumentParser:
     sweep.add_argument("--dry-run", action="store_true",
                        help="check every point and print the table of points, run nothing")
     sweep.add_argument("--quiet", action="store_true")
+    eff = sub.add_parser(
+        "effective", help="W_eff and G = W_eff H of a case's uncracked structure against stretch")
+    eff.add_argument("case")
+    eff.add_argument("--stretches", type=float, nargs="+",
+                     help="stretches to tabulate (default: the case's hold stretches)")
+    eff.add_argument("--G", dest="targets", type=float, nargs="+", metavar="G",
+                     help="also print the stretch at which G = W_eff H takes each value")
+    eff.add_argument("--set", dest="overrides", action="append", default=[],
+                     metavar="KEY=VALUE")
     sub.add_parser("defaults", help="print every case key with its default and meaning")
     rep = sub.add_parser("report", help="print the level table and fit of a results folder")
     rep.add_argument("folder")
@@ -91,6 +100,11 @@ def main(argv: list[str] | None = None) -> int:
             for size in args.sizes:  # every size must make a valid case before any run
                 load_case(args.case, [*args.overrides, f"mesh.size_band={size}"])
             convergence(args.case, args.sizes, args.out, args.overrides)
+            return 0
+        if args.command == "effective":
+            from .runner import effective_table
+
+            print(effective_table(case, args.stretches, args.targets))
             return 0
         from .runner import run_case
 

@@ -188,9 +188,9 @@ GEOMETRY_KINDS = ("bulk_strip", *LATTICE_KINDS, "serpentine")
 class MeshSpec(Section):
     size_band: Positive = 0.5
     """Element size in the band along the crack path (an upper bound for lattices)."""
-    elements_across: Annotated[float, Field(ge=1, le=20)] = 3.0
+    elements_across: Annotated[float, Field(ge=0.5, le=20)] = 3.0
     """Lattices: at least this many elements across a wall inside the band."""
-    elements_across_far: Annotated[float, Field(ge=1, le=20)] = 1.5
+    elements_across_far: Annotated[float, Field(ge=0.5, le=20)] = 1.5
     """Lattices: at least this many elements across a wall outside the band."""
     band_half_height: Positive = 3.0
     """The refined band spans this far on each side of the crack line."""
@@ -252,12 +252,15 @@ class Foam(Section):
 class Loading(Section):
     """Top edge ramped to each hold stretch, then held; one simulation per level."""
 
-    hold_stretches: Annotated[list[Annotated[float, Field(gt=1)]], Field(min_length=1)] = [
+    hold_stretches: Annotated[list[Annotated[float, Field(gt=1)]], Field(min_length=1)] | None = [
         1.8,
         1.9,
         2.0,
     ]
     """Stretches of the top edge (whole-strip height), each held in its own simulation."""
+    hold_G: Annotated[list[Annotated[float, Field(gt=0)]], Field(min_length=1)] | None = None
+    """Instead of hold_stretches: hold levels as G = W_eff H in r Wc; each level's stretch
+    is solved from W_eff of the uncracked structure (summary.json records both)."""
     ramp_time: Positive = 1.0
     """The top edge reaches the hold stretch linearly over this time."""
     max_time: Positive = 400.0
@@ -280,8 +283,16 @@ class Loading(Section):
             raise ValueError(f"steady_window {list(self.steady_window)} must satisfy 0 <= a < b <= 1")
         if self.ramp_time >= self.max_time:
             raise ValueError(f"ramp_time ({self.ramp_time}) must be shorter than max_time")
-        if len(set(self.hold_stretches)) != len(self.hold_stretches):
+        if self.hold_stretches is None and self.hold_G is None:
+            raise ValueError("give the hold levels as hold_stretches or hold_G")
+        if self.hold_stretches and len(set(self.hold_stretches)) != len(self.hold_stretches):
             raise ValueError(f"hold_stretches {self.hold_stretches} repeats a value")
+        if self.hold_G is not None:
+            if "hold_stretches" in self.model_fields_set and self.hold_stretches is not None:
+                raise ValueError("give either hold_G or hold_stretches, not both "
+                                 "(--set loading.hold_stretches=null removes a file's stretches)")
+            if len(set(self.hold_G)) != len(self.hold_G):
+                raise ValueError(f"hold_G {self.hold_G} repeats a value")
         return self
 
 

@@ -25,12 +25,20 @@ def format_summary(summary: dict) -> str:
             f"{_num(lv.get('band_energy'), '7.4f')} {s['accepted_steps']:6d} "
             f"{s['rejected_steps']:8d} {s['newton_per_accepted_step']:11.2f} "
             f"{lv['wall_seconds']:7.0f}")
+    for lv in summary["levels"]:
+        if "ruptures" in lv:
+            events = lv["ruptures"]
+            fitted = lv.get("velocity_fit", {}).get("points", 0)
+            times = ", ".join(f"{e['t']:.2f}@{e['x']:.1f}" for e in events[:12])
+            lines.append(f"stretch {lv['stretch']:.3f}: {len(events)} ruptures (t@x: {times}"
+                         f"{', ...' if len(events) > 12 else ''}), {fitted} fitted for v")
     fit = summary["fit"]
     if summary.get("gamma_0") is not None:
         lines.append(
             f"Gamma_0 = {summary['gamma_0']:.4f} +- {_num(summary['gamma_0_stderr'], '.4f')} r Wc "
-            f"({summary['gamma_0_error']:+.1%} against {summary['gamma_bulk_analytic']:.4f}), "
-            f"slope {summary['slope']:.3f}, from stretches {fit['levels_used']}")
+            + (f"({summary['gamma_0_error']:+.1%} against {summary['gamma_bulk_analytic']:.4f}), "
+               if summary.get("gamma_0_error") is not None else "")
+            + f"slope {summary['slope']:.3f}, from stretches {fit['levels_used']}")
         if fit.get("band_energy_0") is not None:
             lines.append(f"band energy at v -> 0: {fit['band_energy_0']:.4f} r Wc")
     else:

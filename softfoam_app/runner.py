@@ -28,9 +28,11 @@ def effective_energies(case: Case, comm: MPI.Comm) -> dict:
     mat = case.material
     stretches = sorted(case.loading.hold_stretches)
     if case.geometry.kind == "bulk_strip":
-        values = [uniaxial_state(s, mat.shear_modulus, mat.bulk_modulus)["energy_density"]
-                  for s in stretches]
-        return {"method": "closed form", "stretch": stretches, "W_eff": values}
+        states = [uniaxial_state(s, mat.shear_modulus, mat.bulk_modulus) for s in stretches]
+        return {"method": "closed form", "stretch": stretches,
+                **{key: [st[name] for st in states] for key, name in (
+                    ("W_eff", "energy_density"), ("nominal_stress", "nominal_stress"),
+                    ("lateral_stretch", "lateral_stretch"))}}
     from .effective import effective_energy_curve
     from .curves import mirror_rectangle
 
@@ -39,6 +41,71 @@ def effective_energies(case: Case, comm: MPI.Comm) -> dict:
     curve = effective_energy_curve(cell.mesh, cell.facet_tags, cell.markers, mat, stretches,
                                    (width, height), elements=case.solver.elements)
     return {"method": "mirror cell", "mesh": str(cell.mesh_file), **curve}
+
+
+def effective_energies_at(case: Case, stretches, comm: MPI.Comm = MPI.COMM_WORLD) -> dict:
+    """effective_energies at other stretches than the case's hold levels."""
+    load = case.loading.model_copy(update={"hold_stretches": sorted(set(stretches)),
+                                           "hold_G": None})
+    return effective_energies(case.model_copy(update={"loading": load}), comm)
+
+
+def hold_levels(case: Case, comm: MPI.Comm = MPI.COMM_WORLD) -> tuple[list[float], dict | None]:
+    """The hold stretches, solved from loading.hold_G where the case gives G levels."""
+    import numpy as np
+
+    targets = case.loading.hold_G
+    if targets is None:
+        return list(case.loading.hold_stretches), None
+    height = case.geometry.height
+    top = 2.0
+    while True:
+        grid = list(np.linspace(1.01, top, 40))
+        dense = effective_energies_at(case, grid, comm)
+        G = np.asarray(dense["W_eff"]) * height
+        if G[-1] >= max(targets) or top >= 50:
+            break
+        top *= 1.5
+    if G[-1] < max(targets) or np.any(np.diff(G) <= 0):
+        from .errors import CaseError
+
+        raise CaseError(f"loading.hold_G: G = W_eff H of this structure reaches only "
+                        f"{G[-1]:.4g} r Wc at stretch {top:g} (asked for {max(targets)})")
+    guess = [float(np.interp(g, G, dense["stretch"])) for g in targets]
+    # One Newton correction with the exact slope dG/dstretch = H x nominal stress.
+    at = effective_energies_at(case, guess, comm)
+    exact = dict(zip(at["stretch"], zip(at["W_eff"], at["nominal_stress"])))
+    stretches = []
+    for g, s in zip(targets, guess):
+        w, sigma = exact[s]
+        stretches.append(round(s - (w * height - g) / (sigma * height), 6))
+    return stretches, {"hold_G": list(targets), "stretches": stretches}
+
+
+def effective_table(case: Case, stretches=None, targets=None) -> str:
+    """Text table of W_eff, G = W_eff H and nominal stress; stretches for target G values."""
+    import numpy as np
+
+    height = case.geometry.height
+    curve = effective_energies_at(case, stretches or hold_levels(case)[0])
+    lines = [f"{case.name}: H = {height:.4g} r, W_eff by {curve['method']}",
+             f"{'stretch':>8} {'W_eff/Wc':>11} {'G/(r Wc)':>10}"]
+    for s, w in zip(curve["stretch"], curve["W_eff"]):
+        lines.append(f"{s:8.4f} {w:11.5g} {w * height:10.4f}")
+    if targets:
+        top = 1.5
+        dense = effective_energies_at(case, list(np.linspace(1.02, top, 25)))
+        while dense["W_eff"][-1] * height < max(targets) and top < 20:
+            top *= 1.5
+            dense = effective_energies_at(case, list(np.linspace(1.02, top, 40)))
+        G = np.asarray(dense["W_eff"]) * height
+        lines.append(f"{'G/(r Wc)':>10} {'stretch':>8}")
+        for g in targets:
+            if not G[0] <= g <= G[-1]:
+                lines.append(f"{g:10.4f} {'out of range':>8}")
+                continue
+            lines.append(f"{g:10.4f} {float(np.interp(g, G, dense['stretch'])):8.4f}")
+    return "\n".join(lines)
 
 
 def lattice_report(case: Case, model: FoamModel) -> dict:
@@ -83,6 +150,8 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
     writer = io.FieldWriter(folder / "fields.xdmf", model) if case.output.fields else None
     history = {"t": [], "tip": [], "crack_energy": [], "strain_energy": []}
     end = geo.length - load.stop_before_end
+    if tracker:  # a lattice's crack has reached the end when its last ligament broke
+        end = min(end, tracker.last_on_crack_line())
     t, next_output, status, message = 0.0, 0.0, "max_time", None
     hold_start = None  # index of the first record of the hold
 
@@ -179,7 +248,8 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
     log.info(f"mesh {domain.mesh_file} ({'generated' if domain.generated else 'cached'}, "
              f"{domain.seconds:.1f} s)")
     t0 = time.perf_counter()
-    effective = effective_energies(case, comm)
+    stretches, from_G = hold_levels(case, comm)
+    effective = effective_energies_at(case, stretches, comm)
     w_eff = dict(zip(effective["stretch"], effective["W_eff"]))
     log.info(f"W_eff ({effective['method']}): " + ", ".join(
         f"{s:g}: {w:.4g}" for s, w in w_eff.items()))
@@ -207,7 +277,10 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
     if tracker:
         summary["lattice"] = lattice_report(case, model)
     log.info(f"{model.num_cells()} cells, {model.num_dofs()} dofs on {comm.size} rank(s)")
-    stretches = case.loading.hold_stretches
+    if from_G:
+        summary["hold_levels_from_G"] = from_G
+        log.info("hold stretches for G = " + ", ".join(
+            f"{g:g}: {x:.4f}" for g, x in zip(from_G["hold_G"], stretches)))
     try:
         for index, stretch in enumerate(stretches):
             level_dir = folder / f"level_{index:02d}"
@@ -225,11 +298,11 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
             io.write_json_atomic(folder / "summary.json", summary, comm)
     except BaseException as exc:  # keep what finished, say how to go on, re-raise
         done = len(summary["levels"])
-        remaining = list(stretches[done:])
+        rest = _rerun_option(stretches[done:], stretches, from_G)
         summary["status"] = "interrupted"
         summary["message"] = (f"stopped during level {done} ({type(exc).__name__}: {exc}); "
                               f"levels 0-{done - 1} are complete. To run the rest: softfoam run "
-                              f"CASE --set 'loading.hold_stretches={remaining}' --out OTHER_DIR")
+                              f"CASE {rest} --out OTHER_DIR")
         _finish(summary, case, start, setup_seconds, domain.seconds)
         io.write_json_atomic(folder / "summary.json", summary, comm)
         log.error(summary["message"])
@@ -239,16 +312,18 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
     if failed:
         summary["message"] = (
             f"the time step fell below solver.dt_min at stretch(es) {failed}; their results so "
-            f"far are kept. Rerun them with --set 'loading.hold_stretches={failed}' and a "
+            f"far are kept. Rerun them with {_rerun_option(failed, stretches, from_G)} and a "
             f"smaller solver.dt_min or other solver settings.")
     _finish(summary, case, start, setup_seconds, domain.seconds)
     io.write_json_atomic(folder / "summary.json", summary, comm)
     if failed:
         log.error(summary["message"])
     if summary.get("gamma_0") is not None:
-        log.info(f"Gamma_0 = {summary['gamma_0']:.4f} r Wc "
-                 f"(error against the bulk analytic {summary['gamma_0_error']:+.1%}); "
-                 f"results in {folder}")
+        against = ("" if summary["gamma_0_error"] is None else
+                   f" (error against the bulk analytic {summary['gamma_0_error']:+.1%})")
+        stderr = summary["gamma_0_stderr"]
+        log.info(f"Gamma_0 = {summary['gamma_0']:.4f}" + (f" +- {stderr:.4f}" if stderr else "") + " "
+                 f"r Wc{against}; results in {folder}")
     else:
         log.info(f"no Gamma_0: {summary['fit']['status']}; results in {folder}")
     return summary
@@ -261,7 +336,8 @@ def _finish(summary: dict, case: Case, start: float, setup: float, meshing: floa
     summary["gamma_0_stderr"] = fit.get("gamma_0_stderr")
     summary["slope"] = fit.get("slope")
     exact = summary["gamma_bulk_analytic"]
-    summary["gamma_0_error"] = (fit["gamma_0"] / exact - 1) if fit.get("gamma_0") else None
+    bulk = case.geometry.kind == "bulk_strip"  # the analytic value is the bulk solid's
+    summary["gamma_0_error"] = (fit["gamma_0"] / exact - 1) if fit.get("gamma_0") and bulk else None
     bands = [lv["band_energy"] for lv in summary["levels"] if "band_energy" in lv]
     summary["band_energy_mean"] = sum(bands) / len(bands) if bands else None
     totals = {"meshing": meshing, "setup": setup}
@@ -270,6 +346,15 @@ def _finish(summary: dict, case: Case, start: float, setup: float, meshing: floa
             totals[phase] = totals.get(phase, 0.0) + sec
     totals["total"] = time.perf_counter() - start
     summary["wall_seconds"] = totals
+
+
+def _rerun_option(subset, stretches, from_G) -> str:
+    """The --set option that reruns some of the levels, in the terms the case used."""
+    subset = list(subset)
+    if from_G:
+        values = [g for g, s in zip(from_G["hold_G"], stretches) if s in subset]
+        return f"--set 'loading.hold_G={values}'"
+    return f"--set 'loading.hold_stretches={subset}'"
 
 
 def _describe(level: dict) -> str:

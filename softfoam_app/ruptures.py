@@ -73,7 +73,9 @@ class RuptureTracker:
         self._n_bins = n_bins
         nodes = np.zeros(n_bins, dtype=np.int64)
         np.add.at(nodes, bins[bins >= 0], 1)
-        self._populated = self.comm.allreduce(nodes, op=MPI.SUM) > 0
+        total = np.zeros_like(nodes)
+        self.comm.Allreduce(nodes, total, op=MPI.SUM)
+        self._populated = total > 0
         self.ruptured = np.zeros(len(self.ligaments), dtype=bool)
         self.events: list[dict] = []
 
@@ -86,7 +88,7 @@ class RuptureTracker:
         section_max = np.full(self._n_bins, -np.inf)
         mask = self._node_bins >= 0
         np.maximum.at(section_max, self._node_bins[mask], self._w.x.array[self._dofs[mask]])
-        section_max = self.comm.allreduce(section_max, op=MPI.MAX)
+        self.comm.Allreduce(MPI.IN_PLACE, section_max, op=MPI.MAX)
         broken = (section_max < self.threshold) & self._populated
         new = []
         ruptured_now = {}
@@ -94,14 +96,24 @@ class RuptureTracker:
             key = (xm, ym)
             ruptured_now[key] = ruptured_now.get(key, False) or bool(
                 broken[first:first + count].any())
+        reported = set()
         for k, (xm, ym, _, _) in enumerate(self.ligaments):
-            if not self.ruptured[k] and ruptured_now[(xm, ym)]:
-                self.ruptured[k] = True
-                event = {"t": t, "x": xm, "y": ym, "ligament": k,
-                         "precracked": bool(xm < self.precrack and abs(ym) < 1e-9)}
-                new.append(event)
-                self.events.append(event)
+            if self.ruptured[k] or not ruptured_now[(xm, ym)]:
+                continue
+            self.ruptured[k] = True  # every piece of the ligament; one event for it
+            if (xm, ym) in reported:
+                continue
+            reported.add((xm, ym))
+            event = {"t": t, "x": xm, "y": ym, "ligament": k,
+                     "precracked": bool(xm < self.precrack and abs(ym) < 1e-9)}
+            new.append(event)
+            self.events.append(event)
         return new
+
+    def last_on_crack_line(self) -> float:
+        """x of the farthest watched ligament that the crack line y = 0 crosses."""
+        xs = [x for x, y, _, _ in self.ligaments if abs(y) < 1e-9]
+        return max(xs) if xs else np.inf
 
     def tip(self) -> float:
         """The farthest undeformed x of a ruptured ligament (the pre-crack tip at least)."""

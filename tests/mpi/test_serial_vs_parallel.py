@@ -47,3 +47,30 @@ def test_parallel_run_matches_serial(shared_tmp):
         np.testing.assert_allclose(hist_par, hist_ser, rtol=1e-6, atol=1e-8)
         assert parallel["levels"][1]["v"] == pytest.approx(serial["levels"][1]["v"], rel=1e-6)
     world.Barrier()
+
+
+def test_lattice_ruptures_match_serial(shared_tmp):
+    """Rupture events (time and ligament) and W_eff do not depend on the partition."""
+    from softfoam_app.config import load_case
+    from softfoam_app.runner import run_case
+
+    lattice_case = Path(__file__).parents[1] / "cases" / "tiny_honeycomb.yaml"
+    world = MPI.COMM_WORLD
+
+    def run(comm, folder):
+        case = load_case(lattice_case, ["loading.hold_stretches=[3.6]", "output.fields=false",
+                                        f"mesh.cache_dir={folder / 'meshes'}"])
+        return run_case(case, str(folder / "out"), comm)
+
+    parallel = run(world, shared_tmp / "lattice_world")
+    if world.rank == 0:
+        serial = run(MPI.COMM_SELF, shared_tmp / "lattice_self")
+        ev_par = parallel["levels"][0]["ruptures"]
+        ev_ser = serial["levels"][0]["ruptures"]
+        assert len(ev_par) == len(ev_ser) >= 4
+        assert [e["ligament"] for e in ev_par] == [e["ligament"] for e in ev_ser]
+        np.testing.assert_allclose([e["t"] for e in ev_par], [e["t"] for e in ev_ser],
+                                   rtol=1e-6)
+        assert parallel["levels"][0]["W_eff"] == pytest.approx(serial["levels"][0]["W_eff"],
+                                                               rel=1e-8)
+    world.Barrier()

@@ -1,0 +1,37 @@
+# Hexagonal honeycomb, zigzag orientation (a horizontal crack cuts the vertical walls): the
+# default README run. MODEL.md section 1, Figs. 2.3-2.5: l = 4.2 r, 9 % solid, every corner
+# filleted with radius 1 r (walls 0.308 r thick), P1 for u, p and phi.
+#
+# SMALL DOMAIN, so that three hold levels finish within 10 minutes on a 2-core laptop:
+# 8 cells long (58.2 r) and 2 rows above the crack line (H = 25.2 r), half model on the
+# crack line (a mirror line of the zigzag lattice), pre-crack 2 cells. The full-size
+# version for a cluster is cases/paper/honeycomb_zigzag.yaml. How much the small domain and
+# the mesh change Gamma_0 is measured in README, "The default honeycomb run".
+#
+# Hold levels: below a stretch of about 2.7 (G = 0.51 r Wc) the crack does not start within
+# the hold; 2.75 runs slowly (v of about 0.5 r m Wc), 3.0 at about 6.6.
+name: honeycomb_zigzag
+geometry:
+  kind: honeycomb_zigzag
+  ligament_length: 4.2
+  volume_fraction: 0.09
+  fillet_radius: 1.0
+  cells_x: 8
+  cells_y: 2
+  precrack_cells: 2
+  half_model: true
+mesh:
+  band_half_height: 2.0      # 3 elements across the walls within 2 r of the crack line
+  elements_across: 3.0
+  elements_across_far: 1.5
+material:
+  shear_modulus: 0.2
+  bulk_modulus: 200.0
+  viscosity: 1.0e-4
+loading:
+  hold_stretches: [2.75, 2.85, 3.0]
+  max_time: 150.0
+  arrest_time: 60.0          # a slow crack here takes 10-20 time units per cell
+solver: {}
+output:
+  field_interval: 5.0

@@ -1,0 +1,57 @@
+"""A tiny honeycomb through the CLI: ruptures, W_eff on the mirror cell, G, Gamma_0."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from softfoam_app.cli import main
+
+CASE = Path(__file__).parents[1] / "cases" / "tiny_honeycomb.yaml"
+
+
+@pytest.fixture(scope="module")
+def summary(tmp_path_factory):
+    out = tmp_path_factory.mktemp("tiny_honeycomb")
+    code = main(["run", str(CASE), "--out", str(out / "run"), "--quiet",
+                 "--set", f"mesh.cache_dir={out / 'meshes'}"])
+    assert code == 0
+    return json.loads((out / "run" / "summary.json").read_text())
+
+
+def test_ruptures_run_along_the_crack_line(summary):
+    geo = summary["lattice"]
+    for level in summary["levels"]:
+        events = level["ruptures"]
+        # The pre-cracked wall first, then each wall on the crack line in turn, in time.
+        assert events[0]["precracked"] and events[0]["t"] == 0.0
+        xs = [e["x"] for e in events]
+        assert xs == sorted(xs) and len(xs) == 5
+        assert all(abs(e["y"]) < 1e-9 for e in events)
+        assert xs[-1] < geo["length"]
+        assert level["run_status"] == "reached_end" and level["status"] == "steady"
+        assert level["velocity_fit"]["points"] >= 3
+    # One wall per cell, sqrt(3) l apart.
+    spacing = [b["x"] - a["x"] for a, b in zip(summary["levels"][0]["ruptures"],
+                                                summary["levels"][0]["ruptures"][1:])]
+    assert spacing == pytest.approx([3**0.5 * 4.2] * 4)
+
+
+def test_G_is_W_eff_times_height_from_the_mirror_cell(summary):
+    eff = summary["effective_energy"]
+    assert eff["method"] == "mirror cell"
+    H = summary["lattice"]["height"]
+    for level in summary["levels"]:
+        w = eff["W_eff"][eff["stretch"].index(level["stretch"])]
+        assert level["W_eff"] == w and level["G"] == pytest.approx(w * H)
+
+
+def test_gamma_0_and_geometry_report(summary):
+    assert summary["gamma_0"] is not None and summary["gamma_0_error"] is None
+    lat = summary["lattice"]
+    assert lat["volume_fraction_lattice"] == pytest.approx(0.25, rel=1e-9)
+    assert lat["volume_fraction_meshed"] == pytest.approx(0.25, rel=0.02)
+    # A faster crack needs more G: the fit's slope is positive.
+    assert summary["slope"] > 0
