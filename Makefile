@@ -7,7 +7,7 @@ setup:
 	./setup.sh
 
 run: setup
-	$(VENV)/softfoam run cases/bulk_strip.yaml
+	$(VENV)/softfoam run cases/honeycomb_zigzag.yaml
 
 test: setup
 	$(VENV)/python -m pytest -q tests

@@ -46,6 +46,15 @@ def _parser() -> argparse.ArgumentParser:
                      help="also print the stretch at which G = W_eff H takes each value")
     eff.add_argument("--set", dest="overrides", action="append", default=[],
                      metavar="KEY=VALUE")
+    curve = sub.add_parser(
+        "curve", help="nominal stress against stretch of a case's uncracked structure")
+    curve.add_argument("case")
+    curve.add_argument("--stretches", type=float, nargs="+",
+                       help="stretches (default: 1.05 to 4 in steps of 0.05)")
+    curve.add_argument("--out", help="folder for curve.json and curve.png "
+                                     "(default: results/NAME_curve)")
+    curve.add_argument("--set", dest="overrides", action="append", default=[],
+                       metavar="KEY=VALUE")
     sub.add_parser("defaults", help="print every case key with its default and meaning")
     rep = sub.add_parser("report", help="print the level table and fit of a results folder")
     rep.add_argument("folder")
@@ -100,6 +109,11 @@ def main(argv: list[str] | None = None) -> int:
             for size in args.sizes:  # every size must make a valid case before any run
                 load_case(args.case, [*args.overrides, f"mesh.size_band={size}"])
             convergence(args.case, args.sizes, args.out, args.overrides)
+            return 0
+        if args.command == "curve":
+            from .curves import write_curve
+
+            print(write_curve(case, args.stretches, args.out))
             return 0
         if args.command == "effective":
             from .runner import effective_table

@@ -150,3 +150,47 @@ def onset_stretch(curve: dict) -> float | None:
     if k == 0:
         return float(stretch[0])
     return float(np.interp(1.0, peak[k - 1:k + 1], stretch[k - 1:k + 1]))
+
+
+def write_curve(case: Case, stretches=None, out: str | None = None,
+                comm: MPI.Comm = MPI.COMM_WORLD) -> str:
+    """`softfoam curve`: the stress-stretch scene; writes curve.json and curve.png."""
+    from pathlib import Path
+
+    from . import io
+
+    if stretches is None:
+        stretches = [round(1.0 + 0.05 * k, 4) for k in range(1, 61)]
+    curve = stress_stretch(case, stretches, comm)
+    folder = Path(out or f"results/{case.name}_curve")
+    if comm.rank == 0:
+        folder.mkdir(parents=True, exist_ok=True)
+    io.write_json_atomic(folder / "curve.json",
+                         {"versions": io.versions(), "case": case.model_dump(mode="json"),
+                          **curve}, comm)
+    if comm.rank == 0:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 3.6))
+        ax.plot(curve["stretch"], curve["nominal_stress"], "o-", ms=3, label=case.name)
+        ax.set_xlabel("stretch")
+        ax.set_ylabel("nominal stress / Wc")
+        ax.set_title("uncracked, plane-strain uniaxial tension")
+        bx.semilogy(curve["stretch"], np.abs(curve["tangent_modulus"]), "o-", ms=3)
+        bx.axhline(curve["solid_initial_modulus"], ls="--", c="k", label="solid, initial")
+        bx.set_xlabel("stretch")
+        bx.set_ylabel("tangent modulus / Wc")
+        bx.legend()
+        fig.tight_layout()
+        fig.savefig(folder / "curve.png", dpi=120)
+        plt.close(fig)
+    lines = [f"{case.name}: {curve['method']}; initial modulus {curve['initial_modulus']:.4g} Wc"
+             f" = {curve['modulus_ratio']:.3g} x the solid's ({curve['solid_initial_modulus']:.4g})",
+             f"{'stretch':>8} {'s/Wc':>11} {'ds/dstretch':>12}"]
+    for x, y, m in zip(curve["stretch"], curve["nominal_stress"], curve["tangent_modulus"]):
+        lines.append(f"{x:8.3f} {y:11.4g} {m:12.4g}")
+    lines.append(f"written: {folder / 'curve.json'}, {folder / 'curve.png'}")
+    return "\n".join(lines)

@@ -55,3 +55,28 @@ def test_gamma_0_and_geometry_report(summary):
     assert lat["volume_fraction_meshed"] == pytest.approx(0.25, rel=0.02)
     # A faster crack needs more G: the fit's slope is positive.
     assert summary["slope"] > 0
+
+
+def test_curve_scene(tmp_path):
+    """`softfoam curve`: a foam starts far softer than its solid; its stress only rises."""
+    out = tmp_path / "curve"
+    code = main(["curve", str(CASE), "--stretches", "1.2", "2.0", "3.0", "--out", str(out),
+                 "--set", f"mesh.cache_dir={tmp_path / 'meshes'}"])
+    assert code == 0
+    curve = json.loads((out / "curve.json").read_text())
+    assert (out / "curve.png").stat().st_size > 1000
+    assert 0 < curve["modulus_ratio"] < 0.1
+    stress = curve["nominal_stress"]
+    assert all(b > a for a, b in zip(stress, stress[1:]))
+    assert all(m > 0 for m in curve["tangent_modulus"])
+
+
+def test_curve_of_the_solid_is_the_closed_form(tmp_path):
+    out = tmp_path / "solid"
+    bulk = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
+    assert main(["curve", str(bulk), "--stretches", "1.5", "--out", str(out)]) == 0
+    curve = json.loads((out / "curve.json").read_text())
+    assert curve["method"] == "closed form"
+    assert curve["modulus_ratio"] == pytest.approx(1.0, rel=1e-9)
+    # Plane-strain incompressible neo-Hookean: initial modulus 4 mu (K/mu = 1000: 3.99).
+    assert curve["solid_initial_modulus"] == pytest.approx(4 * 0.2, rel=0.01)

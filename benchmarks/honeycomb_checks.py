@@ -1,0 +1,98 @@
+"""The checks that the default honeycomb's Gamma_0 is a real answer, as one table.
+
+Runs (or reuses) each variant of cases/honeycomb_zigzag.yaml below into results/, then
+prints a markdown table of Gamma_0 and its change against the default, and writes it with
+the level data to docs/honeycomb_zigzag/checks.json. A variant whose folder already holds a
+finished run of the same case is not rerun.
+
+    .venv/bin/python benchmarks/honeycomb_checks.py            # everything (about 1.5 h here)
+    .venv/bin/python benchmarks/honeycomb_checks.py --only default eta_half
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+CASE = "cases/honeycomb_zigzag.yaml"
+G_LEVELS = "loading.hold_G=[0.5353, 0.5969, 0.6944]"  # the default levels' G values
+VARIANTS = {
+    # name: (what it checks, extra arguments of `softfoam run`, ranks)
+    "default": ("the default case", [], 1),
+    "np2": ("the same on 2 MPI ranks", [], 2),
+    "eta_half": ("viscosity halved", ["--set", "material.viscosity=5e-5"], 1),
+    "finer": ("1.5x finer mesh (4.5 and 2.25 elements across a wall)",
+              ["--set", "mesh.elements_across=4.5", "--set", "mesh.elements_across_far=2.25"], 1),
+    "double": ("strip twice as long and high (16 x 4 cells), same G levels",
+               ["--set", "geometry.cells_x=16", "--set", "geometry.cells_y=4",
+                "--set", "geometry.precrack_cells=4", "--set", "loading.hold_stretches=null",
+                "--set", G_LEVELS], 1),
+    "source_mesh": ("the source's discretisation: P1, elements of 0.5 r (under 1 across a wall)",
+                    ["--set", "mesh.elements_across=0.5", "--set", "mesh.elements_across_far=0.5"],
+                    1),
+}
+
+
+def command(name: str) -> list[str]:
+    _, extra, ranks = VARIANTS[name]
+    base = [str(ROOT / ".venv/bin/softfoam"), "run", CASE, "--out",
+            f"results/honeycomb_zigzag_{name}" if name != "default" else "results/honeycomb_zigzag",
+            *extra]
+    return ([str(ROOT / ".venv/bin/mpiexec"), "-n", str(ranks)] if ranks > 1 else []) + base
+
+
+def folder(name: str) -> Path:
+    return ROOT / command(name)[command(name).index("--out") + 1]
+
+
+def finished(name: str) -> bool:
+    path = folder(name) / "summary.json"
+    return path.exists() and json.loads(path.read_text()).get("status") == "done"
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--only", nargs="+", choices=list(VARIANTS))
+    parser.add_argument("--table-only", action="store_true", help="run nothing, tabulate")
+    args = parser.parse_args()
+    names = args.only or list(VARIANTS)
+    for name in names:
+        if not args.table_only and not finished(name):
+            print("running:", " ".join(command(name)), flush=True)
+            subprocess.run(command(name), cwd=ROOT, check=False)
+    rows, data = [], {}
+    base = json.loads((folder("default") / "summary.json").read_text())["gamma_0"]
+    for name in VARIANTS:
+        path = folder(name) / "summary.json"
+        if not path.exists():
+            continue
+        s = json.loads(path.read_text())
+        g0, err = s.get("gamma_0"), s.get("gamma_0_stderr")
+        levels = [(lv["stretch"], lv["G"], lv.get("v"), lv["status"]) for lv in s["levels"]]
+        data[name] = {"what": VARIANTS[name][0], "command": " ".join(command(name)),
+                      "gamma_0": g0, "gamma_0_stderr": err, "dofs": s["mesh"]["dofs"],
+                      "ranks": s["ranks"], "wall_seconds": s["wall_seconds"]["total"],
+                      "levels": levels, "status": s["status"]}
+        change = f"{g0 / base - 1:+.2%}" if g0 and name != "default" else ""
+        vs = ", ".join(f"{v:.2f}" for _, _, v, _ in levels if v is not None)
+        rows.append(f"| {name} | {VARIANTS[name][0]} | {s['mesh']['dofs']} | {s['ranks']} | "
+                    f"{g0:.4f} +- {err or 0:.4f} | {change} | {vs} | "
+                    f"{s['wall_seconds']['total']:.0f} |" if g0 else
+                    f"| {name} | {VARIANTS[name][0]} | {s['mesh']['dofs']} | {s['ranks']} | "
+                    f"- | | {vs} | {s['wall_seconds']['total']:.0f} |")
+    table = ["| run | what | dofs | ranks | Gamma_0 (r Wc) | change | v at the levels | wall s |",
+             "|---|---|---|---|---|---|---|---|", *rows]
+    print("\n".join(table))
+    out = ROOT / "docs" / "honeycomb_zigzag"
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "checks.json").write_text(json.dumps(data, indent=1))
+    (out / "checks.md").write_text("\n".join(table) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,29 @@
+# Full-size honeycomb_zigzag strip for a cluster (mpirun -n 64 softfoam run cases/paper/honeycomb_zigzag.yaml):
+# the same lattice as cases/honeycomb_zigzag.yaml on a strip 40 cells long and 10 rows high above
+# the crack line, pre-crack 5 cells. Hold levels are given as G (loading.hold_G), so
+# that the stretches follow the larger height. Not run on the 2-core development machine.
+name: honeycomb_zigzag_paper
+geometry:
+  kind: honeycomb_zigzag
+  ligament_length: 4.2
+  volume_fraction: 0.09
+  fillet_radius: 1.0
+  cells_x: 40
+  cells_y: 10
+  precrack_cells: 5
+  half_model: true
+mesh:
+  band_half_height: 2.0      # 3 elements across the walls within 2 r of the crack line
+  elements_across: 3.0
+  elements_across_far: 1.5
+material:
+  shear_modulus: 0.2
+  bulk_modulus: 200.0
+  viscosity: 1.0e-4
+loading:
+  hold_G: [0.535, 0.597, 0.694]          # the G levels of cases/honeycomb_zigzag.yaml
+  max_time: 1000.0
+  arrest_time: 60.0          # a slow crack here takes 10-20 time units per cell
+solver: {}
+output:
+  field_interval: 20.0

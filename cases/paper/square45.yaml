@@ -1,0 +1,24 @@
+# Full-size square45 strip for a cluster (mpirun -n 64 softfoam run cases/paper/square45.yaml):
+# the same lattice as cases/square45.yaml on a strip 50 cells long and 22 rows high above
+# the crack line, pre-crack 6 cells. Hold levels are given as G (loading.hold_G), so
+# that the stretches follow the larger height. Not run on the 2-core development machine.
+name: square45_paper
+geometry:
+  kind: square45
+  ligament_length: 4.2
+  volume_fraction: 0.09
+  fillet_radius: 1.0
+  cells_x: 50
+  cells_y: 22
+  precrack_cells: 6
+  half_model: false
+mesh:
+  band_half_height: 2.0
+material: {}
+loading:
+  hold_G: [0.413, 0.461, 0.512]          # the G levels of cases/square45.yaml
+  max_time: 1000.0
+  arrest_time: 60.0
+solver: {}
+output:
+  field_interval: 20.0

@@ -1,0 +1,24 @@
+# Full-size triangle strip for a cluster (mpirun -n 64 softfoam run cases/paper/triangle.yaml):
+# the same lattice as cases/triangle.yaml on a strip 70 cells long and 18 rows high above
+# the crack line, pre-crack 8 cells. Hold levels are given as G (loading.hold_G), so
+# that the stretches follow the larger height. Not run on the 2-core development machine.
+name: triangle_paper
+geometry:
+  kind: triangle
+  ligament_length: 4.2
+  volume_fraction: 0.09
+  fillet_radius: 1.0
+  cells_x: 70
+  cells_y: 18
+  precrack_cells: 8
+  half_model: false
+mesh:
+  band_half_height: 2.0
+material: {}
+loading:
+  hold_G: [0.422, 0.456, 0.528]          # the G levels of cases/triangle.yaml
+  max_time: 1000.0
+  arrest_time: 60.0
+solver: {}
+output:
+  field_interval: 20.0

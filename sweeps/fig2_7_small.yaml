@@ -1,0 +1,40 @@
+# Fig. 2.7: the cell geometries at one volume fraction and ligament length (l = 4.2 r),
+# small version: volume fraction 0.2, fillets 0.5 r (thicker walls than the source, so
+# that the thin-walled triangle and square lattices mesh at a cost a 2-core machine can
+# take). Hold levels as G: 1.0, 1.3 and 1.7 times a first estimate of Gamma_0, 0.522 r Wc
+# x (volume fraction / 0.09) x a guessed factor per kind (armchair 2/sqrt(3), square 1.5);
+# a level below the true Gamma_0 arrests and is reported, not fitted.
+base: ../cases/honeycomb_zigzag.yaml
+set: {geometry.volume_fraction: 0.2, geometry.fillet_radius: 0.5, loading.hold_stretches: null, output.fields: false}
+points:
+- geometry.kind: honeycomb_zigzag
+  geometry.cells_x: 6
+  geometry.cells_y: 2
+  geometry.precrack_cells: 2
+  geometry.half_model: true
+  loading.hold_G: [1.16, 1.508, 1.972]
+- geometry.kind: honeycomb_armchair
+  geometry.cells_x: 7
+  geometry.cells_y: 4
+  geometry.precrack_cells: 2
+  geometry.half_model: false
+  loading.hold_G: [1.339, 1.741, 2.277]
+- geometry.kind: square
+  geometry.cells_x: 10
+  geometry.cells_y: 3
+  geometry.precrack_cells: 2
+  geometry.half_model: true
+  loading.hold_G: [1.74, 2.262, 2.958]
+- geometry.kind: square45
+  geometry.cells_x: 7
+  geometry.cells_y: 5
+  geometry.precrack_cells: 2
+  geometry.half_model: false
+  loading.hold_G: [1.16, 1.508, 1.972]
+- geometry.kind: triangle
+  geometry.cells_x: 10
+  geometry.cells_y: 4
+  geometry.precrack_cells: 2
+  geometry.half_model: false
+  loading.hold_G: [1.16, 1.508, 1.972]
+x: geometry.kind
