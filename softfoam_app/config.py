@@ -10,11 +10,13 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (BaseModel, ConfigDict, Field, ValidationError, field_validator,
+                      model_validator)
 
 from .errors import CaseError
 
@@ -180,8 +182,96 @@ class Serpentine(Section):
         return self.precrack_cells * self.cell_size
 
 
-Geometry = Annotated[BulkStrip | Lattice | Serpentine, Field(discriminator="kind")]
-GEOMETRY_KINDS = ("bulk_strip", *LATTICE_KINDS, "serpentine")
+MARKER_NAMES = ("bottom", "right", "top", "left", "symmetry", "precrack")
+
+
+class MeshFile(Section):
+    """A strip of bulk solid read from a mesh file that meshio reads (gmsh .msh, .vtu, ...).
+
+    The same frame as bulk_strip: crack line y = 0, pre-crack from x = 0 to
+    precrack_length, 0 <= x <= length, y up to height/2 (from 0 in a half model, from
+    -height/2 otherwise). 2D triangles only; the boundary lines carry integer tags in the
+    cell data array cell_data, named in markers. The file is converted once into the mesh
+    cache (softfoam_app/geometry/external.py).
+    """
+
+    kind: Literal["mesh_file"]
+    path: str
+    """The mesh file; a relative path is relative to the case file's folder (the resolved
+    case holds the absolute path)."""
+    markers: dict[str, int]
+    """Tag in the file of each boundary: top, right, precrack, and symmetry (half model) or
+    bottom (full model); left is optional."""
+    cell_data: str = "gmsh:physical"
+    """Name of the meshio cell-data array that holds the tags."""
+    height: Positive
+    """Undeformed height H of the whole strip (G = W_eff H uses it, also in a half model)."""
+    length: Positive
+    """Undeformed length L; the crack runs from the pre-crack tip towards x = L."""
+    precrack_length: Positive
+    """Length of the pre-broken line (phi = 0) from the left edge along y = 0."""
+    half_model: bool = True
+    """The mesh is the upper half, with u_y = 0 on the crack line ahead of the pre-crack."""
+    solid: bool = True
+    """The strip is bulk solid, so W_eff has its closed form (porous meshes: not yet)."""
+
+    @field_validator("path")
+    @classmethod
+    def _readable(cls, value: str) -> str:
+        import meshio
+
+        path = Path(value).expanduser()
+        if not path.is_file():
+            raise ValueError("no such mesh file"
+                             + ("" if path.is_absolute() else
+                                " (in a case file, a relative path is relative to its folder)"))
+        suffixes = [s.lower() for s in path.suffixes]
+        known = any("".join(suffixes[i:]) in meshio.extension_to_filetypes
+                    for i in range(len(suffixes)))
+        if not known:
+            raise ValueError(f"meshio reads no format with the extension of {path.name!r} "
+                             f"(known: {', '.join(sorted(meshio.extension_to_filetypes))})")
+        return os.path.abspath(path)
+
+    @field_validator("markers")
+    @classmethod
+    def _known_names(cls, value: dict[str, int]) -> dict[str, int]:
+        unknown = sorted(set(value) - set(MARKER_NAMES))
+        if unknown:
+            raise ValueError(f"unknown marker name(s) {', '.join(map(repr, unknown))} "
+                             f"(allowed: {', '.join(MARKER_NAMES)})")
+        for tag in sorted(set(value.values())):
+            names = [name for name, t in value.items() if t == tag]
+            if len(names) > 1:
+                raise ValueError(f"tag {tag} is given to {' and '.join(names)}; each "
+                                 f"boundary needs its own tag")
+        return value
+
+    @model_validator(mode="after")
+    def _consistent(self) -> MeshFile:
+        if not self.solid:
+            raise ValueError("only solid strips for now: W_eff of an arbitrary porous mesh "
+                             "is not available (no closed form, no mirror cell); use a "
+                             "lattice kind (got false)")
+        required = ["top", "right", "precrack", "symmetry" if self.half_model else "bottom"]
+        missing = [name for name in required if name not in self.markers]
+        if missing:
+            model = "a half model" if self.half_model else "a full model (half_model: false)"
+            raise ValueError(f"missing {', '.join(missing)} in markers ({model} needs "
+                             f"{', '.join(required)})")
+        if self.precrack_length >= self.length:
+            raise ValueError(f"precrack_length ({self.precrack_length}) must be shorter than "
+                             f"length ({self.length})")
+        return self
+
+
+Geometry = Annotated[BulkStrip | Lattice | Serpentine | MeshFile, Field(discriminator="kind")]
+GEOMETRY_KINDS = ("bulk_strip", *LATTICE_KINDS, "serpentine", "mesh_file")
+
+
+def is_lattice(kind: str) -> bool:
+    """A foam of ligaments: W_eff on its mirror cell, the crack followed by ruptures."""
+    return kind in LATTICE_KINDS or kind == "serpentine"
 
 
 # ---------------------------------------------------------------------------- mesh
@@ -353,7 +443,9 @@ class Case(Section):
 
     @model_validator(mode="after")
     def _cross_checks(self) -> Case:
-        if self.mesh.band_half_height >= self.geometry.height / 2:
+        # An external mesh is not refined by the mesh section: its band does not apply.
+        if (self.geometry.kind != "mesh_file"
+                and self.mesh.band_half_height >= self.geometry.height / 2):
             raise ValueError(
                 f"mesh.band_half_height ({self.mesh.band_half_height}) must be smaller than "
                 f"half the geometry height ({self.geometry.height / 2})"
@@ -548,4 +640,19 @@ def load_case(path: str | Path, overrides: list[str] | None = None) -> Case:
         raise CaseError(f"{path}: YAML syntax error{where}: {problem}") from None
     if isinstance(data, dict):
         data.setdefault("name", path.stem)
+        resolve_relative_paths(data, path.parent)
     return case_from_dict(data, str(path), overrides)
+
+
+def resolve_relative_paths(data: dict, folder: Path) -> dict:
+    """Make a mesh_file's relative geometry.path relative to folder (the case file's).
+
+    Called on the file's own data, before --set overrides: a path given with --set is
+    relative to the working directory, as on any command line.
+    """
+    geometry = data.get("geometry")
+    if (isinstance(geometry, dict) and geometry.get("kind") == "mesh_file"
+            and isinstance(geometry.get("path"), str)
+            and not Path(geometry["path"]).expanduser().is_absolute()):
+        geometry["path"] = str(folder / geometry["path"])
+    return data

@@ -12,7 +12,7 @@ from pathlib import Path
 from mpi4py import MPI
 
 from . import io, log, measure
-from .config import Case
+from .config import Case, is_lattice
 from .geometry import build_domain
 from .integrator import StepTooSmall, TimeIntegrator
 from .materials.closed_form import bulk_fracture_energy, uniaxial_state
@@ -23,11 +23,12 @@ from .ruptures import RuptureTracker, front_events
 def effective_energies(case: Case, comm: MPI.Comm) -> dict:
     """W_eff at every hold stretch: plane-strain uniaxial tension of the uncracked structure.
 
-    Closed form for the bulk strip; for a lattice, solved on its mirror cell.
+    Closed form for a bulk solid (bulk_strip, mesh_file); for a lattice, solved on its
+    mirror cell.
     """
     mat = case.material
     stretches = sorted(case.loading.hold_stretches)
-    if case.geometry.kind == "bulk_strip":
+    if not is_lattice(case.geometry.kind):
         states = [uniaxial_state(s, mat.shear_modulus, mat.bulk_modulus) for s in stretches]
         return {"method": "closed form", "stretch": stretches,
                 **{key: [st[name] for st in states] for key, name in (
@@ -255,7 +256,7 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
         f"{s:g}: {w:.4g}" for s, w in w_eff.items()))
     model = FoamModel(domain, case)
     tracker = None
-    if case.geometry.kind != "bulk_strip":
+    if is_lattice(case.geometry.kind):
         tracker = RuptureTracker(model, case.loading.tip_threshold, case.mesh.band_half_height)
     integrator = TimeIntegrator(model)
     setup_seconds = time.perf_counter() - t0
@@ -336,7 +337,7 @@ def _finish(summary: dict, case: Case, start: float, setup: float, meshing: floa
     summary["gamma_0_stderr"] = fit.get("gamma_0_stderr")
     summary["slope"] = fit.get("slope")
     exact = summary["gamma_bulk_analytic"]
-    bulk = case.geometry.kind == "bulk_strip"  # the analytic value is the bulk solid's
+    bulk = not is_lattice(case.geometry.kind)  # the analytic value is the bulk solid's
     summary["gamma_0_error"] = (fit["gamma_0"] / exact - 1) if fit.get("gamma_0") and bulk else None
     bands = [lv["band_energy"] for lv in summary["levels"] if "band_energy" in lv]
     summary["band_energy_mean"] = sum(bands) / len(bands) if bands else None

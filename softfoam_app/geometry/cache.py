@@ -1,7 +1,9 @@
 """Generate a case's mesh once (gmsh, rank 0), cache it as .msh, distribute it.
 
 The cache key is a stable hash of the geometry and mesh sections, so a rerun, a sweep
-point with the same geometry, or a run on another number of ranks reuses the file.
+point with the same geometry, or a run on another number of ranks reuses the file. An
+external mesh file (kind mesh_file) is converted into the cache instead, keyed by its
+bytes and the geometry section.
 """
 
 from __future__ import annotations
@@ -16,10 +18,10 @@ from mpi4py import MPI
 from ..config import Case
 from ..errors import MeshError
 from ..config import LATTICE_KINDS
-from . import bulk_strip, lattice, serpentine
+from . import bulk_strip, external, lattice, serpentine
 
 GENERATORS = {"bulk_strip": bulk_strip, **{kind: lattice for kind in LATTICE_KINDS},
-              "serpentine": serpentine}
+              "serpentine": serpentine, "mesh_file": external}
 
 
 @dataclass
@@ -33,9 +35,14 @@ class Domain:
 
 
 def _generate_file(case: Case, path: Path, part: str) -> None:
+    module = GENERATORS[case.geometry.kind]
+    if hasattr(module, "generate_file"):  # converts a file itself, no gmsh model to draw
+        tmp = path.with_suffix(f".tmp{os.getpid()}.msh")
+        module.generate_file(case, tmp, part)
+        tmp.replace(path)
+        return
     import gmsh
 
-    module = GENERATORS[case.geometry.kind]
     gmsh.initialize(interruptible=False)
     try:
         gmsh.option.setNumber("General.Terminal", 0)
@@ -67,6 +74,23 @@ def _read(path: Path, comm: MPI.Comm):
             gmsh.finalize()
 
 
+def _mesh_key(case: Case, comm: MPI.Comm) -> str:
+    """The cache key; an external mesh's includes its file's bytes (read on rank 0)."""
+    module = GENERATORS[case.geometry.kind]
+    if not hasattr(module, "mesh_key"):
+        return case.mesh_key()
+    key, error = None, None
+    if comm.rank == 0:
+        try:
+            key = module.mesh_key(case)
+        except OSError as exc:
+            error = f"geometry.path: cannot read {case.geometry.path} ({exc.strerror})"
+    key, error = comm.bcast((key, error), root=0)
+    if error:
+        raise MeshError(error)
+    return key
+
+
 def build_domain(case: Case, comm: MPI.Comm = MPI.COMM_WORLD, part: str = "strip") -> Domain:
     """The distributed mesh of a case, generated into the cache on first use.
 
@@ -76,7 +100,7 @@ def build_domain(case: Case, comm: MPI.Comm = MPI.COMM_WORLD, part: str = "strip
     start = time.perf_counter()
     cache = Path(case.mesh.cache_dir)
     suffix = "" if part == "strip" else f"-{part}"
-    path = cache / f"{case.geometry.kind}-{case.mesh_key()}{suffix}.msh"
+    path = cache / f"{case.geometry.kind}-{_mesh_key(case, comm)}{suffix}.msh"
     error = None
     generated = False
     if comm.rank == 0 and not path.exists():
@@ -84,6 +108,8 @@ def build_domain(case: Case, comm: MPI.Comm = MPI.COMM_WORLD, part: str = "strip
             cache.mkdir(parents=True, exist_ok=True)
             _generate_file(case, path, part)
             generated = True
+        except MeshError as exc:  # a message that names the file and the key already
+            error = str(exc)
         except Exception as exc:  # reported on every rank below
             error = f"mesh generation failed for {case.geometry.kind}: {exc}"
     error = comm.bcast(error, root=0)
