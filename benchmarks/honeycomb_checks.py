@@ -27,6 +27,8 @@ VARIANTS = {
     "eta_half": ("viscosity halved", ["--set", "material.viscosity=5e-5"], 1),
     "finer": ("1.5x finer mesh (4.5 and 2.25 elements across a wall)",
               ["--set", "mesh.elements_across=4.5", "--set", "mesh.elements_across_far=2.25"], 1),
+    "far_fine": ("the far field as fine as the band (3 elements across everywhere)",
+                 ["--set", "mesh.elements_across_far=3.0"], 1),
     "double": ("strip twice as long and high (16 x 4 cells), same G levels",
                ["--set", "geometry.cells_x=16", "--set", "geometry.cells_y=4",
                 "--set", "geometry.precrack_cells=4", "--set", "loading.hold_stretches=null",

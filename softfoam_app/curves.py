@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 from mpi4py import MPI
 
-from .config import Case
+from .config import Case, is_lattice
 from .materials.closed_form import uniaxial_state
 
 # Stretch steps of the one-sided difference for the initial modulus.
@@ -58,7 +58,7 @@ def stress_stretch(case: Case, stretches, comm: MPI.Comm = MPI.COMM_WORLD) -> di
     h = MODULUS_STEP
     start = [1.0, 1.0 + h, 1.0 + 2 * h]
     targets = sorted({float(s) for s in stretches} | set(start))
-    if case.geometry.kind == "bulk_strip":
+    if not is_lattice(case.geometry.kind):
         states = [uniaxial_state(s, mu, K) for s in targets]
         curve = {"stretch": targets,
                  "W_eff": [st["energy_density"] for st in states],

@@ -38,7 +38,7 @@ from mpi4py import MPI
 from pydantic import BaseModel, ConfigDict, Field, StringConstraints, ValidationError
 
 from . import io, log
-from .config import Case, case_from_dict
+from .config import Case, case_from_dict, resolve_relative_paths
 from .errors import CaseError, SoftfoamError
 
 DottedKey = Annotated[str, StringConstraints(
@@ -240,6 +240,7 @@ def load_sweep(path: str | Path, overrides: list[str] | None = None,
     if not isinstance(base_data, dict):
         raise CaseError(f"{base}: expected a mapping of sections (got {type(base_data).__name__})")
     base_data.setdefault("name", base.stem)
+    resolve_relative_paths(base_data, base.parent)
     folder = Path(out) if out else Path(spec.out.replace("{name}", path.stem))
     sweep = Sweep(path, base, spec, overrides, folder, keys, x, spec.group)
     errors, names = [], set()
