@@ -1,6 +1,6 @@
 # Fig. 2.5a: honeycomb at 9 % solid, ligament length l/r varied, zigzag and armchair
 # (full version, for a cluster).
-# Hold levels as G: 1.05, 1.15 and 1.3 times a first estimate of Gamma_0 from the scaling
+# Hold levels as G: 1.1, 1.2 and 1.35 times a first estimate of Gamma_0 from the scaling
 # law, 0.522 r Wc x (l / 4.2 r) (x 2/sqrt(3) for armchair), 0.522 being the default
 # zigzag run. A level below the true Gamma_0 arrests and is reported, not fitted.
 # The armchair strip's cell counts are chosen so that its length and height match the
@@ -10,67 +10,67 @@ set: {geometry.precrack_cells: 4, loading.hold_stretches: null}
 points:
 - geometry.kind: honeycomb_zigzag
   geometry.ligament_length: 2.4
-  loading.hold_G: [0.313, 0.343, 0.388]
+  loading.hold_G: [0.328, 0.358, 0.402]
   geometry.cells_y: 8
   geometry.cells_x: 30
 - geometry.kind: honeycomb_zigzag
   geometry.ligament_length: 3.0
-  loading.hold_G: [0.392, 0.429, 0.485]
+  loading.hold_G: [0.411, 0.448, 0.504]
   geometry.cells_y: 8
   geometry.cells_x: 30
 - geometry.kind: honeycomb_zigzag
   geometry.ligament_length: 4.2
-  loading.hold_G: [0.548, 0.6, 0.679]
+  loading.hold_G: [0.574, 0.626, 0.705]
   geometry.cells_y: 8
   geometry.cells_x: 30
 - geometry.kind: honeycomb_zigzag
   geometry.ligament_length: 5.4
-  loading.hold_G: [0.705, 0.772, 0.872]
+  loading.hold_G: [0.739, 0.806, 0.906]
   geometry.cells_y: 8
   geometry.cells_x: 30
 - geometry.kind: honeycomb_zigzag
   geometry.ligament_length: 6.6
-  loading.hold_G: [0.861, 0.943, 1.066]
+  loading.hold_G: [0.902, 0.984, 1.107]
   geometry.cells_y: 8
   geometry.cells_x: 30
 - geometry.kind: honeycomb_zigzag
   geometry.ligament_length: 8.4
-  loading.hold_G: [1.096, 1.201, 1.357]
+  loading.hold_G: [1.148, 1.253, 1.409]
   geometry.cells_y: 8
   geometry.cells_x: 30
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 2.4
-  loading.hold_G: [0.362, 0.396, 0.448]
+  loading.hold_G: [0.379, 0.414, 0.465]
   geometry.half_model: false
   geometry.cells_y: 14
   geometry.cells_x: 35
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 3.0
-  loading.hold_G: [0.452, 0.495, 0.56]
+  loading.hold_G: [0.474, 0.517, 0.581]
   geometry.half_model: false
   geometry.cells_y: 14
   geometry.cells_x: 35
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 4.2
-  loading.hold_G: [0.633, 0.693, 0.784]
+  loading.hold_G: [0.663, 0.723, 0.814]
   geometry.half_model: false
   geometry.cells_y: 14
   geometry.cells_x: 35
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 5.4
-  loading.hold_G: [0.814, 0.891, 1.007]
+  loading.hold_G: [0.853, 0.93, 1.047]
   geometry.half_model: false
   geometry.cells_y: 14
   geometry.cells_x: 35
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 6.6
-  loading.hold_G: [0.995, 1.089, 1.231]
+  loading.hold_G: [1.042, 1.137, 1.279]
   geometry.half_model: false
   geometry.cells_y: 14
   geometry.cells_x: 35
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 8.4
-  loading.hold_G: [1.266, 1.386, 1.567]
+  loading.hold_G: [1.326, 1.447, 1.628]
   geometry.half_model: false
   geometry.cells_y: 14
   geometry.cells_x: 35

@@ -1,6 +1,7 @@
 # Fig. 2.5a: honeycomb at 9 % solid, ligament length l/r varied, zigzag and armchair
-# (small version, for a 2-core machine: 6 cells long, 2-3 rows).
-# Hold levels as G: 1.05, 1.15 and 1.3 times a first estimate of Gamma_0 from the scaling
+# (small version, for a 2-core machine: 8 cells by 2 rows like the default case;
+# armchair 9 by 4).
+# Hold levels as G: 1.1, 1.2 and 1.35 times a first estimate of Gamma_0 from the scaling
 # law, 0.522 r Wc x (l / 4.2 r) (x 2/sqrt(3) for armchair), 0.522 being the default
 # zigzag run. A level below the true Gamma_0 arrests and is reported, not fitted.
 # The armchair strip's cell counts are chosen so that its length and height match the
@@ -10,47 +11,47 @@ set: {output.fields: false, loading.hold_stretches: null}
 points:
 - geometry.kind: honeycomb_zigzag
   geometry.ligament_length: 3.0
-  loading.hold_G: [0.392, 0.429, 0.485]
+  loading.hold_G: [0.411, 0.448, 0.504]
   geometry.cells_y: 2
-  geometry.cells_x: 6
+  geometry.cells_x: 8
 - geometry.kind: honeycomb_zigzag
   geometry.ligament_length: 4.2
-  loading.hold_G: [0.548, 0.6, 0.679]
+  loading.hold_G: [0.574, 0.626, 0.705]
   geometry.cells_y: 2
-  geometry.cells_x: 6
+  geometry.cells_x: 8
 - geometry.kind: honeycomb_zigzag
   geometry.ligament_length: 5.4
-  loading.hold_G: [0.705, 0.772, 0.872]
+  loading.hold_G: [0.739, 0.806, 0.906]
   geometry.cells_y: 2
-  geometry.cells_x: 6
+  geometry.cells_x: 8
 - geometry.kind: honeycomb_zigzag
   geometry.ligament_length: 6.6
-  loading.hold_G: [0.861, 0.943, 1.066]
+  loading.hold_G: [0.902, 0.984, 1.107]
   geometry.cells_y: 2
-  geometry.cells_x: 6
+  geometry.cells_x: 8
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 3.0
-  loading.hold_G: [0.452, 0.495, 0.56]
+  loading.hold_G: [0.474, 0.517, 0.581]
   geometry.half_model: false
   geometry.cells_y: 4
-  geometry.cells_x: 7
+  geometry.cells_x: 9
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 4.2
-  loading.hold_G: [0.633, 0.693, 0.784]
+  loading.hold_G: [0.663, 0.723, 0.814]
   geometry.half_model: false
   geometry.cells_y: 4
-  geometry.cells_x: 7
+  geometry.cells_x: 9
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 5.4
-  loading.hold_G: [0.814, 0.891, 1.007]
+  loading.hold_G: [0.853, 0.93, 1.047]
   geometry.half_model: false
   geometry.cells_y: 4
-  geometry.cells_x: 7
+  geometry.cells_x: 9
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 6.6
-  loading.hold_G: [0.995, 1.089, 1.231]
+  loading.hold_G: [1.042, 1.137, 1.279]
   geometry.half_model: false
   geometry.cells_y: 4
-  geometry.cells_x: 7
+  geometry.cells_x: 9
 x: geometry.ligament_length
 group: geometry.kind

@@ -1,14 +1,14 @@
 # Fig. 2.5b: zigzag honeycomb, l = 4.2 r, solid volume fraction varied (small version).
-# Hold levels as G: 1.05, 1.15 and 1.3 times 0.522 r Wc x (volume fraction / 0.09).
+# Hold levels as G: 1.1, 1.2 and 1.35 times 0.522 r Wc x (volume fraction / 0.09).
 base: ../cases/honeycomb_zigzag.yaml
-set: {geometry.cells_x: 6, geometry.cells_y: 2, output.fields: false, loading.hold_stretches: null}
+set: {geometry.cells_y: 2, output.fields: false, loading.hold_stretches: null, geometry.cells_x: 8}
 points:
 - geometry.volume_fraction: 0.06
-  loading.hold_G: [0.365, 0.4, 0.452]
+  loading.hold_G: [0.382, 0.417, 0.469]
 - geometry.volume_fraction: 0.09
-  loading.hold_G: [0.548, 0.6, 0.679]
+  loading.hold_G: [0.574, 0.626, 0.705]
 - geometry.volume_fraction: 0.13
-  loading.hold_G: [0.792, 0.867, 0.98]
+  loading.hold_G: [0.83, 0.905, 1.018]
 - geometry.volume_fraction: 0.17
-  loading.hold_G: [1.035, 1.134, 1.282]
+  loading.hold_G: [1.084, 1.183, 1.331]
 x: geometry.volume_fraction
