@@ -33,6 +33,10 @@ VARIANTS = {
                ["--set", "geometry.cells_x=16", "--set", "geometry.cells_y=4",
                 "--set", "geometry.precrack_cells=4", "--set", "loading.hold_stretches=null",
                 "--set", G_LEVELS], 1),
+    "double_high": ("the doubled strip at higher G (its cracks did not start at the default G)",
+                    ["--set", "geometry.cells_x=16", "--set", "geometry.cells_y=4",
+                     "--set", "geometry.precrack_cells=4", "--set", "loading.hold_stretches=null",
+                     "--set", "loading.hold_G=[0.77, 0.85]"], 1),
     "source_mesh": ("the source's discretisation: P1, elements of 0.5 r (under 1 across a wall)",
                     ["--set", "mesh.elements_across=0.5", "--set", "mesh.elements_across_far=0.5"],
                     1),
@@ -54,6 +58,27 @@ def folder(name: str) -> Path:
 def finished(name: str) -> bool:
     path = folder(name) / "summary.json"
     return path.exists() and json.loads(path.read_text()).get("status") == "done"
+
+
+def merged_fit(names) -> dict | None:
+    """Gamma_0 from the steady levels of several runs of one strip (same mesh)."""
+    import softfoam_app  # noqa: F401
+    from softfoam_app.measure import fracture_energy_fit
+
+    levels, dofs = [], None
+    for name in names:
+        path = folder(name) / "summary.json"
+        if not path.exists():
+            return None
+        s = json.loads(path.read_text())
+        levels += s["levels"]
+        dofs = s["mesh"]["dofs"]
+    fit = fracture_energy_fit(levels)
+    if fit.get("gamma_0") is None:
+        return None
+    return {"gamma_0": fit["gamma_0"], "gamma_0_stderr": fit.get("gamma_0_stderr"),
+            "slope": fit.get("slope"), "levels_used": fit.get("levels_used"), "dofs": dofs,
+            "v": [lv["v"] for lv in levels if lv.get("status") == "steady"]}
 
 
 def main() -> int:
@@ -86,6 +111,13 @@ def main() -> int:
                     f"{s['wall_seconds']['total']:.0f} |" if g0 else
                     f"| {name} | {VARIANTS[name][0]} | {s['mesh']['dofs']} | {s['ranks']} | "
                     f"- | | {vs} | {s['wall_seconds']['total']:.0f} |")
+    merged = merged_fit(("double", "double_high"))
+    if merged:
+        data["double_all_levels"] = merged
+        g0, err = merged["gamma_0"], merged["gamma_0_stderr"]
+        rows.append(f"| double + double_high | the doubled strip, fit over all its steady levels "
+                    f"| {merged['dofs']} | 1 | {g0:.4f} +- {err or 0:.4f} | {g0 / base - 1:+.2%} "
+                    f"| {', '.join(f'{v:.2f}' for v in merged['v'])} | |")
     table = ["| run | what | dofs | ranks | Gamma_0 (r Wc) | change | v at the levels | wall s |",
              "|---|---|---|---|---|---|---|---|", *rows]
     print("\n".join(table))
