@@ -6,7 +6,9 @@
 # 8 cells long (58.2 r) and 2 rows above the crack line (H = 25.2 r), half model on the
 # crack line (a mirror line of the zigzag lattice), pre-crack 2 cells. The full-size
 # version for a cluster is cases/paper/honeycomb_zigzag.yaml. How much the small domain and
-# the mesh change Gamma_0 is measured in README, "The default honeycomb run".
+# the mesh change Gamma_0 is measured in README, "The default honeycomb run": the mesh is
+# within 1 % of a 1.5x finer one, but the strip is too small to be free of size effects (a
+# strip twice as long and high needs a higher G for the same crack speed).
 #
 # Hold levels: below a stretch of about 2.7 (G = 0.51 r Wc) the crack does not start within
 # the hold; 2.75 runs slowly (v of about 0.5 r m Wc), 3.0 at about 6.6.

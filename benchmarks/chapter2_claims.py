@@ -1,0 +1,100 @@
+"""The chapter-2 claims against the small sweeps' results, as one table.
+
+    .venv/bin/python benchmarks/chapter2_claims.py [--sweeps results/sweeps]
+
+Reads OUT/sweep.json of sweeps/fig2_5a_small.yaml and sweeps/fig2_5b_small.yaml (run them
+first with `softfoam sweep`), prints, next to the source's claims (MODEL.md section 1):
+the armchair/zigzag ratio of Gamma_0 at each ligament length (ligament-density argument:
+2/sqrt(3) = 1.155), the linear fits of Gamma_0 against l/r (R^2) and against the volume
+fraction (intercept), and writes docs/chapter2/claims.md and claims.json. Points not
+finished yet are listed as missing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def points(folder: Path) -> list[dict]:
+    path = folder / "sweep.json"
+    if not path.exists():
+        return []
+    return [p for p in json.loads(path.read_text())["points"]]
+
+
+def fit(x, y) -> dict | None:
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    if x.size < 2:
+        return None
+    slope, intercept = np.polyfit(x, y, 1)
+    resid = y - (intercept + slope * x)
+    ss = float(((y - y.mean()) ** 2).sum())
+    r2 = 1 - float((resid**2).sum()) / ss if ss > 0 else math.nan
+    return {"slope": float(slope), "intercept": float(intercept), "r2": r2, "points": int(x.size)}
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sweeps", default=str(ROOT / "results" / "sweeps"))
+    args = parser.parse_args()
+    base = Path(args.sweeps)
+    out, lines = {}, []
+
+    a = points(base / "fig2_5a_small")
+    by = {}
+    for p in a:
+        v = p["values"]
+        by.setdefault(v["geometry.kind"], {})[v["geometry.ligament_length"]] = p
+    lines += ["Fig. 2.5a (9 %, l/r varied; source: Gamma_0 about linear in l, armchair tougher,",
+              "ligament density ratio 2/sqrt(3) = 1.155):", "",
+              "| l/r | zigzag Gamma_0 | armchair Gamma_0 | armchair/zigzag |", "|---|---|---|---|"]
+    ratios = {}
+    for l in sorted({*by.get("honeycomb_zigzag", {}), *by.get("honeycomb_armchair", {})}):
+        z = by.get("honeycomb_zigzag", {}).get(l, {}).get("gamma_0")
+        r = by.get("honeycomb_armchair", {}).get(l, {}).get("gamma_0")
+        ratio = r / z if z and r else None
+        ratios[l] = ratio
+        lines.append(f"| {l} | {z if z is None else f'{z:.4f}'} | "
+                     f"{r if r is None else f'{r:.4f}'} | "
+                     f"{'-' if ratio is None else f'{ratio:.3f}'} |")
+    out["fig2_5a"] = {"ratios": ratios}
+    for kind, pts in by.items():
+        done = [(l, p["gamma_0"]) for l, p in sorted(pts.items()) if p.get("gamma_0")]
+        f = fit(*zip(*done)) if len(done) >= 2 else None
+        out["fig2_5a"][kind] = {"points": done, "fit": f}
+        if f:
+            lines.append(f"\n{kind}: Gamma_0 = {f['intercept']:.4f} + {f['slope']:.4f} l/r "
+                         f"(R^2 = {f['r2']:.4f}, {f['points']} points)")
+    b = points(base / "fig2_5b_small")
+    done = [(p["values"]["geometry.volume_fraction"], p["gamma_0"]) for p in b if p.get("gamma_0")]
+    lines += ["", "Fig. 2.5b (zigzag, l = 4.2 r; source: Gamma_0 about proportional to the "
+              "volume fraction at small fractions):", "",
+              "| volume fraction | Gamma_0 | Gamma_0 / volume fraction |", "|---|---|---|"]
+    for vf, g in done:
+        lines.append(f"| {vf} | {g:.4f} | {g / vf:.3f} |")
+    f = fit(*zip(*done)) if len(done) >= 2 else None
+    out["fig2_5b"] = {"points": done, "fit": f,
+                      "missing": [p["values"]["geometry.volume_fraction"] for p in b
+                                  if not p.get("gamma_0")]}
+    if f:
+        lines.append(f"\nlinear fit: Gamma_0 = {f['intercept']:.4f} + {f['slope']:.3f} x volume "
+                     f"fraction (R^2 = {f['r2']:.4f}); intercept / Gamma_0 at the smallest "
+                     f"fraction = {f['intercept'] / done[0][1]:+.2f}")
+    text = "\n".join(lines)
+    print(text)
+    folder = ROOT / "docs" / "chapter2"
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "claims.md").write_text(text + "\n")
+    (folder / "claims.json").write_text(json.dumps(out, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
