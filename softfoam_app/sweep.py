@@ -307,7 +307,8 @@ def _fill(row: dict, summary: dict, wall: float) -> None:
                status=summary.get("status"), wall_seconds=wall,
                steady_levels=sum(1 for lv in levels if lv.get("status") == "steady"),
                message=summary.get("message"),
-               gamma_bulk_analytic=summary.get("gamma_bulk_analytic"))
+               gamma_bulk_analytic=(summary.get("gamma_bulk_analytic")
+                                    if summary.get("gamma_0_error") is not None else None))
 
 
 CSV_TAIL = ("gamma_0", "gamma_0_stderr", "status", "steady_levels", "wall_seconds", "folder",
@@ -414,9 +415,9 @@ def sweep(path: str | Path, out: str | None = None, overrides: list[str] | None 
 
 # ---------------------------------------------------------------------------- output
 def _curve_key(result: dict, row: dict) -> str:
-    keys = [result["group"]] if result["group"] else [k for k in result["varied"]
-                                                      if k != result["x"]]
-    return ", ".join(f"{k}={_format_value(row['values'][k])}" for k in keys)
+    """The curve a point belongs to: its group's value; one curve when there is no group."""
+    key = result["group"]
+    return f"{key}={_format_value(row['values'][key])}" if key else ""
 
 
 def plot(result: dict, path: Path) -> None:
