@@ -61,8 +61,8 @@ def main() -> int:
         r = by.get("honeycomb_armchair", {}).get(l, {}).get("gamma_0")
         ratio = r / z if z and r else None
         ratios[l] = ratio
-        lines.append(f"| {l} | {z if z is None else f'{z:.4f}'} | "
-                     f"{r if r is None else f'{r:.4f}'} | "
+        lines.append(f"| {l} | {'not run' if z is None else f'{z:.4f}'} | "
+                     f"{'not run' if r is None else f'{r:.4f}'} | "
                      f"{'-' if ratio is None else f'{ratio:.3f}'} |")
     out["fig2_5a"] = {"ratios": ratios}
     for kind, pts in by.items():
