@@ -17,7 +17,7 @@ geometry:
   precrack_cells: 2
   half_model: false
 mesh:
-  band_half_height: 2.0
+  band_half_height: 4.0      # one cell row: the armchair crack meanders off y = 0
 material: {}
 loading:
   hold_stretches: [3.15, 3.25, 3.4]

@@ -5,6 +5,8 @@
 # zigzag run. A level below the true Gamma_0 arrests and is reported, not fitted.
 # The armchair strip's cell counts are chosen so that its length and height match the
 # zigzag's within 2 % (its cells are 1.5 l long and sqrt(3)/2 l high).
+# Armchair points refine (and watch for ruptures) a band of 4 r, one cell row: the
+# armchair crack meanders off the crack line.
 base: ../cases/honeycomb_zigzag.yaml
 set: {geometry.precrack_cells: 4, loading.hold_stretches: null}
 points:
@@ -44,35 +46,41 @@ points:
   geometry.half_model: false
   geometry.cells_y: 14
   geometry.cells_x: 35
+  mesh.band_half_height: 4.0
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 3.0
   loading.hold_G: [0.474, 0.517, 0.581]
   geometry.half_model: false
   geometry.cells_y: 14
   geometry.cells_x: 35
+  mesh.band_half_height: 4.0
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 4.2
   loading.hold_G: [0.663, 0.723, 0.814]
   geometry.half_model: false
   geometry.cells_y: 14
   geometry.cells_x: 35
+  mesh.band_half_height: 4.0
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 5.4
   loading.hold_G: [0.853, 0.93, 1.047]
   geometry.half_model: false
   geometry.cells_y: 14
   geometry.cells_x: 35
+  mesh.band_half_height: 4.0
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 6.6
   loading.hold_G: [1.042, 1.137, 1.279]
   geometry.half_model: false
   geometry.cells_y: 14
   geometry.cells_x: 35
+  mesh.band_half_height: 4.0
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 8.4
   loading.hold_G: [1.326, 1.447, 1.628]
   geometry.half_model: false
   geometry.cells_y: 14
   geometry.cells_x: 35
+  mesh.band_half_height: 4.0
 x: geometry.ligament_length
 group: geometry.kind

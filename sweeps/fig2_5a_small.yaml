@@ -6,6 +6,8 @@
 # zigzag run. A level below the true Gamma_0 arrests and is reported, not fitted.
 # The armchair strip's cell counts are chosen so that its length and height match the
 # zigzag's within 2 % (its cells are 1.5 l long and sqrt(3)/2 l high).
+# Armchair points refine (and watch for ruptures) a band of 4 r, one cell row: the
+# armchair crack meanders off the crack line.
 base: ../cases/honeycomb_zigzag.yaml
 set: {output.fields: false, loading.hold_stretches: null}
 points:
@@ -35,23 +37,27 @@ points:
   geometry.half_model: false
   geometry.cells_y: 4
   geometry.cells_x: 9
+  mesh.band_half_height: 4.0
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 4.2
   loading.hold_G: [0.663, 0.723, 0.814]
   geometry.half_model: false
   geometry.cells_y: 4
   geometry.cells_x: 9
+  mesh.band_half_height: 4.0
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 5.4
   loading.hold_G: [0.853, 0.93, 1.047]
   geometry.half_model: false
   geometry.cells_y: 4
   geometry.cells_x: 9
+  mesh.band_half_height: 4.0
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 6.6
   loading.hold_G: [1.042, 1.137, 1.279]
   geometry.half_model: false
   geometry.cells_y: 4
   geometry.cells_x: 9
+  mesh.band_half_height: 4.0
 x: geometry.ligament_length
 group: geometry.kind

@@ -13,7 +13,7 @@ geometry:
   precrack_cells: 6
   half_model: false
 mesh:
-  band_half_height: 2.0
+  band_half_height: 4.0      # one cell row: the armchair crack meanders off y = 0
 material: {}
 loading:
   hold_G: [0.635, 0.688, 0.771]          # the G levels of cases/honeycomb_armchair.yaml
