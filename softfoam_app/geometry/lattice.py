@@ -321,26 +321,33 @@ def element_sizes(lay: Layout, mesh: MeshSpec) -> tuple[float, float]:
 def generate(gmsh, geometry: Lattice, mesh: MeshSpec) -> None:
     """Draw and mesh the lattice strip in the current gmsh model (rank 0 only)."""
     lay = layout(geometry)
+    surfaces = _solid(gmsh, lay, 0.0, lay.bottom, geometry.length, lay.top)
+    mesh_strip(gmsh, surfaces, lay, geometry, mesh, 1e-6 * geometry.ligament_length)
+
+
+def mesh_strip(gmsh, surfaces, lay, geometry, mesh: MeshSpec, tol: float) -> None:
+    """Mark and mesh a drawn strip of solid (lattice or serpentine): pre-crack, edges, sizes.
+
+    lay needs bottom, top and thickness; geometry length, precrack_length and half_model.
+    """
     L, a = geometry.length, geometry.precrack_length
-    tol = 1e-6 * geometry.ligament_length
-    surfaces = _solid(gmsh, lay, 0.0, lay.bottom, L, lay.top)
     occ = gmsh.model.occ
-    groups_extra = []
+    embedded = []
     if not geometry.half_model:
         # Embed the pre-crack line y = 0, 0 <= x <= a in the solid, to pre-break it.
         line = occ.addLine(occ.addPoint(0, 0, 0), occ.addPoint(a, 0, 0))
         out, _ = occ.fragment([(2, s) for s in surfaces], [(1, line)])
         occ.synchronize()
         surfaces = [tag for dim, tag in out if dim == 2]
-        for dim, tag in gmsh.model.getEntities(1):
+        for _, tag in gmsh.model.getEntities(1):
             bx0, by0, _, bx1, by1, _ = gmsh.model.getBoundingBox(1, tag)
             if abs(by0) < tol and abs(by1) < tol and bx1 <= a + tol:
                 xm = (bx0 + bx1) / 2
                 if any(gmsh.model.isInside(2, s, [xm, 0.0, 0.0]) for s in surfaces):
-                    groups_extra.append(tag)
+                    embedded.append(tag)
     groups = _classify(gmsh, surfaces, 0.0, lay.bottom, L, lay.top, a,
                        geometry.half_model, tol)
-    groups["precrack"] += groups_extra
+    groups["precrack"] += embedded
     gmsh.model.addPhysicalGroup(2, surfaces, 1, name="solid")
     for name, tags in groups.items():
         if tags:

@@ -69,9 +69,8 @@ import math
 from dataclasses import dataclass
 
 from ..config import MeshSpec, Serpentine
-from .lattice import _classify, _size_field, element_sizes
+from .lattice import MARKERS, _classify, element_sizes, mesh_strip
 
-MARKERS = {"bottom": 1, "right": 2, "top": 3, "left": 4, "symmetry": 5, "precrack": 6}
 # Narrowest slit (in wall thicknesses) and shortest overlap of slits from the two sides
 # (the fold centres' distance from the ligament axis, in wall thicknesses) allowed.
 MIN_GAP = 0.25
@@ -368,33 +367,8 @@ def _solid(gmsh, lay: SerpentineLayout, x0: float, y0: float, x1: float, y1: flo
 def generate(gmsh, geometry: Serpentine, mesh: MeshSpec) -> None:
     """Draw and mesh the serpentine strip in the current gmsh model (rank 0 only)."""
     lay = layout(geometry)
-    L, a_pre = geometry.length, geometry.precrack_length
-    tol = 1e-6 * geometry.cell_size
-    surfaces = _solid(gmsh, lay, 0.0, lay.bottom, L, lay.top)
-    occ = gmsh.model.occ
-    extra = []
-    if not geometry.half_model:
-        # Embed the pre-crack line y = 0, 0 <= x <= a in the solid, to pre-break it.
-        line = occ.addLine(occ.addPoint(0, 0, 0), occ.addPoint(a_pre, 0, 0))
-        out, _ = occ.fragment([(2, s) for s in surfaces], [(1, line)])
-        occ.synchronize()
-        surfaces = [tag for dim, tag in out if dim == 2]
-        for _, tag in gmsh.model.getEntities(1):
-            bx0, by0, _, bx1, by1, _ = gmsh.model.getBoundingBox(1, tag)
-            if abs(by0) < tol and abs(by1) < tol and bx1 <= a_pre + tol:
-                xm = (bx0 + bx1) / 2
-                if any(gmsh.model.isInside(2, s, [xm, 0.0, 0.0]) for s in surfaces):
-                    extra.append(tag)
-    groups = _classify(gmsh, surfaces, 0.0, lay.bottom, L, lay.top, a_pre,
-                       geometry.half_model, tol)
-    groups["precrack"] += extra
-    gmsh.model.addPhysicalGroup(2, surfaces, 1, name="solid")
-    for name, tags in groups.items():
-        if tags:
-            gmsh.model.addPhysicalGroup(1, tags, MARKERS[name], name=name)
-    h_in, h_out = element_sizes(lay, mesh)
-    _size_field(gmsh, h_in, h_out, mesh.band_half_height, mesh.transition, 0.0, L)
-    gmsh.model.mesh.generate(2)
+    surfaces = _solid(gmsh, lay, 0.0, lay.bottom, geometry.length, lay.top)
+    mesh_strip(gmsh, surfaces, lay, geometry, mesh, 1e-6 * geometry.cell_size)
 
 
 def generate_cell(gmsh, geometry: Serpentine, mesh: MeshSpec) -> tuple[float, float]:

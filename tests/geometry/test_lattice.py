@@ -9,38 +9,14 @@ import pytest
 from softfoam_app.config import LATTICE_KINDS, case_from_dict
 from softfoam_app.geometry import lattice
 
+from gmsh_tools import gmsh_session, mesh_area
+
 
 def lattice_case(kind, **geometry):
     geometry = {"kind": kind, "half_model": kind in ("honeycomb_zigzag", "square"),
                 "cells_x": 3, "cells_y": 1, "precrack_cells": 1, **geometry}
     return case_from_dict({"geometry": geometry, "mesh": {"band_half_height": 1.0},
                            "material": {}, "loading": {}, "solver": {}, "output": {}})
-
-
-def gmsh_session():
-    import gmsh
-
-    gmsh.initialize(interruptible=False)
-    gmsh.option.setNumber("General.Terminal", 0)
-    gmsh.model.add("test")
-    return gmsh
-
-
-def mesh_area(gmsh) -> float:
-    """Area of the generated triangles (not of the CAD surfaces)."""
-    import numpy as np
-
-    _, coords, _ = gmsh.model.mesh.getNodes()
-    xyz = coords.reshape(-1, 3)
-    tags, _ = gmsh.model.mesh.getNodes()[:2]
-    index = {int(t): i for i, t in enumerate(gmsh.model.mesh.getNodes()[0])}
-    total = 0.0
-    for etype, _, nodes in zip(*gmsh.model.mesh.getElements(2)):
-        tri = np.array([index[int(n)] for n in nodes]).reshape(-1, 3)
-        a, b, c = xyz[tri[:, 0]], xyz[tri[:, 1]], xyz[tri[:, 2]]
-        total += 0.5 * np.abs((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1])
-                              - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])).sum()
-    return total
 
 
 @pytest.mark.parametrize("kind", ["honeycomb_zigzag", "honeycomb_armchair"])
