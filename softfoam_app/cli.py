@@ -6,7 +6,7 @@ import argparse
 import sys
 
 from . import __version__
-from .errors import SoftfoamError
+from .errors import CaseError, SoftfoamError
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -103,6 +103,9 @@ def main(argv: list[str] | None = None) -> int:
                 return 130
             return 0 if args.dry_run or result["status"] == "done" else 3
         case = load_case(args.case, args.overrides)
+        if case.scene != "fracture" and args.command != "run":
+            raise CaseError(f"{args.case}: scene: `softfoam {args.command}` works on fracture "
+                            f"cases only (this case is scene {case.scene}); use softfoam run")
         if args.command == "converge":
             from .studies import convergence
 
@@ -120,6 +123,11 @@ def main(argv: list[str] | None = None) -> int:
 
             print(effective_table(case, args.stretches, args.targets))
             return 0
+        if case.scene != "fracture":
+            from .scenes import run_scene
+
+            summary = run_scene(case, args.out)
+            return 0 if summary["status"] == "done" else 3
         from .runner import run_case
 
         summary = run_case(case, args.out)

@@ -15,18 +15,12 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import yaml
-from pydantic import (BaseModel, ConfigDict, Field, ValidationError, field_validator,
+from pydantic import (BaseModel, Discriminator, Field, Tag, ValidationError, field_validator,
                       model_validator)
 
 from .errors import CaseError
-
-Positive = Annotated[float, Field(gt=0)]
-NonNegative = Annotated[float, Field(ge=0)]
-Fraction = Annotated[float, Field(gt=0, lt=1)]
-
-
-class Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, use_attribute_docstrings=True)
+from .materials.dn_gel import DNGel
+from .schema import Fraction, NonNegative, Positive, Section
 
 
 # ---------------------------------------------------------------------------- geometry
@@ -317,6 +311,8 @@ class Scatter(Section):
 class Foam(Section):
     """Chapter-2 model: neo-Hookean solid, g = 4 phi^3 - 3 phi^4, phi = 1 intact."""
 
+    kind: Literal["foam"] = "foam"
+    """foam (chapter 2, the default) or dn_gel (chapter 5)."""
     shear_modulus: Positive = 0.2
     """mu, initial shear modulus of the intact solid."""
     bulk_modulus: Positive = 200.0
@@ -336,6 +332,18 @@ class Foam(Section):
     @property
     def kappa(self) -> float:
         return self.fracture_energy_density * self.intrinsic_length**2
+
+
+def _material_kind(value: Any) -> str:
+    """The material's kind; a material section without one is the chapter-2 foam."""
+    if isinstance(value, dict):
+        return value.get("kind", "foam")
+    return getattr(value, "kind", "foam")
+
+
+Material = Annotated[Annotated[Foam, Tag("foam")] | Annotated[DNGel, Tag("dn_gel")],
+                     Discriminator(_material_kind)]
+MATERIAL_KINDS = ("foam", "dn_gel")
 
 
 # ---------------------------------------------------------------------------- loading
@@ -432,17 +440,23 @@ class Output(Section):
 
 
 class Case(Section):
+    scene: Literal["fracture"] = "fracture"
+    """fracture (this schema: a pre-cracked strip), or one of the scenes without a
+    fracture mesh (uniaxial, magnet_chain, dn_composite), each with its own sections."""
     name: str = "case"
     """Names the results folder; defaults to the case file's stem."""
     geometry: Geometry
     mesh: MeshSpec
-    material: Foam
+    material: Material
     loading: Loading
     solver: Solver
     output: Output
 
     @model_validator(mode="after")
     def _cross_checks(self) -> Case:
+        if self.material.kind == "dn_gel":
+            raise ValueError("material.kind: the dn_gel fracture model is not available yet "
+                             "in this version (use scene: uniaxial for its material law)")
         # An external mesh is not refined by the mesh section: its band does not apply.
         if (self.geometry.kind != "mesh_file"
                 and self.mesh.band_half_height >= self.geometry.height / 2):
@@ -473,7 +487,8 @@ def describe_defaults(model: type[BaseModel] = Case, indent: int = 0) -> str:
     lines = []
     pad = "  " * indent
     for name, info in model.model_fields.items():
-        sub = BulkStrip if (model is Case and name == "geometry") else info.annotation
+        sub = {"geometry": BulkStrip, "material": Foam}.get(name) if model is Case else None
+        sub = sub or info.annotation
         comment = f"  # {info.description}" if info.description else ""
         if isinstance(sub, type) and issubclass(sub, BaseModel):
             lines.append(f"{pad}{name}:{comment}")
@@ -513,28 +528,41 @@ def apply_overrides(data: dict, overrides: list[str], source: str) -> dict:
     return data
 
 
-def _format_error(source: str, err: dict) -> str:
-    """One line per pydantic error: "FILE: dotted.key: what was expected (got X)"."""
+def _models_in(annotation) -> list[type[BaseModel]]:
+    """The section classes inside an annotation (through Annotated and unions)."""
+    import typing
+
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return [annotation]
+    return [m for arg in typing.get_args(annotation) for m in _models_in(arg)]
+
+
+def _format_error(source: str, err: dict, root: type[BaseModel] | None = None) -> str:
+    """One line per pydantic error: "FILE: dotted.key: what was expected (got X)".
+
+    root is the schema of the whole file (Case, or a scene's CASE).
+    """
     import difflib
     import re
     import typing
 
+    root = root or Case
     loc = [str(p) for p in err["loc"] if not str(p).startswith("function-after")]
     # Drop the discriminator tag pydantic inserts into the path of tagged unions.
     tag = None
-    if len(loc) >= 2 and loc[0] == "geometry" and loc[1] in GEOMETRY_KINDS:
+    if len(loc) >= 2 and ((loc[0] == "geometry" and loc[1] in GEOMETRY_KINDS)
+                          or (loc[0] == "material" and loc[1] in MATERIAL_KINDS)):
         tag, loc = loc[1], [loc[0]] + loc[2:]
 
     def model_at(path: list[str]) -> type[BaseModel] | None:
         """The section class that the dotted path points into (None: not a section)."""
-        cls: type[BaseModel] = Case
+        cls: type[BaseModel] = root
         for part in path:
             field = cls.model_fields.get(part)
             if field is None:
                 return None
             ann = field.annotation
-            subs = [t for t in (ann, *typing.get_args(ann))
-                    if isinstance(t, type) and issubclass(t, BaseModel)]
+            subs = _models_in(ann)
             if len(subs) > 1 and tag is not None:  # a tagged union: pick the kind written
                 subs = [t for t in subs if t.model_fields.get("kind")
                         and tag in typing.get_args(t.model_fields["kind"].annotation)] or subs
@@ -559,6 +587,10 @@ def _format_error(source: str, err: dict) -> str:
     elif kind == "union_tag_invalid" and loc == ["geometry"]:
         loc.append("kind")
         msg = (f"unknown geometry kind, expected one of {', '.join(GEOMETRY_KINDS)} "
+               f"(got {err['ctx']['tag']!r})")
+    elif kind == "union_tag_invalid" and loc == ["material"]:
+        loc.append("kind")
+        msg = (f"unknown material kind, expected one of {', '.join(MATERIAL_KINDS)} "
                f"(got {err['ctx']['tag']!r})")
     elif kind == "value_error" and isinstance(err.get("input"), dict):
         # A cross-field check of a whole section: name the key it is about, preferring
@@ -586,7 +618,10 @@ def _format_error(source: str, err: dict) -> str:
     return f"{source}: {key}: {msg}"
 
 
-def case_from_dict(data: Any, source: str = "<case>", overrides: list[str] | None = None) -> Case:
+def case_from_dict(data: Any, source: str = "<case>", overrides: list[str] | None = None):
+    """Validate a case's data: a fracture Case, or the CASE of the scene it names."""
+    if isinstance(data, dict) and data.get("scene", "fracture") != "fracture":
+        return _scene_from_dict(data, source, overrides)
     if not isinstance(data, dict):
         raise CaseError(f"{source}: expected a mapping of sections {', '.join(SECTIONS)}"
                         f" (got {type(data).__name__})")
@@ -624,7 +659,30 @@ def case_from_dict(data: Any, source: str = "<case>", overrides: list[str] | Non
         raise CaseError("\n".join(lines)) from None
 
 
-def load_case(path: str | Path, overrides: list[str] | None = None) -> Case:
+def _scene_from_dict(data: dict, source: str, overrides: list[str] | None):
+    from .scenes import SCENES, case_model
+
+    scene = data["scene"]
+    if scene not in SCENES:
+        raise CaseError(f"{source}: scene: unknown scene, expected one of fracture, "
+                        f"{', '.join(SCENES)} (got {scene!r})")
+    try:
+        data = apply_overrides(data, list(overrides or []), source)
+    except CaseError as exc:
+        text = str(exc)
+        raise CaseError(text if text.startswith(f"{source}: ") else f"{source}: {text}") from None
+    model = case_model(scene)
+    for section, info in model.model_fields.items():  # `section:` alone takes its defaults
+        if data.get(section, 0) is None and isinstance(info.annotation, type) \
+                and issubclass(info.annotation, BaseModel):
+            data[section] = {}
+    try:
+        return model.model_validate(data)
+    except ValidationError as exc:
+        raise CaseError("\n".join(_format_error(source, e, model) for e in exc.errors())) from None
+
+
+def load_case(path: str | Path, overrides: list[str] | None = None):
     """Read, override and validate a case file. Raises CaseError with file and key path."""
     path = Path(path)
     try:

@@ -11,7 +11,8 @@ from pydantic import BaseModel, TypeAdapter
 
 from softfoam_app import io
 from softfoam_app.cli import main
-from softfoam_app.config import SECTIONS, BulkStrip, Case, Lattice, case_from_dict, load_case
+from softfoam_app.config import (SECTIONS, BulkStrip, Case, DNGel, Foam, Lattice, case_from_dict,
+                                 load_case)
 from softfoam_app.errors import CaseError
 
 MINIMAL = {"geometry": {"kind": "bulk_strip"}, "mesh": {}, "material": {}, "loading": {},
@@ -34,6 +35,8 @@ def _assert_every_default(model: type[BaseModel], dumped: dict, where: str = "")
         ann = field.annotation
         if model is Case and name == "geometry":  # a tagged union: the kind written
             ann = {"bulk_strip": BulkStrip}.get(dumped[name]["kind"], Lattice)
+        if model is Case and name == "material":
+            ann = {"foam": Foam, "dn_gel": DNGel}[dumped[name]["kind"]]
         if isinstance(ann, type) and issubclass(ann, BaseModel):
             count += _assert_every_default(ann, dumped[name], f"{key}.")
         else:
