@@ -56,6 +56,11 @@ def _parser() -> argparse.ArgumentParser:
     curve.add_argument("--set", dest="overrides", action="append", default=[],
                        metavar="KEY=VALUE")
     sub.add_parser("defaults", help="print every case key with its default and meaning")
+    plot = sub.add_parser("plot", help="PNG figures of a results folder (from its files alone)")
+    plot.add_argument("folder", help="results folder of softfoam run")
+    plot.add_argument("--out", help="folder for the PNGs (default: FOLDER/figures)")
+    plot.add_argument("--times", type=float, nargs="+",
+                      help="simulated times of the field snapshots (default: three, spread)")
     rep = sub.add_parser("report", help="print the level table and fit of a results folder")
     rep.add_argument("folder")
     validate = sub.add_parser("validate", help="check case files without running them")
@@ -81,6 +86,12 @@ def main(argv: list[str] | None = None) -> int:
             from .report import report
 
             print(report(args.folder))
+            return 0
+        if args.command == "plot":
+            from .plots import plot_results
+
+            for path in plot_results(args.folder, out=args.out, times=args.times):
+                log.info(str(path))
             return 0
         if args.command == "validate":
             failed = 0

@@ -437,6 +437,9 @@ class Output(Section):
     """Write fields every this much simulated time (and at the end of each level)."""
     fields: bool = True
     """Write fields.xdmf/.h5 for each level (history.csv and summary.json always)."""
+    checkpoint_interval: Positive = 300.0
+    """Write a restart checkpoint of the running level every this many wall-clock seconds
+    (and at every field write); `softfoam run CASE --resume DIR` continues from it."""
 
 
 class Case(Section):
