@@ -26,7 +26,7 @@ from functools import lru_cache
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from ..schema import NonNegative, Positive, Section
 
@@ -35,6 +35,14 @@ StepShape = Literal["linear", "cubic", "quintic"]
 
 def _is_ufl(x) -> bool:
     return type(x).__module__.split(".")[0] == "ufl"
+
+
+def _max(a, b):
+    if _is_ufl(a) or _is_ufl(b):
+        import ufl
+
+        return ufl.max_value(a, b)
+    return np.maximum(a, b)
 
 
 def _clamp01(t):
@@ -214,10 +222,17 @@ def calibrated_onset(mu1, mu2, C2, C3, yield_stress, final_ratio, shape: StepSha
     # The intact branch reaches the yield stress at xi_i: the onset lies just below it.
     xi_intact = uniaxial_invariant(_intact_stretch(mu1, mu2, C2, C3, yield_stress)) - 3
     lo, hi = 1e-3 * xi_intact, xi_intact
-    if excess(lo) > 0 or excess(hi) < 0:
-        raise ValueError(f"no dmg onset gives a uniaxial yield at {yield_stress} "
-                         f"(mu1={mu1}, mu2={mu2}, C2={C2}, C3={C3}, ratio={final_ratio})")
-    return float(brentq(excess, lo, hi, xtol=1e-14, rtol=1e-13))
+    onset = None
+    if excess(lo) <= 0 <= excess(hi):
+        onset = float(brentq(excess, lo, hi, xtol=1e-14, rtol=1e-13))
+        if abs(excess(onset)) > 1e-9 * yield_stress:  # a jump (the peak appears), not a root
+            onset = None
+    if onset is None:
+        raise ValueError(f"no dmg onset makes the uniaxial loading curve peak at "
+                         f"yield_stress = {yield_stress:g} with second_network_modulus = "
+                         f"{mu2:g} (first_network_modulus = {mu1:g}, yeoh_c2 = {C2:g}, "
+                         f"yeoh_c3 = {C3:g}, damage_final_ratio = {final_ratio:g})")
+    return onset
 
 
 def _intact_stretch(mu1, mu2, C2, C3, stress):
@@ -271,6 +286,15 @@ class DNGel(Section):
     bulk_modulus: Positive = 1000.0
     """K of the finite_bulk pressure law (used only there), in units of mu1."""
 
+    @model_validator(mode="after")
+    def _onset_can_be_calibrated(self):
+        if self.damage_onset is None:
+            try:
+                self.damage_onset_value
+            except ValueError as exc:
+                raise ValueError(f"{exc}; give damage_onset instead") from None
+        return self
+
     @property
     def kappa(self) -> float:
         return self.fracture_energy_density * self.intrinsic_length**2
@@ -295,6 +319,11 @@ class DNGel(Section):
     def damage(self, xi):
         """dmg(xi) with this section's onset, final value and shape."""
         return damage(xi, self.damage_onset_value, self.damage_final_value, self.damage_shape)
+
+    def history_damage(self, I1, xi_previous):
+        """dmg(max(xi_n, I1 - 3)): the damage of the current step given the last accepted
+        history xi_n. For stresses and residuals only, never inside a differentiated energy."""
+        return self.damage(_max(xi_previous, I1 - 3))
 
     def damage_slope(self, xi):
         return damage_slope(xi, self.damage_onset_value, self.damage_final_value,

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, ValidationError, model_validator
 
 from .. import figures
 from ..materials import dn_gel as law
@@ -53,7 +53,24 @@ class CASE(Section):
     material with only mu2 replaced (and its dmg onset calibrated again when
     material.damage_onset is None). Empty: one curve, material.second_network_modulus."""
     loading: UniaxialLoading = UniaxialLoading()
+    """How far each curve is loaded, how finely sampled, and whether it is unloaded."""
     output: SceneOutput = SceneOutput()
+    """Where summary.json and the PNGs go."""
+
+    @model_validator(mode="after")
+    def _every_curve_has_a_law(self):
+        for mu2 in self.second_network_moduli:  # the onset is calibrated per curve
+            try:
+                self.material_of(mu2)
+            except ValidationError as exc:
+                message = exc.errors()[0]["msg"].removeprefix("Value error, ")
+                raise ValueError(f"mu2 = {mu2:g} of second_network_moduli: {message}") from None
+        return self
+
+    def material_of(self, mu2: float) -> DNGel:
+        """The material of one curve: material with only mu2 replaced (validated again)."""
+        return DNGel.model_validate({**self.material.model_dump(),
+                                     "second_network_modulus": mu2})
 
 
 def _branch_stretch(material: DNGel, d: float, stress: float) -> float | None:
@@ -166,7 +183,7 @@ def run(case: CASE, folder: Path) -> dict:
     moduli = case.second_network_moduli or [case.material.second_network_modulus]
     results, stress_series, damage_series = [], [], []
     for index, mu2 in enumerate(moduli):
-        material = case.material.model_copy(update={"second_network_modulus": mu2})
+        material = case.material_of(mu2)
         result = curve(material, case.loading)
         stretch, s_load, s_unload, xi, d_load = result.pop("_curves")
         color = f"C{index % 10}"
