@@ -219,9 +219,10 @@ def calibrated_onset(mu1, mu2, C2, C3, yield_stress, final_ratio, shape: StepSha
         peak = uniaxial_peak(mu1, mu2, C2, C3, onset, final_ratio * onset, shape)
         return (peak[0] if peak else np.inf) - yield_stress
 
-    # The intact branch reaches the yield stress at xi_i: the onset lies just below it.
+    # The intact branch reaches the yield stress at xi_i: the onset lies just below it
+    # (at it, for the kinked linear step).
     xi_intact = uniaxial_invariant(_intact_stretch(mu1, mu2, C2, C3, yield_stress)) - 3
-    lo, hi = 1e-3 * xi_intact, xi_intact
+    lo, hi = 1e-3 * xi_intact, 2 * xi_intact
     onset = None
     if excess(lo) <= 0 <= excess(hi):
         onset = float(brentq(excess, lo, hi, xtol=1e-14, rtol=1e-13))

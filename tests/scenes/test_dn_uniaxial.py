@@ -178,3 +178,23 @@ def test_ufl_stress_is_ufl_diff_at_frozen_damage():
     for history in (0.0, 0.9 * material.damage_final_value):
         assert float(material.history_damage(ufl.as_ufl(I1), history)) == pytest.approx(
             float(material.history_damage(I1, history)))
+
+
+@pytest.mark.parametrize("shape", ["linear", "cubic", "quintic"])
+@pytest.mark.parametrize("ratio", [1.5, 3.0])
+def test_calibration_holds_for_every_step(shape, ratio):
+    for mu2 in (FIG_5_8[0], FIG_5_8[-1]):
+        material = DNGel(second_network_modulus=mu2, damage_shape=shape,
+                         damage_final_ratio=ratio)
+        peak = law.uniaxial_peak(1.0, *material.yeoh, material.damage_onset_value,
+                                 material.damage_final_value, shape)
+        assert peak[0] == pytest.approx(0.75, rel=1e-9)
+
+
+def test_impossible_yield_is_a_case_error():
+    with pytest.raises(CaseError, match="material.second_network_modulus: no dmg onset"):
+        case_from_dict({"scene": "uniaxial", "material": {"second_network_modulus": 50.0}},
+                       "c.yaml")
+    case = case_from_dict({"scene": "uniaxial",
+                           "material": {"second_network_modulus": 50.0, "damage_onset": 0.1}})
+    assert case.material.damage_onset_value == 0.1  # given: no calibration
