@@ -18,9 +18,11 @@ import yaml
 from pydantic import (BaseModel, Discriminator, Field, Tag, ValidationError, field_validator,
                       model_validator)
 
+from . import safe_yaml
 from .errors import CaseError
 from .materials.dn_gel import DNGel
-from .schema import Fraction, NonNegative, Positive, Section
+from .schema import (CaseName, Folder, Fraction, NonNegative, Positive, ResultsFolder,
+                     Section)
 
 
 # ---------------------------------------------------------------------------- geometry
@@ -215,6 +217,10 @@ class MeshFile(Section):
         import meshio
 
         path = Path(value).expanduser()
+        if path.is_dir():
+            raise ValueError("is a folder, not a mesh file")
+        if path.exists() and not path.is_file():
+            raise ValueError("is not a regular file (a device, pipe or socket)")
         if not path.is_file():
             raise ValueError("no such mesh file"
                              + ("" if path.is_absolute() else
@@ -225,6 +231,7 @@ class MeshFile(Section):
         if not known:
             raise ValueError(f"meshio reads no format with the extension of {path.name!r} "
                              f"(known: {', '.join(sorted(meshio.extension_to_filetypes))})")
+        _sniff_mesh_file(path, suffixes[-1])
         return os.path.abspath(path)
 
     @field_validator("markers")
@@ -259,6 +266,28 @@ class MeshFile(Section):
         return self
 
 
+# How the files of common formats begin; a file that does not is refused before meshing.
+_MESH_SIGNATURES = {".msh": (b"$MeshFormat",), ".vtk": (b"# vtk DataFile",),
+                    ".vtu": (b"<",), ".xdmf": (b"<",), ".xml": (b"<",),
+                    ".med": (b"\x89HDF\r\n\x1a\n",), ".h5": (b"\x89HDF\r\n\x1a\n",)}
+
+
+def _sniff_mesh_file(path: Path, suffix: str) -> None:
+    """Refuse an unreadable or empty mesh file, or one whose first bytes are not its format's."""
+    try:
+        with open(path, "rb") as stream:
+            head = stream.read(64)
+    except OSError as exc:
+        raise ValueError(f"cannot read the mesh file ({exc.strerror})") from None
+    if not head:
+        raise ValueError("the mesh file is empty")
+    signatures = _MESH_SIGNATURES.get(suffix)
+    start = head.removeprefix(b"\xef\xbb\xbf").lstrip()
+    if signatures and not any(start.startswith(sig) for sig in signatures):
+        raise ValueError(f"{path.name} does not look like a {suffix} file (it starts with "
+                         f"{head[:16]!r}, not {signatures[0]!r})")
+
+
 Geometry = Annotated[BulkStrip | Lattice | Serpentine | MeshFile, Field(discriminator="kind")]
 GEOMETRY_KINDS = ("bulk_strip", *LATTICE_KINDS, "serpentine", "mesh_file")
 
@@ -282,8 +311,12 @@ class MeshSpec(Section):
     """Element size far from the band."""
     transition: Positive = 10.0
     """Distance over which the size grows from size_band to size_far."""
-    cache_dir: str = "meshes"
-    """Generated meshes are cached here, keyed by a hash of the geometry and mesh sections."""
+    cache_dir: Folder = "meshes"
+    """Generated meshes are cached here, keyed by a hash of the geometry and mesh sections
+    (relative to the working directory)."""
+    max_cells: Annotated[int, Field(ge=1)] = 2_000_000
+    """Refuse, before meshing, a case whose mesh would have more cells than this, estimated
+    from the geometry and the sizes (raise it for a machine with the memory)."""
 
     @model_validator(mode="after")
     def _sizes_ordered(self) -> MeshSpec:
@@ -292,6 +325,51 @@ class MeshSpec(Section):
                 f"size_far ({self.size_far}) must not be smaller than size_band ({self.size_band})"
             )
         return self
+
+
+def _triangles(length: float, extent: float, band: float, transition: float,
+               h_band: float, h_far: float) -> float:
+    """Triangles of a strip side of this extent from the crack line: band, ramp, far field.
+
+    A triangle of size h covers about sqrt(3)/4 h^2 (equilateral); in the ramp h grows
+    linearly from h_band to h_far over transition, as gmsh's Box field does.
+    """
+    area = 3**0.5 / 4
+    band = min(band, extent)
+    ramp = min(transition, extent - band)
+    far = extent - band - ramp
+    slope = (h_far - h_band) / transition
+    if slope > 0:
+        ramp_cells = (1 / h_band - 1 / (h_band + slope * ramp)) / slope
+    else:
+        ramp_cells = ramp / h_band**2
+    return length / area * (band / h_band**2 + ramp_cells + far / h_far**2)
+
+
+def estimate_cells(geometry, mesh: MeshSpec) -> int | None:
+    """Cells the strip's mesh will have, within a factor of about 1.5; None for a mesh file.
+
+    Lattices: the band and far sizes are those of geometry.lattice.element_sizes (finer for
+    thin walls), over the solid fraction of the strip's area.
+    """
+    if geometry.kind == "mesh_file":
+        return None
+    h_band, h_far, solid = mesh.size_band, mesh.size_far, 1.0
+    if is_lattice(geometry.kind):
+        if geometry.kind == "serpentine":
+            thickness = geometry.ligament_thickness
+        else:
+            from .geometry.lattice import solve_thickness
+
+            thickness = solve_thickness(geometry.kind, geometry.ligament_length,
+                                        geometry.volume_fraction, geometry.fillet_radius)[0]
+        h_band = min(h_band, thickness / mesh.elements_across)
+        h_far = max(h_band, min(h_far, thickness / mesh.elements_across_far))
+        solid = geometry.volume_fraction
+    sides = 1 if geometry.half_model else 2
+    per_side = _triangles(geometry.length, geometry.height / 2, mesh.band_half_height,
+                          mesh.transition, h_band, h_far)
+    return round(solid * sides * per_side)
 
 
 # ---------------------------------------------------------------------------- material
@@ -431,8 +509,9 @@ class Solver(Section):
 
 # ---------------------------------------------------------------------------- output
 class Output(Section):
-    directory: str = "results/{name}"
-    """Results folder; {name} is replaced by the case name (the file's stem)."""
+    directory: ResultsFolder = "results/{name}"
+    """Results folder; {name} is replaced by the case name (the file's stem). Relative to
+    the working directory; in a case file it must not lead outside it (use --out)."""
     field_interval: Positive = 10.0
     """Write fields every this much simulated time (and at the end of each level)."""
     fields: bool = True
@@ -446,7 +525,7 @@ class Case(Section):
     scene: Literal["fracture"] = "fracture"
     """fracture (this schema: a pre-cracked strip), or one of the scenes without a
     fracture mesh (uniaxial, magnet_chain, dn_composite), each with its own sections."""
-    name: str = "case"
+    name: CaseName = "case"
     """Names the results folder; defaults to the case file's stem."""
     geometry: Geometry
     mesh: MeshSpec
@@ -467,13 +546,20 @@ class Case(Section):
                 f"mesh.band_half_height ({self.mesh.band_half_height}) must be smaller than "
                 f"half the geometry height ({self.geometry.height / 2})"
             )
+        cells = estimate_cells(self.geometry, self.mesh)
+        if cells is not None and cells > self.mesh.max_cells:
+            raise ValueError(
+                f"mesh.size_band and mesh.size_far give about {cells:.3g} cells (estimated "
+                f"from the strip's size before meshing), more than mesh.max_cells = "
+                f"{self.mesh.max_cells}; make the sizes larger or the strip smaller, or raise "
+                f"mesh.max_cells if this machine has the memory")
         return self
 
     def mesh_key(self) -> str:
         """A stable hash of what determines the mesh (geometry and mesh sections)."""
         payload = {
             "geometry": self.geometry.model_dump(mode="json"),
-            "mesh": self.mesh.model_dump(mode="json", exclude={"cache_dir"}),
+            "mesh": self.mesh.model_dump(mode="json", exclude={"cache_dir", "max_cells"}),
             "degree": 1,
             # Bump when a generator draws or meshes differently, to retire cached meshes.
             "generator_version": 2,
@@ -576,7 +662,9 @@ def _format_error(source: str, err: dict, root: type[BaseModel] | None = None) -
 
     msg = err["msg"].removeprefix("Value error, ")
     kind = err["type"]
-    if kind == "missing":
+    if kind == "missing" and loc and loc[-1].isdigit():
+        msg = "missing: too few items"
+    elif kind == "missing":
         msg = "required key is missing"
     elif kind == "extra_forbidden":
         parent = model_at(loc[:-1])
@@ -616,7 +704,8 @@ def _format_error(source: str, err: dict, root: type[BaseModel] | None = None) -
         if candidates:
             loc = next((c for written, c in candidates if written), candidates[0][1])
     elif "input" in err and not isinstance(err["input"], dict):
-        msg += f" (got {err['input']!r})"
+        got = repr(err["input"])
+        msg += f" (got {got if len(got) <= 300 else got[:200] + ' ...'})"
     key = ".".join(loc) or "(top level)"
     return f"{source}: {key}: {msg}"
 
@@ -666,7 +755,7 @@ def _scene_from_dict(data: dict, source: str, overrides: list[str] | None):
     from .scenes import SCENES, case_model
 
     scene = data["scene"]
-    if scene not in SCENES:
+    if not isinstance(scene, str) or scene not in SCENES:
         raise CaseError(f"{source}: scene: unknown scene, expected one of fracture, "
                         f"{', '.join(SCENES)} (got {scene!r})")
     try:
@@ -674,7 +763,11 @@ def _scene_from_dict(data: dict, source: str, overrides: list[str] | None):
     except CaseError as exc:
         text = str(exc)
         raise CaseError(text if text.startswith(f"{source}: ") else f"{source}: {text}") from None
-    model = case_model(scene)
+    try:
+        model = case_model(scene)
+    except ImportError as exc:
+        raise CaseError(f"{source}: scene: {scene} is not available in this installation "
+                        f"(cannot import {SCENES[scene]}: {exc})") from None
     for section, info in model.model_fields.items():  # `section:` alone takes its defaults
         if data.get(section, 0) is None and isinstance(info.annotation, type) \
                 and issubclass(info.annotation, BaseModel):
@@ -686,23 +779,68 @@ def _scene_from_dict(data: dict, source: str, overrides: list[str] | None):
 
 
 def load_case(path: str | Path, overrides: list[str] | None = None):
-    """Read, override and validate a case file. Raises CaseError with file and key path."""
+    """Read, override and validate a case file. Raises CaseError with file and key path.
+
+    The file is read within the limits of safe_yaml (size, aliases, nesting, duplicate
+    keys) and its paths must follow check_paths; --set values are not restricted.
+    """
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise CaseError(f"{path}: cannot read the case file ({exc.strerror})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc)
-        raise CaseError(f"{path}: YAML syntax error{where}: {problem}") from None
+    data = safe_yaml.load(path)
+    if data is None:
+        raise CaseError(f"{path}: the case file is empty (expected the sections "
+                        f"{', '.join(SECTIONS)}, or a scene)")
     if isinstance(data, dict):
         data.setdefault("name", path.stem)
+        check_paths(data, path)
         resolve_relative_paths(data, path.parent)
     return case_from_dict(data, str(path), overrides)
+
+
+def _inside(target: str, folder: Path) -> bool:
+    """target lies in folder, judged on the normalised paths (symbolic links not followed)."""
+    folder_text = os.path.abspath(folder)
+    target_text = os.path.normpath(os.path.join(folder_text, target))
+    return os.path.commonpath([folder_text, target_text]) == folder_text
+
+
+def check_paths(data: dict, case_file: Path, cwd: Path | None = None) -> None:
+    """The path policy of a case file's own data (before --set): relative paths stay home.
+
+    output.directory and mesh.cache_dir are relative to the working directory and must
+    not lead outside it (the results folder after {name} is filled in); a mesh_file's
+    geometry.path is relative to the case file's folder and must stay inside that folder
+    or the working directory. Absolute paths are taken as written: whoever writes one
+    chooses where it points. Folders outside are reached with --out or --set.
+    """
+    cwd = Path.cwd() if cwd is None else cwd
+    source = str(case_file)
+    fix = "give the folder on the command line (--out, or --set KEY=PATH) or as an absolute path"
+    output, mesh, geometry = (data.get(k) for k in ("output", "mesh", "geometry"))
+    name = data.get("name")
+    if isinstance(output, dict) and isinstance(output.get("directory"), str):
+        pattern = output["directory"]
+        try:
+            folder = pattern.format(name=name) if isinstance(name, str) else pattern
+        except (KeyError, IndexError, ValueError):
+            folder = pattern  # the schema says what is wrong with the pattern
+        if not Path(folder).is_absolute() and not _inside(folder, cwd):
+            where = "" if folder == pattern else f" (with name {name!r}: {folder!r})"
+            raise CaseError(f"{source}: output.directory: {pattern!r}{where} leads outside "
+                            f"the working directory {cwd}; {fix}")
+    if isinstance(mesh, dict) and isinstance(mesh.get("cache_dir"), str):
+        cache = mesh["cache_dir"]
+        if not Path(cache).is_absolute() and not _inside(cache, cwd):
+            raise CaseError(f"{source}: mesh.cache_dir: {cache!r} leads outside the working "
+                            f"directory {cwd}; {fix}")
+    if (isinstance(geometry, dict) and geometry.get("kind") == "mesh_file"
+            and isinstance(geometry.get("path"), str)):
+        mesh_path = geometry["path"]
+        if (not Path(mesh_path).expanduser().is_absolute()
+                and not _inside(mesh_path, case_file.parent)
+                and not _inside(os.path.join(case_file.parent, mesh_path), cwd)):
+            raise CaseError(f"{source}: geometry.path: {mesh_path!r} leads outside the case "
+                            f"file's folder and the working directory; move the mesh file "
+                            f"there, or write its absolute path")
 
 
 def resolve_relative_paths(data: dict, folder: Path) -> dict:

@@ -1,0 +1,1 @@
+# expect: the case file is empty

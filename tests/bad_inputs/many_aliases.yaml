@@ -1,0 +1,17 @@
+# expect: refused at line \d+: more than 100 aliases
+geometry:
+  kind: bulk_strip
+  height: 8.0
+  length: 20.0
+  precrack_length: 4.0
+mesh:
+  size_band: 0.5
+  band_half_height: 2.0
+  size_far: 2.0
+  transition: 3.0
+material: {}
+loading:
+  hold_stretches: [&s 1.8, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s, *s]
+solver: {}
+output:
+  field_interval: 2.0

@@ -1,0 +1,15 @@
+# expect: loading: required section is missing
+geometry:
+  kind: bulk_strip
+  height: 8.0
+  length: 20.0
+  precrack_length: 4.0
+mesh:
+  size_band: 0.5
+  band_half_height: 2.0
+  size_far: 2.0
+  transition: 3.0
+material: {}
+solver: {}
+output:
+  field_interval: 2.0

@@ -1,0 +1,2 @@
+# expect: the case file is empty
+# geometry: {kind: bulk_strip}

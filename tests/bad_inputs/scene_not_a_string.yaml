@@ -1,0 +1,3 @@
+# expect: scene: unknown scene.*\(got \['uniaxial'\]\)
+scene: [uniaxial]
+output: {}

@@ -1,0 +1,3 @@
+# expect: scene: unknown scene.*\(got None\)
+scene:
+output: {}

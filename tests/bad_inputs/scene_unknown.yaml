@@ -1,0 +1,3 @@
+# expect: scene: unknown scene, expected one of fracture, .*\(got 'pinball'\)
+scene: pinball
+output: {}

@@ -1,0 +1,3 @@
+# expect: expected a mapping of sections .*\(got list\)
+- geometry
+- mesh

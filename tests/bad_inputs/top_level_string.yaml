@@ -1,0 +1,2 @@
+# expect: expected a mapping of sections .*\(got str\)
+just a sentence, not a case

@@ -1,0 +1,18 @@
+# expect: geometry\.ligament_length: Input should be greater than 0
+geometry:
+  kind: honeycomb_zigzag
+  ligament_length: 0.0
+  volume_fraction: 0.09
+  cells_x: 4
+  cells_y: 1
+  precrack_cells: 1
+mesh:
+  band_half_height: 2.0
+material: {}
+loading:
+  hold_stretches: [1.8, 2.3]
+  ramp_time: 0.5
+  max_time: 60.0
+solver: {}
+output:
+  field_interval: 2.0
