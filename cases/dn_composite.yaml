@@ -1,0 +1,25 @@
+# Fabric-mesh / VHB-tape DN composite, the 1D shear-lag model of MODEL.md section 3 (source
+# chapter 3, Eqs. 3.1-3.4, Figs. 3.10-3.11). Per mesh layer: stage I rule of mixtures up to
+# the mesh strength (peak, Eq. 3.2); stage II stick-slip ruptures of the mesh, each adding
+# 2 (alpha L_s/D) f*/(mu H) to the stretch (plateau, Eq. 3.4); stage III the fully fragmented
+# composite in full interlayer slip until the bare tape reaches its strength. The sliding
+# stress tau is not given by the source: it follows from the fit alpha L_s/D with alpha = 1/6
+# (linear shear lag) and D = 50 mm, see docs/dn_composite/shear_lag.md. Runs in seconds.
+scene: dn_composite
+mesh:
+  stiffness: 1170.0        # k, N/m (tensile stiffness of one mesh layer, per width)
+  strength: 420.0          # f*, N/m (membrane force at rupture)
+tape:
+  shear_modulus: 38.0e3    # mu, Pa (VHB 4910, neo-Hookean)
+  strength: 0.26e6         # nominal stress at which the tape breaks, Pa
+  layer_thickness: 1.0e-3  # one tape layer, m
+sliding:
+  fit: 0.01                # alpha L_s / D, the source's fit of the plateau (Fig. 3.10)
+  shape_factor: 0.1666666666666667  # alpha = 1/6 (linear force transfer, modulus 3 mu)
+  sample_length: 0.05      # D, m (gauge length); tau = f* / ((fit / alpha) D) = 140 kPa
+  # stress: 140.0e3        # or set tau directly, Pa
+composite:
+  ratios: ["2:3", "1:2", "1:3", "1:4", "1:5"]   # mesh-to-tape a:b, H = (b/a) mm
+curves:
+  stage_iii_points: 200
+output: {}
