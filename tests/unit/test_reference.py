@@ -1,0 +1,90 @@
+"""reference.py: the README's case reference is the schema's, and it lists every key."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from pydantic import BaseModel
+
+from softfoam_app import reference
+from softfoam_app.config import Case
+
+README = Path(__file__).parents[2] / "README.md"
+REGENERATE = ("the README's case reference is stale; regenerate it with\n"
+              f"    .venv/bin/{reference.COMMAND}\n"
+              "(a schema key, default, range or docstring changed, or a scene module landed)")
+
+
+def _keys(model: type[BaseModel], prefix: str = "") -> set[str]:
+    """Every dotted key of a schema, through sections and every kind of a tagged union."""
+    keys = set()
+    for name, info in model.model_fields.items():
+        subs = reference._models_in(info.annotation)
+        if subs:
+            for sub in subs:
+                keys |= _keys(sub, f"{prefix}{name}.")
+        else:
+            keys.add(f"{prefix}{name}")
+    return keys
+
+
+def test_readme_block_is_the_generated_reference():
+    block = reference.readme_block(README.read_text())
+    assert block == reference.markdown(), REGENERATE
+
+
+def test_every_schema_field_appears():
+    text = reference.markdown()
+    schemas = reference.schemas()
+    assert schemas[0][2] is Case
+    for scene, _, model in schemas:
+        keys = _keys(model)
+        assert len(keys) > 3, scene
+        missing = sorted(k for k in keys if f"| `{k}` |" not in text)
+        assert not missing, f"scene {scene}: keys missing from the reference: {missing}"
+    # Every geometry and material kind has its own table.
+    from softfoam_app.config import GEOMETRY_KINDS, MATERIAL_KINDS
+
+    for kind in (*GEOMETRY_KINDS, *MATERIAL_KINDS):
+        assert f"`{kind}`" in text, kind
+    # A sample of the columns: type, default, range, docstring.
+    assert ("| `mesh.size_band` | number | `0.5` | > 0 | Element size in the band along the "
+            "crack path") in text
+    assert "| `geometry.cells_x` | integer | `12` | >= 2, <= 400 |" in text
+    assert "| `geometry.path` | string | required |" in text
+
+
+def test_a_scene_that_cannot_be_imported_is_left_out(monkeypatch):
+    from softfoam_app import scenes
+
+    monkeypatch.setitem(scenes.SCENES, "ghost", "softfoam_app.scenes.no_such_module")
+    names = [scene for scene, _, _ in reference.schemas()]
+    assert "ghost" not in names and names[0] == "fracture"
+    assert "ghost" not in reference.markdown()
+
+
+def test_type_text():
+    from typing import Annotated, Literal
+
+    from pydantic import Field
+
+    assert reference.type_text(float) == "number"
+    assert reference.type_text(Annotated[float, Field(gt=1)]) == "number (> 1)"
+    assert reference.type_text(list[int] | None) == "list of integer or null"
+    assert reference.type_text(Literal["a", "b"]) == "`a` or `b`"
+    assert reference.type_text(tuple[float, float]) == "[number, number]"
+    assert reference.type_text(dict[str, int]) == "mapping of string to integer"
+
+
+def test_write_and_check(tmp_path, capsys):
+    path = tmp_path / "README.md"
+    path.write_text(f"# x\n\n{reference.START}\nold\n{reference.END}\n\ntail\n")
+    assert reference.main(["--check", str(path)]) == 1
+    assert reference.main(["--write", str(path)]) == 0
+    text = path.read_text()
+    assert text.startswith("# x\n\n") and text.endswith(f"{reference.END}\n\ntail\n")
+    assert reference.readme_block(text) == reference.markdown()
+    assert reference.main(["--check", str(path)]) == 0
+    path.write_text("no markers\n")
+    assert reference.main(["--write", str(path)]) == 2
+    assert "no `<!-- case reference start -->`" in capsys.readouterr().err
