@@ -192,10 +192,6 @@ class _Chain:
         return brentq(lambda s: self.stretch_at(s) - overall, low, high, xtol=1e-13,
                       rtol=1e-14)
 
-    def open_stretches(self, stress: float) -> dict[int, float]:
-        return {i: rising_stretch(stress, self.alpha, self.strengths[i], self.troughs[i])
-                for i in self.open}
-
 
 def _strengths(chain: Chain) -> np.ndarray:
     if chain.strength_scatter == 0:
@@ -321,7 +317,8 @@ def _figures(case: CASE, path: dict) -> list[dict]:
                     "x_label": "overall stretch Lambda",
                     "y_label": "s / (3 mu0 m^2 / 2 pi A L^4)", "series": series}
     local = np.linspace(1.0, max(3.0, min(case.loading.max_stretch, 40.0)), 600)
-    cell_figure = {"file": "unit_cell.png", "title": f"One unit cell (Eq. 4.4), alpha = {chain.alpha}",
+    cell_figure = {"file": "unit_cell.png",
+                   "title": f"One unit cell (Eq. 4.4), alpha = {chain.alpha}",
                    "x_label": "cell stretch lambda", "y_label": "s",
                    "series": [{"label": "magnetic (lambda - 1/2)^-4",
                                "x": local.tolist(), "y": ((local - 0.5) ** -4).tolist(),

@@ -1,4 +1,4 @@
-"""The fabric-mesh / VHB-tape DN composite (MODEL.md section 3, source Eqs. 3.1-3.4): a 1D shear lag.
+"""The fabric-mesh / VHB-tape DN composite (MODEL.md section 3, Eqs. 3.1-3.4): a 1D shear lag.
 
 Per unit width and per mesh layer (tape thickness H = (b/a) layer thicknesses for a mesh-to-tape
 ratio a:b), nominal composite stress s = force / H:
@@ -10,8 +10,9 @@ ratio a:b), nominal composite stress s = force / H:
   Lambda the stress drops by Delta (k/H + 3 mu) and reloads with the stage-I slope. The mean
   over a tooth is the plateau (3.4), s_peak - (Delta / 2)(k/H + 3 mu).
 - Stage III, fully fragmented: equal islands of reference length l0 (the largest that slides
-  over its whole length below f*) in full slip under the constant sliding stress tau; the
-  mesh force in an island is a fixed tent of peak f_max = k(exp(tau l0 / 2k) - 1) < f*, the
+  over its whole length below f*) under the constant sliding stress tau. At low load an
+  island's centre sticks and its ends slide; above that, the whole island slides and its
+  mesh force is a fixed tent of peak f_max = k(exp(tau l0 / 2k) - 1) < f*. The
   incompressible neo-Hookean tape carries the rest, the bare tape between islands all of it.
   The tape's reference length balance over a period gives Lambda(s) in closed form
   (docs/dn_composite/shear_lag.md), up to the tape's strength in the gaps.
