@@ -327,6 +327,9 @@ class MeshSpec(Section):
         return self
 
 
+ESTIMATE_CAP = 10**18
+
+
 def _triangles(length: float, extent: float, band: float, transition: float,
                h_band: float, h_far: float) -> float:
     """Triangles of a strip side of this extent from the crack line: band, ramp, far field.
@@ -347,29 +350,32 @@ def _triangles(length: float, extent: float, band: float, transition: float,
 
 
 def estimate_cells(geometry, mesh: MeshSpec) -> int | None:
-    """Cells the strip's mesh will have, within a factor of about 1.5; None for a mesh file.
+    """About the number of cells of the strip's mesh; None for a mesh file.
 
     Lattices: the band and far sizes are those of geometry.lattice.element_sizes (finer for
-    thin walls), over the solid fraction of the strip's area.
+    thin walls), over the solid fraction of the strip's area. For the shipped cases it is
+    5 to 10 % below gmsh's count. Absurd sizes give at most ESTIMATE_CAP.
     """
     if geometry.kind == "mesh_file":
         return None
     h_band, h_far, solid = mesh.size_band, mesh.size_far, 1.0
-    if is_lattice(geometry.kind):
-        if geometry.kind == "serpentine":
-            thickness = geometry.ligament_thickness
-        else:
-            from .geometry.lattice import solve_thickness
+    if geometry.kind == "serpentine":
+        thickness, solid = geometry.ligament_thickness, geometry.volume_fraction
+    elif is_lattice(geometry.kind):
+        from .geometry.lattice import solve_thickness
 
-            thickness = solve_thickness(geometry.kind, geometry.ligament_length,
-                                        geometry.volume_fraction, geometry.fillet_radius)[0]
+        thickness, _, solid = solve_thickness(geometry.kind, geometry.ligament_length,
+                                              geometry.volume_fraction, geometry.fillet_radius)
+    if is_lattice(geometry.kind):
         h_band = min(h_band, thickness / mesh.elements_across)
         h_far = max(h_band, min(h_far, thickness / mesh.elements_across_far))
-        solid = geometry.volume_fraction
     sides = 1 if geometry.half_model else 2
-    per_side = _triangles(geometry.length, geometry.height / 2, mesh.band_half_height,
-                          mesh.transition, h_band, h_far)
-    return round(solid * sides * per_side)
+    try:
+        total = solid * sides * _triangles(geometry.length, geometry.height / 2,
+                                           mesh.band_half_height, mesh.transition, h_band, h_far)
+    except (ZeroDivisionError, OverflowError):  # sizes too small for floating point
+        return ESTIMATE_CAP
+    return round(total) if total < ESTIMATE_CAP else ESTIMATE_CAP
 
 
 # ---------------------------------------------------------------------------- material
@@ -710,6 +716,34 @@ def _format_error(source: str, err: dict, root: type[BaseModel] | None = None) -
     return f"{source}: {key}: {msg}"
 
 
+_SCALAR_MEMBERS = ("str", "int", "float", "bool")
+
+
+def _collapse_unions(errors: list[dict]) -> list[dict]:
+    """One error per key whose value fits no member of a scalar union (petsc_options).
+
+    pydantic reports each member (KEY.str, KEY.int, ...) on its own; one line says it all.
+    """
+    out, seen = [], set()
+    for err in errors:
+        loc = tuple(err["loc"])
+        if loc and loc[-1] in _SCALAR_MEMBERS:
+            if loc[:-1] not in seen:
+                seen.add(loc[:-1])
+                out.append({**err, "loc": loc[:-1], "type": "union",
+                            "msg": "Input should be a string, an integer, a finite number or "
+                                   "a boolean"})
+            continue
+        out.append(err)
+    return out
+
+
+def _arithmetic(source: str, exc: ArithmeticError) -> str:
+    return (f"{source}: (top level): the case's numbers are too large or too small to compute "
+            f"with ({type(exc).__name__}: {exc}); check the lengths and sizes for values far "
+            f"outside the model's units (lengths in r)")
+
+
 def case_from_dict(data: Any, source: str = "<case>", overrides: list[str] | None = None):
     """Validate a case's data: a fracture Case, or the CASE of the scene it names."""
     if isinstance(data, dict) and data.get("scene", "fracture") != "fracture":
@@ -747,8 +781,10 @@ def case_from_dict(data: Any, source: str = "<case>", overrides: list[str] | Non
     try:
         return Case.model_validate(data)
     except ValidationError as exc:
-        lines = [_format_error(source, e) for e in exc.errors()]
+        lines = [_format_error(source, e) for e in _collapse_unions(exc.errors())]
         raise CaseError("\n".join(lines)) from None
+    except ArithmeticError as exc:  # a check computing with absurd sizes, e.g. l = 1e300
+        raise CaseError(_arithmetic(source, exc)) from None
 
 
 def _scene_from_dict(data: dict, source: str, overrides: list[str] | None):
@@ -774,8 +810,11 @@ def _scene_from_dict(data: dict, source: str, overrides: list[str] | None):
             data[section] = {}
     try:
         return model.model_validate(data)
+    except ArithmeticError as exc:
+        raise CaseError(_arithmetic(source, exc)) from None
     except ValidationError as exc:
-        raise CaseError("\n".join(_format_error(source, e, model) for e in exc.errors())) from None
+        raise CaseError("\n".join(_format_error(source, e, model)
+                                   for e in _collapse_unions(exc.errors()))) from None
 
 
 def load_case(path: str | Path, overrides: list[str] | None = None):

@@ -1,4 +1,4 @@
-# expect: solver\.petsc_options\.ksp_rtol\.float: Input should be a finite number
+# expect: ^softfoam: error: \S+: solver\.petsc_options\.ksp_rtol: Input should be a string, an integer, a finite number or a boolean \(got inf\)\n$
 geometry:
   kind: bulk_strip
   height: 8.0
