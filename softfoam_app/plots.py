@@ -46,8 +46,12 @@ def plot_results(folder, out=None, times=None, levels=None) -> list[Path]:
         raise SoftfoamError(f"{out}: cannot create the figure folder ({exc.strerror})") from None
     if summary.get("scene", "fracture") != "fracture":
         return scene_figures(summary, folder / "summary.json", out)
-    paths = [plot_G_v(summary, out / "G_v.png"),
-             plot_crack_tip(summary, folder, out / "crack_tip.png")]
+    try:
+        paths = [plot_G_v(summary, out / "G_v.png"),
+                 plot_crack_tip(summary, folder, out / "crack_tip.png")]
+    except (KeyError, TypeError, ValueError) as exc:  # a hand-edited or foreign summary
+        raise SoftfoamError(f"{folder / 'summary.json'}: unexpected content "
+                            f"({type(exc).__name__}: {exc})") from None
     return paths + plot_fields(summary, folder, out, times, levels)
 
 
@@ -68,7 +72,7 @@ def read_summary(path: Path) -> dict:
         if not isinstance(levels, list) or not all(
                 isinstance(lv, dict) and {"stretch", "G", "status"} <= set(lv) for lv in levels):
             raise SoftfoamError(f"{path}: levels: missing or without stretch, G and status; "
-                                "not the summary of softfoam run")
+                                "not the summary of a softfoam run")
         if not levels:
             raise SoftfoamError(f"{path}: no finished level yet, nothing to plot")
     return summary
@@ -103,9 +107,13 @@ def _pyplot():
 def _save(fig, path: Path, dpi: int = 110) -> Path:
     """Through a temporary file, so a reader never sees half a PNG."""
     tmp = path.with_name(path.stem + ".tmp.png")
-    fig.savefig(tmp, dpi=dpi)
-    _pyplot().close(fig)
-    os.replace(tmp, path)
+    try:
+        fig.savefig(tmp, dpi=dpi)
+        os.replace(tmp, path)
+    except OSError as exc:
+        raise SoftfoamError(f"{path}: cannot write ({exc.strerror or exc})") from None
+    finally:
+        _pyplot().close(fig)
     return path
 
 

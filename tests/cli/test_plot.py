@@ -178,3 +178,15 @@ def test_lattice_figures(tmp_path):
     assert any(n.startswith("fields_level_00_t") for n in names)
     for path in paths:
         assert_sensible_png(path)
+
+
+def test_a_uniaxial_scene_gets_its_stress_stretch_curves_back(tmp_path):
+    res = tmp_path / "res"
+    assert main(["run", str(Path(__file__).parents[2] / "cases" / "dn_gel_uniaxial.yaml"),
+                 "--out", str(res), "--set", "second_network_moduli=[0.5, 0.05]"]) == 0
+    assert main(["plot", str(res), "--out", str(tmp_path / "figs")]) == 0
+    stored = json.loads((res / "summary.json").read_text())["figures"]
+    names = sorted(p.name for p in (tmp_path / "figs").iterdir())
+    assert names == sorted(f["file"] for f in stored) and "stress_stretch.png" in names
+    for name in names:
+        assert_sensible_png(tmp_path / "figs" / name)
