@@ -738,10 +738,15 @@ def _collapse_unions(errors: list[dict]) -> list[dict]:
     return out
 
 
-def _arithmetic(source: str, exc: ArithmeticError) -> str:
+def _arithmetic(source: str, exc: Exception) -> str:
+    """A check that computes (lattice walls, a material's calibration) failed on the values.
+
+    Seen with values far outside the model's units, e.g. ligament_length 1e300 (overflow)
+    or a dn_gel yeoh_c2 of 1e300 (its calibration's root finder does not converge).
+    """
     return (f"{source}: (top level): the case's numbers are too large or too small to compute "
-            f"with ({type(exc).__name__}: {exc}); check the lengths and sizes for values far "
-            f"outside the model's units (lengths in r)")
+            f"with ({type(exc).__name__}: {exc}); check the lengths, sizes and moduli for "
+            f"values far outside the model's units")
 
 
 def case_from_dict(data: Any, source: str = "<case>", overrides: list[str] | None = None):
@@ -783,7 +788,7 @@ def case_from_dict(data: Any, source: str = "<case>", overrides: list[str] | Non
     except ValidationError as exc:
         lines = [_format_error(source, e) for e in _collapse_unions(exc.errors())]
         raise CaseError("\n".join(lines)) from None
-    except ArithmeticError as exc:  # a check computing with absurd sizes, e.g. l = 1e300
+    except (ArithmeticError, RuntimeError) as exc:  # a check computing with absurd values
         raise CaseError(_arithmetic(source, exc)) from None
 
 
@@ -810,7 +815,7 @@ def _scene_from_dict(data: dict, source: str, overrides: list[str] | None):
             data[section] = {}
     try:
         return model.model_validate(data)
-    except ArithmeticError as exc:
+    except (ArithmeticError, RuntimeError) as exc:
         raise CaseError(_arithmetic(source, exc)) from None
     except ValidationError as exc:
         raise CaseError("\n".join(_format_error(source, e, model)
