@@ -107,10 +107,12 @@ def load(path: Path, functions: dict, comm: MPI.Comm) -> dict:
         local, mine = _owned_keys(function)
         try:
             rows = np.fromiter((where[tuple(k)] for k in mine), dtype=np.int64, count=len(mine))
-            ok = len(where) == len(keys)
+            ok = True
         except KeyError:
             ok = False
-        if not comm.allreduce(ok, op=MPI.LAND):
+        # Every stored dof must be someone's: the same set of dofs, not just a subset.
+        ok = comm.allreduce(ok, op=MPI.LAND) and comm.allreduce(len(mine)) == len(keys)
+        if not ok:
             from .errors import SoftfoamError
 
             raise SoftfoamError(f"{path}: checkpoint of {name!r} does not match this mesh "

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import shlex
 import sys
+from pathlib import Path
 
 from . import __version__
 from .errors import CaseError, SoftfoamError
@@ -19,7 +21,14 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--out", help="results folder (default: output.directory of the case)")
     run.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                      help="override a case key, e.g. --set loading.hold_stretches=[1.9,2.0]")
-    run.add_argument("--quiet", action="store_true", help="print errors only")
+    run.add_argument("--resume", metavar="DIR",
+                     help="go on with the stopped run in results folder DIR (same case and "
+                          "--set options): finished levels are kept, the level it stopped "
+                          "in continues from its checkpoint")
+    run.add_argument("--quiet", action="store_true",
+                     help="print warnings and errors only (no progress line)")
+    run.add_argument("--log-file", metavar="FILE",
+                     help="also append every message and a progress line every 30 s to FILE")
     converge = sub.add_parser(
         "converge", help="rerun a case at several crack-band sizes and extrapolate Gamma_0")
     converge.add_argument("case")
@@ -76,6 +85,7 @@ def main(argv: list[str] | None = None) -> int:
     from .config import load_case
 
     log.set_quiet(getattr(args, "quiet", False))
+    log.set_file(getattr(args, "log_file", None))
     try:
         if args.command == "defaults":
             from .config import describe_defaults
@@ -106,12 +116,15 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "sweep":
             from .sweep import sweep
 
+            from .restart import Interrupted
+
             try:
                 result = sweep(args.sweep, args.out, args.overrides, dry_run=args.dry_run)
-            except KeyboardInterrupt:
+            except (KeyboardInterrupt, Interrupted) as exc:
                 log.error("sweep interrupted; sweep.json keeps every finished point, and the "
-                          "same command goes on from there")
-                return 130
+                          "same command goes on from there (the stopped point from its "
+                          "checkpoint)")
+                return exc.exit_code if isinstance(exc, Interrupted) else 130
             return 0 if args.dry_run or result["status"] == "done" else 3
         case = load_case(args.case, args.overrides)
         if case.scene != "fracture" and args.command != "run":
@@ -139,9 +152,20 @@ def main(argv: list[str] | None = None) -> int:
 
             summary = run_scene(case, args.out)
             return 0 if summary["status"] == "done" else 3
+        from .restart import Interrupted
         from .runner import run_case
 
-        summary = run_case(case, args.out)
+        if args.resume and args.out and Path(args.out).resolve() != Path(args.resume).resolve():
+            raise CaseError(f"--out {args.out} and --resume {args.resume}: a resumed run "
+                            f"writes into the folder it resumes; give one of them")
+        command = " ".join(["softfoam run", shlex.quote(args.case),
+                            *(f"--set {shlex.quote(o)}" for o in args.overrides)])
+        try:
+            summary = run_case(case, args.out, resume=args.resume, command=command)
+        except Interrupted as stop:
+            return stop.exit_code
+        except KeyboardInterrupt:  # a second Ctrl-C: summary.json is written all the same
+            return 130
         return 0 if summary["status"] == "done" else 3
     except SoftfoamError as exc:
         log.error(str(exc))

@@ -73,15 +73,22 @@ def write_history(path: Path, columns: dict[str, list[float]], comm=MPI.COMM_WOR
 
 
 class FieldWriter:
-    """XDMF time series of u, p, phi and W/Wc, interpolated to P1 for output only."""
+    """XDMF time series of u, p, phi and W/Wc, interpolated to P1 for output only.
 
-    def __init__(self, path: Path, model):
-        from dolfinx import fem, io
+    The file is opened for each time written and closed again, so that the .xdmf and its
+    .h5 are complete and consistent between writes (a run killed outright loses at most
+    the time being written). append: go on with the series of an earlier, stopped run.
+    """
+
+    def __init__(self, path: Path, model, append: bool = False):
+        from dolfinx import fem
 
         msh = model.mesh
         self.model = model
-        self.file = io.XDMFFile(msh.comm, str(path), "w")
-        self.file.write_mesh(msh)
+        self.path = str(path)
+        if not append or not Path(path).is_file():
+            with self._open("w") as file:
+                file.write_mesh(msh)
         V1 = fem.functionspace(msh, ("Lagrange", 1))
         V1v = fem.functionspace(msh, ("Lagrange", 1, (2,)))
         self.u = fem.Function(V1v, name="u")
@@ -102,8 +109,14 @@ class FieldWriter:
         self.p.interpolate(w.sub(1))
         self.phi.interpolate(w.sub(2))
         self.energy.interpolate(self._energy_expr)
-        for f in (self.u, self.p, self.phi, self.energy):
-            self.file.write_function(f, t)
+        with self._open("a") as file:
+            for f in (self.u, self.p, self.phi, self.energy):
+                file.write_function(f, t)
+
+    def _open(self, mode: str):
+        from dolfinx import io
+
+        return io.XDMFFile(self.model.mesh.comm, self.path, mode)
 
     def close(self) -> None:
-        self.file.close()
+        """Nothing is held open between writes."""

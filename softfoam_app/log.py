@@ -1,4 +1,4 @@
-"""Rank-0 logging: every rank calls, only rank 0 prints."""
+"""Rank-0 logging: every rank calls, only rank 0 prints (and writes the --log-file)."""
 
 from __future__ import annotations
 
@@ -9,6 +9,8 @@ from mpi4py import MPI
 
 _START = time.perf_counter()
 _QUIET = False
+_FILE = None
+_LIVE = False  # a progress line is on the terminal, without its newline yet
 
 
 def set_quiet(quiet: bool) -> None:
@@ -16,19 +18,72 @@ def set_quiet(quiet: bool) -> None:
     _QUIET = quiet
 
 
+def quiet() -> bool:
+    return _QUIET
+
+
+def set_file(path: str | None) -> None:
+    """Also append every message (and the plain progress lines) to path, on rank 0."""
+    global _FILE
+    if _FILE is not None:
+        _FILE.close()
+        _FILE = None
+    if path and MPI.COMM_WORLD.rank == 0:
+        from pathlib import Path
+
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        _FILE = open(path, "a", buffering=1)
+
+
+def _emit(line: str, to_terminal: bool = True) -> None:
+    global _LIVE
+    if to_terminal:
+        if _LIVE:
+            sys.stderr.write("\r\033[K")
+            _LIVE = False
+        print(line, file=sys.stderr, flush=True)
+    if _FILE is not None:
+        _FILE.write(f"{time.strftime('%Y-%m-%d %H:%M:%S')} {line}\n")
+
+
+def _stamp(message: str) -> str:
+    return f"[{time.perf_counter() - _START:8.1f}s] {message}"
+
+
 def info(message: str) -> None:
-    if MPI.COMM_WORLD.rank == 0 and not _QUIET:
-        print(f"[{time.perf_counter() - _START:8.1f}s] {message}", file=sys.stderr, flush=True)
+    if MPI.COMM_WORLD.rank == 0:
+        _emit(_stamp(message), to_terminal=not _QUIET)
 
 
 def error(message: str) -> None:
     """One line per problem, each prefixed, so every line can be read on its own."""
     if MPI.COMM_WORLD.rank == 0:
         for line in message.splitlines():
-            print(f"softfoam: error: {line}", file=sys.stderr, flush=True)
+            _emit(f"softfoam: error: {line}")
 
 
 def warn(message: str) -> None:
     """A warning is printed even with --quiet: it says the run is not what was asked."""
     if MPI.COMM_WORLD.rank == 0:
-        print(f"softfoam: warning: {message}", file=sys.stderr, flush=True)
+        _emit(f"softfoam: warning: {message}")
+
+
+def live(message: str) -> None:
+    """Redraw the one progress line of a terminal (rank 0; nothing with --quiet)."""
+    global _LIVE
+    if MPI.COMM_WORLD.rank == 0 and not _QUIET:
+        sys.stderr.write("\r\033[K" + message[:_width()])
+        sys.stderr.flush()
+        _LIVE = True
+
+
+def progress(message: str) -> None:
+    """A plain progress line: the terminal unless --quiet, and the log file."""
+    if MPI.COMM_WORLD.rank == 0:
+        _emit(_stamp(message), to_terminal=not _QUIET)
+
+
+def _width() -> int:
+    import shutil
+
+    return max(shutil.get_terminal_size((100, 20)).columns - 1, 20)

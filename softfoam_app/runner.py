@@ -7,16 +7,19 @@ rewritten after each level, so a run that stops keeps every level it finished.
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from mpi4py import MPI
 
-from . import io, log, measure
+from . import io, log, measure, restart
 from .config import Case, is_lattice
 from .geometry import build_domain
 from .integrator import StepTooSmall, TimeIntegrator
 from .materials.closed_form import bulk_fracture_energy, uniaxial_state
 from .model import FoamModel
+from .progress import Progress
+from .restart import StopRequest
 from .ruptures import RuptureTracker, front_events
 
 
@@ -138,9 +141,26 @@ def results_dir(case: Case, out: str | None) -> Path:
     return Path(out) if out else Path(case.output.directory.format(name=case.name))
 
 
+@dataclass
+class LevelControl:
+    """What a level needs besides the physics: its index, stopping, checkpoints, progress."""
+
+    index: int = 0
+    stop: StopRequest | None = None
+    progress: Progress | None = None
+    resume: bool = False  # go on from the level's checkpoint.h5
+    resumed_from: dict | None = field(default=None, init=False)
+
+
 def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, folder: Path,
-              w_eff: float, tracker: RuptureTracker | None = None) -> dict:
-    """Ramp to stretch, hold, track the tip until it nears the far end or arrests."""
+              w_eff: float, tracker: RuptureTracker | None = None,
+              control: LevelControl | None = None) -> dict:
+    """Ramp to stretch, hold, track the tip until it nears the far end or arrests.
+
+    Writes a checkpoint at every field write and every output.checkpoint_interval wall
+    seconds; raises restart.Interrupted at the first step boundary after a signal.
+    """
+    control = control or LevelControl()
     case = model.case
     load, geo = case.loading, case.geometry
     comm = model.mesh.comm
@@ -148,13 +168,21 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
     integrator.reset()
     if tracker:
         tracker.reset()
-    writer = io.FieldWriter(folder / "fields.xdmf", model) if case.output.fields else None
     history = {"t": [], "tip": [], "crack_energy": [], "strain_energy": []}
     end = geo.length - load.stop_before_end
     if tracker:  # a lattice's crack has reached the end when its last ligament broke
         end = min(end, tracker.last_on_crack_line())
     t, next_output, status, message = 0.0, 0.0, "max_time", None
     hold_start = None  # index of the first record of the hold
+    if control.resume:
+        state = restart.load_level(folder, model, integrator, tracker)
+        t, next_output, hold_start = state["t"], state["next_output"], state["hold_start"]
+        history = state["history"]
+        control.resumed_from = {"t": t, "wall_seconds": state["wall_seconds"]}
+    prior_wall = control.resumed_from["wall_seconds"] if control.resumed_from else 0.0
+    started = time.perf_counter()
+    writer = (io.FieldWriter(folder / "fields.xdmf", model, append=control.resume)
+              if case.output.fields else None)
 
     def record(t: float) -> float:
         if tracker:
@@ -168,26 +196,40 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
         history["strain_energy"].append(model.assemble_scalar(model.strain_energy_form))
         return tip
 
-    record(0.0)
-    if writer:
-        writer.write(0.0)
-        next_output = case.output.field_interval
+    def save() -> None:
+        restart.save_level(folder, model, integrator, tracker, {
+            "level": control.index, "stretch": stretch, "t": t, "next_output": next_output,
+            "hold_start": hold_start, "history": history,
+            "wall_seconds": prior_wall + time.perf_counter() - started})
+        io.write_history(folder / "history.csv", history, comm)
+
+    if not control.resume:
+        record(0.0)
+        if writer:
+            writer.write(0.0)
+            next_output = case.output.field_interval
+    if control.progress:
+        control.progress.start_level(control.index, stretch, geo.precrack_length, end,
+                                     load.max_time, integrator.stats.newton_iterations)
+    last_checkpoint = time.perf_counter()
     while t < load.max_time - 1e-12:
         t_stop = min(load.max_time, next_output if writer else load.max_time)
         if t < load.ramp_time:
             t_stop = min(t_stop, load.ramp_time)
         try:
-            t, _ = integrator.advance(t, stretch, t_stop)
+            t, dt = integrator.advance(t, stretch, t_stop)
         except StepTooSmall as exc:
             status, message = "solver_failed", str(exc)
             break
         start = time.perf_counter()
         tip = record(t)
         integrator.stats.add_time("measure", time.perf_counter() - start)
+        wrote = False
         if writer and t >= next_output - 1e-12:
             start = time.perf_counter()
             writer.write(t)
             next_output += case.output.field_interval
+            wrote = True
             integrator.stats.add_time("output", time.perf_counter() - start)
         if tip >= end:
             status = "reached_end"
@@ -199,12 +241,30 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
                 load.arrest_time, load.arrest_distance):
             status = "arrested"
             break
+        if control.progress:
+            control.progress.step(t, dt, integrator.stats.newton_iterations, tip,
+                                  int(tracker.ruptured.sum()) if tracker else None)
+        due = time.perf_counter() - last_checkpoint >= case.output.checkpoint_interval
+        signum, due = restart.agree(comm, control.stop.signum if control.stop else 0,
+                                    due or wrote)
+        if due or signum:
+            start = time.perf_counter()
+            save()
+            last_checkpoint = time.perf_counter()
+            integrator.stats.add_time("checkpoint", last_checkpoint - start)
+        if signum:
+            if writer:
+                writer.close()
+            raise restart.Interrupted(signum, control.index, t)
     if writer:
         writer.write(t)
         writer.close()
     io.write_history(folder / "history.csv", history, comm)
     events = tracker.events if tracker else None
-    return summarise_level(case, stretch, w_eff, history, status, message, events)
+    level = summarise_level(case, stretch, w_eff, history, status, message, events)
+    if control.resumed_from:
+        level["resumed_from"] = control.resumed_from
+    return level
 
 
 def summarise_level(case: Case, stretch: float, w_eff: float, history: dict, status: str,
@@ -241,15 +301,29 @@ def summarise_level(case: Case, stretch: float, w_eff: float, history: dict, sta
     return level
 
 
-def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD) -> dict:
+def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD,
+             resume: str | None = None, command: str = "softfoam run CASE",
+             progress: bool = True) -> dict:
+    """Run every hold level of case into its results folder; summary.json after each.
+
+    resume: a results folder of an earlier run of this same case; its finished levels are
+    kept, the level it stopped in goes on from its checkpoint, the rest run. command: how
+    the user ran this case (for the resume hint of an interrupted run).
+    """
     start = time.perf_counter()
-    folder = results_dir(case, out)
+    folder = Path(resume) if resume else results_dir(case, out)
+    previous = restart.previous_run(folder, case) if resume else None
+    if previous and previous.get("status") == "done":
+        log.info(f"{folder}: this run is complete already; nothing to resume")
+        return previous
     io.prepare_folder(folder, case.model_dump(mode="json"), comm)
     domain = build_domain(case, comm)
     log.info(f"mesh {domain.mesh_file} ({'generated' if domain.generated else 'cached'}, "
              f"{domain.seconds:.1f} s)")
     t0 = time.perf_counter()
     stretches, from_G = hold_levels(case, comm)
+    if previous:
+        restart.check_levels(folder, previous, stretches)
     effective = effective_energies_at(case, stretches, comm)
     w_eff = dict(zip(effective["stretch"], effective["W_eff"]))
     log.info(f"W_eff ({effective['method']}): " + ", ".join(
@@ -275,6 +349,8 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
         "levels": [],
         "status": "running",
     }
+    if previous and previous.get("resumes"):
+        summary["resumes"] = previous["resumes"]
     if tracker:
         summary["lattice"] = lattice_report(case, model)
     log.info(f"{model.num_cells()} cells, {model.num_dofs()} dofs on {comm.size} rank(s)")
@@ -282,28 +358,52 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
         summary["hold_levels_from_G"] = from_G
         log.info("hold stretches for G = " + ", ".join(
             f"{g:g}: {x:.4f}" for g, x in zip(from_G["hold_G"], stretches)))
+    finished = previous["levels"] if previous else []
+    meter = Progress(len(stretches)) if progress and not log.quiet() else None
+    index = 0
     try:
-        for index, stretch in enumerate(stretches):
-            level_dir = folder / f"level_{index:02d}"
-            if comm.rank == 0:
-                level_dir.mkdir(parents=True, exist_ok=True)
-            comm.Barrier()
-            t_level = time.perf_counter()
-            level = run_level(model, integrator, stretch, level_dir, w_eff[stretch], tracker)
-            level["solver"] = integrator.stats.as_dict()
-            level["wall_seconds"] = time.perf_counter() - t_level
-            level["folder"] = level_dir.name
-            summary["levels"].append(level)
-            log.info(_describe(level))
-            _finish(summary, case, start, setup_seconds, domain.seconds)
-            io.write_json_atomic(folder / "summary.json", summary, comm)
+        with StopRequest() as stop:
+            for index, stretch in enumerate(stretches):
+                level_dir = folder / f"level_{index:02d}"
+                if index < len(finished):
+                    summary["levels"].append(finished[index])
+                    continue
+                if comm.rank == 0:
+                    level_dir.mkdir(parents=True, exist_ok=True)
+                comm.Barrier()
+                control = LevelControl(index, stop, meter,
+                                       resume=bool(resume) and (level_dir / restart.CHECKPOINT)
+                                       .is_file())
+                if control.resume:
+                    summary.setdefault("resumes", []).append({"level": index})
+                t_level = time.perf_counter()
+                level = run_level(model, integrator, stretch, level_dir, w_eff[stretch],
+                                  tracker, control)
+                if control.resume:
+                    summary["resumes"][-1]["t"] = level["resumed_from"]["t"]
+                level["solver"] = integrator.stats.as_dict()
+                level["wall_seconds"] = (time.perf_counter() - t_level
+                                         + level.get("resumed_from", {}).get("wall_seconds", 0))
+                level["folder"] = level_dir.name
+                summary["levels"].append(level)
+                if meter:
+                    meter.end_level(level["wall_seconds"])
+                log.info(_describe(level))
+                _finish(summary, case, start, setup_seconds, domain.seconds)
+                io.write_json_atomic(folder / "summary.json", summary, comm)
+                if comm.rank == 0:  # the level is in summary.json: its checkpoint is spent
+                    (level_dir / restart.CHECKPOINT).unlink(missing_ok=True)
     except BaseException as exc:  # keep what finished, say how to go on, re-raise
         done = len(summary["levels"])
-        rest = _rerun_option(stretches[done:], stretches, from_G)
+        resume_hint = f"{command} --resume {folder}"
+        kept = {0: "no level is complete", 1: "level 0 is complete"}.get(
+            done, f"levels 0-{done - 1} are complete")
+        if (folder / f"level_{index:02d}" / restart.CHECKPOINT).is_file():
+            kept += f"; level {index} has a checkpoint"
         summary["status"] = "interrupted"
-        summary["message"] = (f"stopped during level {done} ({type(exc).__name__}: {exc}); "
-                              f"levels 0-{done - 1} are complete. To run the rest: softfoam run "
-                              f"CASE {rest} --out OTHER_DIR")
+        summary["resume_command"] = resume_hint
+        summary["message"] = (f"stopped during level {index} ({type(exc).__name__}: {exc}); "
+                              f"{kept}. To go on: {resume_hint}")
         _finish(summary, case, start, setup_seconds, domain.seconds)
         io.write_json_atomic(folder / "summary.json", summary, comm)
         log.error(summary["message"])

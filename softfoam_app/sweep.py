@@ -38,6 +38,7 @@ from mpi4py import MPI
 from pydantic import BaseModel, ConfigDict, Field, StringConstraints, ValidationError
 
 from . import io, log
+from .restart import Interrupted
 from .config import Case, case_from_dict, resolve_relative_paths
 from .errors import CaseError, SoftfoamError
 
@@ -274,8 +275,8 @@ def _first_difference(a: Any, b: Any, prefix: str = "") -> str:
 
 
 def _previous(point: Point) -> tuple[str, Any]:
-    """What the point's folder holds: ("run"|"rerun", None), ("reuse", summary) or
-    ("conflict", message)."""
+    """What the point's folder holds: ("run"|"rerun"|"resume", None), ("reuse", summary)
+    or ("conflict", message)."""
     path = point.folder / "summary.json"
     if not path.exists():
         return "run", None
@@ -288,7 +289,10 @@ def _previous(point: Point) -> tuple[str, Any]:
         return "conflict", (f"{point.folder} holds a run of another case "
                             f"({_first_difference(summary.get('case'), case)}); choose another "
                             f"out (--out DIR) or remove that folder")
-    return ("reuse", summary) if summary.get("status") == "done" else ("rerun", None)
+    if summary.get("status") == "done":
+        return "reuse", summary
+    # A point stopped part-way goes on from its finished levels and its checkpoint.
+    return ("resume" if summary.get("status") == "interrupted" else "rerun"), None
 
 
 def _row(sweep: Sweep, point: Point) -> dict:
@@ -340,7 +344,7 @@ def _caused_by_interrupt(exc: BaseException | None) -> bool:
     """Ctrl-C inside a PETSc callback reaches us as a PETSc.Error caused by it."""
     seen = set()
     while exc is not None and id(exc) not in seen:
-        if isinstance(exc, KeyboardInterrupt):
+        if isinstance(exc, (KeyboardInterrupt, Interrupted)):
             return True
         seen.add(id(exc))
         exc = exc.__cause__ or exc.__context__
@@ -362,7 +366,8 @@ def sweep(path: str | Path, out: str | None = None, overrides: list[str] | None 
               "points": [_row(plan, p) for p in plan.points]}
     if dry_run:
         for row, (state, _) in zip(result["points"], previous):
-            row["status"] = {"reuse": "reuse", "rerun": "rerun", "run": "to run"}[state]
+            row["status"] = {"reuse": "reuse", "rerun": "rerun", "run": "to run",
+                             "resume": "resume"}[state]
         if comm.rank == 0:
             print(format_table(result, dry_run=True))
         return result
@@ -385,7 +390,9 @@ def sweep(path: str | Path, out: str | None = None, overrides: list[str] | None 
                 row["status"] = "running"
                 start = time.perf_counter()
                 try:
-                    summary = run_case(point.case, str(point.folder), comm)
+                    summary = run_case(point.case, str(point.folder), comm,
+                                       resume=str(point.folder) if state == "resume" else None,
+                                       command=f"softfoam sweep {plan.file}")
                 except SoftfoamError as exc:
                     log.error(f"{label}: failed: {exc}")
                     row.update(status="failed", message=str(exc),
@@ -400,7 +407,7 @@ def sweep(path: str | Path, out: str | None = None, overrides: list[str] | None 
                        message="KeyboardInterrupt" if ctrl_c else f"{type(exc).__name__}: {exc}")
         result["status"] = "interrupted"
         write_tables(result, plan.out, comm)
-        if ctrl_c and not isinstance(exc, KeyboardInterrupt):
+        if ctrl_c and not isinstance(exc, (KeyboardInterrupt, Interrupted)):
             raise KeyboardInterrupt from exc
         raise
     result["status"] = ("done" if all(r["status"] == "done" for r in result["points"])

@@ -46,11 +46,15 @@ class FakeRun:
 
     def __init__(self, fail_on=None, interrupt_on=None, status="done"):
         self.calls: list[str] = []
+        self.resumed: list[str] = []
         self.fail_on, self.interrupt_on, self.status = fail_on, interrupt_on, status
 
-    def __call__(self, case, out, comm=None):
+    def __call__(self, case, out, comm=None, resume=None, command=None):
         folder = Path(out)
         self.calls.append(folder.name)
+        if resume:
+            assert Path(resume) == folder
+            self.resumed.append(folder.name)
         if self.interrupt_on and self.interrupt_on in folder.name:
             raise KeyboardInterrupt
         if self.fail_on and self.fail_on in folder.name:
@@ -232,6 +236,7 @@ def test_points_run_then_are_reused(work, fake, capsys):
     stamps = {p: p.stat().st_mtime_ns for p in out.glob("points/*/summary.json")}
     assert main(["sweep", str(path), "--quiet"]) == 0
     assert len(fake.calls) == 4, "a finished point ran again"
+    assert fake.resumed == []
     assert {p: p.stat().st_mtime_ns for p in stamps} == stamps
     again, _ = _table(out)
     assert all(r["reused"] for r in again["points"])
@@ -341,3 +346,15 @@ def test_two_real_points_of_the_tiny_strip(tmp_path):
         assert 1.0 < row["gamma_0"] / summary["gamma_bulk_analytic"] < 1.6
         assert row["steady_levels"] == 2
     assert (out / "sweep.png").exists()
+
+
+def test_a_point_stopped_part_way_is_resumed_not_rerun(work, fake):
+    path = _sweep_file(work, {"vary": {"material.viscosity": [1e-4, 2e-4]}})
+    assert main(["sweep", str(path), "--quiet"]) == 0
+    out = work / "results" / "sweeps" / "study"
+    stopped = sorted(out.glob("points/*/summary.json"))[1]
+    summary = json.loads(stopped.read_text())
+    stopped.write_text(json.dumps({**summary, "status": "interrupted"}))
+    fake.calls.clear()
+    assert main(["sweep", str(path), "--quiet"]) == 0
+    assert fake.calls == fake.resumed == [stopped.parent.name]

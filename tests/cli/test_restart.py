@@ -1,0 +1,122 @@
+"""A run stopped by SIGTERM or SIGINT and resumed ends as an uninterrupted run does.
+
+The signals are real: `softfoam run` runs as a child process and is signalled while its
+second hold level runs.
+"""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+CASE = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
+
+
+def _command(tmp: Path, *extra: str) -> list[str]:
+    return [sys.executable, "-m", "softfoam_app.cli", "run", str(CASE),
+            "--set", f"mesh.cache_dir={tmp / 'meshes'}", *extra]
+
+
+def _interrupted(tmp: Path, out: Path, sig: int) -> subprocess.CompletedProcess:
+    """Start a run and send sig once its second level has started and run a while."""
+    proc = subprocess.Popen(_command(tmp, "--out", str(out)), stderr=subprocess.PIPE,
+                            text=True)
+    deadline = time.monotonic() + 300
+    while not (out / "level_01" / "fields.xdmf").exists():
+        assert proc.poll() is None, proc.stderr.read()
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+    time.sleep(1.0)
+    assert proc.poll() is None, "the run finished before it could be interrupted"
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=300)
+    return subprocess.CompletedProcess(proc.args, proc.returncode, "", err)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("restart")
+    proc = subprocess.run(_command(tmp, "--out", str(tmp / "ref")), capture_output=True,
+                          text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    return tmp, json.loads((tmp / "ref" / "summary.json").read_text())
+
+
+def _xdmf_times(path: Path) -> list[float]:
+    import xml.etree.ElementTree as ET
+
+    grids = ET.parse(path).getroot().iter("Time")
+    return [float(g.get("Value")) for g in grids]
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_stopped_and_resumed_run_matches_uninterrupted(reference, sig):
+    tmp, ref = reference
+    out = tmp / f"stopped_{sig.name}"
+    stopped = _interrupted(tmp, out, sig)
+    assert stopped.returncode == 128 + sig, stopped.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "interrupted"
+    assert len(summary["levels"]) == 1  # level 0 finished, level 1 stopped part-way
+    assert "--resume" in summary["resume_command"]
+    assert f"--resume {out}" in stopped.stderr
+    with h5py.File(out / "level_01" / "checkpoint.h5") as f:  # readable with h5py alone
+        state = json.loads(f.attrs["state"])
+        assert f["functions/w/values"].shape[0] == f["functions/w/keys"].shape[0] > 0
+    assert 0 < state["t"] < ref["levels"][1]["end_time"]
+
+    resumed = subprocess.run(_command(tmp, "--resume", str(out)), capture_output=True,
+                             text=True, timeout=600)
+    assert resumed.returncode == 0, resumed.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "done"
+    assert summary["resumes"] == [{"level": 1, "t": state["t"]}]
+    assert summary["gamma_0"] == pytest.approx(ref["gamma_0"], rel=1e-9)
+    for level, expected in zip(summary["levels"], ref["levels"]):
+        assert level["status"] == expected["status"]
+        assert level["solver"]["accepted_steps"] == expected["solver"]["accepted_steps"]
+        if "v" in expected:
+            assert level["v"] == pytest.approx(expected["v"], rel=1e-9)
+    history = np.loadtxt(out / "level_01" / "history.csv", delimiter=",", skiprows=1)
+    expected = np.loadtxt(tmp / "ref" / "level_01" / "history.csv", delimiter=",", skiprows=1)
+    np.testing.assert_allclose(history, expected, rtol=1e-9, atol=1e-12)
+    # One time series, nothing written twice or lost, every dataset readable.
+    times = _xdmf_times(out / "level_01" / "fields.xdmf")
+    assert times == _xdmf_times(tmp / "ref" / "level_01" / "fields.xdmf")
+    with h5py.File(out / "level_01" / "fields.h5") as f:
+        assert len(f["Function/phi"]) == len(set(times))
+        assert all(np.isfinite(f["Function/phi"][k][()]).all() for k in f["Function/phi"])
+    assert not (out / "level_01" / "checkpoint.h5").exists()  # spent once the level is done
+    assert not list(out.rglob("*.tmp"))
+
+
+def test_resume_refuses_another_case_before_meshing(reference):
+    tmp, _ = reference
+    proc = subprocess.run(
+        _command(tmp, "--resume", str(tmp / "ref"), "--set", "loading.ramp_time=0.7"),
+        capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2
+    assert "loading.ramp_time" in proc.stderr and "differs" in proc.stderr
+
+
+def test_resume_of_a_finished_run_does_nothing(reference):
+    tmp, ref = reference
+    before = (tmp / "ref" / "summary.json").read_text()
+    proc = subprocess.run(_command(tmp, "--resume", str(tmp / "ref")), capture_output=True,
+                          text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert "complete already" in proc.stderr
+    assert (tmp / "ref" / "summary.json").read_text() == before
+
+
+def test_resume_of_a_folder_without_a_run(tmp_path):
+    proc = subprocess.run(_command(tmp_path, "--resume", str(tmp_path / "nothing")),
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2
+    assert "not a results folder" in proc.stderr
