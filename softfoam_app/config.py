@@ -353,8 +353,8 @@ def estimate_cells(geometry, mesh: MeshSpec) -> int | None:
     """About the number of cells of the strip's mesh; None for a mesh file.
 
     Lattices: the band and far sizes are those of geometry.lattice.element_sizes (finer for
-    thin walls), over the solid fraction of the strip's area. For the shipped cases it is
-    5 to 10 % below gmsh's count. Absurd sizes give at most ESTIMATE_CAP.
+    thin walls), over the solid fraction of the strip's area. For the seven cases in
+    cases/ it is 5 to 11 % below gmsh's count. Absurd sizes give at most ESTIMATE_CAP.
     """
     if geometry.kind == "mesh_file":
         return None

@@ -155,8 +155,9 @@ def test_absolute_paths_are_taken_as_written(tmp_path, monkeypatch):
 
 
 def test_mesh_estimate_is_close_to_the_generated_meshes():
-    """estimate_cells against gmsh's counts for the shipped cases (measured, 2026-12)."""
+    """estimate_cells against gmsh 4.15's cell counts of the cases in cases/ (measured once)."""
     measured = {"bulk_strip.yaml": 2555, "honeycomb_zigzag.yaml": 8948,
+                "honeycomb_armchair.yaml": 20541, "square.yaml": 80017,
                 "serpentine.yaml": 25840, "square45.yaml": 143496, "triangle.yaml": 402242}
     root = Path(__file__).parents[2] / "cases"
     for name, cells in measured.items():
