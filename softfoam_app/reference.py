@@ -154,8 +154,8 @@ def markdown() -> str:
     """The case reference (without the README markers)."""
     out = [f"Generated from the schema by `{COMMAND}`; `softfoam defaults` prints the "
            f"fracture keys as commented YAML. A range applies to the key, or, written after "
-           f"its type, to each item of a list. Sections named in a table's heading take "
-           f"`{{}}` (or nothing) for every default.", ""]
+           f"its type, to each item of a list. A section written empty (`solver: {{}}`) "
+           f"takes every default.", ""]
     for scene, module, model in schemas():
         if scene == "fracture":
             title = "Fracture cases (`scene: fracture`, the default)"
