@@ -9,6 +9,10 @@ and 0 <= phi <= phi_n as SNES variable bounds (vinewtonrsls). Step control:
   iterations and phi drop), at most doubling and not below half;
 - a failed size caps the following steps at 0.7 of it, the cap growing 5 % a step;
 - below dt_min the level stops cleanly and reports why.
+
+A model other than FoamModel plugs in with the same attributes (w, w_old, dt, bcs,
+residual, jacobian, set_time, max_damage_increment) and, optionally, set_bounds(lower,
+upper) for its own phase-field bounds and accept_step() to update history variables.
 """
 
 from __future__ import annotations
@@ -100,14 +104,19 @@ class TimeIntegrator:
         self.stats = Statistics()
 
     def _set_bounds(self) -> None:
+        """Unbounded but for the phase field: model.set_bounds(lower, upper) where the
+        model has one (arrays of the owned dofs), else 0 <= phi <= phi_n."""
         model = self.model
         with self.lower.localForm() as lo, self.upper.localForm() as up:
             lo.set(-UNBOUNDED)
             up.set(UNBOUNDED)
         lo_arr, up_arr = self.lower.getArray(), self.upper.getArray()
-        owned = model.phi_owned
-        lo_arr[owned] = 0.0
-        up_arr[owned] = model.w_old.x.array[owned]
+        if hasattr(model, "set_bounds"):
+            model.set_bounds(lo_arr, up_arr)
+        else:
+            owned = model.phi_owned
+            lo_arr[owned] = 0.0
+            up_arr[owned] = model.w_old.x.array[owned]
         self.snes.setVariableBounds(self.lower, self.upper)
 
     def step(self, t: float, dt: float, stretch: float) -> tuple[bool, int]:
@@ -153,6 +162,8 @@ class TimeIntegrator:
                 self.dt = dt * 0.9 * target / drop
                 continue
             self.stats.accepted += 1
+            if hasattr(model, "accept_step"):  # history variables follow accepted steps only
+                model.accept_step()
             self.dt_cap *= CAP_RECOVERY
             by_damage = 0.9 * target / drop if drop > 0 else 2.0
             by_newton = (cfg.target_iterations / max(its, 1)) ** 0.5

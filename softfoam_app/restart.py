@@ -86,7 +86,7 @@ def save_level(folder: Path, model, integrator, tracker, state: dict) -> None:
     if tracker is not None:
         state["ruptured"] = tracker.ruptured.tolist()
         state["events"] = tracker.events
-    checkpoint.save(folder / CHECKPOINT, {"w": model.w}, state, model.mesh.comm)
+    checkpoint.save(folder / CHECKPOINT, _functions(model), state, model.mesh.comm)
 
 
 def load_level(folder: Path, model, integrator, tracker) -> dict:
@@ -94,7 +94,7 @@ def load_level(folder: Path, model, integrator, tracker) -> dict:
     from .integrator import Statistics
 
     path = folder / CHECKPOINT
-    state = checkpoint.load(path, {"w": model.w}, model.mesh.comm)
+    state = checkpoint.load(path, _functions(model), model.mesh.comm)
     if state["scatter_seed"] != model.case.material.scatter.seed:
         raise CaseError(f"{path}: written with material.scatter.seed = "
                         f"{state['scatter_seed']}, the case has "
@@ -106,6 +106,13 @@ def load_level(folder: Path, model, integrator, tracker) -> dict:
         tracker.ruptured[:] = np.asarray(state["ruptured"], dtype=bool)
         tracker.events = list(state["events"])
     return state
+
+
+def _functions(model) -> dict:
+    """The fields a checkpoint holds: w, and a model's history variables where it has
+    any (model.checkpoint_functions(), a dict name -> Function)."""
+    extra = model.checkpoint_functions() if hasattr(model, "checkpoint_functions") else {}
+    return {"w": model.w, **extra}
 
 
 def previous_run(folder: Path, case) -> dict:
