@@ -295,11 +295,13 @@ class FieldSeries:
                     raise SoftfoamError(f"{xdmf}: grid {grid.get('Name')}: a step without "
                                         "Time or data")
                 steps.append((float(time.get("Value")), item.text.strip()))
-            self.series[grid.get("Name")] = sorted(steps)
+            # A resumed run may add a collection, or write a time again: the last one wins.
+            merged = self.series.get(grid.get("Name"), []) + steps
+            self.series[grid.get("Name")] = sorted(merged, key=lambda step: step[0])
         missing = [name for name in FIELDS if name not in self.series]
         if missing:
             raise SoftfoamError(f"{xdmf}: no {', '.join(missing)} time series")
-        self.times = np.array([t for t, _ in self.series["phi"]])
+        self.times = np.unique([t for t, _ in self.series["phi"]])
         self._files: dict[str, object] = {}
 
     def _read(self, ref: str) -> np.ndarray:
@@ -329,7 +331,7 @@ class FieldSeries:
 
     def at(self, name: str, time: float) -> np.ndarray:
         """The snapshot of a field at a stored time (matched within round-off)."""
-        for t, ref in self.series[name]:
+        for t, ref in reversed(self.series[name]):
             if abs(t - time) <= 1e-9 * max(1.0, abs(time)):
                 return self._read(ref)
         raise SoftfoamError(f"{self.xdmf}: no {name} at t = {time:g}")

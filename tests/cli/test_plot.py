@@ -190,3 +190,26 @@ def test_a_uniaxial_scene_gets_its_stress_stretch_curves_back(tmp_path):
     assert names == sorted(f["file"] for f in stored) and "stress_stretch.png" in names
     for name in names:
         assert_sensible_png(tmp_path / "figs" / name)
+
+
+def test_a_dataset_the_xdmf_names_but_the_h5_lacks(strip_copy, capsys):
+    xdmf = strip_copy / "level_01" / "fields.xdmf"
+    xdmf.write_text(xdmf.read_text().replace("/Function/phi/24<", "/Function/phi/gone<"))
+    assert main(["plot", str(strip_copy)]) == 2
+    err = capsys.readouterr().err
+    assert "fields.h5: no dataset /Function/phi/gone" in err and "fields.xdmf" in err
+
+
+def test_a_time_written_twice_is_drawn_once(strip_copy):
+    """A resumed level may append its own collections: they merge, the last write wins."""
+    from softfoam_app.plots import FieldSeries
+
+    xdmf = strip_copy / "level_01" / "fields.xdmf"
+    text = xdmf.read_text()
+    start = text.index('<Grid Name="phi" GridType="Collection"')
+    end = text.index("</Grid>\n    </Grid>", start) + len("</Grid>\n    </Grid>")
+    xdmf.write_text(text[:end] + "\n    " + text[start:end] + text[end:])
+    series = FieldSeries(xdmf)
+    assert len(series.series["phi"]) == 2 * len(series.times)
+    assert len(set(series.times)) == len(series.times)
+    assert main(["plot", str(strip_copy)]) == 0
