@@ -39,7 +39,7 @@ from pydantic import BaseModel, ConfigDict, Field, StringConstraints, Validation
 
 from . import io, log
 from .restart import Interrupted
-from .config import Case, case_from_dict, resolve_relative_paths
+from .config import Case, case_from_dict, check_paths, resolve_relative_paths
 from .errors import CaseError, SoftfoamError
 
 DottedKey = Annotated[str, StringConstraints(
@@ -91,17 +91,10 @@ class Sweep:
 
 # ---------------------------------------------------------------------------- reading
 def _read_yaml(path: Path, what: str) -> Any:
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise CaseError(f"{path}: cannot read the {what} ({exc.strerror})") from None
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc)
-        raise CaseError(f"{path}: YAML syntax error{where}: {problem}") from None
+    """A YAML file under the case files' limits (size, aliases, duplicate keys)."""
+    from .safe_yaml import load
+
+    return load(path, what)
 
 
 def _format_error(source: Path, err: dict) -> str:
@@ -241,6 +234,7 @@ def load_sweep(path: str | Path, overrides: list[str] | None = None,
     if not isinstance(base_data, dict):
         raise CaseError(f"{base}: expected a mapping of sections (got {type(base_data).__name__})")
     base_data.setdefault("name", base.stem)
+    check_paths(base_data, base)
     resolve_relative_paths(base_data, base.parent)
     folder = Path(out) if out else Path(spec.out.replace("{name}", path.stem))
     sweep = Sweep(path, base, spec, overrides, folder, keys, x, spec.group)

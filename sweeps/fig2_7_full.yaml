@@ -2,10 +2,11 @@
 # full version: volume fraction 0.09, fillets 1.0 r. Hold levels as G: 1.0, 1.3 and 1.7
 # times a first estimate of Gamma_0, 0.522 r Wc x (volume fraction / 0.09) x a guessed
 # factor per kind (armchair 2/sqrt(3), square 1.5); a level below the true Gamma_0 arrests
-# and is reported, not fitted.
+# and is reported, not fitted. The triangle strip needs about 4.7 million cells: a
+# cluster run (mesh.max_cells is raised for it).
 base: ../cases/honeycomb_zigzag.yaml
 set: {geometry.volume_fraction: 0.09, geometry.fillet_radius: 1.0, loading.hold_stretches: null,
-  output.fields: true}
+  output.fields: true, mesh.max_cells: 8000000}
 points:
 - geometry.kind: honeycomb_zigzag
   geometry.cells_x: 30
