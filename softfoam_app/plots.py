@@ -105,8 +105,9 @@ def _pyplot():
 
 
 def _save(fig, path: Path, dpi: int = 110) -> Path:
-    """Through a temporary file, so a reader never sees half a PNG."""
-    tmp = path.with_name(path.stem + ".tmp.png")
+    """Through a temporary file, so a reader never sees half a PNG (one per process, so
+    that ranks drawing the same figure under mpiexec cannot mix their bytes)."""
+    tmp = path.with_name(f"{path.stem}.{os.getpid()}.tmp.png")
     try:
         fig.savefig(tmp, dpi=dpi)
         os.replace(tmp, path)
