@@ -1,0 +1,407 @@
+"""Speed against accuracy: the bulk strip and a small honeycomb over resolutions and elements.
+
+    .venv/bin/python benchmarks/bench.py --quick                # about 10 minutes on 2 cores
+    .venv/bin/python benchmarks/bench.py                        # the full set (hours)
+    .venv/bin/python benchmarks/bench.py --quick --out DIR      # default results/bench[_quick]
+    .venv/bin/python benchmarks/bench.py --ranks 2              # every run under mpiexec -n 2
+
+Every configuration is its own `softfoam run` subprocess (with --set overrides), so its wall
+time and peak resident memory (ru_maxrss from os.wait4 of that child: the largest rank's under
+mpiexec) are its own. PETSc's -log_view is switched on through the PETSC_OPTIONS environment
+variable and written to log_view.txt in the run's folder; from it come the seconds in
+assembly (SNESFunctionEval + SNESJacobianEval), factorisation (MatLUFactorSym + MatLUFactorNum)
+and triangular solves (MatSolve), and the number of LU factorisations. Steps, rejected steps,
+Newton and linear iterations come from summary.json (solver statistics of each level).
+
+Gamma_0 error: against the analytic 2.0268 r Wc for the bulk strip, against the finest
+honeycomb run for the honeycomb (whose own error is then 0 and is left off the chart).
+Ratios are to each scene's baseline, P1P1 at its coarsest resolution, all measured in one
+invocation (reused runs keep the times they were measured with: delete a folder to remeasure).
+
+A run whose folder holds run.json and a finished summary.json is reused, so an interrupted
+benchmark goes on where it stopped. Writes bench.json, bench.png (|error| against wall time,
+log-log, Pareto front per scene) and table.md to the output folder and prints the table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+BULK_CASE = "cases/bulk_strip.yaml"
+HONEYCOMB_CASE = "tests/cases/tiny_honeycomb.yaml"
+GAMMA_BULK = 2.0268  # r Wc, the 1D profile of MODEL.md section 1 (summary.json's wins if given)
+
+# --quick: the strip shortened to L = 30 r (15 r of crack path) and the three fastest hold
+# levels of cases/bulk_strip.yaml, which all run steadily down to 0.25 r; the tiny
+# honeycomb at three hold levels (its file has two; 3.6 runs at v of about 40, far from
+# v -> 0) and 2, 3 and 4.5 elements across a wall.
+QUICK_BULK_SET = ["geometry.length=30", "loading.hold_stretches=[1.85,1.9,2.0]"]
+QUICK_HONEYCOMB_SET = ["loading.hold_stretches=[3.2,3.3,3.4]"]
+QUICK = {
+    "bulk": [("P1P1", 0.5), ("P1P1", 0.35355), ("P1P1", 0.25), ("P2P1", 0.5), ("P2P1", 0.35355)],
+    "honeycomb": [("P1P1", 2.0), ("P1P1", 3.0), ("P1P1", 4.5)],
+}
+# Full: the case files' geometry and hold levels (the honeycomb's with one more level).
+FULL_BULK_SET: list[str] = []
+FULL_HONEYCOMB_SET = ["loading.hold_stretches=[3.1,3.2,3.3,3.4]"]
+FULL = {
+    "bulk": [("P1P1", 0.5), ("P1P1", 0.35355), ("P1P1", 0.25), ("P1P1", 0.17678),
+             ("P1P1", 0.125), ("P2P1", 0.5), ("P2P1", 0.35355), ("P2P1", 0.25)],
+    "honeycomb": [("P1P1", 2.0), ("P1P1", 3.0), ("P1P1", 4.5), ("P1P1", 6.0)],
+}
+
+# PETSc events of -log_view, grouped into the phases reported.
+PHASES = {
+    "assembly": ("SNESFunctionEval", "SNESJacobianEval"),
+    "factorisation": ("MatLUFactorSym", "MatLUFactorNum"),
+    "solve": ("MatSolve",),
+}
+
+
+# ------------------------------------------------------------------ configurations and runs
+
+def configurations(quick: bool) -> list[dict]:
+    """Every run: name, scene, case file, elements, resolution and the --set overrides."""
+    plan = QUICK if quick else FULL
+    bulk_set = QUICK_BULK_SET if quick else FULL_BULK_SET
+    honeycomb_set = QUICK_HONEYCOMB_SET if quick else FULL_HONEYCOMB_SET
+    configs = []
+    for elements, size in plan["bulk"]:
+        configs.append({
+            "name": f"bulk_{elements}_h{size:g}", "scene": "bulk", "case": BULK_CASE,
+            "elements": elements, "resolution": size, "resolution_key": "mesh.size_band",
+            "overrides": [*bulk_set, f"mesh.size_band={size}", f"solver.elements={elements}",
+                          "output.fields=false"]})
+    for elements, across in plan["honeycomb"]:
+        # Finer resolution: more elements across a wall, the far field kept at half of it.
+        configs.append({
+            "name": f"honeycomb_{elements}_n{across:g}", "scene": "honeycomb",
+            "case": HONEYCOMB_CASE, "elements": elements, "resolution": 1.0 / across,
+            "resolution_key": "1 / mesh.elements_across",
+            "overrides": [*honeycomb_set, f"mesh.elements_across={across}",
+                          f"mesh.elements_across_far={across / 2:g}",
+                          f"solver.elements={elements}", "output.fields=false"]})
+    return configs
+
+
+def command(config: dict, folder: Path, ranks: int) -> list[str]:
+    softfoam = [sys.executable, "-m", "softfoam_app.cli", "run", config["case"],
+                "--out", str(folder), "--quiet"]
+    for item in config["overrides"]:
+        softfoam += ["--set", item]
+    if ranks > 1:
+        mpiexec = str(Path(sys.executable).with_name("mpiexec"))
+        return [mpiexec, "-n", str(ranks), *softfoam]
+    return softfoam
+
+
+def finished(folder: Path) -> bool:
+    run, summary = folder / "run.json", folder / "summary.json"
+    if not (run.exists() and summary.exists()):
+        return False
+    return json.loads(summary.read_text()).get("status") in ("done", "incomplete")
+
+
+def run_one(config: dict, folder: Path, ranks: int) -> dict:
+    """Run one configuration as a child process; wall time and peak memory of that child."""
+    folder.mkdir(parents=True, exist_ok=True)
+    cmd = command(config, folder, ranks)
+    env = dict(os.environ)
+    env["PETSC_OPTIONS"] = (env.get("PETSC_OPTIONS", "") +
+                            f" -log_view :{folder.resolve() / 'log_view.txt'}").strip()
+    start = time.perf_counter()
+    with open(folder / "stdout.txt", "w") as out:
+        child = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=out, stderr=subprocess.STDOUT)
+        _, status, usage = os.wait4(child.pid, 0)
+    wall = time.perf_counter() - start
+    child.returncode = os.waitstatus_to_exitcode(status)
+    info = {"command": cmd, "returncode": child.returncode, "wall_seconds": wall,
+            "peak_memory_mb": usage.ru_maxrss / 1024.0,  # Linux: kilobytes
+            "ranks": ranks, "date": time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime())}
+    (folder / "run.json").write_text(json.dumps(info, indent=1))
+    return info
+
+
+# ------------------------------------------------------------------ reading a run back
+
+def parse_log_view(text: str) -> dict:
+    """Seconds and counts of the PETSc events in a -log_view text (max over ranks)."""
+    events = {}
+    for line in text.splitlines():
+        match = re.match(r"^(\w+)\s+(\d+)\s+[\d.]+\s+([\d.eE+-]+)\s", line)
+        if match:
+            name, count, seconds = match.groups()
+            events[name] = {"count": int(count), "seconds": float(seconds)}
+    return events
+
+
+def phase_times(events: dict) -> dict:
+    if not events:
+        return {}
+    out = {phase: sum(events.get(e, {}).get("seconds", 0.0) for e in names)
+           for phase, names in PHASES.items()}
+    out["snes_total"] = events.get("SNESSolve", {}).get("seconds")
+    out["lu_factorisations"] = events.get("MatLUFactorNum", {}).get("count")
+    out["lu_symbolic"] = events.get("MatLUFactorSym", {}).get("count")
+    return out
+
+
+def record(config: dict, folder: Path) -> dict:
+    """One row of bench.json from the run's summary.json, run.json and log_view.txt."""
+    summary = json.loads((folder / "summary.json").read_text())
+    run = json.loads((folder / "run.json").read_text())
+    log = folder / "log_view.txt"
+    timing = phase_times(parse_log_view(log.read_text())) if log.exists() else {}
+    levels = summary["levels"]
+    solver = [lv["solver"] for lv in levels]
+    total = {key: sum(s[key] for s in solver) for key in
+             ("accepted_steps", "rejected_steps", "newton_iterations", "linear_iterations")}
+    case = summary["case"]
+    precrack = case["geometry"].get("precrack_length")
+    if precrack is None:  # a lattice: its pre-crack length is derived, not a case key
+        precrack = summary.get("lattice", {}).get("precrack_length")
+    advance = (sum(max(lv["final_tip"] - precrack, 0.0) for lv in levels)
+               if precrack is not None else None)
+    element = (case["mesh"]["size_band"] if config["scene"] == "bulk"
+               else summary.get("lattice", {}).get("element_size_band"))
+    lu = timing.get("lu_factorisations")
+    fit = summary.get("fit", {})
+    return {
+        "name": config["name"], "scene": config["scene"], "case": config["case"],
+        "elements": config["elements"], "resolution": config["resolution"],
+        "resolution_key": config["resolution_key"], "overrides": config["overrides"],
+        "folder": str(folder), "status": summary["status"], "returncode": run["returncode"],
+        "ranks": summary["ranks"], "dofs": summary["mesh"]["dofs"],
+        "cells": summary["mesh"]["cells"], "levels": len(levels),
+        "levels_fitted": len(fit.get("levels_used", [])), "fit_status": fit.get("status"),
+        **total,
+        "newton_per_step": total["newton_iterations"] / max(total["accepted_steps"], 1),
+        "rejected_fraction": total["rejected_steps"] / max(
+            total["accepted_steps"] + total["rejected_steps"], 1),
+        "wall_seconds": run["wall_seconds"],
+        "app_seconds": summary["wall_seconds"],
+        "peak_memory_mb": run["peak_memory_mb"],
+        "assembly_seconds": timing.get("assembly"),
+        "factorisation_seconds": timing.get("factorisation"),
+        "solve_seconds": timing.get("solve"), "snes_seconds": timing.get("snes_total"),
+        "lu_factorisations": lu, "lu_symbolic": timing.get("lu_symbolic"),
+        "crack_advance": advance, "element_size": element,
+        "lu_per_element_advance": (lu * element / advance
+                                   if lu and element and advance else None),
+        "steps_per_element_advance": (total["accepted_steps"] * element / advance
+                                      if element and advance else None),
+        "gamma_0": summary.get("gamma_0"), "gamma_0_stderr": summary.get("gamma_0_stderr"),
+        "band_energy_0": fit.get("band_energy_0"),
+        "band_energy_0_stderr": fit.get("band_energy_0_stderr"),
+        "gamma_bulk_analytic": summary.get("gamma_bulk_analytic", GAMMA_BULK),
+    }
+
+
+# ------------------------------------------------------------------ errors, ratios, front
+
+def add_errors(rows: list[dict]) -> None:
+    """Gamma_0 error: bulk against the analytic value, honeycomb against its finest run."""
+    finest = {}
+    for row in rows:
+        if row["scene"] != "bulk" and row["gamma_0"] is not None:
+            best = finest.get(row["scene"])
+            if best is None or row["resolution"] < best["resolution"]:
+                finest[row["scene"]] = row
+    for row in rows:
+        if row["gamma_0"] is None:
+            row["reference"], row["gamma_0_error"] = None, None
+        elif row["scene"] == "bulk":
+            row["reference"] = "analytic"
+            row["gamma_0_error"] = row["gamma_0"] / row["gamma_bulk_analytic"] - 1
+        else:
+            ref = finest[row["scene"]]
+            row["reference"] = ref["name"]
+            row["gamma_0_error"] = row["gamma_0"] / ref["gamma_0"] - 1
+        # The band energy's v -> 0 intercept (bulk only): the same limit without G's scatter.
+        band = row.get("band_energy_0")
+        row["band_energy_0_error"] = (band / row["gamma_bulk_analytic"] - 1
+                                      if band is not None and row["scene"] == "bulk" else None)
+
+
+def baseline(rows: list[dict], scene: str) -> dict | None:
+    """P1P1 at the coarsest resolution of a scene."""
+    candidates = [r for r in rows if r["scene"] == scene and r["elements"] == "P1P1"]
+    return max(candidates, key=lambda r: r["resolution"]) if candidates else None
+
+
+def add_ratios(rows: list[dict]) -> None:
+    for row in rows:
+        base = baseline(rows, row["scene"])
+        row["baseline"] = base["name"] if base else None
+        for key in ("wall_seconds", "dofs", "peak_memory_mb"):
+            row[f"{key}_ratio"] = _ratio(row[key], base[key] if base else None)
+        err, base_err = row["gamma_0_error"], base["gamma_0_error"] if base else None
+        row["error_ratio"] = _ratio(abs(err) if err is not None else None,
+                                    abs(base_err) if base_err is not None else None)
+
+
+def _ratio(value, base):
+    return value / base if value is not None and base else None
+
+
+def pareto_front(points: list[tuple[float, float]]) -> list[int]:
+    """Indices of the points no other point dominates (both cost and error minimised).
+
+    A point is dominated by one that is no worse in both and better in at least one;
+    points with a non-finite coordinate are never on the front. Sorted by cost.
+    """
+    ok = [i for i, (c, e) in enumerate(points) if math.isfinite(c) and math.isfinite(e)]
+    front = []
+    for i in ok:
+        ci, ei = points[i]
+        dominated = any(points[j][0] <= ci and points[j][1] <= ei
+                        and (points[j][0] < ci or points[j][1] < ei) for j in ok if j != i)
+        if not dominated:
+            front.append(i)
+    return sorted(front, key=lambda i: points[i])
+
+
+def mark_pareto(rows: list[dict]) -> None:
+    """pareto = True for the rows on their scene's front of |error| against wall time."""
+    for row in rows:
+        row["pareto"] = False
+    for scene in {r["scene"] for r in rows}:
+        members = [r for r in rows if r["scene"] == scene and r["gamma_0_error"]]
+        points = [(r["wall_seconds"], abs(r["gamma_0_error"])) for r in members]
+        for i in pareto_front(points):
+            members[i]["pareto"] = True
+
+
+def analyse(rows: list[dict]) -> list[dict]:
+    add_errors(rows)
+    add_ratios(rows)
+    mark_pareto(rows)
+    return rows
+
+
+# ------------------------------------------------------------------ table and chart
+
+COLUMNS = [  # header, key, format
+    ("run", "name", "s"), ("dofs", "dofs", "d"), ("cells", "cells", "d"),
+    ("steps", "accepted_steps", "d"), ("rej", "rejected_steps", "d"),
+    ("newton", "newton_iterations", "d"), ("N/step", "newton_per_step", ".2f"),
+    ("linear", "linear_iterations", "d"), ("wall s", "wall_seconds", ".1f"),
+    ("x wall", "wall_seconds_ratio", ".2f"), ("asm s", "assembly_seconds", ".1f"),
+    ("LU s", "factorisation_seconds", ".1f"), ("solve s", "solve_seconds", ".1f"),
+    ("LUs", "lu_factorisations", "d"), ("LU/h adv", "lu_per_element_advance", ".1f"),
+    ("steps/h adv", "steps_per_element_advance", ".2f"),
+    ("MB", "peak_memory_mb", ".0f"), ("fit", "levels_fitted", "d"),
+    ("Gamma_0", "gamma_0", ".4f"), ("+-", "gamma_0_stderr", ".4f"),
+    ("error", "gamma_0_error", "+.1%"), ("x |err|", "error_ratio", ".2f"),
+    ("band_0", "band_energy_0", ".4f"), ("band err", "band_energy_0_error", "+.1%"),
+]
+
+
+def format_table(rows: list[dict]) -> str:
+    """A markdown table, one row per run; * marks the Pareto front of its scene."""
+    lines = ["| " + " | ".join(h for h, _, _ in COLUMNS) + " | front |",
+             "|" + "---|" * (len(COLUMNS) + 1)]
+    for row in rows:
+        cells = []
+        for _, key, fmt in COLUMNS:
+            value = row.get(key)
+            cells.append("-" if value is None else format(value, fmt))
+        lines.append("| " + " | ".join(cells) + f" | {'*' if row.get('pareto') else ''} |")
+    return "\n".join(lines)
+
+
+def chart(rows: list[dict], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7.5, 5.0))
+    styles = {("bulk", "P1P1"): ("o", "C0"), ("bulk", "P2P1"): ("s", "C1"),
+              ("honeycomb", "P1P1"): ("^", "C2"), ("honeycomb", "P2P1"): ("v", "C3")}
+    for (scene, elements), (marker, colour) in styles.items():
+        group = [r for r in rows if r["scene"] == scene and r["elements"] == elements
+                 and r["gamma_0_error"]]
+        if not group:
+            continue
+        ax.loglog([r["wall_seconds"] for r in group], [abs(r["gamma_0_error"]) for r in group],
+                  marker, color=colour, label=f"{scene} {elements}", ms=7)
+        for r in group:
+            ax.annotate(f"{r['resolution']:.3g}", (r["wall_seconds"], abs(r["gamma_0_error"])),
+                        textcoords="offset points", xytext=(5, 4), fontsize=7)
+    for scene, colour in (("bulk", "k"), ("honeycomb", "C2")):
+        front = sorted((r for r in rows if r["scene"] == scene and r["pareto"]),
+                       key=lambda r: r["wall_seconds"])
+        if front:
+            ax.step([r["wall_seconds"] for r in front], [abs(r["gamma_0_error"]) for r in front],
+                    where="post", color=colour, ls="--", lw=1, label=f"Pareto front ({scene})")
+    ax.set_xlabel("wall time of the run [s]")
+    ax.set_ylabel("|Gamma_0 error| (bulk: vs 2.0268 r Wc; honeycomb: vs finest run)")
+    ax.set_title("Speed against accuracy (labels: size_band, or 1/elements_across)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+# ------------------------------------------------------------------ main
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--quick", action="store_true", help="the small set (about 10 min)")
+    parser.add_argument("--out", help="output folder (default results/bench[_quick])")
+    parser.add_argument("--ranks", type=int, default=1, help="MPI ranks of every run")
+    parser.add_argument("--only", nargs="+", help="run only these configuration names")
+    parser.add_argument("--bulk-set", action="append", default=[], metavar="KEY=VALUE",
+                        help="one more --set for every bulk strip run (after the set's own)")
+    args = parser.parse_args(argv)
+    out = Path(args.out) if args.out else ROOT / "results" / (
+        "bench_quick" if args.quick else "bench")
+    out.mkdir(parents=True, exist_ok=True)
+    configs = configurations(args.quick)
+    for config in configs:
+        if config["scene"] == "bulk":
+            config["overrides"] += args.bulk_set
+    if args.only:
+        configs = [c for c in configs if c["name"] in args.only]
+    rows, started = [], time.perf_counter()
+    for config in configs:
+        folder = out / config["name"]
+        if finished(folder):
+            print(f"{config['name']}: reusing {folder}", flush=True)
+        else:
+            print(f"{config['name']}: running", flush=True)
+            info = run_one(config, folder, args.ranks)
+            print(f"  {info['wall_seconds']:.1f} s, {info['peak_memory_mb']:.0f} MB, "
+                  f"exit {info['returncode']}", flush=True)
+            if not (folder / "summary.json").exists():
+                print(f"  no summary.json: see {folder / 'stdout.txt'}", flush=True)
+                continue
+        rows.append(record(config, folder))
+    analyse(rows)
+    table = format_table(rows)
+    elapsed = time.perf_counter() - started
+    result = {"quick": args.quick, "ranks": args.ranks, "bulk_set": args.bulk_set,
+              "seconds_this_invocation": elapsed, "gamma_bulk_analytic": GAMMA_BULK,
+              "host": {"cpus": os.cpu_count(), "platform": sys.platform}, "rows": rows}
+    (out / "bench.json").write_text(json.dumps(result, indent=1))
+    (out / "table.md").write_text(table + "\n")
+    chart(rows, out / "bench.png")
+    print(table)
+    print(f"{elapsed:.0f} s in this invocation (reused runs cost nothing); bench.json, "
+          f"table.md and bench.png in {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,89 @@
+"""The benchmark's bookkeeping on synthetic records: Pareto front, errors, ratios, table."""
+
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+_PATH = Path(__file__).resolve().parents[2] / "benchmarks" / "bench.py"
+_SPEC = importlib.util.spec_from_file_location("bench", _PATH)
+bench = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(bench)
+
+
+def _row(name, scene, elements, resolution, wall, gamma_0, **extra):
+    row = {"name": name, "scene": scene, "elements": elements, "resolution": resolution,
+           "wall_seconds": wall, "gamma_0": gamma_0, "gamma_0_stderr": None,
+           "gamma_bulk_analytic": 2.0268, "dofs": int(1000 / resolution**2),
+           "peak_memory_mb": 200.0 / resolution, "cells": 10, "accepted_steps": 100,
+           "rejected_steps": 1, "newton_iterations": 400, "newton_per_step": 4.0,
+           "linear_iterations": 400, "levels_fitted": 3}
+    row.update(extra)
+    return row
+
+
+def test_pareto_front_keeps_only_undominated_points_sorted_by_cost():
+    points = [(10.0, 0.30), (20.0, 0.10), (15.0, 0.35), (40.0, 0.02), (30.0, 0.10),
+              (5.0, float("nan")), (50.0, 0.02)]
+    # (15, .35) is beaten by (10, .30); (30, .10) by (20, .10); (50, .02) by (40, .02);
+    # the NaN point is never on the front.
+    assert bench.pareto_front(points) == [0, 1, 3]
+
+
+def test_pareto_front_keeps_exact_ties_and_a_single_point():
+    assert bench.pareto_front([(1.0, 1.0), (1.0, 1.0)]) == [0, 1]
+    assert bench.pareto_front([(3.0, 0.5)]) == [0]
+    assert bench.pareto_front([]) == []
+
+
+def test_errors_ratios_and_front_per_scene():
+    rows = [
+        _row("bulk_P1P1_h0.5", "bulk", "P1P1", 0.5, 10.0, 2.0268 * 1.3),
+        _row("bulk_P1P1_h0.25", "bulk", "P1P1", 0.25, 80.0, 2.0268 * 1.1),
+        _row("bulk_P2P1_h0.5", "bulk", "P2P1", 0.5, 40.0, 2.0268 * 1.15),
+        _row("bulk_P2P1_h0.35", "bulk", "P2P1", 0.35, 100.0, 2.0268 * 1.12),
+        _row("honeycomb_P1P1_n2", "honeycomb", "P1P1", 0.5, 30.0, 6.0),
+        _row("honeycomb_P1P1_n3", "honeycomb", "P1P1", 1 / 3, 90.0, 5.0),
+        _row("bulk_failed", "bulk", "P1P1", 0.7, 5.0, None),
+    ]
+    bench.analyse(rows)
+    by = {r["name"]: r for r in rows}
+    assert by["bulk_P1P1_h0.5"]["gamma_0_error"] == pytest.approx(0.3)
+    assert by["bulk_failed"]["gamma_0_error"] is None
+    # The honeycomb's reference is its finest run.
+    assert by["honeycomb_P1P1_n2"]["gamma_0_error"] == pytest.approx(0.2)
+    assert by["honeycomb_P1P1_n3"]["gamma_0_error"] == 0.0
+    # Baseline: P1P1 at the coarsest resolution of each scene that has a Gamma_0 or not.
+    assert by["bulk_P2P1_h0.5"]["baseline"] == "bulk_failed"
+    rows = [r for r in rows if r["name"] != "bulk_failed"]
+    bench.analyse(rows)
+    by = {r["name"]: r for r in rows}
+    assert by["bulk_P2P1_h0.5"]["baseline"] == "bulk_P1P1_h0.5"
+    assert by["bulk_P1P1_h0.25"]["wall_seconds_ratio"] == pytest.approx(8.0)
+    assert by["bulk_P1P1_h0.25"]["error_ratio"] == pytest.approx(1 / 3)
+    assert by["bulk_P1P1_h0.25"]["dofs_ratio"] == pytest.approx(4.0)
+    assert by["honeycomb_P1P1_n3"]["wall_seconds_ratio"] == pytest.approx(3.0)
+    # Front: the 0.35 P2P1 run is slower and less accurate than P1P1 at 0.25.
+    assert {r["name"] for r in rows if r["pareto"]} == {
+        "bulk_P1P1_h0.5", "bulk_P2P1_h0.5", "bulk_P1P1_h0.25", "honeycomb_P1P1_n2"}
+    table = bench.format_table(rows)
+    assert table.count("\n") == len(rows) + 1
+    line = next(l for l in table.splitlines() if "bulk_P2P1_h0.35" in l)
+    assert line.rstrip().endswith("|  |") and "+12.0%" in line
+
+
+def test_log_view_phases():
+    text = """\
+MatSolve            1594 1.0 5.1919e-01 1.0 6.47e+08 1.0 0.0e+00 0.0e+00 0.0e+00  3 52  0
+MatLUFactorSym      1594 1.0 1.9144e+00 1.0 0.00e+00 0.0 0.0e+00 0.0e+00 0.0e+00 11  0  0
+MatLUFactorNum      1594 1.0 4.4388e+00 1.0 2.72e+08 1.0 0.0e+00 0.0e+00 0.0e+00 25 22  0
+SNESSolve            402 1.0 1.6299e+01 1.0 1.25e+09 1.0 0.0e+00 0.0e+00 0.0e+00 94 100 0
+SNESFunctionEval    1996 1.0 1.9268e+00 1.0 0.00e+00 0.0 0.0e+00 0.0e+00 0.0e+00 11  0  0
+SNESJacobianEval    1594 1.0 6.3850e+00 1.0 2.94e+08 1.0 0.0e+00 0.0e+00 0.0e+00 37 24  0
+"""
+    phases = bench.phase_times(bench.parse_log_view(text))
+    assert phases["assembly"] == pytest.approx(1.9268 + 6.3850)
+    assert phases["factorisation"] == pytest.approx(1.9144 + 4.4388)
+    assert phases["solve"] == pytest.approx(0.51919)
+    assert phases["lu_factorisations"] == 1594 and phases["snes_total"] == pytest.approx(16.299)
+    assert bench.phase_times({}) == {}
