@@ -10,6 +10,7 @@ style is a matplotlib format string ("-", "--", "o", "k:", ...), optional.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 
@@ -31,7 +32,7 @@ def draw(figure: dict, folder: Path) -> Path:
     ax.grid(alpha=0.3)
     fig.tight_layout()
     path = Path(folder) / figure["file"]
-    tmp = path.with_name(path.stem + ".tmp.png")
+    tmp = path.with_name(f"{path.stem}.{os.getpid()}.tmp.png")  # one per process
     fig.savefig(tmp, dpi=120)
     plt.close(fig)
     tmp.replace(path)  # never a half-written PNG

@@ -96,19 +96,36 @@ class FieldWriter:
         self.phi = fem.Function(V1, name="phi")
         self.energy = fem.Function(V1, name="W_over_Wc")
         self.last_time = None
+        self._pressure = fem.Expression(model.pressure, V1.element.interpolation_points)
+        # W/Wc is cellwise (it depends on Grad u): nodal values by a lumped L2 projection,
+        # int W v dx / int v dx, a sum over the cells around each node, so that they do
+        # not depend on which cell's value a node would take (that is, on the partition).
+        import ufl
+        from dolfinx import la
+
         Wc = model.case.material.fracture_energy_density
-        self._energy_expr = fem.Expression(model.strain_density / Wc,
-                                           V1.element.interpolation_points)
+        v = ufl.TestFunction(V1)
+        self._energy_form = fem.form(model.strain_density / Wc * v * ufl.dx(msh))
+        lumped = fem.assemble_vector(fem.form(v * ufl.dx(msh)))
+        lumped.scatter_reverse(la.InsertMode.add)
+        self._lumped_mass = lumped.array.copy()
 
     def write(self, t: float) -> None:
         if t == self.last_time:  # the end of a level can fall on an output time
             return
         self.last_time = t
         w = self.model.w
-        self.u.interpolate(w.sub(0))
-        self.p.interpolate(w.sub(1))
-        self.phi.interpolate(w.sub(2))
-        self.energy.interpolate(self._energy_expr)
+        fields = self.model.fields  # P1_compressible has no p field: p from u and phi
+        self.u.interpolate(w.sub(fields["u"]))
+        self.p.interpolate(self._pressure if fields["p"] is None else w.sub(fields["p"]))
+        self.phi.interpolate(w.sub(fields["phi"]))
+        from dolfinx import fem, la
+
+        weighted = fem.assemble_vector(self._energy_form)
+        weighted.scatter_reverse(la.InsertMode.add)
+        n = self.energy.function_space.dofmap.index_map.size_local
+        self.energy.x.array[:n] = weighted.array[:n] / self._lumped_mass[:n]
+        self.energy.x.scatter_forward()
         with self._open("a") as file:
             for f in (self.u, self.p, self.phi, self.energy):
                 file.write_function(f, t)

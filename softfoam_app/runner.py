@@ -14,6 +14,7 @@ from mpi4py import MPI
 
 from . import io, log, measure, restart
 from .config import Case, is_lattice
+from .errors import SoftfoamError
 from .geometry import build_domain
 from .integrator import StepTooSmall, TimeIntegrator
 from .materials.closed_form import bulk_fracture_energy, uniaxial_state
@@ -419,6 +420,14 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
     io.write_json_atomic(folder / "summary.json", summary, comm)
     if failed:
         log.error(summary["message"])
+    if comm.rank == 0:  # the default figures, from the folder's files alone
+        from .plots import plot_results
+
+        try:
+            paths = plot_results(folder)
+            log.info(f"{len(paths)} figures in {paths[0].parent}" if paths else "no figures")
+        except SoftfoamError as exc:  # a finished run is never failed by its figures
+            log.warn(f"figures not drawn: {exc}")
     if summary.get("gamma_0") is not None:
         against = ("" if summary["gamma_0_error"] is None else
                    f" (error against the bulk analytic {summary['gamma_0_error']:+.1%})")
