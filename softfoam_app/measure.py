@@ -135,3 +135,13 @@ def richardson(sizes, values) -> dict:
     extrap = f[2] - d2 / (ratio**q - 1)
     return {"status": "ok", "value": float(extrap), "order": float(q),
             "error_estimate": abs(float(f[2] - extrap))}
+
+
+def front_events(events: list[dict]) -> list[dict]:
+    """The ruptures that advanced the crack: each farther than every earlier one."""
+    front, farthest = [], -np.inf
+    for event in sorted(events, key=lambda e: e["t"]):
+        if event["x"] > farthest:
+            front.append(event)
+            farthest = event["x"]
+    return front

@@ -24,6 +24,7 @@ import numpy as np
 
 from .errors import SoftfoamError
 from .figures import draw
+from .measure import front_events
 
 FIELDS = ("phi", "W_over_Wc", "u")
 
@@ -221,7 +222,7 @@ def plot_crack_tip(summary: dict, folder: Path, path: Path) -> Path:
         if "ruptures" in level:
             events = level["ruptures"]
             precrack = [e for e in events if e.get("precracked")]
-            front = [e for e in _front(events) if not e.get("precracked")]
+            front = [e for e in front_events(events) if not e.get("precracked")]
             behind = [e for e in events if e not in front and e not in precrack]
             for group, style, label in ((front, "o", "rupture (advanced the crack)"),
                                         (behind, "x", "rupture (behind the front)"),
@@ -253,16 +254,6 @@ def plot_crack_tip(summary: dict, folder: Path, path: Path) -> Path:
     fig.suptitle(f"{_name(summary)}: crack advance (undeformed x)")
     fig.tight_layout()
     return _save(fig, path)
-
-
-def _front(events: list[dict]) -> list[dict]:
-    """The ruptures that advanced the crack (as ruptures.front_events, without its imports)."""
-    front, farthest = [], -np.inf
-    for event in sorted(events, key=lambda e: e["t"]):
-        if event["x"] > farthest:
-            front.append(event)
-            farthest = event["x"]
-    return front
 
 
 class FieldSeries:

@@ -15,6 +15,7 @@ import numpy as np
 from mpi4py import MPI
 
 from .geometry.cache import GENERATORS
+from .measure import front_events  # noqa: F401  (re-exported: the runner's import)
 
 
 @dataclass(frozen=True)
@@ -119,13 +120,3 @@ class RuptureTracker:
         """The farthest undeformed x of a ruptured ligament (the pre-crack tip at least)."""
         xs = [x for (x, _, _, _), r in zip(self.ligaments, self.ruptured) if r]
         return max([self.precrack, *xs])
-
-
-def front_events(events: list[dict]) -> list[dict]:
-    """The ruptures that advanced the crack: each farther than every earlier one."""
-    front, farthest = [], -np.inf
-    for event in sorted(events, key=lambda e: e["t"]):
-        if event["x"] > farthest:
-            front.append(event)
-            farthest = event["x"]
-    return front
