@@ -480,8 +480,37 @@ class Loading(Section):
 
 # ---------------------------------------------------------------------------- solver
 class Solver(Section):
-    elements: Literal["P1P1", "P2P1"] = "P1P1"
-    """Degrees of (u, p); phi is always P1."""
+    elements: Literal["P1P1", "P2P1", "MINI", "P1_compressible"] = "P1P1"
+    """Discretisation of (u, p); phi is always P1. P1P1: linear u and p (not inf-sup
+    stable; see pressure_stabilisation). P2P1: Taylor-Hood. MINI: linear u enriched with
+    a cubic bubble, linear p (stable). P1_compressible: displacement only, p eliminated
+    (W = g Ws0 + g^2 K/2 (det F - 1)^2, the same continuum model), for scenes where
+    incompressibility does not matter (it locks as K/mu grows)."""
+    pressure_stabilisation: Annotated[float, Field(ge=0.0, le=10.0)] = 0.0
+    """Brezzi-Pitkaranta coefficient alpha for P1P1: adds -alpha h^2/(2 mu) |Grad p|^2 to
+    the energy (h the cell diameter); 0 = off. Only with elements P1P1."""
+    strategy: Literal["monolithic", "staggered"] = "monolithic"
+    """monolithic: one bound-constrained Newton solve of (u, p, phi) a step. staggered:
+    alternate minimisation, (u, p) with phi fixed, then phi with (u, p) fixed under the
+    bounds, repeated until phi changes by less than staggered_tolerance."""
+    staggered_tolerance: Positive = 1.0e-6
+    """Staggered: the alternation stops when the largest nodal change of phi is below this."""
+    staggered_max_iterations: Annotated[int, Field(ge=1, le=10000)] = 200
+    """Staggered: alternations allowed a step; a step that needs more is accepted but
+    counted (staggered_unconverged) and reported as a failure."""
+    irreversibility: bool = True
+    """Debug only: false drops the bound phi <= phi_n, so phi may heal; the run then
+    reports every rise of phi as a failure."""
+    checkerboard_bound: Positive = 1.0
+    """Failure detection: largest allowed pressure-oscillation indicator, a number in
+    [0, 4] (0 smooth, 4 a gradient that flips from element to element; see
+    docs/stability.md). Measured on tests/cases/tiny_strip.yaml: about 0.35 with P2P1 and
+    MINI, 1.4 with P1P1 at the default K/mu = 1000, 0.46 with P1P1 stabilised (0.1)."""
+    on_failure: Literal["stop", "warn", "strict"] = "stop"
+    """What a detected failure does; every one is logged and listed under the level's
+    solver.failures. stop: phi rising or staggered alternations exhausted end the level
+    (run_status solver_failed, with the reason), a pressure checkerboard only warns.
+    warn: nothing ends the level. strict: a checkerboard ends it too."""
     dt_initial: Positive = 0.01
     """First step of each level."""
     dt_min: Positive = 1.0e-7
@@ -510,6 +539,9 @@ class Solver(Section):
             )
         if self.target_iterations >= self.max_iterations:
             raise ValueError("target_iterations must be smaller than max_iterations")
+        if self.pressure_stabilisation > 0 and self.elements != "P1P1":
+            raise ValueError(f"pressure_stabilisation is for elements P1P1 only, not "
+                             f"{self.elements}")
         return self
 
 

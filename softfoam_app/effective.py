@@ -39,6 +39,9 @@ from .errors import SolverError
 from .materials import closed_form, foam
 
 DEGREES = {"P1P1": (1, 1), "P2P1": (2, 1)}
+# The intact cell needs no stabilisation and keeps its pressure field: the fracture model's
+# other discretisations get W_eff from the P1P1 cell (the same continuum energy).
+CELL_ELEMENTS = {"MINI": "P1P1", "P1_compressible": "P1P1"}
 EDGES = ("left", "right", "bottom", "top")
 
 DEFAULT_PETSC = {
@@ -71,6 +74,7 @@ class MirrorCell:
         missing = [name for name in EDGES if name not in markers]
         if missing:
             raise ValueError(f"markers lack {', '.join(missing)} (need {', '.join(EDGES)})")
+        elements = CELL_ELEMENTS.get(elements, elements)
         if elements not in DEGREES:
             raise ValueError(f"elements must be one of {', '.join(DEGREES)}, not {elements!r}")
         self.mesh = mesh

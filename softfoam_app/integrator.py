@@ -10,9 +10,23 @@ and 0 <= phi <= phi_n as SNES variable bounds (vinewtonrsls). Step control:
 - a failed size caps the following steps at 0.7 of it, the cap growing 5 % a step;
 - below dt_min the level stops cleanly and reports why.
 
+Strategies (solver.strategy): monolithic, one bound-constrained Newton solve of the whole
+state a step; staggered alternate minimisation, which solves the same residual twice per
+alternation, once with phi held (lower = upper bound = its current value) and once with u
+and p held, until phi moves by less than staggered_tolerance. Holding a block through its
+bounds keeps one SNES, one matrix layout and the same LU: the reduced-space VI drops held
+dofs from the linear system, so each half solves only the free block.
+
+Failure detection after each accepted step (listed in the level's solver.failures, logged,
+and, as solver.on_failure says, ending the level as solver_failed with the reason):
+phi rising anywhere (model.max_healing), a pressure checkerboard
+(model.pressure_oscillation above solver.checkerboard_bound), staggered alternations
+exhausted. Non-finite states count as failed steps; steps below dt_min end the level.
+
 A model other than FoamModel plugs in with the same attributes (w, w_old, dt, bcs,
 residual, jacobian, set_time, max_damage_increment) and, optionally, set_bounds(lower,
-upper) for its own phase-field bounds and accept_step() to update history variables.
+upper) for its own phase-field bounds, accept_step() to update history variables, and
+max_healing() / pressure_oscillation() for the failure checks it supports.
 """
 
 from __future__ import annotations
@@ -24,6 +38,7 @@ import numpy as np
 from dolfinx.fem import petsc as fem_petsc
 from petsc4py import PETSc
 
+from . import log
 from .model import FoamModel
 
 UNBOUNDED = 1.0e20
@@ -46,6 +61,9 @@ DEFAULT_PETSC = {
 # Options of the MUMPS factor, created after SNES set-up: they must stay in the options
 # database (NonlinearProblem removes the options it is given once the SNES has read them).
 PERSISTENT_PREFIXES = ("mat_mumps_",)
+# A rise of phi larger than this over a step breaks irreversibility (the VI bounds keep it
+# exactly 0; rounding of the projection stays far below).
+HEALING_TOLERANCE = 1.0e-10
 
 
 @dataclass
@@ -56,19 +74,49 @@ class Statistics:
     newton_iterations: int = 0
     linear_iterations: int = 0
     seconds: dict[str, float] = field(default_factory=lambda: {"solve": 0.0})
+    linear_solves: int = 0  # one per Newton iteration, every sub-solve included
+    alternate_iterations: int = 0  # staggered alternations (0 for monolithic)
+    staggered_unconverged: int = 0  # steps accepted with alternations exhausted
+    rejected_nonfinite: int = 0  # failed steps whose state held NaN or inf
+    direct_solver: bool = True  # each linear solve is then one LU factorisation
+    max_healing: float = 0.0  # largest rise of phi over an accepted step
+    max_pressure_oscillation: float = 0.0  # largest checkerboard indicator seen
+    failures: dict[str, dict] = field(default_factory=dict)
 
     def add_time(self, phase: str, seconds: float) -> None:
         self.seconds[phase] = self.seconds.get(phase, 0.0) + seconds
 
+    def add_failure(self, kind: str, t: float, value: float, message: str) -> bool:
+        """Count a detected failure; True the first time this kind is seen."""
+        entry = self.failures.get(kind)
+        if entry is None:
+            self.failures[kind] = {"count": 1, "first_t": t, "worst": value,
+                                   "message": message}
+            return True
+        entry["count"] += 1
+        entry["worst"] = max(entry["worst"], value)
+        return False
+
     def as_dict(self) -> dict:
+        steps = max(self.accepted, 1)
         return {
             "accepted_steps": self.accepted,
             "rejected_steps": self.rejected_failed + self.rejected_damage,
             "rejected_not_converged": self.rejected_failed,
+            "rejected_nonfinite": self.rejected_nonfinite,
             "rejected_damage_increment": self.rejected_damage,
             "newton_iterations": self.newton_iterations,
             "linear_iterations": self.linear_iterations,
-            "newton_per_accepted_step": self.newton_iterations / max(self.accepted, 1),
+            "newton_per_accepted_step": self.newton_iterations / steps,
+            "linear_solves": self.linear_solves,
+            "lu_factorisations": self.linear_solves if self.direct_solver else None,
+            "linear_solves_per_accepted_step": self.linear_solves / steps,
+            "alternate_iterations": self.alternate_iterations,
+            "alternate_iterations_per_accepted_step": self.alternate_iterations / steps,
+            "staggered_unconverged_steps": self.staggered_unconverged,
+            "max_healing": self.max_healing,
+            "max_pressure_oscillation": self.max_pressure_oscillation,
+            "failures": {k: dict(v) for k, v in self.failures.items()},
             "seconds": dict(self.seconds),
         }
 
@@ -95,17 +143,25 @@ class TimeIntegrator:
         self.snes = self.problem.solver
         self.lower = self.problem.x.duplicate()
         self.upper = self.problem.x.duplicate()
+        self.direct = (options.get("ksp_type") == "preonly"
+                       and options.get("pc_type") in ("lu", "cholesky"))
+        n_owned = self.lower.getLocalSize()
+        mechanics = np.ones(n_owned, dtype=bool)
+        mechanics[model.phi_owned] = False
+        self.mechanics_owned = np.nonzero(mechanics)[0]  # u (and p): held in phi's half
         self.reset()
 
     def reset(self) -> None:
         """Start a new simulation: initial step size, no cap, fresh statistics."""
         self.dt = self.model.case.solver.dt_initial
         self.dt_cap = np.inf
-        self.stats = Statistics()
+        self.stats = Statistics(direct_solver=self.direct)
+        self._unconverged_change = None
 
-    def _set_bounds(self) -> None:
+    def _set_bounds(self, held=None) -> None:
         """Unbounded but for the phase field: model.set_bounds(lower, upper) where the
-        model has one (arrays of the owned dofs), else 0 <= phi <= phi_n."""
+        model has one (arrays of the owned dofs), else 0 <= phi <= phi_n (phi <= 1 with
+        solver.irreversibility off). held: owned dofs fixed at their current values."""
         model = self.model
         with self.lower.localForm() as lo, self.upper.localForm() as up:
             lo.set(-UNBOUNDED)
@@ -116,24 +172,102 @@ class TimeIntegrator:
         else:
             owned = model.phi_owned
             lo_arr[owned] = 0.0
-            up_arr[owned] = model.w_old.x.array[owned]
+            if model.case.solver.irreversibility:
+                up_arr[owned] = model.w_old.x.array[owned]
+            else:
+                up_arr[owned] = np.maximum(1.0, model.w_old.x.array[owned])
+        if held is not None:
+            lo_arr[held] = up_arr[held] = model.w.x.array[held]
         self.snes.setVariableBounds(self.lower, self.upper)
+
+    def _solve(self) -> tuple[bool, int]:
+        """One SNES solve from the current state and bounds: (converged, iterations)."""
+        start = time.perf_counter()
+        self.problem.solve()
+        self.stats.add_time("solve", time.perf_counter() - start)
+        its = self.snes.getIterationNumber()
+        self.stats.newton_iterations += its
+        self.stats.linear_solves += its
+        self.stats.linear_iterations += self.snes.getLinearSolveIterations()
+        return self.snes.getConvergedReason() > 0, its
+
+    def _staggered(self) -> tuple[bool, int]:
+        """Alternate (u, p) and phi solves until phi changes by < staggered_tolerance.
+
+        Returns (converged, the most Newton iterations one half needed)."""
+        model, cfg = self.model, self.model.case.solver
+        comm = model.mesh.comm
+        phi = model.phi_owned
+        worst, change = 0, np.inf
+        self._unconverged_change = None
+        for _ in range(cfg.staggered_max_iterations):
+            previous = model.w.x.array[phi].copy()
+            for held in (phi, self.mechanics_owned):
+                self._set_bounds(held)
+                ok, its = self._solve()
+                worst = max(worst, its)
+                if not ok:
+                    return False, worst
+            self.stats.alternate_iterations += 1
+            local = float(np.abs(model.w.x.array[phi] - previous).max()) if phi.size else 0.0
+            change = comm.allreduce(local, op=_max())
+            if not np.isfinite(change):
+                return False, worst
+            if change < cfg.staggered_tolerance:
+                return True, worst
+        self._unconverged_change = change
+        return True, worst
 
     def step(self, t: float, dt: float, stretch: float) -> tuple[bool, int]:
         """Try one step from t to t + dt. Returns (converged, Newton iterations)."""
         model = self.model
         model.dt.value = dt
         model.set_time(t + dt, stretch)
-        self._set_bounds()
-        start = time.perf_counter()
-        self.problem.solve()
-        self.stats.add_time("solve", time.perf_counter() - start)
-        reason = self.snes.getConvergedReason()
-        its = self.snes.getIterationNumber()
-        self.stats.newton_iterations += its
-        self.stats.linear_iterations += self.snes.getLinearSolveIterations()
-        ok = reason > 0 and np.isfinite(model.w.x.array).all()
-        return bool(model.mesh.comm.allreduce(ok, op=_land())), its
+        if model.case.solver.strategy == "staggered":
+            ok, its = self._staggered()
+        else:
+            self._set_bounds()
+            ok, its = self._solve()
+        comm = model.mesh.comm
+        finite = bool(comm.allreduce(bool(np.isfinite(model.w.x.array).all()), op=_land()))
+        if not finite:
+            self.stats.rejected_nonfinite += 1
+        return bool(comm.allreduce(ok, op=_land())) and finite, its
+
+    def _check(self, t: float) -> None:
+        """Failure detection on an accepted step (see the module docstring)."""
+        model, cfg, stats = self.model, self.model.case.solver, self.stats
+        found = []
+        if hasattr(model, "max_healing"):
+            rise = model.max_healing()
+            stats.max_healing = max(stats.max_healing, rise)
+            if rise > HEALING_TOLERANCE:
+                found.append(("phi_rising", rise, f"phi rose by {rise:.3g} at a node in the "
+                              f"step to t = {t:.6g} (irreversibility broken)"))
+        if hasattr(model, "pressure_oscillation"):
+            indicator = model.pressure_oscillation()
+            if indicator is not None:
+                stats.max_pressure_oscillation = max(stats.max_pressure_oscillation, indicator)
+                if indicator > cfg.checkerboard_bound:
+                    found.append(("pressure_checkerboard", indicator,
+                                  f"pressure oscillation indicator {indicator:.3g} above "
+                                  f"solver.checkerboard_bound = {cfg.checkerboard_bound:g} "
+                                  f"at t = {t:.6g}"))
+        if self._unconverged_change is not None:
+            stats.staggered_unconverged += 1
+            change = self._unconverged_change
+            found.append(("staggered_unconverged", change,
+                          f"staggered alternation stopped after {cfg.staggered_max_iterations} "
+                          f"iterations with phi still changing by {change:.3g} (tolerance "
+                          f"{cfg.staggered_tolerance:g}) at t = {t:.6g}"))
+            self._unconverged_change = None
+        for kind, value, message in found:
+            if stats.add_failure(kind, t, value, message):
+                log.warn(message)
+        stopping = [f for f in found if cfg.on_failure == "strict"
+                    or (cfg.on_failure == "stop" and f[0] != "pressure_checkerboard")]
+        if stopping:
+            raise FailureDetected(t, self.dt, stopping[0][2])
 
     def advance(self, t: float, stretch: float, t_stop: float) -> tuple[float, float]:
         """Take one accepted step from t, not past t_stop. Returns (new t, dt taken).
@@ -146,6 +280,8 @@ class TimeIntegrator:
         while True:
             dt = min(self.dt, self.dt_cap, cfg.dt_max, t_stop - t)
             if dt < cfg.dt_min * (1 - 1e-12) and t_stop - t > cfg.dt_min:
+                self.stats.add_failure("not_converged", t, self.dt,
+                                       f"time step fell below dt_min at t = {t:.6g}")
                 raise StepTooSmall(t, self.dt)
             converged, its = self.step(t, dt, stretch)
             if not converged:
@@ -164,6 +300,7 @@ class TimeIntegrator:
             self.stats.accepted += 1
             if hasattr(model, "accept_step"):  # history variables follow accepted steps only
                 model.accept_step()
+            self._check(t + dt)
             self.dt_cap *= CAP_RECOVERY
             by_damage = 0.9 * target / drop if drop > 0 else 2.0
             by_newton = (cfg.target_iterations / max(its, 1)) ** 0.5
@@ -184,7 +321,23 @@ class StepTooSmall(Exception):
         self.dt = dt
 
 
+class FailureDetected(StepTooSmall):
+    """A detected failure that ends the level (solver.on_failure); a StepTooSmall,
+    so that the runner records it as solver_failed with this message."""
+
+    def __init__(self, t: float, dt: float, message: str):
+        Exception.__init__(self, message)
+        self.t = t
+        self.dt = dt
+
+
 def _land():
     from mpi4py import MPI
 
     return MPI.LAND
+
+
+def _max():
+    from mpi4py import MPI
+
+    return MPI.MAX

@@ -96,6 +96,7 @@ class FieldWriter:
         self.phi = fem.Function(V1, name="phi")
         self.energy = fem.Function(V1, name="W_over_Wc")
         self.last_time = None
+        self._pressure = fem.Expression(model.pressure, V1.element.interpolation_points)
         # W/Wc is cellwise (it depends on Grad u): nodal values by a lumped L2 projection,
         # int W v dx / int v dx, a sum over the cells around each node, so that they do
         # not depend on which cell's value a node would take (that is, on the partition).
@@ -114,9 +115,10 @@ class FieldWriter:
             return
         self.last_time = t
         w = self.model.w
-        self.u.interpolate(w.sub(0))
-        self.p.interpolate(w.sub(1))
-        self.phi.interpolate(w.sub(2))
+        fields = self.model.fields  # P1_compressible has no p field: p from u and phi
+        self.u.interpolate(w.sub(fields["u"]))
+        self.p.interpolate(self._pressure if fields["p"] is None else w.sub(fields["p"]))
+        self.phi.interpolate(w.sub(fields["phi"]))
         from dolfinx import fem, la
 
         weighted = fem.assemble_vector(self._energy_form)

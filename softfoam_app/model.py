@@ -6,6 +6,14 @@ non-variational terms written once here:
   phase kinetics   (phi - phi_n) / (m dt) psi  (vertex quadrature)    (Eq. 2.8)
 Together with the bound phi <= phi_n (set on the SNES by the integrator) the second makes
 each nodal phi follow dphi/dt = -m <dPi/dphi>_+ implicitly: it never increases.
+
+Discretisations (solver.elements): P1P1, P2P1 (Taylor-Hood) and MINI (P1 + cubic bubble
+for u, P1 p) on the mixed space (u, p, phi); P1_compressible on (u, phi), the pressure
+eliminated (p = -g K (det F - 1), W = g Ws0 + g^2 K/2 (det F - 1)^2). Which sub-space holds
+which field is model.fields ({"u": 0, "p": 1 or None, "phi": 2 or 1}); model.pressure is p
+as a UFL expression in either case. solver.pressure_stabilisation adds a Brezzi-Pitkaranta
+term -alpha h^2/(2 mu) |Grad p|^2 to the energy that is differentiated (P1P1 only); it is
+left out of the reported strain energy.
 """
 
 from __future__ import annotations
@@ -21,7 +29,58 @@ from .geometry import Domain
 from .materials import foam
 from .materials.scatter import scatter_factor
 
-DEGREES = {"P1P1": (1, 1), "P2P1": (2, 1)}
+DEGREES = {"P1P1": (1, 1), "P2P1": (2, 1), "MINI": (1, 1), "P1_compressible": (1, None)}
+MIXED_FIELDS = {"u": 0, "p": 1, "phi": 2}
+DISPLACEMENT_FIELDS = {"u": 0, "p": None, "phi": 1}
+
+
+def displacement_element(cell, elements: str):
+    """The vector element of u: Lagrange of the pair's degree, or P1 + cubic bubble (MINI)."""
+    if elements == "MINI":
+        enriched = basix.ufl.enriched_element([basix.ufl.element("Lagrange", cell, 1),
+                                               basix.ufl.element("Bubble", cell, 3)])
+        return basix.ufl.blocked_element(enriched, shape=(2,))
+    return basix.ufl.element("Lagrange", cell, DEGREES[elements][0], shape=(2,))
+
+
+# Gradients below this fraction of the rms Grad p count as "no gradient": a uniform far
+# field's rounding noise must not read as an oscillation.
+OSCILLATION_FLOOR = 1.0e-2
+
+
+class PressureOscillation:
+    """Checkerboard indicator of a P1 pressure, a number in [0, 4]:
+
+        I = sum_F h_F int_F |[[Grad p]]|^2 / ({|Grad p|^2} + e) ds  /  sum_F h_F |F|
+
+    {.} the mean of the two sides, e = OSCILLATION_FLOOR x the mean of |Grad p|^2 over the
+    domain. A pressure smooth on a length L gives I ~ (h/L)^2; one whose gradient flips
+    from element to element gives up to 4. Each facet counts by its area share, not by
+    its energy, so a few facets at a crack tip (a genuine singularity) weigh little.
+    """
+
+    def __init__(self, msh, p):
+        h = ufl.CellDiameter(msh)
+        h_facet = (h("+") + h("-")) / 2
+        grad2 = ufl.inner(ufl.grad(p), ufl.grad(p))
+        self.floor = fem.Constant(msh, 1.0)
+        jump = ufl.jump(ufl.grad(p))
+        local = ufl.inner(jump, jump) / ((grad2("+") + grad2("-")) / 2 + self.floor)
+        self.comm = msh.comm
+        self.jump = fem.form(h_facet * local * ufl.dS(msh))
+        self.weight = fem.form(h_facet * ufl.dS(msh))
+        self.grad2 = fem.form(grad2 * ufl.dx(msh))
+        self.area = fem.form(fem.Constant(msh, 1.0) * ufl.dx(msh))
+
+    def __call__(self) -> float:
+        def total(form):
+            return self.comm.allreduce(fem.assemble_scalar(form), op=MPI.SUM)
+
+        mean = total(self.grad2) / total(self.area)
+        if not mean > 0:
+            return 0.0 if mean == 0 else float("nan")
+        self.floor.value = OSCILLATION_FLOOR * mean
+        return total(self.jump) / total(self.weight)
 
 
 class FoamModel:
@@ -32,13 +91,13 @@ class FoamModel:
         self.mesh = msh
         mat = case.material
         cell = msh.basix_cell()
-        deg_u, deg_p = DEGREES[case.solver.elements]
-        element = basix.ufl.mixed_element([
-            basix.ufl.element("Lagrange", cell, deg_u, shape=(2,)),
-            basix.ufl.element("Lagrange", cell, deg_p),
-            basix.ufl.element("Lagrange", cell, 1),
-        ])
-        self.W = fem.functionspace(msh, element)
+        elements = case.solver.elements
+        deg_p = DEGREES[elements][1]
+        self.fields = dict(MIXED_FIELDS if deg_p else DISPLACEMENT_FIELDS)
+        subs = [displacement_element(cell, elements), basix.ufl.element("Lagrange", cell, 1)]
+        if deg_p:
+            subs.insert(1, basix.ufl.element("Lagrange", cell, deg_p))
+        self.W = fem.functionspace(msh, basix.ufl.mixed_element(subs))
         self.w = fem.Function(self.W, name="state")
         self.w_old = fem.Function(self.W, name="state_old")
         self.dt = fem.Constant(msh, 1.0)
@@ -58,13 +117,25 @@ class FoamModel:
         kappa = mat.kappa * self.toughness
         K = fem.Constant(msh, mat.bulk_modulus)
 
-        u, p, phi = ufl.split(self.w)
-        u_old, _, phi_old = ufl.split(self.w_old)
-        v, _, psi = ufl.TestFunctions(self.W)
+        ui, phii = self.fields["u"], self.fields["phi"]
+        parts, old_parts = ufl.split(self.w), ufl.split(self.w_old)
+        tests = ufl.TestFunctions(self.W)
+        u, phi, u_old, phi_old = parts[ui], parts[phii], old_parts[ui], old_parts[phii]
+        v, psi = tests[ui], tests[phii]
         F2 = ufl.Identity(2) + ufl.grad(u)
-        self.energy_density = foam.free_energy(F2, p, phi, self.mu, K, Wc, kappa)
-        self.strain_density = foam.strain_energy(F2, p, phi, self.mu, K)
         self.crack_density = foam.crack_energy(phi, Wc, kappa)
+        stabilisation = 0
+        if self.fields["p"] is None:
+            self.pressure = foam.eliminated_pressure(F2, phi, K)
+            self.strain_density = foam.compressible_strain_energy(F2, phi, self.mu, K)
+        else:
+            self.pressure = parts[self.fields["p"]]
+            self.strain_density = foam.strain_energy(F2, self.pressure, phi, self.mu, K)
+            alpha = case.solver.pressure_stabilisation
+            if alpha > 0:
+                stabilisation = foam.pressure_stabilisation(
+                    self.pressure, fem.Constant(msh, alpha), ufl.CellDiameter(msh), self.mu)
+        self.energy_density = self.strain_density + self.crack_density + stabilisation
 
         dx = ufl.dx(msh)
         dx_vertex = ufl.dx(msh, metadata={"quadrature_rule": "vertex", "quadrature_degree": 1})
@@ -79,13 +150,15 @@ class FoamModel:
 
         self.strain_energy_form = fem.form(self.strain_density * dx)
         self.crack_energy_form = fem.form(self.crack_density * dx)
+        self.oscillation = (PressureOscillation(msh, self.pressure)
+                            if self.fields["p"] is not None else None)
 
         self._index_fields()
         self.bcs = self._boundary_conditions()
 
     # ------------------------------------------------------------------ dof bookkeeping
     def _index_fields(self) -> None:
-        V_phi, phi_map = self.W.sub(2).collapse()
+        V_phi, phi_map = self.W.sub(self.fields["phi"]).collapse()
         self.phi_dofs = np.asarray(phi_map, dtype=np.int32).reshape(-1)
         n_owned = self.W.dofmap.index_map.size_local * self.W.dofmap.index_map_bs
         self.phi_owned = self.phi_dofs[self.phi_dofs < n_owned]
@@ -99,7 +172,8 @@ class FoamModel:
     def _boundary_conditions(self) -> list[fem.DirichletBC]:
         msh, tags, markers = self.mesh, self.domain.facet_tags, self.domain.markers
         fdim = msh.topology.dim - 1
-        ux, uy = self.W.sub(0).sub(0), self.W.sub(0).sub(1)
+        V_u = self.W.sub(self.fields["u"])
+        ux, uy = V_u.sub(0), V_u.sub(1)
 
         def facets(name):
             return tags.find(markers[name])
@@ -121,7 +195,7 @@ class FoamModel:
         msh = self.mesh
         fdim = msh.topology.dim - 1
         pre = self.domain.facet_tags.find(self.domain.markers["precrack"])
-        V_phi = self.W.sub(2)
+        V_phi = self.W.sub(self.fields["phi"])
         broken = fem.locate_dofs_topological(V_phi, fdim, pre)
         self.w.x.array[broken] = 0.0
         self.w.x.scatter_forward()
@@ -152,6 +226,16 @@ class FoamModel:
         drop = self.w_old.x.array[self.phi_owned] - self.w.x.array[self.phi_owned]
         local = float(drop.max()) if drop.size else 0.0
         return self.mesh.comm.allreduce(local, op=MPI.MAX)
+
+    def max_healing(self) -> float:
+        """Largest rise of phi at a node over the last step (irreversibility: never > 0)."""
+        rise = self.w.x.array[self.phi_owned] - self.w_old.x.array[self.phi_owned]
+        local = float(rise.max()) if rise.size else 0.0
+        return self.mesh.comm.allreduce(local, op=MPI.MAX)
+
+    def pressure_oscillation(self) -> float | None:
+        """The checkerboard indicator of PressureOscillation (None without a p field)."""
+        return self.oscillation() if self.oscillation is not None else None
 
     def num_dofs(self) -> int:
         im = self.W.dofmap.index_map

@@ -41,7 +41,7 @@ class RuptureTracker:
         self.comm = model.mesh.comm
         self.threshold = threshold
         self.precrack = geo.precrack_length
-        V_phi, _ = model.W.sub(2).collapse()
+        V_phi, _ = model.W.sub(model.fields["phi"]).collapse()
         coords = V_phi.tabulate_dof_coordinates()[:, :2]
         owned = model.phi_dofs < model.W.dofmap.index_map.size_local * model.W.dofmap.index_map_bs
         self._dofs = model.phi_dofs[owned]

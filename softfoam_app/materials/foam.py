@@ -41,3 +41,23 @@ def strain_energy(F2, p, phi, mu, K):
 def free_energy(F2, p, phi, mu, K, Wc, kappa):
     """The whole density W of Eq. 2.2-2.4."""
     return strain_energy(F2, p, phi, mu, K) + crack_energy(phi, Wc, kappa)
+
+
+def eliminated_pressure(F2, phi, K):
+    """p = -g K (det F - 1): the stationary point of pressure_term in p."""
+    return -degradation(phi) * K * (ufl.det(F2) - 1)
+
+
+def compressible_pressure_term(F2, phi, K):
+    """pressure_term at its stationary p: g^2 K/2 (det F - 1)^2 (displacement-only form)."""
+    return degradation(phi) ** 2 * K / 2 * (ufl.det(F2) - 1) ** 2
+
+
+def compressible_strain_energy(F2, phi, mu, K):
+    """strain_energy with p eliminated: the same continuum model without a pressure field."""
+    return degradation(phi) * neo_hookean(F2, mu) + compressible_pressure_term(F2, phi, K)
+
+
+def pressure_stabilisation(p, alpha, h, mu):
+    """Brezzi-Pitkaranta: -alpha h^2/(2 mu) |Grad p|^2, concave in p like -p^2/(2K)."""
+    return -alpha * h**2 / (2 * mu) * ufl.inner(ufl.grad(p), ufl.grad(p))

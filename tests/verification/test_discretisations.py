@@ -1,0 +1,151 @@
+"""Every discretisation of solver.elements (and the P1P1 pressure stabilisation) against
+closed forms and against the P1P1 answer.
+
+1. Intact strip (phi = 1 everywhere, no viscosity) in plane-strain uniaxial tension,
+   stepped with the real FoamModel and TimeIntegrator: the state is homogeneous, so every
+   option must reproduce closed_form.uniaxial_state (energy, pressure, lateral stretch) to
+   solver precision. The stabilisation acts on Grad p only, which vanishes here; the
+   displacement-only variant is the same continuum energy with p eliminated.
+2. tests/cases/tiny_strip.yaml end to end: each option's Gamma_0 lies within a stated
+   tolerance of the P1P1 value (a coarse mesh: the options differ by their crack-tip
+   error, measured in docs/stability.md).
+"""
+
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import ufl
+from dolfinx import fem
+
+from softfoam_app.config import case_from_dict
+from softfoam_app.geometry import build_domain
+from softfoam_app.integrator import TimeIntegrator
+from softfoam_app.materials import closed_form
+from softfoam_app.model import FoamModel
+
+STRETCH = 1.5
+STEPS = 6
+OPTIONS = {
+    "P1P1": {"elements": "P1P1"},
+    "P2P1": {"elements": "P2P1"},
+    "MINI": {"elements": "MINI"},
+    "P1P1_stabilised": {"elements": "P1P1", "pressure_stabilisation": 0.5},
+    "P1_compressible": {"elements": "P1_compressible"},
+}
+
+
+def intact_case(cache_dir, solver):
+    return case_from_dict({
+        "geometry": {"kind": "bulk_strip", "height": 4, "length": 6, "precrack_length": 2,
+                     "half_model": False},
+        "mesh": {"size_band": 1, "size_far": 2, "band_half_height": 1,
+                 "cache_dir": str(cache_dir)},
+        "material": {"viscosity": 0.0, "scatter": {"relative_std": 0.0}},
+        "loading": {"hold_stretches": [STRETCH], "ramp_time": 1.0},
+        "solver": solver,
+        "output": {"fields": False},
+    })
+
+
+def solve_intact(case, prefix):
+    model = FoamModel(build_domain(case), case)
+    integrator = TimeIntegrator(model, prefix=prefix)
+    model.initial_state()
+    model.w.x.array[model.phi_dofs] = 1.0  # intact, pre-crack included: g = 1, g' = 0
+    model.w.x.scatter_forward()
+    dt = case.loading.ramp_time / STEPS
+    for k in range(STEPS):
+        model.w_old.x.array[:] = model.w.x.array
+        converged, _ = integrator.step(k * dt, dt, STRETCH)
+        assert converged, k
+    return model, integrator
+
+
+@pytest.mark.parametrize("name", list(OPTIONS))
+def test_intact_uniaxial_state_is_exact(tmp_path, name):
+    case = intact_case(tmp_path, OPTIONS[name])
+    model, _ = solve_intact(case, f"disc_{name}_")
+    mat = case.material
+    exact = closed_form.uniaxial_state(STRETCH, mat.shear_modulus, mat.bulk_modulus)
+    parts = ufl.split(model.w)
+    u = parts[model.fields["u"]]
+    dx = ufl.dx(model.mesh)
+
+    def mean(expr):
+        return model.assemble_scalar(fem.form(expr * dx)) / area
+
+    area = model.assemble_scalar(fem.form(fem.Constant(model.mesh, 1.0) * dx))
+    assert mean(model.strain_density) == pytest.approx(exact["energy_density"], rel=1e-7)
+    assert mean(model.pressure) == pytest.approx(exact["pressure"], rel=1e-7)
+    assert 1 + mean(u[0].dx(0)) == pytest.approx(exact["lateral_stretch"], rel=1e-8)
+    assert 1 + mean(u[1].dx(1)) == pytest.approx(STRETCH, rel=1e-10)
+    assert model.max_healing() <= 0.0
+
+
+def test_field_layout():
+    """fields says which sub-space holds what; no p field for the displacement-only form."""
+    from softfoam_app.model import DISPLACEMENT_FIELDS, MIXED_FIELDS
+
+    assert MIXED_FIELDS == {"u": 0, "p": 1, "phi": 2}
+    assert DISPLACEMENT_FIELDS == {"u": 0, "p": None, "phi": 1}
+
+
+def test_dof_counts(tmp_path):
+    """MINI adds two bubble dofs a cell to P1P1; P1_compressible drops the p dofs."""
+    counts, cells = {}, None
+    for name in ("P1P1", "MINI", "P1_compressible"):
+        case = intact_case(tmp_path, OPTIONS[name])
+        model = FoamModel(build_domain(case), case)
+        counts[name], cells = model.num_dofs(), model.num_cells()
+    assert counts["MINI"] == counts["P1P1"] + 2 * cells
+    assert counts["P1_compressible"] == counts["P1P1"] * 3 // 4
+
+
+def test_stabilisation_only_for_p1p1():
+    from softfoam_app.config import Solver
+
+    with pytest.raises(ValueError, match="P1P1 only"):
+        Solver(elements="P2P1", pressure_stabilisation=0.1)
+
+
+# ------------------------------------------------------------------ end to end
+CASE = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
+# Gamma_0 of each option relative to P1P1 on tiny_strip (h = 0.5 r at the crack), measured:
+# see docs/stability.md. The tolerance is what the tests hold each option to.
+END_TO_END = {
+    "MINI": (["solver.elements=MINI"], 0.10),
+    "P2P1": (["solver.elements=P2P1"], 0.10),
+    "P1P1_stabilised": (["solver.pressure_stabilisation=0.1"], 0.05),
+    "P1_compressible": (["solver.elements=P1_compressible"], 0.15),
+}
+
+
+def run_tiny(out: Path, sets: list[str]) -> dict:
+    cmd = [sys.executable, "-m", "softfoam_app.cli", "run", str(CASE), "--out", str(out),
+           "--quiet", "--set", f"mesh.cache_dir={out.parent / 'meshes'}",
+           "--set", "output.fields=false"]
+    for s in sets:
+        cmd += ["--set", s]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+    assert proc.returncode == 0, proc.stderr
+    return json.loads((out / "summary.json").read_text())
+
+
+@pytest.fixture(scope="module")
+def p1p1_gamma(tmp_path_factory):
+    summary = run_tiny(tmp_path_factory.mktemp("p1p1") / "res", [])
+    assert summary["gamma_0"] is not None
+    return summary["gamma_0"]
+
+
+@pytest.mark.parametrize("name", list(END_TO_END))
+def test_gamma0_close_to_p1p1(tmp_path, p1p1_gamma, name):
+    sets, tolerance = END_TO_END[name]
+    summary = run_tiny(tmp_path / "res", sets)
+    assert [lv["status"] for lv in summary["levels"]] == ["arrested", "steady", "steady"]
+    assert summary["gamma_0"] / p1p1_gamma == pytest.approx(1.0, abs=tolerance)

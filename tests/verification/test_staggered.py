@@ -1,0 +1,111 @@
+"""solver.strategy = staggered: alternate minimisation against the monolithic solve.
+
+Both strategies solve the same residual at each step; a converged alternation is a
+solution of the coupled problem, so with a tight staggered_tolerance the two must agree
+step by step (to a few times that tolerance). The intact uniaxial state must be exact, and
+the statistics must count alternations and linear solves.
+"""
+
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
+
+import numpy as np
+import pytest
+
+from softfoam_app.config import case_from_dict
+from softfoam_app.geometry import build_domain
+from softfoam_app.integrator import FailureDetected, TimeIntegrator
+from softfoam_app.model import FoamModel
+
+STRETCH = 2.5
+DT = 0.05
+STEPS = 6
+
+
+def tiny_case(cache_dir, solver):
+    return case_from_dict({
+        "geometry": {"kind": "bulk_strip", "height": 4, "length": 8, "precrack_length": 2},
+        "mesh": {"size_band": 1, "size_far": 2, "band_half_height": 1,
+                 "cache_dir": str(cache_dir)},
+        "material": {},
+        "loading": {"hold_stretches": [STRETCH], "ramp_time": 0.1},
+        "solver": solver,
+        "output": {"fields": False},
+    })
+
+
+def fixed_steps(case, prefix):
+    """STEPS steps of size DT with integrator.step (no step control): the phi history."""
+    model = FoamModel(build_domain(case), case)
+    integrator = TimeIntegrator(model, prefix=prefix)
+    model.initial_state()
+    history = []
+    for k in range(STEPS):
+        model.w_old.x.array[:] = model.w.x.array
+        converged, _ = integrator.step(k * DT, DT, STRETCH)
+        assert converged, k
+        history.append(model.w.x.array[model.phi_dofs].copy())
+    return model, integrator, history
+
+
+def test_staggered_matches_monolithic(tmp_path):
+    mono_model, mono, phi_mono = fixed_steps(tiny_case(tmp_path, {}), "stag_mono_")
+    tol = 1e-9
+    stag_model, stag, phi_stag = fixed_steps(
+        tiny_case(tmp_path, {"strategy": "staggered", "staggered_tolerance": tol}), "stag_alt_")
+    drops = [float((phi_mono[0] - h).max()) for h in phi_mono]
+    assert drops[-1] > 1e-3  # the damage moved: the comparison is not vacuous
+    for k, (a, b) in enumerate(zip(phi_mono, phi_stag)):
+        # A few alternations' worth of the tolerance (the contraction is slow near the tip)
+        np.testing.assert_allclose(b, a, atol=1e-6, err_msg=f"step {k}")
+    np.testing.assert_allclose(stag_model.w.x.array, mono_model.w.x.array, atol=1e-5)
+    s, m = stag.stats.as_dict(), mono.stats.as_dict()
+    assert m["alternate_iterations"] == 0
+    assert s["alternate_iterations"] >= STEPS
+    # Two SNES solves per alternation, every Newton iteration one linear solve / LU.
+    assert s["linear_solves"] == s["newton_iterations"] >= 2 * s["alternate_iterations"]
+    assert s["lu_factorisations"] == s["linear_solves"]
+    assert s["linear_solves"] > m["linear_solves"]
+
+
+def test_too_few_alternations_are_reported(tmp_path):
+    case = tiny_case(tmp_path, {"strategy": "staggered", "staggered_max_iterations": 1,
+                                "on_failure": "warn"})
+    model = FoamModel(build_domain(case), case)
+    integrator = TimeIntegrator(model, prefix="stag_few_")
+    model.initial_state()
+    t = 0.0
+    for _ in range(4):
+        t, _ = integrator.advance(t, STRETCH, 10.0)
+    stats = integrator.stats.as_dict()
+    assert stats["alternate_iterations"] == stats["accepted_steps"] + \
+        stats["rejected_steps"] - stats["rejected_not_converged"]
+    assert stats["staggered_unconverged_steps"] > 0
+    failure = stats["failures"]["staggered_unconverged"]
+    assert failure["count"] == stats["staggered_unconverged_steps"]
+    assert "staggered alternation stopped after 1 iterations" in failure["message"]
+
+    # on_failure = stop (the default): the level ends at the first such step.
+    case = tiny_case(tmp_path, {"strategy": "staggered", "staggered_max_iterations": 1})
+    model = FoamModel(build_domain(case), case)
+    integrator = TimeIntegrator(model, prefix="stag_few_stop_")
+    model.initial_state()
+    with pytest.raises(FailureDetected, match="staggered alternation"):
+        t = 0.0
+        for _ in range(4):
+            t, _ = integrator.advance(t, STRETCH, 10.0)
+
+
+def test_staggered_intact_uniaxial_is_exact(tmp_path):
+    from test_discretisations import intact_case, solve_intact
+
+    from softfoam_app.materials import closed_form
+
+    case = intact_case(tmp_path, {"strategy": "staggered"})
+    model, integrator = solve_intact(case, "stag_intact_")
+    exact = closed_form.uniaxial_state(1.5, case.material.shear_modulus,
+                                       case.material.bulk_modulus)
+    energy = model.assemble_scalar(model.strain_energy_form)
+    area = case.geometry.length * case.geometry.height
+    assert energy / area == pytest.approx(exact["energy_density"], rel=1e-7)
+    # phi = 1 does not move: one alternation a step suffices.
+    assert integrator.stats.alternate_iterations == 6
