@@ -40,15 +40,19 @@ BULK_CASE = "cases/bulk_strip.yaml"
 HONEYCOMB_CASE = "tests/cases/tiny_honeycomb.yaml"
 GAMMA_BULK = 2.0268  # r Wc, the 1D profile of MODEL.md section 1 (summary.json's wins if given)
 
-# --quick: the strip shortened to L = 30 r (15 r of crack path) and the three fastest hold
-# levels of cases/bulk_strip.yaml, which all run steadily down to 0.25 r; the tiny
+# --quick: the strip shortened to L = 30 r (15 r of crack path) and the three lowest hold
+# levels of cases/bulk_strip.yaml that run steadily at 0.5 r (1.7 arrests there), v of about
+# 0.16-1.4. The three fastest (1.85, 1.9, 2.0; v 1.4-3.8) cost the same but put the v -> 0
+# intercept far outside the data: Gamma_0 came out +21.8 % at 0.5 r and -6.8 % at 0.25 r
+# against +32 % and +8 % from these levels (the band energy agreed: +24 % and +8 %). The tiny
 # honeycomb at three hold levels (its file has two; 3.6 runs at v of about 40, far from
-# v -> 0) and 2, 3 and 4.5 elements across a wall.
-QUICK_BULK_SET = ["geometry.length=30", "loading.hold_stretches=[1.85,1.9,2.0]"]
+# v -> 0) and 2, 3 and 4 elements across a wall (at 4.5 the mirror cell behind W_eff
+# stops converging beyond stretch 3.19: "W_eff: no converged solution", exit 2).
+QUICK_BULK_SET = ["geometry.length=30", "loading.hold_stretches=[1.75,1.8,1.85]"]
 QUICK_HONEYCOMB_SET = ["loading.hold_stretches=[3.2,3.3,3.4]"]
 QUICK = {
     "bulk": [("P1P1", 0.5), ("P1P1", 0.35355), ("P1P1", 0.25), ("P2P1", 0.5), ("P2P1", 0.35355)],
-    "honeycomb": [("P1P1", 2.0), ("P1P1", 3.0), ("P1P1", 4.5)],
+    "honeycomb": [("P1P1", 2.0), ("P1P1", 3.0), ("P1P1", 4.0)],
 }
 # Full: the case files' geometry and hold levels (the honeycomb's with one more level).
 FULL_BULK_SET: list[str] = []
@@ -56,8 +60,11 @@ FULL_HONEYCOMB_SET = ["loading.hold_stretches=[3.1,3.2,3.3,3.4]"]
 FULL = {
     "bulk": [("P1P1", 0.5), ("P1P1", 0.35355), ("P1P1", 0.25), ("P1P1", 0.17678),
              ("P1P1", 0.125), ("P2P1", 0.5), ("P2P1", 0.35355), ("P2P1", 0.25)],
-    "honeycomb": [("P1P1", 2.0), ("P1P1", 3.0), ("P1P1", 4.5), ("P1P1", 6.0)],
+    "honeycomb": [("P1P1", 2.0), ("P1P1", 3.0), ("P1P1", 4.0)],
 }
+
+# Every run: no field output and no restart checkpoints (I/O is not what is measured).
+COMMON_SET = ["output.fields=false", "output.checkpoint_interval=1e9"]
 
 # PETSc events of -log_view, grouped into the phases reported.
 PHASES = {
@@ -80,7 +87,7 @@ def configurations(quick: bool) -> list[dict]:
             "name": f"bulk_{elements}_h{size:g}", "scene": "bulk", "case": BULK_CASE,
             "elements": elements, "resolution": size, "resolution_key": "mesh.size_band",
             "overrides": [*bulk_set, f"mesh.size_band={size}", f"solver.elements={elements}",
-                          "output.fields=false"]})
+                          *COMMON_SET]})
     for elements, across in plan["honeycomb"]:
         # Finer resolution: more elements across a wall, the far field kept at half of it.
         configs.append({
@@ -89,7 +96,7 @@ def configurations(quick: bool) -> list[dict]:
             "resolution_key": "1 / mesh.elements_across",
             "overrides": [*honeycomb_set, f"mesh.elements_across={across}",
                           f"mesh.elements_across_far={across / 2:g}",
-                          f"solver.elements={elements}", "output.fields=false"]})
+                          f"solver.elements={elements}", *COMMON_SET]})
     return configs
 
 
@@ -189,6 +196,7 @@ def record(config: dict, folder: Path) -> dict:
             total["accepted_steps"] + total["rejected_steps"], 1),
         "wall_seconds": run["wall_seconds"],
         "app_seconds": summary["wall_seconds"],
+        "app_total_seconds": summary["wall_seconds"].get("total"),
         "peak_memory_mb": run["peak_memory_mb"],
         "assembly_seconds": timing.get("assembly"),
         "factorisation_seconds": timing.get("factorisation"),
@@ -295,7 +303,7 @@ COLUMNS = [  # header, key, format
     ("steps", "accepted_steps", "d"), ("rej", "rejected_steps", "d"),
     ("newton", "newton_iterations", "d"), ("N/step", "newton_per_step", ".2f"),
     ("linear", "linear_iterations", "d"), ("wall s", "wall_seconds", ".1f"),
-    ("x wall", "wall_seconds_ratio", ".2f"), ("asm s", "assembly_seconds", ".1f"),
+    ("x wall", "wall_seconds_ratio", ".2f"), ("app s", "app_total_seconds", ".1f"), ("asm s", "assembly_seconds", ".1f"),
     ("LU s", "factorisation_seconds", ".1f"), ("solve s", "solve_seconds", ".1f"),
     ("LUs", "lu_factorisations", "d"), ("LU/h adv", "lu_per_element_advance", ".1f"),
     ("steps/h adv", "steps_per_element_advance", ".2f"),
@@ -356,6 +364,19 @@ def chart(rows: list[dict], path: Path) -> None:
 
 # ------------------------------------------------------------------ main
 
+def source_state() -> dict:
+    """The commit the runs used and whether softfoam_app/ had uncommitted changes."""
+    def git(*args):
+        try:
+            return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True,
+                                  timeout=30).stdout.strip()
+        except (OSError, subprocess.SubprocessError):
+            return None
+    changed = git("status", "--porcelain", "--", "softfoam_app")
+    return {"commit": git("rev-parse", "HEAD"),
+            "softfoam_app_changed": changed.splitlines() if changed else []}
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="the small set (about 10 min)")
@@ -393,7 +414,8 @@ def main(argv: list[str] | None = None) -> int:
     elapsed = time.perf_counter() - started
     result = {"quick": args.quick, "ranks": args.ranks, "bulk_set": args.bulk_set,
               "seconds_this_invocation": elapsed, "gamma_bulk_analytic": GAMMA_BULK,
-              "host": {"cpus": os.cpu_count(), "platform": sys.platform}, "rows": rows}
+              "host": {"cpus": os.cpu_count(), "platform": sys.platform},
+              "source": source_state(), "rows": rows}
     (out / "bench.json").write_text(json.dumps(result, indent=1))
     (out / "table.md").write_text(table + "\n")
     chart(rows, out / "bench.png")
