@@ -575,8 +575,7 @@ class Case(Section):
     @model_validator(mode="after")
     def _cross_checks(self) -> Case:
         if self.material.kind == "dn_gel":
-            raise ValueError("material.kind: the dn_gel fracture model is not available yet "
-                             "in this version (use scene: uniaxial for its material law)")
+            self._dn_gel_checks()
         # An external mesh is not refined by the mesh section: its band does not apply.
         if (self.geometry.kind != "mesh_file"
                 and self.mesh.band_half_height >= self.geometry.height / 2):
@@ -592,6 +591,19 @@ class Case(Section):
                 f"{self.mesh.max_cells}; make the sizes larger or the strip smaller, or raise "
                 f"mesh.max_cells if this machine has the memory")
         return self
+
+    def _dn_gel_checks(self) -> None:
+        """What the DN-gel fracture model (dn_model.py) supports of the solver section."""
+        solver = self.solver
+        if solver.elements not in ("P1P1", "P2P1", "MINI"):
+            raise ValueError(f"solver.elements: the dn_gel model needs a pressure field "
+                             f"(P1P1, P2P1 or MINI), not {solver.elements}")
+        if solver.pressure_stabilisation != 0:
+            raise ValueError("solver.pressure_stabilisation: not available for dn_gel "
+                             "(use elements P2P1 or MINI for a stable pressure)")
+        if solver.strategy != "monolithic":
+            raise ValueError("solver.strategy: dn_gel runs monolithic only (its history "
+                             "variable follows accepted monolithic steps)")
 
     def mesh_key(self) -> str:
         """A stable hash of what determines the mesh (geometry and mesh sections)."""

@@ -126,8 +126,10 @@ class FieldWriter:
         n = self.energy.function_space.dofmap.index_map.size_local
         self.energy.x.array[:n] = weighted.array[:n] / self._lumped_mass[:n]
         self.energy.x.scatter_forward()
+        # A model's own cell fields (the DN gel's history xi and dmg), where it has any.
+        extra = self.model.output_functions() if hasattr(self.model, "output_functions") else []
         with self._open("a") as file:
-            for f in (self.u, self.p, self.phi, self.energy):
+            for f in (self.u, self.p, self.phi, self.energy, *extra):
                 file.write_function(f, t)
 
     def _open(self, mode: str):

@@ -32,6 +32,10 @@ def effective_energies(case: Case, comm: MPI.Comm) -> dict:
     """
     mat = case.material
     stretches = sorted(case.loading.hold_stretches)
+    if mat.kind == "dn_gel":  # the loading work of the damaging gel, from its law
+        from .dn_model import strip_loading
+
+        return strip_loading(mat, stretches)
     if not is_lattice(case.geometry.kind):
         states = [uniaxial_state(s, mat.shear_modulus, mat.bulk_modulus) for s in stretches]
         return {"method": "closed form", "stretch": stretches,
@@ -136,6 +140,15 @@ def lattice_report(case: Case, model: FoamModel) -> dict:
             "volume_fraction_meshed": area / strip, "meshed_area": area,
             "length": geo.length, "height": geo.height, "precrack_length": geo.precrack_length,
             "element_size_band": h_in, "element_size_far": h_out}
+
+
+def make_model(domain, case: Case):
+    """The phase-field model of the case's material: FoamModel or DNGelModel."""
+    if case.material.kind == "dn_gel":
+        from .dn_model import DNGelModel
+
+        return DNGelModel(domain, case)
+    return FoamModel(domain, case)
 
 
 def results_dir(case: Case, out: str | None) -> Path:
@@ -263,6 +276,10 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
     io.write_history(folder / "history.csv", history, comm)
     events = tracker.events if tracker else None
     level = summarise_level(case, stretch, w_eff, history, status, message, events)
+    if case.material.kind == "dn_gel":
+        from .dn_model import level_extras
+
+        level_extras(model, level)
     if control.resumed_from:
         level["resumed_from"] = control.resumed_from
     return level
@@ -329,7 +346,7 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
     w_eff = dict(zip(effective["stretch"], effective["W_eff"]))
     log.info(f"W_eff ({effective['method']}): " + ", ".join(
         f"{s:g}: {w:.4g}" for s, w in w_eff.items()))
-    model = FoamModel(domain, case)
+    model = make_model(domain, case)
     tracker = None
     if is_lattice(case.geometry.kind):
         tracker = RuptureTracker(model, case.loading.tip_threshold, case.mesh.band_half_height)
@@ -344,7 +361,7 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
         "mesh": {"file": str(domain.mesh_file), "cells": model.num_cells(),
                  "dofs": model.num_dofs()},
         "units": "lengths in r, energies in Wc, time in 1/(m Wc); Gamma in r Wc",
-        "gamma_bulk_analytic": bulk_fracture_energy(1.0, 1.0) * mat.intrinsic_length
+        "gamma_bulk_analytic": _bulk_fracture_energy(mat) * mat.intrinsic_length
         * mat.fracture_energy_density,
         "effective_energy": effective,
         "levels": [],
@@ -439,6 +456,15 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
     return summary
 
 
+def _bulk_fracture_energy(mat) -> float:
+    """Gamma of the bulk solid in r Wc: the foam's g, or the DN gel's 2nd network."""
+    if mat.kind == "dn_gel":
+        from .dn_model import bulk_fracture_energy as dn_bulk
+
+        return dn_bulk()
+    return bulk_fracture_energy(1.0, 1.0)
+
+
 def _finish(summary: dict, case: Case, start: float, setup: float, meshing: float) -> None:
     fit = measure.fracture_energy_fit(summary["levels"])
     summary["fit"] = fit
@@ -446,10 +472,15 @@ def _finish(summary: dict, case: Case, start: float, setup: float, meshing: floa
     summary["gamma_0_stderr"] = fit.get("gamma_0_stderr")
     summary["slope"] = fit.get("slope")
     exact = summary["gamma_bulk_analytic"]
-    bulk = not is_lattice(case.geometry.kind)  # the analytic value is the bulk solid's
+    # the analytic value is the bulk solid's (for a DN gel: its 2nd network's, see "dn_gel")
+    bulk = not is_lattice(case.geometry.kind) and case.material.kind != "dn_gel"
     summary["gamma_0_error"] = (fit["gamma_0"] / exact - 1) if fit.get("gamma_0") and bulk else None
     bands = [lv["band_energy"] for lv in summary["levels"] if "band_energy" in lv]
     summary["band_energy_mean"] = sum(bands) / len(bands) if bands else None
+    if case.material.kind == "dn_gel":
+        from .dn_model import summary_extras
+
+        summary["dn_gel"] = summary_extras(case, summary)
     totals = {"meshing": meshing, "setup": setup}
     for level in summary["levels"]:
         for phase, sec in level["solver"]["seconds"].items():

@@ -1,0 +1,410 @@
+"""The chapter-5 double-network gel on a mesh (MODEL.md section 2, Eqs. 5.6-5.10).
+
+Convention: phi = 0 intact, phi = 1 broken; irreversibility is phi_n <= phi <= 1.
+
+Mixed space (u, p, phi) as FoamModel. The residual has three parts:
+  variational   ufl.derivative of Pi_var = int g(phi) W2nd + (1 - g) Wc + kappa/2 |Grad phi|^2
+                + pressure term (5.10, or the finite-K variant)
+  1st network   dmg(xi) dW1st/dF : Grad v, with xi = max(xi_n, I1 - 3)           (5.8)
+  rates         (eta/2) Grad(du/dt) : Grad v  and  (phi - phi_n)/(m dt) psi (vertex rule)
+The 1st network's damage multiplies its stress and is never differentiated through an
+energy: otherwise loading and unloading follow one potential and the hysteresis is zero.
+The Jacobian is ufl.derivative of that residual, so on loading it holds d dmg/d xi (the
+consistent tangent of the descending branch).
+
+The history xi_n lives on a DG0 field (one value per cell, I1 at the cell's midpoint,
+exact for P1 displacements); accept_step raises it after each accepted step only, and it
+is checkpointed with the fields.
+"""
+
+from __future__ import annotations
+
+import basix.ufl
+import numpy as np
+import ufl
+from dolfinx import fem
+from mpi4py import MPI
+
+from .config import Case, Scatter
+from .geometry import Domain
+from .materials import dn_gel as law
+from .materials.dn_gel import DNGel
+from .materials.scatter import scatter_factor
+from .model import DEGREES, PressureOscillation, displacement_element
+
+# Quadrature degree of the cell integrals: the Yeoh energy is a high polynomial of Grad u,
+# and the estimated degree would make P2 assembly needlessly slow.
+QUADRATURE_DEGREE = 4
+# A cell belongs to the process zone where its 1st network has lost more than this.
+PROCESS_ZONE_DAMAGE = 0.01
+
+
+class _DNGelWithScatter(DNGel):
+    """The DN section plus the scatter FoamModel uses (DNGel has no scatter key yet)."""
+
+    scatter: Scatter = Scatter()
+
+
+def with_scatter(case: Case) -> Case:
+    """case, its material given the default Scatter where its section has none."""
+    if hasattr(case.material, "scatter"):
+        return case
+    material = _DNGelWithScatter.model_validate(case.material.model_dump())
+    return case.model_copy(update={"material": material})
+
+
+def plane_strain_F(F2):
+    """The 3x3 deformation gradient diag(F2, 1)."""
+    return ufl.as_matrix([[F2[0, 0], F2[0, 1], 0], [F2[1, 0], F2[1, 1], 0], [0, 0, 1]])
+
+
+def first_network_stress(F2, d, mu1):
+    """dmg * dW1st/dF, in-plane block: d mu1 F (W1st = mu1/2 (I1 - 3))."""
+    return d * mu1 * F2
+
+
+class DNGelModel:
+    def __init__(self, domain: Domain, case: Case):
+        case = with_scatter(case)
+        self.case = case
+        self.domain = domain
+        msh = domain.mesh
+        self.mesh = msh
+        mat: DNGel = case.material
+        cell = msh.basix_cell()
+        deg_p = DEGREES[case.solver.elements][1]
+        element = basix.ufl.mixed_element([
+            displacement_element(cell, case.solver.elements),
+            basix.ufl.element("Lagrange", cell, deg_p),
+            basix.ufl.element("Lagrange", cell, 1),
+        ])
+        self.W = fem.functionspace(msh, element)
+        self.w = fem.Function(self.W, name="state")
+        self.w_old = fem.Function(self.W, name="state_old")
+        self.dt = fem.Constant(msh, 1.0)
+        self.top_displacement = fem.Constant(msh, 0.0)
+
+        # Scatter as in FoamModel: both moduli by one field, sqrt(kappa Wc) by another.
+        V1 = fem.functionspace(msh, ("Lagrange", 1))
+        sc = mat.scatter
+        self.modulus_factor = fem.Function(V1, name="modulus_factor")
+        self.modulus_factor.interpolate(
+            scatter_factor(sc.seed, sc.correlation_length, sc.modes, sc.relative_std, 0))
+        self.toughness = fem.Function(V1, name="toughness_factor")
+        self.toughness.interpolate(
+            scatter_factor(sc.seed, sc.correlation_length, sc.modes, sc.relative_std, 1))
+        mu1 = mat.first_network_modulus * self.modulus_factor
+        mu2 = mat.second_network_modulus * self.modulus_factor
+        Wc = mat.fracture_energy_density * self.toughness
+        kappa = mat.kappa * self.toughness
+
+        # History of I1 - 3 per cell (accepted steps only) and what the output shows.
+        V0 = fem.functionspace(msh, ("DG", 0))
+        self.xi = fem.Function(V0, name="xi")
+        self.damage_field = fem.Function(V0, name="dmg")
+        self._xi_trial = fem.Function(V0)
+
+        u, p, phi = ufl.split(self.w)
+        u_old, _, phi_old = ufl.split(self.w_old)
+        self.fields = {"u": 0, "p": 1, "phi": 2}  # sub-spaces of w, as FoamModel.fields
+        self.pressure = p
+        v, _, psi = ufl.TestFunctions(self.W)
+        F2 = ufl.Identity(2) + ufl.grad(u)
+        I1 = ufl.inner(F2, F2) + 1
+        J = ufl.det(F2)
+        g = law.degradation(phi)
+        W2 = law.second_network_energy(I1, mu2, mat.yeoh_c2, mat.yeoh_c3)
+        grad_phi2 = ufl.inner(ufl.grad(phi), ufl.grad(phi))
+        pressure = mat.pressure(J, p, phi)
+        self.variational_density = g * W2 + law.crack_energy(phi, grad_phi2, Wc, kappa) + pressure
+        d_now = mat.history_damage(I1, self.xi)  # dmg(max(xi_n, I1 - 3))
+        self.first_network_stress = first_network_stress(F2, d_now, mu1)
+        self.strain_density = (mat.damage(self.xi) * law.first_network_energy(I1, mu1)
+                               + g * W2 + pressure)
+        self.crack_density = law.crack_energy(phi, grad_phi2, Wc, kappa)
+        self._invariant_excess = fem.Expression(I1 - 3, V0.element.interpolation_points)
+        self._damage_expr = fem.Expression(mat.damage(self.xi), V0.element.interpolation_points)
+
+        md = {"quadrature_degree": QUADRATURE_DEGREE}
+        dx = ufl.dx(msh, metadata=md)
+        dx_vertex = ufl.dx(msh, metadata={"quadrature_rule": "vertex", "quadrature_degree": 1})
+        eta = fem.Constant(msh, mat.viscosity)
+        mobility = fem.Constant(msh, mat.mobility)
+        test = ufl.TestFunction(self.W)
+        residual = ufl.derivative(self.variational_density * dx, self.w, test)
+        residual += ufl.inner(self.first_network_stress, ufl.grad(v)) * dx
+        residual += eta / 2 * ufl.inner(ufl.grad(u - u_old) / self.dt, ufl.grad(v)) * dx
+        residual += (phi - phi_old) / (mobility * self.dt) * psi * dx_vertex
+        self.residual = residual
+        self.jacobian = ufl.derivative(residual, self.w, ufl.TrialFunction(self.W))
+
+        self.strain_energy_form = fem.form(self.strain_density * dx)
+        self.crack_energy_form = fem.form(self.crack_density * dx)
+
+        self.oscillation = PressureOscillation(msh, p) if deg_p == 1 else None
+        self._index_fields()
+        self.bcs = self._boundary_conditions()
+
+    # ------------------------------------------------------------------ dof bookkeeping
+    def _index_fields(self) -> None:
+        V_phi, phi_map = self.W.sub(2).collapse()
+        self.phi_dofs = np.asarray(phi_map, dtype=np.int32).reshape(-1)
+        n_owned = self.W.dofmap.index_map.size_local * self.W.dofmap.index_map_bs
+        self.phi_owned = self.phi_dofs[self.phi_dofs < n_owned]
+        coords = V_phi.tabulate_dof_coordinates()
+        owned_mask = self.phi_dofs < n_owned
+        on_line = np.isclose(coords[:, 1], 0.0, atol=1e-8) & owned_mask
+        order = np.argsort(coords[on_line, 0])
+        self.line_dofs = self.phi_dofs[on_line][order]
+        self.line_x = coords[on_line, 0][order]
+        V0 = self.xi.function_space
+        n_cells = V0.dofmap.index_map.size_local
+        self.cell_midpoints = V0.tabulate_dof_coordinates()[:n_cells, :2]
+        msh, fdim = self.mesh, self.mesh.topology.dim - 1
+        pre = self.domain.facet_tags.find(self.domain.markers["precrack"])
+        msh.topology.create_connectivity(fdim, 0)
+        msh.topology.create_connectivity(0, fdim + 1)
+        vertices = np.unique(msh.topology.connectivity(fdim, 0).array.reshape(-1, 2)[pre])
+        v2c = msh.topology.connectivity(0, fdim + 1)
+        cells = np.unique(np.concatenate([v2c.links(v) for v in vertices])) if vertices.size \
+            else np.zeros(0, dtype=np.int32)
+        self._precrack_cells = V0.dofmap.list[cells].reshape(-1)
+
+    def _boundary_conditions(self) -> list[fem.DirichletBC]:
+        msh, tags, markers = self.mesh, self.domain.facet_tags, self.domain.markers
+        fdim = msh.topology.dim - 1
+        ux, uy = self.W.sub(0).sub(0), self.W.sub(0).sub(1)
+
+        def facets(name):
+            return tags.find(markers[name])
+
+        bottom = "symmetry" if self.case.geometry.half_model else "bottom"
+        zero = fem.Constant(msh, 0.0)
+        return [
+            fem.dirichletbc(zero, fem.locate_dofs_topological(uy, fdim, facets(bottom)), uy),
+            fem.dirichletbc(zero, fem.locate_dofs_topological(ux, fdim, facets("right")), ux),
+            fem.dirichletbc(self.top_displacement,
+                            fem.locate_dofs_topological(uy, fdim, facets("top")), uy),
+        ]
+
+    # ------------------------------------------------------------------ state
+    def initial_state(self) -> None:
+        """Undeformed, intact (phi = 0, xi = 0) but for phi = 1 on the pre-crack line."""
+        self.w.x.array[:] = 0.0
+        fdim = self.mesh.topology.dim - 1
+        pre = self.domain.facet_tags.find(self.domain.markers["precrack"])
+        broken = fem.locate_dofs_topological(self.W.sub(2), fdim, pre)
+        self.w.x.array[broken] = 1.0
+        self.w.x.scatter_forward()
+        self.w_old.x.array[:] = self.w.x.array
+        # The pre-crack cuts both networks: a 1st network left intact where g(phi) = 0 has
+        # no pressure to hold it and collapses (W1st = mu1/2 (I1 - 3) falls as F -> 0).
+        self.xi.x.array[:] = 0.0
+        self.xi.x.array[self._precrack_cells] = self.case.material.damage_final_value
+        self.top_displacement.value = 0.0
+
+    def set_time(self, t: float, stretch: float) -> None:
+        """Top edge: ramp linearly to the hold stretch over ramp_time, then hold."""
+        load = self.case.loading
+        height = self.case.geometry.height
+        span = height / 2 if self.case.geometry.half_model else height
+        ramp = min(t / load.ramp_time, 1.0)
+        self.top_displacement.value = (stretch - 1.0) * span * ramp
+
+    def set_bounds(self, lower: np.ndarray, upper: np.ndarray) -> None:
+        """phi_n <= phi <= 1 on the owned phase-field dofs (the rest stays unbounded)."""
+        owned = self.phi_owned
+        lower[owned] = self.w_old.x.array[owned]
+        if not self.case.solver.irreversibility:  # debug only: phi may heal
+            lower[owned] = np.minimum(0.0, lower[owned])
+        upper[owned] = 1.0
+
+    def accept_step(self) -> None:
+        """xi = max(xi_n, I1 - 3) per cell: called after an accepted step only."""
+        self._xi_trial.interpolate(self._invariant_excess)
+        np.maximum(self.xi.x.array, self._xi_trial.x.array, out=self.xi.x.array)
+        self.xi.x.scatter_forward()
+
+    def checkpoint_functions(self) -> dict:
+        return {"xi": self.xi}
+
+    def output_functions(self) -> list:
+        """Cell fields for io.FieldWriter: the history xi and the 1st network's dmg(xi)."""
+        self.damage_field.interpolate(self._damage_expr)
+        return [self.xi, self.damage_field]
+
+    # ------------------------------------------------------------------ measurements
+    def assemble_scalar(self, form) -> float:
+        return self.mesh.comm.allreduce(fem.assemble_scalar(form), op=MPI.SUM)
+
+    def crack_line(self) -> tuple[np.ndarray, np.ndarray]:
+        """(x, 1 - phi) on the crack line y = 0: intactness, so the foam's tip measure
+        (the farthest point below a threshold) applies unchanged."""
+        comm = self.mesh.comm
+        x = np.concatenate(comm.allgather(self.line_x))
+        phi = np.concatenate(comm.allgather(self.w.x.array[self.line_dofs]))
+        order = np.argsort(x, kind="stable")
+        return x[order], 1.0 - phi[order]
+
+    def max_damage_increment(self) -> float:
+        """The largest rise of phi at a node over the step."""
+        rise = self.w.x.array[self.phi_owned] - self.w_old.x.array[self.phi_owned]
+        local = float(rise.max()) if rise.size else 0.0
+        return self.mesh.comm.allreduce(local, op=MPI.MAX)
+
+    def process_zone(self, x_from: float, x_to: float,
+                     threshold: float = PROCESS_ZONE_DAMAGE) -> dict:
+        """Height of the zone where the 1st network is damaged (dmg < 1 - threshold), in
+        the reference configuration, from the crack line, over x_from <= x <= x_to.
+
+        median over 1-r-wide bins of x of the largest |y| of a damaged cell in the bin, and
+        the largest over all of them; both in units of r.
+        """
+        mat = self.case.material
+        comm = self.mesh.comm
+        n = self.cell_midpoints.shape[0]
+        damaged = mat.damage(self.xi.x.array[:n]) < 1 - threshold
+        xy = self.cell_midpoints[damaged]
+        xy = np.concatenate(comm.allgather(xy)) if comm.size > 1 else xy
+        r = mat.intrinsic_length
+        result = {"threshold": threshold, "x_range": [x_from, x_to], "height": None,
+                  "height_max": None, "damaged_cells": int(xy.shape[0])}
+        inside = xy[(xy[:, 0] >= x_from) & (xy[:, 0] <= x_to)] if xy.size else xy
+        if x_to <= x_from or inside.shape[0] == 0:
+            return result
+        bins = np.floor((inside[:, 0] - x_from) / r).astype(int)
+        heights = [np.abs(inside[bins == b, 1]).max() for b in np.unique(bins)]
+        result.update(height=float(np.median(heights)) / r, height_max=float(max(heights)) / r)
+        return result
+
+    def max_healing(self) -> float:
+        """The largest drop of phi at a node over the step (0: irreversibility held)."""
+        drop = self.w_old.x.array[self.phi_owned] - self.w.x.array[self.phi_owned]
+        local = float(drop.max()) if drop.size else 0.0
+        return self.mesh.comm.allreduce(max(local, 0.0), op=MPI.MAX)
+
+    def pressure_oscillation(self) -> float | None:
+        """The checkerboard indicator of model.PressureOscillation (P1 pressures)."""
+        return self.oscillation() if self.oscillation is not None else None
+
+    def num_dofs(self) -> int:
+        im = self.W.dofmap.index_map
+        return im.size_global * self.W.dofmap.index_map_bs
+
+    def num_cells(self) -> int:
+        return self.mesh.topology.index_map(self.mesh.topology.dim).size_global
+
+
+# ------------------------------------------------------------ the uncracked strip (numpy)
+def strip_loading(material: DNGel, stretches, points: int = 4001) -> dict:
+    """Plane-strain uniaxial tension of the uncracked strip along its loading path.
+
+    F = diag(lx, l, 1), s_xx = 0; the history xi = max of I1 - 3 follows the path (it grows
+    monotonically on it), dmg(xi) degrades the 1st network. W_eff is the loading work
+    int_1^l s dl (path dependent: stored energy plus what the damage dissipated), so
+    G = W_eff H. Incompressible (lx = 1/l) for the degrading pressure law, lx from
+    s_xx = 0 with p = -K (J - 1) for finite_bulk.
+    """
+    from scipy.optimize import brentq
+
+    mu1 = material.first_network_modulus
+    mu2, c2, c3 = material.yeoh
+    stretches = sorted(float(s) for s in stretches)
+    grid = np.unique(np.concatenate([np.linspace(1.0, max(stretches), points), stretches]))
+    lateral, stress, stored, history = [], [], [], []
+    xi_max = 0.0
+    for lam in grid:
+        def slope(lx):
+            I1 = lx * lx + lam * lam + 1
+            d = material.damage(max(xi_max, I1 - 3))
+            return d * mu1 / 2 + law.second_network_slope(I1, mu2, c2, c3), d
+
+        if material.pressure_law == "finite_bulk":
+            K = material.bulk_modulus
+            lx = brentq(lambda x: 2 * slope(x)[0] * x + K * (x * lam - 1) * lam, 1e-9, 1 / lam
+                        + 1e-9 + 2 * slope(1 / lam)[0] / (K * lam * lam), xtol=1e-15)
+            p = -K * (lx * lam - 1)
+        else:
+            lx = 1 / lam
+            p = 2 * slope(lx)[0] * lx / lam  # the multiplier that makes s_xx = 0
+        I1 = lx * lx + lam * lam + 1
+        xi_max = max(xi_max, I1 - 3)
+        a, d = slope(lx)
+        lateral.append(lx)
+        stress.append(2 * a * lam - p * lx)
+        energy = float(law.elastic_energy(I1, d, mu1, mu2, c2, c3))
+        if material.pressure_law == "finite_bulk":
+            energy += material.bulk_modulus / 2 * (lx * lam - 1) ** 2
+        stored.append(energy)
+        history.append(xi_max)
+    stress = np.asarray(stress)
+    work = np.concatenate([[0.0], np.cumsum(np.diff(grid) * (stress[1:] + stress[:-1]) / 2)])
+    at = [int(np.searchsorted(grid, s)) for s in stretches]
+    xi_at = [history[i] for i in at]
+    return {"method": "loading path of the material law (plane-strain uniaxial tension)",
+            "stretch": stretches, "W_eff": [float(work[i]) for i in at],
+            "nominal_stress": [float(stress[i]) for i in at],
+            "lateral_stretch": [float(lateral[i]) for i in at],
+            "stored_energy": [stored[i] for i in at],
+            "far_field_xi": xi_at,
+            "far_field_damage": [float(material.damage(x)) for x in xi_at]}
+
+
+def bulk_fracture_energy(Wc: float = 1.0, kappa: float = 1.0, n: int = 20001) -> float:
+    """Gamma of the 2nd network alone, 2 sqrt(2 kappa Wc) int_0^1 sqrt(1 - g) dphi (1.808)."""
+    phi = np.linspace(0.0, 1.0, n)
+    integrand = np.sqrt(np.clip(1 - law.degradation(phi), 0, None))
+    return 2 * np.sqrt(2 * kappa * Wc) * float(np.trapezoid(integrand, phi))
+
+
+def budiansky_hutchinson_height(material: DNGel, gamma: float, nu: float = 0.5) -> dict:
+    """H = sqrt(3)(1+nu)^2/(12 pi) (K/sigma_c)^2 for a crack of toughness gamma.
+
+    K^2 = E' gamma with the plane-strain modulus E' = 4 (mu1 + mu2) of the intact,
+    incompressible gel; sigma_c = the uniaxial yield stress (the loading curve's peak)
+    stands for the critical stress of the transformation (a documented choice).
+    """
+    mu1 = material.first_network_modulus
+    peak = law.uniaxial_peak(mu1, *material.yeoh, material.damage_onset_value,
+                             material.damage_final_value, material.damage_shape)
+    if peak is None or gamma is None:
+        return {"height": None, "sigma_c": None}
+    modulus = 4 * (mu1 + material.second_network_modulus)
+    sigma_c = peak[0]
+    K2 = modulus * gamma
+    height = np.sqrt(3) * (1 + nu) ** 2 / (12 * np.pi) * K2 / sigma_c**2
+    return {"height": float(height / material.intrinsic_length), "sigma_c": sigma_c,
+            "plane_strain_modulus": modulus, "nu": nu}
+
+
+# ------------------------------------------------------------ what runner adds for a DN case
+def level_extras(model: DNGelModel, level: dict) -> dict:
+    """The process zone along the crack path that the level opened."""
+    geo = model.case.geometry
+    level["process_zone"] = model.process_zone(geo.precrack_length,
+                                               min(level["final_tip"], geo.length))
+    return level
+
+
+def summary_extras(case: Case, summary: dict) -> dict:
+    """Toughening against the 2nd network's bulk value, process zone, and the
+    Budiansky-Hutchinson height for the fitted Gamma_0."""
+    mat = case.material
+    gamma = summary.get("gamma_0")
+    bulk = summary["gamma_bulk_analytic"]
+    heights = [lv["process_zone"]["height"] for lv in summary["levels"]
+               if lv.get("status") == "steady" and lv.get("process_zone", {}).get("height")]
+    far = summary["effective_energy"].get("far_field_damage", [])
+    return {
+        "first_network_modulus": mat.first_network_modulus,
+        "second_network_modulus": mat.second_network_modulus,
+        "damage_onset": mat.damage_onset_value, "damage_final": mat.damage_final_value,
+        "gamma_second_network_bulk": bulk,
+        "toughening_over_bulk_second_network": gamma / bulk if gamma else None,
+        "process_zone_height": float(np.mean(heights)) if heights else None,
+        "process_zone_height_levels": heights,
+        "far_field_damaged": bool(any(d < 1 for d in far)),
+        "budiansky_hutchinson": budiansky_hutchinson_height(mat, gamma),
+        "scatter": case.material.scatter.model_dump() if hasattr(case.material, "scatter")
+        else Scatter().model_dump(),
+    }
