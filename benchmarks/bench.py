@@ -350,6 +350,9 @@ def chart(rows: list[dict], path: Path) -> None:
         front = sorted((r for r in rows if r["scene"] == scene and r["pareto"]),
                        key=lambda r: r["wall_seconds"])
         if front:
+            ax.loglog([r["wall_seconds"] for r in front],
+                      [abs(r["gamma_0_error"]) for r in front], "o", mfc="none", mec=colour,
+                      ms=13, label=f"on the front ({scene})")
             ax.step([r["wall_seconds"] for r in front], [abs(r["gamma_0_error"]) for r in front],
                     where="post", color=colour, ls="--", lw=1, label=f"Pareto front ({scene})")
     ax.set_xlabel("wall time of the run [s]")
@@ -413,7 +416,9 @@ def main(argv: list[str] | None = None) -> int:
     table = format_table(rows)
     elapsed = time.perf_counter() - started
     result = {"quick": args.quick, "ranks": args.ranks, "bulk_set": args.bulk_set,
-              "seconds_this_invocation": elapsed, "gamma_bulk_analytic": GAMMA_BULK,
+              "seconds_this_invocation": elapsed,
+              "sum_of_run_wall_seconds": sum(r["wall_seconds"] for r in rows),
+              "gamma_bulk_analytic": GAMMA_BULK,
               "host": {"cpus": os.cpu_count(), "platform": sys.platform},
               "source": source_state(), "rows": rows}
     (out / "bench.json").write_text(json.dumps(result, indent=1))
