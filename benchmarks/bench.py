@@ -21,6 +21,7 @@ invocation (reused runs keep the times they were measured with: delete a folder 
 A run whose folder holds run.json and a finished summary.json is reused, so an interrupted
 benchmark goes on where it stopped. Writes bench.json, bench.png (|error| against wall time,
 log-log, Pareto front per scene) and table.md to the output folder and prints the table.
+docs/bench/README.md holds a --quick run's output, with what each column means.
 """
 
 from __future__ import annotations
@@ -57,9 +58,10 @@ QUICK = {
 # Full: the case files' geometry and hold levels (the honeycomb's with one more level).
 FULL_BULK_SET: list[str] = []
 FULL_HONEYCOMB_SET = ["loading.hold_stretches=[3.1,3.2,3.3,3.4]"]
-FULL = {
+FULL = {  # MINI and staggered came into the application after the --quick set was fixed
     "bulk": [("P1P1", 0.5), ("P1P1", 0.35355), ("P1P1", 0.25), ("P1P1", 0.17678),
-             ("P1P1", 0.125), ("P2P1", 0.5), ("P2P1", 0.35355), ("P2P1", 0.25)],
+             ("P1P1", 0.125), ("P2P1", 0.5), ("P2P1", 0.35355), ("P2P1", 0.25),
+             ("MINI", 0.5), ("MINI", 0.35355), ("MINI", 0.25), ("P1P1", 0.5, "staggered")],
     "honeycomb": [("P1P1", 2.0), ("P1P1", 3.0), ("P1P1", 4.0)],
 }
 
@@ -77,27 +79,43 @@ PHASES = {
 # ------------------------------------------------------------------ configurations and runs
 
 def configurations(quick: bool) -> list[dict]:
-    """Every run: name, scene, case file, elements, resolution and the --set overrides."""
+    """Every run: name, scene, case file, elements, strategy, resolution, --set overrides.
+
+    A plan entry is (elements, resolution) or (elements, resolution, solver.strategy).
+    """
     plan = QUICK if quick else FULL
     bulk_set = QUICK_BULK_SET if quick else FULL_BULK_SET
     honeycomb_set = QUICK_HONEYCOMB_SET if quick else FULL_HONEYCOMB_SET
     configs = []
-    for elements, size in plan["bulk"]:
+    for elements, size, *rest in plan["bulk"]:
+        strategy = rest[0] if rest else "monolithic"
         configs.append({
-            "name": f"bulk_{elements}_h{size:g}", "scene": "bulk", "case": BULK_CASE,
-            "elements": elements, "resolution": size, "resolution_key": "mesh.size_band",
+            "name": f"bulk_{elements}{_tag(strategy)}_h{size:g}", "scene": "bulk",
+            "case": BULK_CASE, "elements": elements, "strategy": strategy,
+            "resolution": size, "resolution_key": "mesh.size_band",
             "overrides": [*bulk_set, f"mesh.size_band={size}", f"solver.elements={elements}",
-                          *COMMON_SET]})
-    for elements, across in plan["honeycomb"]:
+                          *_strategy_set(strategy), *COMMON_SET]})
+    for elements, across, *rest in plan["honeycomb"]:
+        strategy = rest[0] if rest else "monolithic"
         # Finer resolution: more elements across a wall, the far field kept at half of it.
         configs.append({
-            "name": f"honeycomb_{elements}_n{across:g}", "scene": "honeycomb",
-            "case": HONEYCOMB_CASE, "elements": elements, "resolution": 1.0 / across,
-            "resolution_key": "1 / mesh.elements_across",
+            "name": f"honeycomb_{elements}{_tag(strategy)}_n{across:g}", "scene": "honeycomb",
+            "case": HONEYCOMB_CASE, "elements": elements, "strategy": strategy,
+            "resolution": 1.0 / across, "resolution_key": "1 / mesh.elements_across",
             "overrides": [*honeycomb_set, f"mesh.elements_across={across}",
                           f"mesh.elements_across_far={across / 2:g}",
-                          f"solver.elements={elements}", *COMMON_SET]})
+                          f"solver.elements={elements}", *_strategy_set(strategy),
+                          *COMMON_SET]})
     return configs
+
+
+def _tag(strategy: str) -> str:
+    return "" if strategy == "monolithic" else f"_{strategy}"
+
+
+def _strategy_set(strategy: str) -> list[str]:
+    # The default strategy is left to the case file (its key predates the other strategies).
+    return [] if strategy == "monolithic" else [f"solver.strategy={strategy}"]
 
 
 def command(config: dict, folder: Path, ranks: int) -> list[str]:
@@ -133,7 +151,8 @@ def run_one(config: dict, folder: Path, ranks: int) -> dict:
     child.returncode = os.waitstatus_to_exitcode(status)
     info = {"command": cmd, "returncode": child.returncode, "wall_seconds": wall,
             "peak_memory_mb": usage.ru_maxrss / 1024.0,  # Linux: kilobytes
-            "ranks": ranks, "date": time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime())}
+            "ranks": ranks, "date": time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime()),
+            "source": source_state()}  # others may commit between runs of one benchmark
     (folder / "run.json").write_text(json.dumps(info, indent=1))
     return info
 
@@ -184,7 +203,8 @@ def record(config: dict, folder: Path) -> dict:
     fit = summary.get("fit", {})
     return {
         "name": config["name"], "scene": config["scene"], "case": config["case"],
-        "elements": config["elements"], "resolution": config["resolution"],
+        "elements": config["elements"], "strategy": config.get("strategy", "monolithic"),
+        "resolution": config["resolution"],
         "resolution_key": config["resolution_key"], "overrides": config["overrides"],
         "folder": str(folder), "status": summary["status"], "returncode": run["returncode"],
         "ranks": summary["ranks"], "dofs": summary["mesh"]["dofs"],
@@ -241,8 +261,9 @@ def add_errors(rows: list[dict]) -> None:
 
 
 def baseline(rows: list[dict], scene: str) -> dict | None:
-    """P1P1 at the coarsest resolution of a scene."""
-    candidates = [r for r in rows if r["scene"] == scene and r["elements"] == "P1P1"]
+    """P1P1 (monolithic) at the coarsest resolution of a scene."""
+    candidates = [r for r in rows if r["scene"] == scene and r["elements"] == "P1P1"
+                  and r.get("strategy", "monolithic") == "monolithic"]
     return max(candidates, key=lambda r: r["resolution"]) if candidates else None
 
 
@@ -334,19 +355,19 @@ def chart(rows: list[dict], path: Path) -> None:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(7.5, 5.0))
-    styles = {("bulk", "P1P1"): ("o", "C0"), ("bulk", "P2P1"): ("s", "C1"),
-              ("honeycomb", "P1P1"): ("^", "C2"), ("honeycomb", "P2P1"): ("v", "C3")}
-    for (scene, elements), (marker, colour) in styles.items():
-        group = [r for r in rows if r["scene"] == scene and r["elements"] == elements
-                 and r["gamma_0_error"]]
-        if not group:
-            continue
+    groups = sorted({(r["scene"], r["elements"], r.get("strategy", "monolithic"))
+                     for r in rows if r["gamma_0_error"]})
+    markers = "os^vDP*X"
+    for index, (scene, elements, strategy) in enumerate(groups):
+        group = [r for r in rows if (r["scene"], r["elements"], r.get("strategy", "monolithic"))
+                 == (scene, elements, strategy) and r["gamma_0_error"]]
         ax.loglog([r["wall_seconds"] for r in group], [abs(r["gamma_0_error"]) for r in group],
-                  marker, color=colour, label=f"{scene} {elements}", ms=7)
+                  markers[index % len(markers)], color=f"C{index % 10}", ms=7,
+                  label=f"{scene} {elements}" + _tag(strategy).replace("_", " "))
         for r in group:
             ax.annotate(f"{r['resolution']:.3g}", (r["wall_seconds"], abs(r["gamma_0_error"])),
                         textcoords="offset points", xytext=(5, 4), fontsize=7)
-    for scene, colour in (("bulk", "k"), ("honeycomb", "C2")):
+    for scene, colour in (("bulk", "k"), ("honeycomb", "0.45")):
         front = sorted((r for r in rows if r["scene"] == scene and r["pareto"]),
                        key=lambda r: r["wall_seconds"])
         if front:

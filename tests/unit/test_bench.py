@@ -87,3 +87,17 @@ SNESJacobianEval    1594 1.0 6.3850e+00 1.0 2.94e+08 1.0 0.0e+00 0.0e+00 0.0e+00
     assert phases["solve"] == pytest.approx(0.51919)
     assert phases["lu_factorisations"] == 1594 and phases["snes_total"] == pytest.approx(16.299)
     assert bench.phase_times({}) == {}
+
+
+def test_baseline_is_monolithic_p1p1_and_configurations_name_the_strategy():
+    rows = [_row("bulk_P1P1_staggered_h0.7", "bulk", "P1P1", 0.7, 50.0, 2.5,
+                 strategy="staggered"),
+            _row("bulk_P1P1_h0.5", "bulk", "P1P1", 0.5, 10.0, 2.6)]
+    bench.analyse(rows)
+    assert rows[0]["baseline"] == "bulk_P1P1_h0.5"
+    assert rows[0]["wall_seconds_ratio"] == pytest.approx(5.0)
+    full = {c["name"]: c for c in bench.configurations(quick=False)}
+    assert "solver.strategy=staggered" in full["bulk_P1P1_staggered_h0.5"]["overrides"]
+    quick = bench.configurations(quick=True)
+    assert all(not any(o.startswith("solver.strategy") for o in c["overrides"]) for c in quick)
+    assert len({c["name"] for c in quick}) == len(quick)
