@@ -1,6 +1,6 @@
 """Speed against accuracy: the bulk strip and a small honeycomb over resolutions and elements.
 
-    .venv/bin/python benchmarks/bench.py --quick                # about 10 minutes on 2 cores
+    .venv/bin/python benchmarks/bench.py --quick                # 18 min on 2 shared cores
     .venv/bin/python benchmarks/bench.py                        # the full set (hours)
     .venv/bin/python benchmarks/bench.py --quick --out DIR      # default results/bench[_quick]
     .venv/bin/python benchmarks/bench.py --ranks 2              # every run under mpiexec -n 2
