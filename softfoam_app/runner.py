@@ -6,7 +6,9 @@ rewritten after each level, so a run that stops keeps every level it finished.
 
 from __future__ import annotations
 
+import gc
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -328,6 +330,27 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
     kept, the level it stopped in goes on from its checkpoint, the rest run. command: how
     the user ran this case (for the resume hint of an interrupted run).
     """
+    with collective_gc():
+        return _run_case(case, out, comm, resume, command, progress)
+
+
+@contextmanager
+def collective_gc():
+    """Python's cycle collector frees PETSc objects, and destroying those is collective:
+    left to itself it runs when one rank's allocations say so, and a rank that destroys a
+    solver while the others assemble deadlocks the run. So: collect on entry (every rank
+    is here), then only at level starts (gc.collect in _run_case), and restore on exit."""
+    enabled = gc.isenabled()
+    gc.collect()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
+def _run_case(case: Case, out, comm: MPI.Comm, resume, command: str, progress: bool) -> dict:
     start = time.perf_counter()
     folder = Path(resume) if resume else results_dir(case, out)
     previous = restart.previous_run(folder, case) if resume else None
@@ -388,6 +411,7 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
                     continue
                 if comm.rank == 0:
                     level_dir.mkdir(parents=True, exist_ok=True)
+                gc.collect()  # every rank at once (see collective_gc)
                 comm.Barrier()
                 control = LevelControl(index, stop, meter,
                                        resume=bool(resume) and (level_dir / restart.CHECKPOINT)

@@ -68,7 +68,13 @@ def _read(path: Path, comm: MPI.Comm):
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.open(str(path))
     try:
-        return dolfinx_gmsh.model_to_mesh(gmsh.model if comm.rank == 0 else None, comm, 0, gdim=2)
+        # Ghosts across shared facets: interior-facet integrals (the pressure checkerboard
+        # indicator) need both cells of every facet on its rank.
+        from dolfinx import mesh
+
+        partitioner = mesh.create_cell_partitioner(mesh.GhostMode.shared_facet, 2)
+        return dolfinx_gmsh.model_to_mesh(gmsh.model if comm.rank == 0 else None, comm, 0,
+                                          gdim=2, partitioner=partitioner)
     finally:
         if comm.rank == 0:
             gmsh.finalize()

@@ -4,6 +4,7 @@ W/Wc is cellwise; its nodal output (a lumped L2 projection) must be the same on 
 and on several, node by node.
 """
 
+import gc
 from pathlib import Path
 
 import h5py
@@ -50,6 +51,8 @@ def test_energy_density_output_is_rank_independent(tmp_path):
     folder = Path(world.bcast(str(tmp_path), root=0))
     case = load_case(CASE, [f"mesh.cache_dir={folder / 'meshes'}"])
     _write(world, folder / "world" if world.size > 1 else folder / "one", case)
+    gc.collect()  # the world model's PETSc objects go now, on every rank
+    world.Barrier()
     if world.rank == 0:
         _write(MPI.COMM_SELF, folder / "self", case)
         other = folder / ("world" if world.size > 1 else "one")

@@ -5,6 +5,7 @@ Run under `mpiexec -n 2 python -m mpi4py -m pytest -m mpi tests/mpi`; serially t
 checks run on one rank.
 """
 
+import gc
 import signal
 from pathlib import Path
 
@@ -96,6 +97,8 @@ def test_checkpoint_reads_back_on_another_number_of_ranks(shared_tmp):
     path = shared_tmp / "w.h5"
     checkpoint.save(path, {"w": w}, {"t": 1.5}, world)
     expected = w.x.array.copy()
+    gc.collect()
+    world.Barrier()
 
     if world.rank == 0:  # read on one rank what all ranks wrote
         single = mixed(MPI.COMM_SELF)

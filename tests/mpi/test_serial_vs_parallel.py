@@ -4,6 +4,7 @@ Run under `mpiexec -n 2 python -m mpi4py -m pytest -m mpi tests/mpi`; serially i
 checks that a run on COMM_WORLD and one on COMM_SELF agree.
 """
 
+import gc
 from pathlib import Path
 
 import numpy as np
@@ -36,6 +37,8 @@ def _run(comm, folder: Path):
 def test_parallel_run_matches_serial(shared_tmp):
     world = MPI.COMM_WORLD
     parallel, hist_par = _run(world, shared_tmp / "world")
+    gc.collect()  # the world run's solvers go now, on every rank (tests/mpi/conftest.py)
+    world.Barrier()
     if world.rank == 0:
         serial, hist_ser = _run(MPI.COMM_SELF, shared_tmp / "self")
         assert parallel["ranks"] == world.size
@@ -63,6 +66,8 @@ def test_lattice_ruptures_match_serial(shared_tmp):
         return run_case(case, str(folder / "out"), comm)
 
     parallel = run(world, shared_tmp / "lattice_world")
+    gc.collect()
+    world.Barrier()
     if world.rank == 0:
         serial = run(MPI.COMM_SELF, shared_tmp / "lattice_self")
         ev_par = parallel["levels"][0]["ruptures"]
