@@ -408,3 +408,107 @@ def summary_extras(case: Case, summary: dict) -> dict:
         "scatter": case.material.scatter.model_dump() if hasattr(case.material, "scatter")
         else Scatter().model_dump(),
     }
+
+
+# ------------------------------------------------- Gamma against W_hys over a sweep (numpy)
+def hysteresis_energy(material: DNGel) -> float:
+    """W_hys of a load to full 1st-network damage and back: int W1st(xi) (-d dmg), the
+    uniaxial scene's W_hys_damage_integral (docs/dn_gel/uniaxial.md)."""
+    from scipy.integrate import quad
+
+    onset, final = material.damage_onset_value, material.damage_final_value
+    value, _ = quad(lambda x: law.first_network_energy(x + 3, material.first_network_modulus)
+                    * -float(material.damage_slope(x)), onset, final, epsabs=1e-14,
+                    epsrel=1e-12, limit=200)
+    return float(value)
+
+
+def power_fit(w_hys, gamma, gamma_stderr=None) -> dict:
+    """Gamma/(r Wc) = A (W_hys/Wc)^n by least squares in logs: n with its standard error.
+
+    The error of n is that of the log-log regression (from the scatter about the line,
+    n - 2 degrees of freedom); with gamma_stderr given, also the error that the fitted
+    Gamma_0 uncertainties alone propagate into n (weighted in logs).
+    """
+    from .measure import linear_fit
+
+    x, y = np.log(np.asarray(w_hys, float)), np.log(np.asarray(gamma, float))
+    fit = linear_fit(x, y)
+    out = {"power": fit["slope"], "power_stderr": fit["slope_stderr"],
+           "prefactor": float(np.exp(fit["intercept"])), "points": fit["points"],
+           "source_power": 0.52}
+    if gamma_stderr is not None and all(s is not None for s in gamma_stderr):
+        sigma = np.asarray(gamma_stderr, float) / np.asarray(gamma, float)  # of log Gamma
+        if np.all(sigma > 0):
+            weights = 1 / sigma**2
+            xm = np.sum(weights * x) / np.sum(weights)
+            out["power_stderr_from_gamma_0"] = float(np.sqrt(1 / np.sum(weights * (x - xm) ** 2)))
+    return out
+
+
+def sweep_report(sweep_json) -> dict:
+    """From a dn_gamma_whys sweep.json: per point W_hys, theta_T, Gamma_0, process zone and
+    the Budiansky-Hutchinson height; the toughening against the point without a 1st
+    network (first_network_modulus below 1e-6), and the power fit of Gamma_0 on W_hys."""
+    import json
+    from pathlib import Path
+
+    from .scenes.dn_uniaxial import UniaxialLoading, curve
+
+    sweep = json.loads(Path(sweep_json).read_text())
+    base = Path(sweep_json).parent
+    rows, second = [], None
+    for row in sweep["points"]:
+        folder = base / row["folder"] if row.get("folder") else None
+        summary = (json.loads((folder / "summary.json").read_text())
+                   if folder and (folder / "summary.json").is_file() else None)
+        if summary is None:
+            continue
+        material = DNGel.model_validate({k: v for k, v in summary["case"]["material"].items()
+                                         if k in DNGel.model_fields})
+        dn = summary.get("dn_gel", {})
+        entry = {"point": row["point"], "values": row["values"], "gamma_0": summary.get("gamma_0"),
+                 "gamma_0_stderr": summary.get("gamma_0_stderr"),
+                 "process_zone_height": dn.get("process_zone_height"),
+                 "budiansky_hutchinson_height": dn.get("budiansky_hutchinson", {}).get("height")}
+        if material.first_network_modulus < 1e-6:
+            second = entry
+            entry["role"] = "second network alone"
+        else:
+            uni = curve(material, UniaxialLoading())
+            entry.update(W_hys=hysteresis_energy(material), theta_T=uni["theta_T"],
+                         theta_T_over_theta_e=uni["theta_T_over_theta_e"])
+        rows.append(entry)
+    fitted = [r for r in rows if r.get("W_hys") and r["gamma_0"]]
+    report = {"points": rows, "gamma_second_network": second["gamma_0"] if second else None}
+    if report["gamma_second_network"]:
+        for r in rows:
+            if r.get("W_hys") and r["gamma_0"]:
+                r["toughening"] = r["gamma_0"] / report["gamma_second_network"]
+    report["fit"] = (power_fit([r["W_hys"] for r in fitted], [r["gamma_0"] for r in fitted],
+                               [r["gamma_0_stderr"] for r in fitted])
+                     if len({r["W_hys"] for r in fitted}) >= 2 else
+                     {"status": "fewer than two points with a Gamma_0"})
+    return report
+
+
+def main(argv=None) -> int:
+    """python -m softfoam_app.dn_model SWEEP_FOLDER: the Gamma-W_hys report of a sweep."""
+    import argparse
+    import json
+    from pathlib import Path
+
+    parser = argparse.ArgumentParser(prog="python -m softfoam_app.dn_model")
+    parser.add_argument("sweep", help="results folder of a dn_gamma_whys sweep (or its sweep.json)")
+    args = parser.parse_args(argv)
+    path = Path(args.sweep)
+    path = path / "sweep.json" if path.is_dir() else path
+    report = sweep_report(path)
+    text = json.dumps(report, indent=2)
+    (path.parent / "gamma_whys.json").write_text(text + "\n")
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -249,3 +249,17 @@ def test_loading_work_is_the_integral_of_the_stress():
     # Past the onset the loading work exceeds the stored energy by the dissipation.
     assert curve["W_eff"][-1] > curve["stored_energy"][-1] + 1e-3
     assert curve["far_field_damage"][0] == 1.0 and curve["far_field_damage"][-1] == 0.0
+
+
+def test_power_fit_recovers_a_known_power():
+    from softfoam_app.dn_model import hysteresis_energy, power_fit
+
+    w = np.array([0.05, 0.08, 0.12, 0.16])
+    noise = np.array([1.01, 0.99, 1.0, 1.005])
+    fit = power_fit(w, 3.0 * w**0.52 * noise, [0.05, 0.05, 0.05, 0.05])
+    assert fit["power"] == pytest.approx(0.52, abs=0.03)
+    assert 0 < fit["power_stderr"] < 0.05 and fit["power_stderr_from_gamma_0"] > 0
+    # W_hys of the law is mu1/2 (xi_on + xi_f)/2 for the symmetric cubic step (uniaxial.md).
+    mat = law.DNGel(second_network_modulus=0.05)
+    assert hysteresis_energy(mat) == pytest.approx(
+        0.5 * (mat.damage_onset_value + mat.damage_final_value) / 2, rel=1e-9)
