@@ -489,6 +489,11 @@ class Solver(Section):
     pressure_stabilisation: Annotated[float, Field(ge=0.0, le=10.0)] = 0.0
     """Brezzi-Pitkaranta coefficient alpha for P1P1: adds -alpha h^2/(2 mu) |Grad p|^2 to
     the energy (h the cell diameter); 0 = off. Only with elements P1P1."""
+    quadrature_degree: Annotated[int, Field(ge=1, le=30)] | None = None
+    """Quadrature degree of the energy, viscous and measured-energy integrals; null = the
+    degree UFL estimates (exact for the polynomial integrands: 5 for P1P1's Jacobian, 12
+    for P2P1, 19 for MINI, whose cubic bubble makes it slow). The phase kinetics keeps its
+    vertex rule."""
     strategy: Literal["monolithic", "staggered"] = "monolithic"
     """monolithic: one bound-constrained Newton solve of (u, p, phi) a step. staggered:
     alternate minimisation, (u, p) with phi fixed, then phi with (u, p) fixed under the

@@ -137,7 +137,8 @@ class FoamModel:
                     self.pressure, fem.Constant(msh, alpha), ufl.CellDiameter(msh), self.mu)
         self.energy_density = self.strain_density + self.crack_density + stabilisation
 
-        dx = ufl.dx(msh)
+        degree = case.solver.quadrature_degree
+        dx = ufl.dx(msh, metadata={"quadrature_degree": degree} if degree else None)
         dx_vertex = ufl.dx(msh, metadata={"quadrature_rule": "vertex", "quadrature_degree": 1})
         eta = fem.Constant(msh, mat.viscosity)
         mobility = fem.Constant(msh, mat.mobility)

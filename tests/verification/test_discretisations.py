@@ -6,9 +6,9 @@ closed forms and against the P1P1 answer.
    option must reproduce closed_form.uniaxial_state (energy, pressure, lateral stretch) to
    solver precision. The stabilisation acts on Grad p only, which vanishes here; the
    displacement-only variant is the same continuum energy with p eliminated.
-2. tests/cases/tiny_strip.yaml end to end: each option's Gamma_0 lies within a stated
-   tolerance of the P1P1 value (a coarse mesh: the options differ by their crack-tip
-   error, measured in docs/stability.md).
+2. tests/cases/tiny_strip.yaml end to end: each option's Gamma_0 over the P1P1 value
+   lies within a stated tolerance of its measured ratio (a coarse mesh: the options
+   differ by their crack-tip error and P1P1's pressure oscillation, docs/stability.md).
 """
 
 import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
@@ -34,6 +34,7 @@ OPTIONS = {
     "P1P1": {"elements": "P1P1"},
     "P2P1": {"elements": "P2P1"},
     "MINI": {"elements": "MINI"},
+    "MINI_degree_6": {"elements": "MINI", "quadrature_degree": 6},
     "P1P1_stabilised": {"elements": "P1P1", "pressure_stabilisation": 0.5},
     "P1_compressible": {"elements": "P1_compressible"},
 }
