@@ -9,6 +9,8 @@ closed forms and against the P1P1 answer.
 2. tests/cases/tiny_strip.yaml end to end: each option's Gamma_0 over the P1P1 value
    lies within a stated tolerance of its measured ratio (a coarse mesh: the options
    differ by their crack-tip error and P1P1's pressure oscillation, docs/stability.md).
+
+The tests marked mpi pass under `mpiexec -n 2 python -m mpi4py -m pytest -m mpi FILE`.
 """
 
 import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
@@ -67,6 +69,7 @@ def solve_intact(case, prefix):
     return model, integrator
 
 
+@pytest.mark.mpi
 @pytest.mark.parametrize("name", list(OPTIONS))
 def test_intact_uniaxial_state_is_exact(tmp_path, name):
     case = intact_case(tmp_path, OPTIONS[name])
@@ -88,6 +91,7 @@ def test_intact_uniaxial_state_is_exact(tmp_path, name):
     assert model.max_healing() <= 0.0
 
 
+@pytest.mark.mpi
 def test_field_layout():
     """fields says which sub-space holds what; no p field for the displacement-only form."""
     from softfoam_app.model import DISPLACEMENT_FIELDS, MIXED_FIELDS
@@ -96,6 +100,7 @@ def test_field_layout():
     assert DISPLACEMENT_FIELDS == {"u": 0, "p": None, "phi": 1}
 
 
+@pytest.mark.mpi
 def test_dof_counts(tmp_path):
     """MINI adds two bubble dofs a cell to P1P1; P1_compressible drops the p dofs."""
     counts, cells = {}, None

@@ -7,6 +7,8 @@ the level as solver_failed with the reason instead of a silently wrong Gamma_0.
 - a pressure checkerboard: the indicator of model.PressureOscillation, checked on
   manufactured pressures and on the tiny strip, where P1P1 at K/mu = 1000 is flagged and
   MINI is not.
+
+The tests marked mpi pass under `mpiexec -n 2 python -m mpi4py -m pytest -m mpi FILE`.
 """
 
 import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
@@ -51,6 +53,7 @@ def advance(case, prefix, steps=4):
     return model, integrator
 
 
+@pytest.mark.mpi
 def test_healing_is_detected(tmp_path):
     # The initial phi = 1 - 1e-3 heals towards 1 wherever the solid is lightly loaded.
     case = tiny_case(tmp_path, {"irreversibility": False, "on_failure": "warn"})
@@ -65,6 +68,7 @@ def test_healing_is_detected(tmp_path):
         advance(case, "fail_heal_stop_")
 
 
+@pytest.mark.mpi
 def test_irreversible_default_reports_nothing(tmp_path):
     _, integrator = advance(tiny_case(tmp_path, {"elements": "MINI"}), "fail_clean_")
     stats = integrator.stats.as_dict()
@@ -72,6 +76,7 @@ def test_irreversible_default_reports_nothing(tmp_path):
     assert stats["failures"] == {}
 
 
+@pytest.mark.mpi
 def test_nonfinite_state_fails_the_step(tmp_path, monkeypatch):
     case = tiny_case(tmp_path, {"dt_min": 1e-3})
     model = FoamModel(build_domain(case), case)
@@ -101,6 +106,7 @@ def _unit_square_pressure(values):
     return PressureOscillation(msh, p)()
 
 
+@pytest.mark.mpi
 def test_indicator_on_manufactured_pressures():
     smooth = _unit_square_pressure(lambda x: np.sin(2 * x[0]) + x[1] ** 2)
     # Nodal +-1 on alternate grid lines: the P1 gradient flips from element to element.
@@ -123,6 +129,7 @@ def test_indicator_on_manufactured_pressures():
     assert 0.0 <= checker <= 4.0
 
 
+@pytest.mark.mpi
 def test_checkerboard_p1p1_flagged_mini_not(tmp_path):
     """On a tiny strip (h = 1 r) at K/mu = 1000: P1P1 above the bound, MINI below."""
     values = {}

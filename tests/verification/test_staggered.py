@@ -4,6 +4,8 @@ Both strategies solve the same residual at each step; a converged alternation is
 solution of the coupled problem, so with a tight staggered_tolerance the two must agree
 step by step (to a few times that tolerance). The intact uniaxial state must be exact, and
 the statistics must count alternations and linear solves.
+
+The tests marked mpi pass under `mpiexec -n 2 python -m mpi4py -m pytest -m mpi FILE`.
 """
 
 import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
@@ -47,6 +49,7 @@ def fixed_steps(case, prefix):
     return model, integrator, history
 
 
+@pytest.mark.mpi
 def test_staggered_matches_monolithic(tmp_path):
     mono_model, mono, phi_mono = fixed_steps(tiny_case(tmp_path, {}), "stag_mono_")
     tol = 1e-9
@@ -67,6 +70,7 @@ def test_staggered_matches_monolithic(tmp_path):
     assert s["linear_solves"] > m["linear_solves"]
 
 
+@pytest.mark.mpi
 def test_too_few_alternations_are_reported(tmp_path):
     case = tiny_case(tmp_path, {"strategy": "staggered", "staggered_max_iterations": 1,
                                 "on_failure": "warn"})
@@ -95,6 +99,7 @@ def test_too_few_alternations_are_reported(tmp_path):
             t, _ = integrator.advance(t, STRETCH, 10.0)
 
 
+@pytest.mark.mpi
 def test_staggered_intact_uniaxial_is_exact(tmp_path):
     from test_discretisations import intact_case, solve_intact
 
