@@ -112,7 +112,8 @@ def test_indicator_on_manufactured_pressures():
     # Nodal +-1 on alternate grid lines: the P1 gradient flips from element to element.
     spacing = 1 / 16
     checker = _unit_square_pressure(
-        lambda x: np.cos(np.pi * np.rint(x[0] / spacing)) * np.cos(np.pi * np.rint(x[1] / spacing)))
+        lambda x: np.cos(np.pi * np.rint(x[0] / spacing))
+        * np.cos(np.pi * np.rint(x[1] / spacing)))
     both = _unit_square_pressure(
         lambda x: np.sin(2 * x[0]) + 0.5 * np.cos(np.pi * np.rint(x[0] / spacing))
         * np.cos(np.pi * np.rint(x[1] / spacing)))
