@@ -5,7 +5,7 @@ Convention: phi = 0 intact, phi = 1 broken; irreversibility is phi_n <= phi <= 1
 Mixed space (u, p, phi) as FoamModel. The residual has three parts:
   variational   ufl.derivative of Pi_var = int g(phi) W2nd + (1 - g) Wc + kappa/2 |Grad phi|^2
                 + pressure term (5.10, or the finite-K variant)
-  1st network   dmg(xi) dW1st/dF : Grad v, with xi = max(xi_n, I1 - 3)           (5.8)
+  1st network   g(phi) dmg(xi) dW1st/dF : Grad v, with xi = max(xi_n, I1 - 3)    (5.8)
   rates         (eta/2) Grad(du/dt) : Grad v  and  (phi - phi_n)/(m dt) psi (vertex rule)
 The 1st network's damage multiplies its stress and is never differentiated through an
 energy: otherwise loading and unloading follow one potential and the hysteresis is zero.
@@ -58,9 +58,14 @@ def plane_strain_F(F2):
     return ufl.as_matrix([[F2[0, 0], F2[0, 1], 0], [F2[1, 0], F2[1, 1], 0], [0, 0, 1]])
 
 
-def first_network_stress(F2, d, mu1):
-    """dmg * dW1st/dF, in-plane block: d mu1 F (W1st = mu1/2 (I1 - 3))."""
-    return d * mu1 * F2
+def first_network_stress(F2, d, mu1, g=1.0):
+    """g(phi) dmg dW1st/dF, in-plane block: g d mu1 F (W1st = mu1/2 (I1 - 3)).
+
+    g(phi) (not in Eq. 5.9) breaks the 1st network where the 2nd is broken, together with
+    the pressure -p g (J - 1) that holds it: W1st alone falls as F -> 0, so a 1st network
+    left where g = 0 collapses. It only scales the stress: W1st does not drive phi.
+    """
+    return g * d * mu1 * F2
 
 
 class DNGelModel:
@@ -118,8 +123,8 @@ class DNGelModel:
         pressure = mat.pressure(J, p, phi)
         self.variational_density = g * W2 + law.crack_energy(phi, grad_phi2, Wc, kappa) + pressure
         d_now = mat.history_damage(I1, self.xi)  # dmg(max(xi_n, I1 - 3))
-        self.first_network_stress = first_network_stress(F2, d_now, mu1)
-        self.strain_density = (mat.damage(self.xi) * law.first_network_energy(I1, mu1)
+        self.first_network_stress = first_network_stress(F2, d_now, mu1, g)
+        self.strain_density = (g * mat.damage(self.xi) * law.first_network_energy(I1, mu1)
                                + g * W2 + pressure)
         self.crack_density = law.crack_energy(phi, grad_phi2, Wc, kappa)
         self._invariant_excess = fem.Expression(I1 - 3, V0.element.interpolation_points)

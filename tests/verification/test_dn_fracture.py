@@ -3,8 +3,8 @@
 Requirements checked here, on a tiny pre-cracked strip:
 - the phase field never decreases (phi_n <= phi, the DN convention) and some node rises;
 - the history xi never decreases and changes only when a step is accepted;
-- the residual's 1st-network term is dmg(max(xi_n, I1 - 3)) dW1st/dF, dmg not
-  differentiated (against numpy values of the same cells);
+- the residual's 1st-network term is g(phi) dmg(max(xi_n, I1 - 3)) dW1st/dF, dmg not
+  differentiated (against numpy values of the same cells), and 0 where phi = 1;
 - without the 1st network the residual is that of a pure 2nd-network phase-field model;
 - a level stopped at a checkpoint and resumed ends as the uninterrupted level does;
 - a tiny DN case runs end to end through softfoam_app.cli.main.
@@ -114,6 +114,7 @@ def test_first_network_term_is_dmg_times_its_stress(tmp_path):
     mat = case.material
     model = DNGelModel(build_domain(case), case)
     _random_state(model, amplitude=0.08)
+    model.w.x.array[model.phi_dofs] = 0.0  # intact: g(phi) = 1 (its factor is tested below)
     # Numpy, per cell (P1: F is constant in a cell): S1 = dmg(max(xi_n, I1 - 3)) mu1 F.
     V0 = model.xi.function_space
     T0 = fem.functionspace(model.mesh, ("DG", 0, (2, 2)))
@@ -146,6 +147,10 @@ def test_first_network_term_is_dmg_times_its_stress(tmp_path):
                            * law.first_network_energy(I1u, mat.first_network_modulus) * dx,
                            model.w, test)
     assert np.abs(_assemble(wrong) - got).max() > 1e-3 * np.abs(got).max()
+    # Where the 2nd network is broken (phi = 1, g = 0) the 1st network carries nothing.
+    model.w.x.array[model.phi_dofs] = 1.0
+    assert np.abs(_assemble(ufl.inner(model.first_network_stress, ufl.grad(v)) * dx)).max() \
+        < 1e-14
     assert V0.dofmap.index_map.size_local == F.shape[0]
 
 
