@@ -317,7 +317,9 @@ def summarise_level(case: Case, stretch: float, w_eff: float, history: dict, sta
         sides = 2 if geo.half_model else 1
         level["band_energy"] = band["value"] * sides
         level["band_energy_stderr"] = (band["stderr"] or 0.0) * sides
-    level["status"] = "steady"
+    # A level the solver could not finish is reported with its v, never fitted: what it
+    # measured before it stopped is not known to be right.
+    level["status"] = "solver_failed" if status == "solver_failed" else "steady"
     return level
 
 
@@ -453,10 +455,13 @@ def _run_case(case: Case, out, comm: MPI.Comm, resume, command: str, progress: b
     failed = [lv["stretch"] for lv in summary["levels"] if lv["run_status"] == "solver_failed"]
     summary["status"] = "incomplete" if failed else "done"
     if failed:
+        reasons = "; ".join(f"stretch {lv['stretch']:g}: {lv.get('message', 'solver failed')}"
+                            for lv in summary["levels"] if lv["run_status"] == "solver_failed")
         summary["message"] = (
-            f"the time step fell below solver.dt_min at stretch(es) {failed}; their results so "
-            f"far are kept. Rerun them with {_rerun_option(failed, stretches, from_G)} and a "
-            f"smaller solver.dt_min or other solver settings.")
+            f"the solver could not finish {len(failed)} level(s) ({reasons}); their results so "
+            f"far are kept and not fitted. Rerun them with "
+            f"{_rerun_option(failed, stretches, from_G)} and other solver settings (see "
+            f"docs/stability.md).")
     _finish(summary, case, start, setup_seconds, domain.seconds)
     io.write_json_atomic(folder / "summary.json", summary, comm)
     if failed:

@@ -81,6 +81,7 @@ def test_a_level_that_cannot_go_on_stops_cleanly_with_results(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "incomplete"
     assert "hold_stretches=[2.6]" in summary["message"]
+    assert "stretch 2.6: time step fell below dt_min" in summary["message"]  # the reason
     level = summary["levels"][0]
     assert level["run_status"] == "solver_failed" and "dt_min" in level["message"]
     assert level["solver"]["rejected_not_converged"] >= 2  # 0.01 -> 0.0025 -> below 1e-3
