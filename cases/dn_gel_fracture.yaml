@@ -34,6 +34,7 @@ material:
   damage_shape: cubic
   fracture_energy_density: 1.0
   viscosity: 0.1           # eta m = 0.1: damps the snap of each cell through dmg's softening
+  pressure_law: degrading  # (5.10) as MODEL.md reads it: incompressible where intact
 loading:
   hold_G: [7.0, 7.5, 8.0]  # r Wc; stretches solved from the loading work (summary.json)
   hold_stretches: null

@@ -59,13 +59,24 @@ def plane_strain_F(F2):
 
 
 def first_network_stress(F2, d, mu1, g=1.0):
-    """g(phi) dmg dW1st/dF, in-plane block: g d mu1 F (W1st = mu1/2 (I1 - 3)).
+    """g(phi) dmg dW1st/dF, in-plane block: g d mu1 (F - F^-T), of W1st = mu1/2 (I1 - 3)
+    - mu1 ln J: (5.6) wherever J = 1, stress free at F = I without the pressure (see
+    reference_correction).
 
     g(phi) (not in Eq. 5.9) breaks the 1st network where the 2nd is broken, together with
     the pressure -p g (J - 1) that holds it: W1st alone falls as F -> 0, so a 1st network
     left where g = 0 collapses. It only scales the stress: W1st does not drive phi.
     """
-    return g * d * mu1 * F2
+    return g * d * mu1 * (F2 - ufl.inv(F2).T)
+
+
+def reference_correction(J, mu):
+    """-mu ln J: makes mu/2 (I1 - 3) stress free at F = I (its stress mu F is then balanced
+    without p). Zero wherever J = 1, so the incompressible uniaxial calibration is
+    unchanged; without it the reference carries the prestress mu I that only p holds,
+    and where p fades (the phase-field band) the intact cells beside it contracted
+    (J = 0.4 measured in the tiny strip) and the strain energy went negative."""
+    return -mu * ufl.ln(J)
 
 
 class DNGelModel:
@@ -121,11 +132,12 @@ class DNGelModel:
         W2 = law.second_network_energy(I1, mu2, mat.yeoh_c2, mat.yeoh_c3)
         grad_phi2 = ufl.inner(ufl.grad(phi), ufl.grad(phi))
         pressure = mat.pressure(J, p, phi)
+        W2 = W2 + reference_correction(J, mu2)
         self.variational_density = g * W2 + law.crack_energy(phi, grad_phi2, Wc, kappa) + pressure
         d_now = mat.history_damage(I1, self.xi)  # dmg(max(xi_n, I1 - 3))
         self.first_network_stress = first_network_stress(F2, d_now, mu1, g)
-        self.strain_density = (g * mat.damage(self.xi) * law.first_network_energy(I1, mu1)
-                               + g * W2 + pressure)
+        W1 = law.first_network_energy(I1, mu1) + reference_correction(J, mu1)
+        self.strain_density = g * mat.damage(self.xi) * W1 + g * W2 + pressure
         self.crack_density = law.crack_energy(phi, grad_phi2, Wc, kappa)
         self._invariant_excess = fem.Expression(I1 - 3, V0.element.interpolation_points)
         self._damage_expr = fem.Expression(mat.damage(self.xi), V0.element.interpolation_points)

@@ -3,7 +3,8 @@
 Requirements checked here, on a tiny pre-cracked strip:
 - the phase field never decreases (phi_n <= phi, the DN convention) and some node rises;
 - the history xi never decreases and changes only when a step is accepted;
-- the residual's 1st-network term is g(phi) dmg(max(xi_n, I1 - 3)) dW1st/dF, dmg not
+- the residual's 1st-network term is g(phi) dmg(max(xi_n, I1 - 3)) dW1st/dF (W1st with
+  the reference correction -mu1 ln J), dmg not
   differentiated (against numpy values of the same cells), and 0 where phi = 1;
 - without the 1st network the residual is that of a pure 2nd-network phase-field model;
 - a level stopped at a checkpoint and resumed ends as the uninterrupted level does;
@@ -133,7 +134,8 @@ def test_first_network_term_is_dmg_times_its_stress(tmp_path):
         & (I1 - 3 < mat.damage_final_value)
     assert ((d > 0) & (d < 1)).sum() > 5 and loading.sum() > 5
     S1 = fem.Function(T0)
-    S1.x.array[:] = (d[:, None, None] * mat.first_network_modulus * F).reshape(-1)
+    F_inv_T = np.linalg.inv(F).transpose(0, 2, 1)
+    S1.x.array[:] = (d[:, None, None] * mat.first_network_modulus * (F - F_inv_T)).reshape(-1)
     v = ufl.TestFunctions(model.W)[0]
     dx = ufl.dx(model.mesh, metadata={"quadrature_degree": 4})
     expected = _assemble(ufl.inner(S1, ufl.grad(v)) * dx)
@@ -143,8 +145,9 @@ def test_first_network_term_is_dmg_times_its_stress(tmp_path):
     test = ufl.TestFunction(model.W)
     F2 = ufl.Identity(2) + ufl.grad(u)
     I1u = ufl.inner(F2, F2) + 1
+    mu1 = mat.first_network_modulus
     wrong = ufl.derivative(mat.history_damage(I1u, model.xi)
-                           * law.first_network_energy(I1u, mat.first_network_modulus) * dx,
+                           * (law.first_network_energy(I1u, mu1) - mu1 * ufl.ln(ufl.det(F2))) * dx,
                            model.w, test)
     assert np.abs(_assemble(wrong) - got).max() > 1e-3 * np.abs(got).max()
     # Where the 2nd network is broken (phi = 1, g = 0) the 1st network carries nothing.
@@ -172,7 +175,8 @@ def test_without_first_network_it_is_a_second_network_phase_field_model(tmp_path
     x = ufl.inner(F2, F2) - 2
     g = 1 - 3 * phi**2 + 2 * phi**3
     J = ufl.det(F2)
-    energy = (g * mu2 / 2 * (x + mat.yeoh_c2 * x**2 + mat.yeoh_c3 * x**3) + (1 - g) * Wc
+    energy = (g * (mu2 / 2 * (x + mat.yeoh_c2 * x**2 + mat.yeoh_c3 * x**3) - mu2 * ufl.ln(J))
+              + (1 - g) * Wc
               + kappa / 2 * ufl.inner(ufl.grad(phi), ufl.grad(phi))
               - p * g * (J - 1) - phi**2 * p**2 / (2 * ((1 - phi) ** 4 + mat.compliance_floor)))
     dx = ufl.dx(model.mesh, metadata={"quadrature_degree": 4})
