@@ -43,6 +43,7 @@ loading:
   stop_before_end: 70.0    # the tip stays far from the right end (about H/2): 30 r of path
   arrest_time: 40.0
   arrest_distance: 1.0
+  steady_window: [0.05, 0.28]  # of the path from the pre-crack tip to x = L: 55-78 r (the tip stops at 80)
 solver:
   target_iterations: 8
   max_iterations: 25
