@@ -30,7 +30,7 @@ from .geometry import Domain
 from .materials import dn_gel as law
 from .materials.dn_gel import DNGel
 from .materials.scatter import scatter_factor
-from .model import DEGREES, PressureOscillation, displacement_element
+from .model import DEGREES, PressureOscillation, StripModel, displacement_element
 
 # Quadrature degree of the cell integrals: the Yeoh energy is a high polynomial of Grad u,
 # and the estimated degree would make P2 assembly needlessly slow.
@@ -79,7 +79,7 @@ def reference_correction(J, mu):
     return -mu * ufl.ln(J)
 
 
-class DNGelModel:
+class DNGelModel(StripModel):
     def __init__(self, domain: Domain, case: Case):
         case = with_scatter(case)
         self.case = case
@@ -164,16 +164,7 @@ class DNGelModel:
 
     # ------------------------------------------------------------------ dof bookkeeping
     def _index_fields(self) -> None:
-        V_phi, phi_map = self.W.sub(2).collapse()
-        self.phi_dofs = np.asarray(phi_map, dtype=np.int32).reshape(-1)
-        n_owned = self.W.dofmap.index_map.size_local * self.W.dofmap.index_map_bs
-        self.phi_owned = self.phi_dofs[self.phi_dofs < n_owned]
-        coords = V_phi.tabulate_dof_coordinates()
-        owned_mask = self.phi_dofs < n_owned
-        on_line = np.isclose(coords[:, 1], 0.0, atol=1e-8) & owned_mask
-        order = np.argsort(coords[on_line, 0])
-        self.line_dofs = self.phi_dofs[on_line][order]
-        self.line_x = coords[on_line, 0][order]
+        super()._index_fields()
         V0 = self.xi.function_space
         n_cells = V0.dofmap.index_map.size_local
         self.cell_midpoints = V0.tabulate_dof_coordinates()[:n_cells, :2]
@@ -186,23 +177,6 @@ class DNGelModel:
         cells = np.unique(np.concatenate([v2c.links(v) for v in vertices])) if vertices.size \
             else np.zeros(0, dtype=np.int32)
         self._precrack_cells = V0.dofmap.list[cells].reshape(-1)
-
-    def _boundary_conditions(self) -> list[fem.DirichletBC]:
-        msh, tags, markers = self.mesh, self.domain.facet_tags, self.domain.markers
-        fdim = msh.topology.dim - 1
-        ux, uy = self.W.sub(0).sub(0), self.W.sub(0).sub(1)
-
-        def facets(name):
-            return tags.find(markers[name])
-
-        bottom = "symmetry" if self.case.geometry.half_model else "bottom"
-        zero = fem.Constant(msh, 0.0)
-        return [
-            fem.dirichletbc(zero, fem.locate_dofs_topological(uy, fdim, facets(bottom)), uy),
-            fem.dirichletbc(zero, fem.locate_dofs_topological(ux, fdim, facets("right")), ux),
-            fem.dirichletbc(self.top_displacement,
-                            fem.locate_dofs_topological(uy, fdim, facets("top")), uy),
-        ]
 
     # ------------------------------------------------------------------ state
     def initial_state(self) -> None:
@@ -219,14 +193,6 @@ class DNGelModel:
         self.xi.x.array[:] = 0.0
         self.xi.x.array[self._precrack_cells] = self.case.material.damage_final_value
         self.top_displacement.value = 0.0
-
-    def set_time(self, t: float, stretch: float) -> None:
-        """Top edge: ramp linearly to the hold stretch over ramp_time, then hold."""
-        load = self.case.loading
-        height = self.case.geometry.height
-        span = height / 2 if self.case.geometry.half_model else height
-        ramp = min(t / load.ramp_time, 1.0)
-        self.top_displacement.value = (stretch - 1.0) * span * ramp
 
     def set_bounds(self, lower: np.ndarray, upper: np.ndarray) -> None:
         """phi_n <= phi <= 1 on the owned phase-field dofs (the rest stays unbounded)."""
@@ -251,23 +217,15 @@ class DNGelModel:
         return [self.xi, self.damage_field]
 
     # ------------------------------------------------------------------ measurements
-    def assemble_scalar(self, form) -> float:
-        return self.mesh.comm.allreduce(fem.assemble_scalar(form), op=MPI.SUM)
-
     def crack_line(self) -> tuple[np.ndarray, np.ndarray]:
         """(x, 1 - phi) on the crack line y = 0: intactness, so the foam's tip measure
         (the farthest point below a threshold) applies unchanged."""
-        comm = self.mesh.comm
-        x = np.concatenate(comm.allgather(self.line_x))
-        phi = np.concatenate(comm.allgather(self.w.x.array[self.line_dofs]))
-        order = np.argsort(x, kind="stable")
-        return x[order], 1.0 - phi[order]
+        x, phi = self.phi_on_crack_line()
+        return x, 1.0 - phi
 
     def max_damage_increment(self) -> float:
         """The largest rise of phi at a node over the step."""
-        rise = self.w.x.array[self.phi_owned] - self.w_old.x.array[self.phi_owned]
-        local = float(rise.max()) if rise.size else 0.0
-        return self.mesh.comm.allreduce(local, op=MPI.MAX)
+        return self.phi_change(+1.0)
 
     def process_zone(self, x_from: float, x_to: float,
                      threshold: float = PROCESS_ZONE_DAMAGE) -> dict:
@@ -296,20 +254,7 @@ class DNGelModel:
 
     def max_healing(self) -> float:
         """The largest drop of phi at a node over the step (0: irreversibility held)."""
-        drop = self.w_old.x.array[self.phi_owned] - self.w.x.array[self.phi_owned]
-        local = float(drop.max()) if drop.size else 0.0
-        return self.mesh.comm.allreduce(max(local, 0.0), op=MPI.MAX)
-
-    def pressure_oscillation(self) -> float | None:
-        """The checkerboard indicator of model.PressureOscillation (P1 pressures)."""
-        return self.oscillation() if self.oscillation is not None else None
-
-    def num_dofs(self) -> int:
-        im = self.W.dofmap.index_map
-        return im.size_global * self.W.dofmap.index_map_bs
-
-    def num_cells(self) -> int:
-        return self.mesh.topology.index_map(self.mesh.topology.dim).size_global
+        return max(self.phi_change(-1.0), 0.0)
 
 
 # ------------------------------------------------------------ the uncracked strip (numpy)

@@ -83,7 +83,85 @@ class PressureOscillation:
         return total(self.jump) / total(self.weight)
 
 
-class FoamModel:
+class StripModel:
+    """What every phase-field model of the pre-cracked strip shares: the phase-field dof
+    bookkeeping, the boundary conditions of the pure-shear test, the loading, and the
+    measurements that do not depend on the material. A subclass sets case, domain, mesh,
+    W, w, w_old, fields, oscillation and top_displacement, then calls _index_fields() and
+    _boundary_conditions()."""
+
+    # ------------------------------------------------------------------ dof bookkeeping
+    def _index_fields(self) -> None:
+        V_phi, phi_map = self.W.sub(self.fields["phi"]).collapse()
+        self.phi_dofs = np.asarray(phi_map, dtype=np.int32).reshape(-1)
+        n_owned = self.W.dofmap.index_map.size_local * self.W.dofmap.index_map_bs
+        self.phi_owned = self.phi_dofs[self.phi_dofs < n_owned]
+        coords = V_phi.tabulate_dof_coordinates()
+        owned_mask = self.phi_dofs < n_owned
+        on_line = np.isclose(coords[:, 1], 0.0, atol=1e-8) & owned_mask
+        order = np.argsort(coords[on_line, 0])
+        self.line_dofs = self.phi_dofs[on_line][order]
+        self.line_x = coords[on_line, 0][order]
+
+    def _boundary_conditions(self) -> list[fem.DirichletBC]:
+        msh, tags, markers = self.mesh, self.domain.facet_tags, self.domain.markers
+        fdim = msh.topology.dim - 1
+        V_u = self.W.sub(self.fields["u"])
+        ux, uy = V_u.sub(0), V_u.sub(1)
+
+        def facets(name):
+            return tags.find(markers[name])
+
+        bottom = "symmetry" if self.case.geometry.half_model else "bottom"
+        zero = fem.Constant(msh, 0.0)
+        return [
+            fem.dirichletbc(zero, fem.locate_dofs_topological(uy, fdim, facets(bottom)), uy),
+            fem.dirichletbc(zero, fem.locate_dofs_topological(ux, fdim, facets("right")), ux),
+            fem.dirichletbc(self.top_displacement,
+                            fem.locate_dofs_topological(uy, fdim, facets("top")), uy),
+        ]
+
+    # ------------------------------------------------------------------ state
+    def set_time(self, t: float, stretch: float) -> None:
+        """Top edge: ramp linearly to the hold stretch over ramp_time, then hold."""
+        load = self.case.loading
+        height = self.case.geometry.height
+        span = height / 2 if self.case.geometry.half_model else height
+        ramp = min(t / load.ramp_time, 1.0)
+        self.top_displacement.value = (stretch - 1.0) * span * ramp
+
+    # ------------------------------------------------------------------ measurements
+    def assemble_scalar(self, form) -> float:
+        return self.mesh.comm.allreduce(fem.assemble_scalar(form), op=MPI.SUM)
+
+    def phi_on_crack_line(self) -> tuple[np.ndarray, np.ndarray]:
+        """(x, phi) at the nodes of the crack line y = 0, gathered and sorted on every rank."""
+        comm = self.mesh.comm
+        x = np.concatenate(comm.allgather(self.line_x))
+        phi = np.concatenate(comm.allgather(self.w.x.array[self.line_dofs]))
+        order = np.argsort(x, kind="stable")
+        return x[order], phi[order]
+
+    def phi_change(self, sign: float) -> float:
+        """The largest sign x (phi - phi_n) at a node over the last step, on every rank."""
+        owned = self.phi_owned
+        change = sign * (self.w.x.array[owned] - self.w_old.x.array[owned])
+        local = float(change.max()) if change.size else 0.0
+        return self.mesh.comm.allreduce(local, op=MPI.MAX)
+
+    def pressure_oscillation(self) -> float | None:
+        """The checkerboard indicator of PressureOscillation (None without a P1 p field)."""
+        return self.oscillation() if self.oscillation is not None else None
+
+    def num_dofs(self) -> int:
+        im = self.W.dofmap.index_map
+        return im.size_global * self.W.dofmap.index_map_bs
+
+    def num_cells(self) -> int:
+        return self.mesh.topology.index_map(self.mesh.topology.dim).size_global
+
+
+class FoamModel(StripModel):
     def __init__(self, domain: Domain, case: Case):
         self.case = case
         self.domain = domain
@@ -157,37 +235,6 @@ class FoamModel:
         self._index_fields()
         self.bcs = self._boundary_conditions()
 
-    # ------------------------------------------------------------------ dof bookkeeping
-    def _index_fields(self) -> None:
-        V_phi, phi_map = self.W.sub(self.fields["phi"]).collapse()
-        self.phi_dofs = np.asarray(phi_map, dtype=np.int32).reshape(-1)
-        n_owned = self.W.dofmap.index_map.size_local * self.W.dofmap.index_map_bs
-        self.phi_owned = self.phi_dofs[self.phi_dofs < n_owned]
-        coords = V_phi.tabulate_dof_coordinates()
-        owned_mask = self.phi_dofs < n_owned
-        on_line = np.isclose(coords[:, 1], 0.0, atol=1e-8) & owned_mask
-        order = np.argsort(coords[on_line, 0])
-        self.line_dofs = self.phi_dofs[on_line][order]
-        self.line_x = coords[on_line, 0][order]
-
-    def _boundary_conditions(self) -> list[fem.DirichletBC]:
-        msh, tags, markers = self.mesh, self.domain.facet_tags, self.domain.markers
-        fdim = msh.topology.dim - 1
-        V_u = self.W.sub(self.fields["u"])
-        ux, uy = V_u.sub(0), V_u.sub(1)
-
-        def facets(name):
-            return tags.find(markers[name])
-
-        bottom = "symmetry" if self.case.geometry.half_model else "bottom"
-        zero = fem.Constant(msh, 0.0)
-        return [
-            fem.dirichletbc(zero, fem.locate_dofs_topological(uy, fdim, facets(bottom)), uy),
-            fem.dirichletbc(zero, fem.locate_dofs_topological(ux, fdim, facets("right")), ux),
-            fem.dirichletbc(self.top_displacement,
-                            fem.locate_dofs_topological(uy, fdim, facets("top")), uy),
-        ]
-
     # ------------------------------------------------------------------ state
     def initial_state(self) -> None:
         """Undeformed, phi = initial_phase, phi = 0 on the pre-crack (a pre-broken line)."""
@@ -203,45 +250,15 @@ class FoamModel:
         self.w_old.x.array[:] = self.w.x.array
         self.top_displacement.value = 0.0
 
-    def set_time(self, t: float, stretch: float) -> None:
-        """Top edge: ramp linearly to the hold stretch over ramp_time, then hold."""
-        load = self.case.loading
-        height = self.case.geometry.height
-        span = height / 2 if self.case.geometry.half_model else height
-        ramp = min(t / load.ramp_time, 1.0)
-        self.top_displacement.value = (stretch - 1.0) * span * ramp
-
     # ------------------------------------------------------------------ measurements
-    def assemble_scalar(self, form) -> float:
-        return self.mesh.comm.allreduce(fem.assemble_scalar(form), op=MPI.SUM)
-
     def crack_line(self) -> tuple[np.ndarray, np.ndarray]:
-        """(x, phi) at the nodes of the crack line y = 0, gathered and sorted on every rank."""
-        comm = self.mesh.comm
-        x = np.concatenate(comm.allgather(self.line_x))
-        phi = np.concatenate(comm.allgather(self.w.x.array[self.line_dofs]))
-        order = np.argsort(x, kind="stable")
-        return x[order], phi[order]
+        """(x, phi) on the crack line y = 0 (phi = 1 intact: the tip is where it drops)."""
+        return self.phi_on_crack_line()
 
     def max_damage_increment(self) -> float:
-        drop = self.w_old.x.array[self.phi_owned] - self.w.x.array[self.phi_owned]
-        local = float(drop.max()) if drop.size else 0.0
-        return self.mesh.comm.allreduce(local, op=MPI.MAX)
+        """The largest drop of phi at a node over the step."""
+        return self.phi_change(-1.0)
 
     def max_healing(self) -> float:
         """Largest rise of phi at a node over the last step (irreversibility: never > 0)."""
-        rise = self.w.x.array[self.phi_owned] - self.w_old.x.array[self.phi_owned]
-        local = float(rise.max()) if rise.size else 0.0
-        return self.mesh.comm.allreduce(local, op=MPI.MAX)
-
-    def pressure_oscillation(self) -> float | None:
-        """The checkerboard indicator of PressureOscillation (None without a p field)."""
-        return self.oscillation() if self.oscillation is not None else None
-
-    def num_dofs(self) -> int:
-        im = self.W.dofmap.index_map
-        return im.size_global * self.W.dofmap.index_map_bs
-
-    def num_cells(self) -> int:
-        return self.mesh.topology.index_map(self.mesh.topology.dim).size_global
-
+        return self.phi_change(+1.0)
