@@ -10,6 +10,7 @@ corpus and the --out folder are compared before and after.
 
 from __future__ import annotations
 
+import os
 import re
 import shutil
 import sys
@@ -126,17 +127,22 @@ def test_case_file_that_is_a_folder(sandbox, capsys):
     assert "cannot read the case file (it is a folder)" in capsys.readouterr().err
 
 
-def test_unreadable_mesh_file(sandbox, capsys):
+def test_unreadable_mesh_file(sandbox, capsys, monkeypatch):
+    import builtins
+
+    from softfoam_app import config
+
     cases, _ = sandbox
     mesh = cases / "data" / "locked.msh"
     mesh.write_text("$MeshFormat\n2.2 0 8\n$EndMeshFormat\n")
     mesh.chmod(0)
-    try:
-        mesh.read_bytes()
-    except PermissionError:
-        pass
-    else:
-        pytest.skip("this user reads any file (root): no unreadable file to test with")
+    if os.access(mesh, os.R_OK):  # root reads any file: deny it the way the OS would
+        def locked_open(path, *args, **kwargs):
+            if Path(path) == mesh:
+                raise PermissionError(13, "Permission denied", str(path))
+            return builtins.open(path, *args, **kwargs)
+
+        monkeypatch.setattr(config, "open", locked_open, raising=False)
     case = cases / "locked.yaml"
     case.write_text((CORPUS / "mesh_file_garbage.yaml").read_text()
                     .replace("data/garbage.msh", "data/locked.msh"))
