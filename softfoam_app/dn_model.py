@@ -23,13 +23,11 @@ import basix.ufl
 import numpy as np
 import ufl
 from dolfinx import fem
-from mpi4py import MPI
 
 from .config import Case, Scatter
 from .geometry import Domain
 from .materials import dn_gel as law
 from .materials.dn_gel import DNGel
-from .materials.scatter import scatter_factor
 from .model import DEGREES, PressureOscillation, StripModel, displacement_element
 
 # Quadrature degree of the cell integrals: the Yeoh energy is a high polynomial of Grad u,
@@ -89,26 +87,12 @@ class DNGelModel(StripModel):
         mat: DNGel = case.material
         cell = msh.basix_cell()
         deg_p = DEGREES[case.solver.elements][1]
-        element = basix.ufl.mixed_element([
-            displacement_element(cell, case.solver.elements),
-            basix.ufl.element("Lagrange", cell, deg_p),
-            basix.ufl.element("Lagrange", cell, 1),
-        ])
-        self.W = fem.functionspace(msh, element)
-        self.w = fem.Function(self.W, name="state")
-        self.w_old = fem.Function(self.W, name="state_old")
-        self.dt = fem.Constant(msh, 1.0)
-        self.top_displacement = fem.Constant(msh, 0.0)
+        self._state([displacement_element(cell, case.solver.elements),
+                     basix.ufl.element("Lagrange", cell, deg_p),
+                     basix.ufl.element("Lagrange", cell, 1)])
 
         # Scatter as in FoamModel: both moduli by one field, sqrt(kappa Wc) by another.
-        V1 = fem.functionspace(msh, ("Lagrange", 1))
-        sc = mat.scatter
-        self.modulus_factor = fem.Function(V1, name="modulus_factor")
-        self.modulus_factor.interpolate(
-            scatter_factor(sc.seed, sc.correlation_length, sc.modes, sc.relative_std, 0))
-        self.toughness = fem.Function(V1, name="toughness_factor")
-        self.toughness.interpolate(
-            scatter_factor(sc.seed, sc.correlation_length, sc.modes, sc.relative_std, 1))
+        self.modulus_factor = self._scatter()
         mu1 = mat.first_network_modulus * self.modulus_factor
         mu2 = mat.second_network_modulus * self.modulus_factor
         Wc = mat.fracture_energy_density * self.toughness

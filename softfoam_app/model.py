@@ -90,6 +90,29 @@ class StripModel:
     W, w, w_old, fields, oscillation and top_displacement, then calls _index_fields() and
     _boundary_conditions()."""
 
+    def _state(self, subs: list) -> None:
+        """The mixed space of the sub-elements subs, the state w and w_old, dt, the load."""
+        msh = self.mesh
+        self.W = fem.functionspace(msh, basix.ufl.mixed_element(subs))
+        self.w = fem.Function(self.W, name="state")
+        self.w_old = fem.Function(self.W, name="state_old")
+        self.dt = fem.Constant(msh, 1.0)
+        self.top_displacement = fem.Constant(msh, 0.0)
+
+    def _scatter(self, name: str = "modulus_factor"):
+        """The material's scatter fields (P1): a factor of the moduli, and one of the
+        intrinsic fracture energy sqrt(kappa Wc) (kappa and Wc scaled together, so r stays
+        fixed); the second is kept as self.toughness."""
+        V1 = fem.functionspace(self.mesh, ("Lagrange", 1))
+        sc = self.case.material.scatter
+        modulus = fem.Function(V1, name=name)
+        modulus.interpolate(
+            scatter_factor(sc.seed, sc.correlation_length, sc.modes, sc.relative_std, 0))
+        self.toughness = fem.Function(V1, name="toughness_factor")
+        self.toughness.interpolate(
+            scatter_factor(sc.seed, sc.correlation_length, sc.modes, sc.relative_std, 1))
+        return modulus
+
     # ------------------------------------------------------------------ dof bookkeeping
     def _index_fields(self) -> None:
         V_phi, phi_map = self.W.sub(self.fields["phi"]).collapse()
@@ -175,22 +198,11 @@ class FoamModel(StripModel):
         subs = [displacement_element(cell, elements), basix.ufl.element("Lagrange", cell, 1)]
         if deg_p:
             subs.insert(1, basix.ufl.element("Lagrange", cell, deg_p))
-        self.W = fem.functionspace(msh, basix.ufl.mixed_element(subs))
-        self.w = fem.Function(self.W, name="state")
-        self.w_old = fem.Function(self.W, name="state_old")
-        self.dt = fem.Constant(msh, 1.0)
-        self.top_displacement = fem.Constant(msh, 0.0)
+        self._state(subs)
 
-        # Material fields: 1 % scatter of mu and of the intrinsic fracture energy
-        # sqrt(kappa Wc) (kappa and Wc scaled together, so r stays fixed).
-        V1 = fem.functionspace(msh, ("Lagrange", 1))
-        sc = mat.scatter
-        self.mu = fem.Function(V1, name="mu")
-        mu_factor = scatter_factor(sc.seed, sc.correlation_length, sc.modes, sc.relative_std, 0)
-        self.mu.interpolate(lambda x: mat.shear_modulus * mu_factor(x))
-        self.toughness = fem.Function(V1, name="toughness_factor")
-        self.toughness.interpolate(
-            scatter_factor(sc.seed, sc.correlation_length, sc.modes, sc.relative_std, 1))
+        # Material fields: 1 % scatter of mu and of the intrinsic fracture energy.
+        self.mu = self._scatter(name="mu")
+        self.mu.x.array[:] *= mat.shear_modulus
         Wc = mat.fracture_energy_density * self.toughness
         kappa = mat.kappa * self.toughness
         K = fem.Constant(msh, mat.bulk_modulus)
