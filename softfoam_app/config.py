@@ -21,6 +21,7 @@ from pydantic import (BaseModel, Discriminator, Field, Tag, ValidationError, fie
 from . import safe_yaml
 from .errors import CaseError
 from .materials.dn_gel import DNGel
+from .materials.scatter import Scatter
 from .schema import (CaseName, Folder, Fraction, NonNegative, Positive, ResultsFolder,
                      Section)
 
@@ -379,19 +380,6 @@ def estimate_cells(geometry, mesh: MeshSpec) -> int | None:
 
 
 # ---------------------------------------------------------------------------- material
-class Scatter(Section):
-    """Spatial scatter of mu and of the intrinsic fracture energy sqrt(kappa Wc)."""
-
-    relative_std: NonNegative = 0.01
-    """Standard deviation of both fields relative to their mean."""
-    correlation_length: Positive = 1.0
-    """Correlation length of the Gaussian covariance (in the units of lengths)."""
-    seed: Annotated[int, Field(ge=0)] = 1
-    """Same seed, same fields, on any mesh and any number of ranks."""
-    modes: Annotated[int, Field(ge=16, le=4096)] = 256
-    """Number of random Fourier modes that synthesise each field."""
-
-
 class Foam(Section):
     """Chapter-2 model: neo-Hookean solid, g = 4 phi^3 - 3 phi^4, phi = 1 intact."""
 

@@ -24,7 +24,7 @@ import numpy as np
 import ufl
 from dolfinx import fem
 
-from .config import Case, Scatter
+from .config import Case
 from .geometry import Domain
 from .materials import dn_gel as law
 from .materials.dn_gel import DNGel
@@ -35,20 +35,6 @@ from .model import DEGREES, PressureOscillation, StripModel, displacement_elemen
 QUADRATURE_DEGREE = 4
 # A cell belongs to the process zone where its 1st network has lost more than this.
 PROCESS_ZONE_DAMAGE = 0.01
-
-
-class _DNGelWithScatter(DNGel):
-    """The DN section plus the scatter FoamModel uses (DNGel has no scatter key yet)."""
-
-    scatter: Scatter = Scatter()
-
-
-def with_scatter(case: Case) -> Case:
-    """case, its material given the default Scatter where its section has none."""
-    if hasattr(case.material, "scatter"):
-        return case
-    material = _DNGelWithScatter.model_validate(case.material.model_dump())
-    return case.model_copy(update={"material": material})
 
 
 def plane_strain_F(F2):
@@ -79,7 +65,6 @@ def reference_correction(J, mu):
 
 class DNGelModel(StripModel):
     def __init__(self, domain: Domain, case: Case):
-        case = with_scatter(case)
         self.case = case
         self.domain = domain
         msh = domain.mesh
@@ -351,8 +336,7 @@ def summary_extras(case: Case, summary: dict) -> dict:
         "process_zone_height_levels": heights,
         "far_field_damaged": bool(any(d < 1 for d in far)),
         "budiansky_hutchinson": budiansky_hutchinson_height(mat, gamma),
-        "scatter": case.material.scatter.model_dump() if hasattr(case.material, "scatter")
-        else Scatter().model_dump(),
+        "scatter": case.material.scatter.model_dump(),
     }
 
 

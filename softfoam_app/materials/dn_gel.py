@@ -29,6 +29,7 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from ..schema import NonNegative, Positive, Section
+from .scatter import Scatter
 
 StepShape = Literal["linear", "cubic", "quintic"]
 
@@ -286,6 +287,9 @@ class DNGel(Section):
     """floor added to (1 - phi)^4 in the degrading pressure law, where it is singular (phi = 1)."""
     bulk_modulus: Positive = 1000.0
     """K of the finite_bulk pressure law (used only there), in units of mu1."""
+    scatter: Scatter = Scatter()
+    """Scatter of both moduli (one field) and of sqrt(kappa Wc) (another), as the foam's;
+    used by the scenes on a mesh (fracture, neck), not by the material-point scene."""
 
     @model_validator(mode="after")
     def _onset_can_be_calibrated(self):

@@ -23,10 +23,11 @@ from dolfinx import fem
 from dolfinx.fem import petsc as fem_petsc
 
 from softfoam_app.config import Scatter, load_case
-from softfoam_app.dn_model import DNGelModel, _DNGelWithScatter, strip_loading
+from softfoam_app.dn_model import DNGelModel, strip_loading
 from softfoam_app.geometry import build_domain
 from softfoam_app.integrator import TimeIntegrator
 from softfoam_app.materials import dn_gel as law
+from softfoam_app.materials.dn_gel import DNGel
 
 CASE = Path(__file__).parents[1] / "cases" / "tiny_dn_strip.yaml"
 STRETCH = 1.25
@@ -36,7 +37,7 @@ def tiny_case(tmp_path, **material):
     case = load_case(CASE, [f"mesh.cache_dir={tmp_path / 'meshes'}", "output.fields=false"])
     if material:
         data = {**case.material.model_dump(), **material}
-        case = case.model_copy(update={"material": _DNGelWithScatter.model_validate(data)})
+        case = case.model_copy(update={"material": DNGel.model_validate(data)})
     return case
 
 
