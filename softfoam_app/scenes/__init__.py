@@ -24,6 +24,7 @@ SCENES = {
     "uniaxial": "softfoam_app.scenes.dn_uniaxial",
     "magnet_chain": "softfoam_app.scenes.magnet_chain",
     "dn_composite": "softfoam_app.scenes.shear_lag",
+    "neck": "softfoam_app.scenes.dn_neck",
 }
 
 
