@@ -476,7 +476,8 @@ class Solver(Section):
     incompressibility does not matter (it locks as K/mu grows)."""
     pressure_stabilisation: Annotated[float, Field(ge=0.0, le=10.0)] = 0.0
     """Brezzi-Pitkaranta coefficient alpha for P1P1: adds -alpha h^2/(2 mu) |Grad p|^2 to
-    the energy (h the cell diameter); 0 = off. Only with elements P1P1."""
+    the energy (h the cell diameter; mu the intact shear modulus, mu1 + mu2 for dn_gel);
+    0 = off. Only with elements P1P1."""
     quadrature_degree: Annotated[int, Field(ge=1, le=30)] | None = None
     """Quadrature degree of the energy, viscous and measured-energy integrals; null = the
     degree UFL estimates (exact for the polynomial integrands: 5 for P1P1's Jacobian, 12
@@ -591,9 +592,6 @@ class Case(Section):
         if solver.elements not in ("P1P1", "P2P1", "MINI"):
             raise ValueError(f"solver.elements: the dn_gel model needs a pressure field "
                              f"(P1P1, P2P1 or MINI), not {solver.elements}")
-        if solver.pressure_stabilisation != 0:
-            raise ValueError("solver.pressure_stabilisation: not available for dn_gel "
-                             "(use elements P2P1 or MINI for a stable pressure)")
         if solver.strategy != "monolithic":
             raise ValueError("solver.strategy: dn_gel runs monolithic only (its history "
                              "variable follows accepted monolithic steps)")

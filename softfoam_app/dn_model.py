@@ -28,6 +28,7 @@ from .config import Case
 from .geometry import Domain
 from .materials import dn_gel as law
 from .materials.dn_gel import DNGel
+from .materials.foam import pressure_stabilisation
 from .model import DEGREES, PressureOscillation, StripModel, displacement_element
 
 # Quadrature degree of the cell integrals: the Yeoh energy is a high polynomial of Grad u,
@@ -103,6 +104,11 @@ class DNGelModel(StripModel):
         pressure = mat.pressure(J, p, phi)
         W2 = W2 + reference_correction(J, mu2)
         self.variational_density = g * W2 + law.crack_energy(phi, grad_phi2, Wc, kappa) + pressure
+        alpha = case.solver.pressure_stabilisation
+        if alpha > 0:  # Brezzi-Pitkaranta on P1P1, scaled by the intact modulus mu1 + mu2
+            self.variational_density += pressure_stabilisation(
+                p, fem.Constant(msh, alpha), ufl.CellDiameter(msh),
+                mat.first_network_modulus + mat.second_network_modulus)
         d_now = mat.history_damage(I1, self.xi)  # dmg(max(xi_n, I1 - 3))
         self.first_network_stress = first_network_stress(F2, d_now, mu1, g)
         W1 = law.first_network_energy(I1, mu1) + reference_correction(J, mu1)

@@ -297,9 +297,10 @@ def _maps(strip: NeckStrip, snapshots: list[tuple[float, np.ndarray]], path: Pat
     geo = strip.case.geometry
     fig, axes = plt.subplots(1, len(snapshots), figsize=(1.6 + 1.5 * len(snapshots), 4.8),
                              squeeze=False)
-    x, y = strip.cells[:, 0], strip.cells[:, 1]
+    x, y = strip.mesh.geometry.x[:, 0], strip.mesh.geometry.x[:, 1]
+    triangles = strip.mesh.geometry.dofmap  # cell i, in the order of the DG0 values
     for ax, (stretch, dmg) in zip(axes[0], snapshots):
-        image = ax.tricontourf(x, y, dmg, levels=np.linspace(0, 1, 11), cmap="viridis")
+        image = ax.tripcolor(x, y, triangles, facecolors=dmg, vmin=0, vmax=1, cmap="viridis")
         ax.set_aspect("equal")
         ax.set_xlim(0, geo.width)
         ax.set_ylim(0, geo.length)

@@ -53,8 +53,8 @@ def _random_state(model, seed=3, amplitude=0.04):
     model.w.x.array[np.asarray(dofs)] = u.x.array
     phi = rng.uniform(0.0, 0.9, size=model.phi_dofs.size)
     model.w.x.array[model.phi_dofs] = phi
-    _, p_dofs = model.W.sub(1).collapse()
-    model.w.x.array[np.asarray(p_dofs)] = rng.uniform(-1, 1, size=len(p_dofs))
+    p_dofs = np.asarray(model.W.sub(1).collapse()[1]).reshape(-1)
+    model.w.x.array[p_dofs] = rng.uniform(-1, 1, size=p_dofs.size)
     model.w.x.scatter_forward()
     model.w_old.x.array[:] = model.w.x.array
 
@@ -187,6 +187,27 @@ def test_without_first_network_it_is_a_second_network_phase_field_model(tmp_path
                  + (phi - phi_old) / (mat.mobility * model.dt) * psi * dxv)
     expected, got = _assemble(reference), _assemble(model.residual)
     np.testing.assert_allclose(got, expected, atol=1e-9 * np.abs(expected).max())
+
+
+def test_pressure_stabilisation_adds_the_brezzi_pitkaranta_term(tmp_path):
+    """P1P1 with solver.pressure_stabilisation = alpha: the residual gains exactly the
+    derivative of -alpha h^2 / (2 (mu1 + mu2)) |Grad p|^2, and nothing else changes."""
+    base = tiny_case(tmp_path)
+    alpha = 0.3
+    stabilised = base.model_copy(update={"solver": base.solver.model_copy(
+        update={"pressure_stabilisation": alpha})})
+    plain, model = (DNGelModel(build_domain(c), c) for c in (base, stabilised))
+    for m in (plain, model):
+        _random_state(m)
+    p = ufl.split(model.w)[1]
+    mu = base.material.first_network_modulus + base.material.second_network_modulus
+    h = ufl.CellDiameter(model.mesh)
+    term = -alpha * h**2 / (2 * mu) * ufl.inner(ufl.grad(p), ufl.grad(p))
+    dx = ufl.dx(model.mesh, metadata={"quadrature_degree": 4})
+    extra = _assemble(ufl.derivative(term * dx, model.w, ufl.TestFunction(model.W)))
+    assert np.abs(extra).max() > 1e-6  # the random pressure has a gradient
+    difference = _assemble(model.residual) - _assemble(plain.residual)
+    np.testing.assert_allclose(difference, extra, atol=1e-10 * np.abs(extra).max())
 
 
 def test_resumed_level_matches_uninterrupted(tmp_path):
