@@ -47,5 +47,7 @@ loading:
 solver:
   target_iterations: 8
   max_iterations: 25
+  predictor: constant      # the DN runs of docs/dn_gel were measured with it; near its
+                           # arrest threshold this crack's path depends on the step sequence
 output:
   field_interval: 20.0

@@ -513,6 +513,10 @@ class Solver(Section):
     """Largest step."""
     damage_increment: Fraction = 0.1
     """Step control: the largest drop of phi at a node allowed in one step."""
+    predictor: Literal["constant", "linear"] = "linear"
+    """Newton's starting guess for a step: the last accepted state (constant), or that state
+    carried on at the last accepted step's rate, w_n + dt (w_n - w_n-1)/dt_n (linear; the
+    bounds then project it). See docs/bench for what each costs."""
     target_iterations: Annotated[int, Field(ge=1, le=50)] = 5
     """Steps grow while Newton needs fewer iterations than this and shrink above it."""
     max_iterations: Annotated[int, Field(ge=2, le=200)] = 12

@@ -1,7 +1,9 @@
 """Implicit time stepping of the foam model: SNES VI, bounds, adaptive steps, failures.
 
 Each step solves the fully coupled (u, p, phi) system with backward Euler in the rates
-and 0 <= phi <= phi_n as SNES variable bounds (vinewtonrsls). Step control:
+and 0 <= phi <= phi_n as SNES variable bounds (vinewtonrsls), starting from the last
+accepted state carried on at its rate (solver.predictor linear) or from that state itself
+(constant). Step control:
 - a step whose SNES fails is rejected and retried at a quarter of its size;
 - a converged step whose largest nodal drop of phi exceeds twice damage_increment is
   rejected and retried at the size that would have met the target;
@@ -35,6 +37,7 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+from dolfinx import fem
 from dolfinx.fem import petsc as fem_petsc
 from petsc4py import PETSc
 
@@ -149,6 +152,8 @@ class TimeIntegrator:
         mechanics = np.ones(n_owned, dtype=bool)
         mechanics[model.phi_owned] = False
         self.mechanics_owned = np.nonzero(mechanics)[0]  # u (and p): held in phi's half
+        # (w_n - w_n-1) / dt_n of the last accepted step: the linear predictor's rate.
+        self.rate = fem.Function(model.W, name="rate")
         self.reset()
 
     def reset(self) -> None:
@@ -157,6 +162,14 @@ class TimeIntegrator:
         self.dt_cap = np.inf
         self.stats = Statistics(direct_solver=self.direct)
         self._unconverged_change = None
+        self.rate.x.array[:] = 0.0
+
+    def _predict(self, dt: float) -> None:
+        """Newton's starting guess for a step of size dt from w_old (solver.predictor)."""
+        model = self.model
+        model.w.x.array[:] = model.w_old.x.array
+        if model.case.solver.predictor == "linear":
+            model.w.x.array[:] += dt * self.rate.x.array
 
     def _set_bounds(self, held=None) -> None:
         """Unbounded but for the phase field: model.set_bounds(lower, upper) where the
@@ -283,6 +296,7 @@ class TimeIntegrator:
                 self.stats.add_failure("not_converged", t, self.dt,
                                        f"time step fell below dt_min at t = {t:.6g}")
                 raise StepTooSmall(t, self.dt)
+            self._predict(dt)
             converged, its = self.step(t, dt, stretch)
             if not converged:
                 self.stats.rejected_failed += 1
@@ -298,6 +312,7 @@ class TimeIntegrator:
                 self.dt = dt * 0.9 * target / drop
                 continue
             self.stats.accepted += 1
+            self.rate.x.array[:] = (model.w.x.array - model.w_old.x.array) / dt
             if hasattr(model, "accept_step"):  # history variables follow accepted steps only
                 model.accept_step()
             self._check(t + dt)

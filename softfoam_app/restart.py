@@ -86,7 +86,7 @@ def save_level(folder: Path, model, integrator, tracker, state: dict) -> None:
     if tracker is not None:
         state["ruptured"] = tracker.ruptured.tolist()
         state["events"] = tracker.events
-    checkpoint.save(folder / CHECKPOINT, _functions(model), state, model.mesh.comm)
+    checkpoint.save(folder / CHECKPOINT, _functions(model, integrator), state, model.mesh.comm)
 
 
 def load_level(folder: Path, model, integrator, tracker) -> dict:
@@ -94,7 +94,7 @@ def load_level(folder: Path, model, integrator, tracker) -> dict:
     from .integrator import Statistics
 
     path = folder / CHECKPOINT
-    state = checkpoint.load(path, _functions(model), model.mesh.comm)
+    state = checkpoint.load(path, _functions(model, integrator), model.mesh.comm)
     if state["scatter_seed"] != model.case.material.scatter.seed:
         raise CaseError(f"{path}: written with material.scatter.seed = "
                         f"{state['scatter_seed']}, the case has "
@@ -108,11 +108,11 @@ def load_level(folder: Path, model, integrator, tracker) -> dict:
     return state
 
 
-def _functions(model) -> dict:
-    """The fields a checkpoint holds: w, and a model's history variables where it has
-    any (model.checkpoint_functions(), a dict name -> Function)."""
+def _functions(model, integrator) -> dict:
+    """The fields a checkpoint holds: w, the predictor's rate, and a model's history
+    variables where it has any (model.checkpoint_functions(), a dict name -> Function)."""
     extra = model.checkpoint_functions() if hasattr(model, "checkpoint_functions") else {}
-    return {"w": model.w, **extra}
+    return {"w": model.w, "rate": integrator.rate, **extra}
 
 
 def previous_run(folder: Path, case) -> dict:

@@ -114,3 +114,38 @@ def test_staggered_intact_uniaxial_is_exact(tmp_path):
     assert energy / area == pytest.approx(exact["energy_density"], rel=1e-7)
     # phi = 1 does not move: one alternation a step suffices.
     assert integrator.stats.alternate_iterations == 6
+
+
+def _advance(case, prefix, t_end=1.5):
+    """integrator.advance (step control on) from t = 0 to t_end; (model, integrator)."""
+    model = FoamModel(build_domain(case), case)
+    integrator = TimeIntegrator(model, prefix=prefix)
+    model.initial_state()
+    t = 0.0
+    while t < t_end - 1e-12:
+        t, _ = integrator.advance(t, STRETCH, t_end)
+    return model, integrator
+
+
+def test_linear_predictor_starts_from_the_last_rate(tmp_path):
+    """solver.predictor linear: Newton starts at w_n + dt (w_n - w_n-1)/dt_n, constant at
+    w_n; both converge to the same states, the linear one in fewer Newton iterations."""
+    lin_model, lin = _advance(tiny_case(tmp_path, {}), "pred_lin_")
+    const_model, const = _advance(tiny_case(tmp_path, {"predictor": "constant"}),
+                                  "pred_const_")
+    # The guess it builds is exactly the extrapolation of the last accepted step.
+    w_n = lin_model.w.x.array.copy()
+    lin_model.w_old.x.array[:] = w_n
+    lin._predict(0.3)
+    np.testing.assert_array_equal(lin_model.w.x.array, w_n + 0.3 * lin.rate.x.array)
+    assert np.abs(lin.rate.x.array).max() > 0
+    const_model.w_old.x.array[:] = const_model.w.x.array
+    before = const_model.w.x.array.copy()
+    const._predict(0.3)
+    np.testing.assert_array_equal(const_model.w.x.array, before)
+    # Same physics: the damage the two reach agrees to the step control's resolution.
+    phi_lin, phi_const = w_n[lin_model.phi_dofs], before[const_model.phi_dofs]
+    assert float(phi_const.min()) < 0.9  # the crack moved
+    assert np.abs(phi_lin - phi_const).max() < 1e-3  # 2e-5 measured
+    assert lin.stats.newton_iterations / lin.stats.accepted \
+        < const.stats.newton_iterations / const.stats.accepted
