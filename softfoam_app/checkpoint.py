@@ -93,15 +93,34 @@ def read_state(path: Path) -> dict:
         return json.loads(f.attrs["state"])
 
 
-def load(path: Path, functions: dict, comm: MPI.Comm) -> dict:
-    """Fill functions from a checkpoint (on any number of ranks); returns its state."""
+def stored_names(path: Path) -> set[str]:
+    """The names of the functions a checkpoint holds."""
     import h5py
 
     with h5py.File(path, "r") as f:
+        return set(f["functions"]) if "functions" in f else set()
+
+
+def load(path: Path, functions: dict, comm: MPI.Comm, optional: tuple = ()) -> dict:
+    """Fill functions from a checkpoint (on any number of ranks); returns its state. Names
+    in optional that the file does not hold are left untouched (see stored_names)."""
+    import h5py
+
+    held = stored_names(path)
+    with h5py.File(path, "r") as f:
         state = json.loads(f.attrs["state"])
+        absent = [name for name in functions if name not in held]
+        required = [name for name in absent if name not in optional]
+        if required:
+            from .errors import SoftfoamError
+
+            raise SoftfoamError(f"{path}: checkpoint holds no {', '.join(required)} (written "
+                                f"by another model or version); cannot resume from it")
         stored = {name: (f[f"functions/{name}/keys"][()], f[f"functions/{name}/values"][()])
-                  for name in functions}
+                  for name in functions if name in held}
     for name, function in functions.items():
+        if name not in stored:
+            continue
         keys, values = stored[name]
         where = {tuple(k): i for i, k in enumerate(keys)}
         local, mine = _owned_keys(function)

@@ -94,7 +94,12 @@ def load_level(folder: Path, model, integrator, tracker) -> dict:
     from .integrator import Statistics
 
     path = folder / CHECKPOINT
-    state = checkpoint.load(path, _functions(model, integrator), model.mesh.comm)
+    state = checkpoint.load(path, _functions(model, integrator), model.mesh.comm,
+                            optional=("rate",))
+    if "rate" not in checkpoint.stored_names(path):  # written before the linear predictor
+        integrator.rate.x.array[:] = 0.0
+        log.info(f"{path}: no predictor rate in this checkpoint (an earlier version wrote "
+                 f"it); the first step resumed starts from the constant guess")
     if state["scatter_seed"] != model.case.material.scatter.seed:
         raise CaseError(f"{path}: written with material.scatter.seed = "
                         f"{state['scatter_seed']}, the case has "

@@ -168,6 +168,14 @@ class LevelControl:
     resumed_from: dict | None = field(default=None, init=False)
 
 
+def resume_hint(command: str, folder) -> str:
+    """The command that goes on with a stopped run: command --resume folder, or, for a sweep
+    point, the sweep itself (run again, it resumes its stopped point)."""
+    if command.startswith("softfoam sweep"):
+        return command
+    return f"{command} --resume {folder}"
+
+
 def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, folder: Path,
               w_eff: float, tracker: RuptureTracker | None = None,
               control: LevelControl | None = None) -> dict:
@@ -439,15 +447,15 @@ def _run_case(case: Case, out, comm: MPI.Comm, resume, command: str, progress: b
                     (level_dir / restart.CHECKPOINT).unlink(missing_ok=True)
     except BaseException as exc:  # keep what finished, say how to go on, re-raise
         done = len(summary["levels"])
-        resume_hint = f"{command} --resume {folder}"
+        hint = resume_hint(command, folder)
         kept = {0: "no level is complete", 1: "level 0 is complete"}.get(
             done, f"levels 0-{done - 1} are complete")
         if (folder / f"level_{index:02d}" / restart.CHECKPOINT).is_file():
             kept += f"; level {index} has a checkpoint"
         summary["status"] = "interrupted"
-        summary["resume_command"] = resume_hint
+        summary["resume_command"] = hint
         summary["message"] = (f"stopped during level {index} ({type(exc).__name__}: {exc}); "
-                              f"{kept}. To go on: {resume_hint}")
+                              f"{kept}. To go on: {hint}")
         _finish(summary, case, start, setup_seconds, domain.seconds)
         io.write_json_atomic(folder / "summary.json", summary, comm)
         log.error(summary["message"])

@@ -113,3 +113,29 @@ def test_checkpoint_reads_back_on_another_number_of_ranks(shared_tmp):
     with pytest.raises(SoftfoamError, match="does not match"):
         checkpoint.load(path, {"w": mixed(world, degree_u=1)}, world)
 
+
+
+def test_checkpoint_without_an_optional_field(tmp_path):
+    """A checkpoint an earlier version wrote (no predictor rate) still loads: the optional
+    field is left as it is; a missing required one is refused by name."""
+    import dolfinx_solver  # noqa: F401
+    from dolfinx import fem, mesh
+
+    from softfoam_app import checkpoint
+    from softfoam_app.errors import SoftfoamError
+
+    if MPI.COMM_WORLD.rank != 0:
+        return
+    V = fem.functionspace(mesh.create_unit_square(MPI.COMM_SELF, 4, 4), ("Lagrange", 1))
+    w, rate = fem.Function(V), fem.Function(V)
+    w.x.array[:] = np.arange(w.x.array.size)
+    path = tmp_path / "old.h5"
+    checkpoint.save(path, {"w": w}, {"t": 2.0}, MPI.COMM_SELF)
+    assert checkpoint.stored_names(path) == {"w"}
+    back, rate.x.array[:] = fem.Function(V), 7.0
+    state = checkpoint.load(path, {"w": back, "rate": rate}, MPI.COMM_SELF, optional=("rate",))
+    assert state == {"t": 2.0}
+    np.testing.assert_array_equal(back.x.array, w.x.array)
+    assert np.all(rate.x.array == 7.0)
+    with pytest.raises(SoftfoamError, match="holds no rate"):
+        checkpoint.load(path, {"w": back, "rate": rate}, MPI.COMM_SELF)

@@ -30,3 +30,13 @@ def test_a_level_the_solver_could_not_finish_is_reported_not_fitted():
     level = summarise_level(case, 2.3, 0.35, _history(), "solver_failed", "phi rose")
     assert level["status"] == "solver_failed" and level["message"] == "phi rose"
     assert level["v"] == pytest.approx(0.5)  # what it measured, for the record
+
+
+def test_resume_hint_of_a_run_and_of_a_sweep_point():
+    from softfoam_app.runner import resume_hint
+
+    assert resume_hint("softfoam run cases/a.yaml", "results/a") == \
+        "softfoam run cases/a.yaml --resume results/a"
+    # softfoam sweep has no --resume: run again, it resumes the stopped point itself
+    assert resume_hint("softfoam sweep sweeps/s.yaml", "results/sweeps/s/points/p") == \
+        "softfoam sweep sweeps/s.yaml"
