@@ -39,6 +39,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 BULK_CASE = "cases/bulk_strip.yaml"
 HONEYCOMB_CASE = "tests/cases/tiny_honeycomb.yaml"
+DEFAULT_CASE = "cases/honeycomb_zigzag.yaml"  # `--only honeycomb_default` (full set only)
 GAMMA_BULK = 2.0268  # r Wc, the 1D profile of MODEL.md section 1 (summary.json's wins if given)
 
 # --quick: the strip shortened to L = 30 r (15 r of crack path) and the three lowest hold
@@ -106,6 +107,11 @@ def configurations(quick: bool) -> list[dict]:
                           f"mesh.elements_across_far={across / 2:g}",
                           f"solver.elements={elements}", *_strategy_set(strategy),
                           *COMMON_SET]})
+    if not quick:  # the shipped default honeycomb, as it is: the 2-rank speed-up target
+        configs.append({
+            "name": "honeycomb_default", "scene": "honeycomb_default", "case": DEFAULT_CASE,
+            "elements": "P1P1", "strategy": "monolithic", "resolution": 1.0 / 3,
+            "resolution_key": "1 / mesh.elements_across", "overrides": [*COMMON_SET]})
     return configs
 
 

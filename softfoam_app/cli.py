@@ -45,6 +45,9 @@ def _parser() -> argparse.ArgumentParser:
                        metavar="KEY=VALUE", help="override a case key at every point")
     sweep.add_argument("--dry-run", action="store_true",
                        help="check every point and print the table of points, run nothing")
+    sweep.add_argument("--points", type=int, nargs="+", metavar="N",
+                       help="run only these points (numbers as --dry-run lists them); "
+                            "finished ones are reused, the rest left pending")
     sweep.add_argument("--quiet", action="store_true")
     eff = sub.add_parser(
         "effective", help="W_eff and G = W_eff H of a case's uncracked structure against stretch")
@@ -119,7 +122,8 @@ def main(argv: list[str] | None = None) -> int:
             from .restart import Interrupted
 
             try:
-                result = sweep(args.sweep, args.out, args.overrides, dry_run=args.dry_run)
+                result = sweep(args.sweep, args.out, args.overrides, dry_run=args.dry_run,
+                               only=args.points)
             except (KeyboardInterrupt, Interrupted) as exc:
                 log.error("sweep interrupted; sweep.json keeps every finished point, and the "
                           "same command goes on from there (the stopped point from its "

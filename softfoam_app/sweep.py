@@ -346,9 +346,17 @@ def _caused_by_interrupt(exc: BaseException | None) -> bool:
 
 
 def sweep(path: str | Path, out: str | None = None, overrides: list[str] | None = None,
-          dry_run: bool = False, comm: MPI.Comm = MPI.COMM_WORLD) -> dict:
-    """Run (or, with dry_run, only check and list) every point of a sweep file."""
+          dry_run: bool = False, comm: MPI.Comm = MPI.COMM_WORLD,
+          only: list[int] | None = None) -> dict:
+    """Run (or, with dry_run, only check and list) every point of a sweep file; with only,
+    just those point numbers (1-based; the others are reused if finished, else left
+    pending)."""
     plan = load_sweep(path, overrides, out)
+    if only is not None:
+        bad = sorted(n for n in set(only) if not 1 <= n <= len(plan.points))
+        if bad:
+            raise SoftfoamError(f"--points {' '.join(map(str, bad))}: {plan.file} has points "
+                                f"1 to {len(plan.points)}")
     previous = [_previous(p) for p in plan.points] if comm.rank == 0 else None
     previous = comm.bcast(previous, root=0)
     conflicts = [detail for state, detail in previous if state == "conflict"]
@@ -379,6 +387,8 @@ def sweep(path: str | Path, out: str | None = None, overrides: list[str] | None 
                 log.info(f"{label}: reusing {point.folder}")
                 _fill(row, summary, summary.get("wall_seconds", {}).get("total"))
                 row["reused"] = True
+            elif only is not None and point.number not in only:
+                log.info(f"{label}: not among --points, left {row['status']}")
             else:
                 log.info(f"{label}: running")
                 row["status"] = "running"

@@ -358,3 +358,20 @@ def test_a_point_stopped_part_way_is_resumed_not_rerun(work, fake):
     fake.calls.clear()
     assert main(["sweep", str(path), "--quiet"]) == 0
     assert fake.calls == fake.resumed == [stopped.parent.name]
+
+
+def test_points_runs_only_those_and_the_rest_stays_pending(work, monkeypatch, capsys):
+    path = _sweep_file(work, {"vary": {"mesh.size_band": [0.5, 0.25, 0.125]}})
+    first = FakeRun()
+    monkeypatch.setattr(runner, "run_case", first)
+    assert main(["sweep", str(path), "--points", "3", "1", "--quiet"]) == 3  # not all done
+    assert sorted(first.calls) == ["mesh.size_band=0.125", "mesh.size_band=0.5"]
+    _, rows = _table(work / "results" / "sweeps" / "study")
+    assert [r["status"] for r in rows] == ["done", "pending", "done"]
+    rest = FakeRun()
+    monkeypatch.setattr(runner, "run_case", rest)
+    assert main(["sweep", str(path), "--quiet"]) == 0  # the finished ones are reused
+    assert rest.calls == ["mesh.size_band=0.25"]
+    capsys.readouterr()
+    lines = _rejected(["sweep", str(path), "--points", "4"], work, capsys)
+    assert any("--points 4:" in line and "has points 1 to 3" in line for line in lines)
