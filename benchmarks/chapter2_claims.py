@@ -22,11 +22,23 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def points(folder: Path) -> list[dict]:
+def points(folder: Path, earlier: Path | None = None) -> list[dict]:
+    """The rows of folder/sweep.json. With earlier (a sweep.json kept from an earlier run of
+    the same sweep, e.g. docs/chapter2/fig2_5a_small.json), a row without a Gamma_0 takes
+    the earlier row of the same point values, marked "earlier": True."""
     path = folder / "sweep.json"
-    if not path.exists():
-        return []
-    return [p for p in json.loads(path.read_text())["points"]]
+    rows = json.loads(path.read_text())["points"] if path.exists() else []
+    if earlier is None or not earlier.exists():
+        return rows
+    before = {json.dumps(r["values"], sort_keys=True): r
+              for r in json.loads(earlier.read_text())["points"] if r.get("gamma_0")}
+    if not rows:
+        return [{**r, "earlier": True} for r in before.values()]
+    merged = []
+    for row in rows:
+        old = before.get(json.dumps(row["values"], sort_keys=True))
+        merged.append({**old, "earlier": True} if not row.get("gamma_0") and old else row)
+    return merged
 
 
 def fit(x, y) -> dict | None:
@@ -43,11 +55,15 @@ def fit(x, y) -> dict | None:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sweeps", default=str(ROOT / "results" / "sweeps"))
+    parser.add_argument("--earlier", action="store_true",
+                        help="fill points without a Gamma_0 from the tables committed in "
+                             "docs/chapter2 (an earlier run of the same sweeps), marked *")
     args = parser.parse_args()
     base = Path(args.sweeps)
     out, lines = {}, []
 
-    a = points(base / "fig2_5a_small")
+    docs = ROOT / "docs" / "chapter2"
+    a = points(base / "fig2_5a_small", docs / "fig2_5a_small.json" if args.earlier else None)
     by = {}
     for p in a:
         v = p["values"]
@@ -61,9 +77,12 @@ def main() -> int:
         r = by.get("honeycomb_armchair", {}).get(l, {}).get("gamma_0")
         ratio = r / z if z and r else None
         ratios[l] = ratio
-        lines.append(f"| {l} | {'not run' if z is None else f'{z:.4f}'} | "
-                     f"{'not run' if r is None else f'{r:.4f}'} | "
-                     f"{'-' if ratio is None else f'{ratio:.3f}'} |")
+        def cell(kind, value):
+            star = "*" if by.get(kind, {}).get(l, {}).get("earlier") else ""
+            return "not run" if value is None else f"{value:.4f}{star}"
+
+        lines.append(f"| {l} | {cell('honeycomb_zigzag', z)} | {cell('honeycomb_armchair', r)} "
+                     f"| {'-' if ratio is None else f'{ratio:.3f}'} |")
     out["fig2_5a"] = {"ratios": ratios}
     for kind, pts in by.items():
         done = [(l, p["gamma_0"]) for l, p in sorted(pts.items()) if p.get("gamma_0")]
@@ -72,13 +91,14 @@ def main() -> int:
         if f:
             lines.append(f"\n{kind}: Gamma_0 = {f['intercept']:.4f} + {f['slope']:.4f} l/r "
                          f"(R^2 = {f['r2']:.4f}, {f['points']} points)")
-    b = points(base / "fig2_5b_small")
+    b = points(base / "fig2_5b_small", docs / "fig2_5b_small.json" if args.earlier else None)
     done = [(p["values"]["geometry.volume_fraction"], p["gamma_0"]) for p in b if p.get("gamma_0")]
     lines += ["", "Fig. 2.5b (zigzag, l = 4.2 r; source: Gamma_0 about proportional to the "
               "volume fraction at small fractions):", "",
               "| volume fraction | Gamma_0 | Gamma_0 / volume fraction |", "|---|---|---|"]
+    earlier_b = {p["values"]["geometry.volume_fraction"] for p in b if p.get("earlier")}
     for vf, g in done:
-        lines.append(f"| {vf} | {g:.4f} | {g / vf:.3f} |")
+        lines.append(f"| {vf} | {g:.4f}{'*' if vf in earlier_b else ''} | {g / vf:.3f} |")
     f = fit(*zip(*done)) if len(done) >= 2 else None
     out["fig2_5b"] = {"points": done, "fit": f,
                       "missing": [p["values"]["geometry.volume_fraction"] for p in b
@@ -87,6 +107,9 @@ def main() -> int:
         lines.append(f"\nlinear fit: Gamma_0 = {f['intercept']:.4f} + {f['slope']:.3f} x volume "
                      f"fraction (R^2 = {f['r2']:.4f}); intercept / Gamma_0 at the smallest "
                      f"fraction = {f['intercept'] / done[0][1]:+.2f}")
+    if args.earlier and any(p.get("earlier") for p in [*a, *b]):
+        lines += ["", "\\* from the sweep tables kept in docs/chapter2 (an earlier run of the "
+                  "same sweep; --earlier)"]
     text = "\n".join(lines)
     print(text)
     folder = ROOT / "docs" / "chapter2"
