@@ -78,15 +78,17 @@ def main() -> int:
         ratio = r / z if z and r else None
         ratios[l] = ratio
         def cell(kind, value):
-            star = "*" if by.get(kind, {}).get(l, {}).get("earlier") else ""
-            return "not run" if value is None else f"{value:.4f}{star}"
+            row = by.get(kind, {}).get(l, {})
+            if value is None:  # say why there is no Gamma_0
+                return {"failed": "failed", "done": "no fit"}.get(row.get("status"), "not run")
+            return f"{value:.4f}{'*' if row.get('earlier') else ''}"
 
         lines.append(f"| {l} | {cell('honeycomb_zigzag', z)} | {cell('honeycomb_armchair', r)} "
                      f"| {'-' if ratio is None else f'{ratio:.3f}'} |")
     out["fig2_5a"] = {"ratios": ratios}
     for kind, pts in by.items():
         done = [(l, p["gamma_0"]) for l, p in sorted(pts.items()) if p.get("gamma_0")]
-        f = fit(*zip(*done)) if len(done) >= 2 else None
+        f = fit(*zip(*done)) if len(done) >= 3 else None  # two points always fit exactly
         out["fig2_5a"][kind] = {"points": done, "fit": f}
         if f:
             lines.append(f"\n{kind}: Gamma_0 = {f['intercept']:.4f} + {f['slope']:.4f} l/r "
@@ -110,6 +112,16 @@ def main() -> int:
     if args.earlier and any(p.get("earlier") for p in [*a, *b]):
         lines += ["", "\\* from the sweep tables kept in docs/chapter2 (an earlier run of the "
                   "same sweep; --earlier)"]
+    lines += ["", "no fit: the point ran, but fewer than two levels were steady; failed: it "
+              "stopped before any level (its message is in the sweep's sweep.json)"]
+    if args.earlier:  # keep the merged tables, so the next --earlier starts from them
+        for name, rows in (("fig2_5a_small", a), ("fig2_5b_small", b)):
+            current = base / name / "sweep.json"
+            if rows and current.exists():
+                table = json.loads(current.read_text())
+                table["points"] = rows
+                (ROOT / "docs" / "chapter2" / f"{name}.json").write_text(
+                    json.dumps(table, indent=1))
     text = "\n".join(lines)
     print(text)
     folder = ROOT / "docs" / "chapter2"
