@@ -273,6 +273,13 @@ def _previous(point: Point) -> tuple[str, Any]:
     or ("conflict", message)."""
     path = point.folder / "summary.json"
     if not path.exists():
+        failed = point.folder / FAILED
+        try:  # a point that failed before its run wrote a summary: run it again, say why
+            record = json.loads(failed.read_text()) if failed.exists() else None
+        except (OSError, json.JSONDecodeError):
+            record = None
+        if record and record.get("case") == point.case.model_dump(mode="json"):
+            return "failed", record.get("message")
         return "run", None
     try:
         summary = json.loads(path.read_text())
@@ -287,6 +294,9 @@ def _previous(point: Point) -> tuple[str, Any]:
         return "reuse", summary
     # A point stopped part-way goes on from its finished levels and its checkpoint.
     return ("resume" if summary.get("status") == "interrupted" else "rerun"), None
+
+
+FAILED = "failed.json"  # in a point's folder: why its last run stopped before a summary
 
 
 def _row(sweep: Sweep, point: Point) -> dict:
@@ -369,7 +379,7 @@ def sweep(path: str | Path, out: str | None = None, overrides: list[str] | None 
     if dry_run:
         for row, (state, _) in zip(result["points"], previous):
             row["status"] = {"reuse": "reuse", "rerun": "rerun", "run": "to run",
-                             "resume": "resume"}[state]
+                             "resume": "resume", "failed": "rerun (failed)"}[state]
         if comm.rank == 0:
             print(format_table(result, dry_run=True))
         return result
@@ -388,6 +398,8 @@ def sweep(path: str | Path, out: str | None = None, overrides: list[str] | None 
                 _fill(row, summary, summary.get("wall_seconds", {}).get("total"))
                 row["reused"] = True
             elif only is not None and point.number not in only:
+                if state == "failed":
+                    row.update(status="failed", message=summary)
                 log.info(f"{label}: not among --points, left {row['status']}")
             else:
                 log.info(f"{label}: running")
@@ -401,8 +413,14 @@ def sweep(path: str | Path, out: str | None = None, overrides: list[str] | None 
                     log.error(f"{label}: failed: {exc}")
                     row.update(status="failed", message=str(exc),
                                wall_seconds=time.perf_counter() - start)
+                    if comm.rank == 0 and not (point.folder / "summary.json").exists():
+                        point.folder.mkdir(parents=True, exist_ok=True)
+                        (point.folder / FAILED).write_text(json.dumps(
+                            {"message": str(exc), "case": point.case.model_dump(mode="json")}))
                 else:
                     _fill(row, summary, time.perf_counter() - start)
+                    if comm.rank == 0:
+                        (point.folder / FAILED).unlink(missing_ok=True)
             write_tables(result, plan.out, comm)
     except BaseException as exc:  # Ctrl-C or a bug: keep the table true, then stop
         ctrl_c = _caused_by_interrupt(exc)

@@ -375,3 +375,23 @@ def test_points_runs_only_those_and_the_rest_stays_pending(work, monkeypatch, ca
     capsys.readouterr()
     lines = _rejected(["sweep", str(path), "--points", "4"], work, capsys)
     assert any("--points 4:" in line and "has points 1 to 3" in line for line in lines)
+
+
+def test_a_failed_point_stays_failed_until_it_runs_again(work, monkeypatch):
+    """A point that failed before writing a summary keeps its failure (failed.json) in the
+    tables of later --points runs that skip it, and is run again by one that does not."""
+    path = _sweep_file(work, {"vary": {"mesh.size_band": [0.5, 0.25]}})
+    monkeypatch.setattr(runner, "run_case", FakeRun(fail_on="0.25"))
+    assert main(["sweep", str(path), "--quiet"]) == 3
+    out = work / "results" / "sweeps" / "study"
+    assert (out / "points" / "mesh.size_band=0.25" / "failed.json").exists()
+    monkeypatch.setattr(runner, "run_case", FakeRun())
+    assert main(["sweep", str(path), "--points", "1", "--quiet"]) == 3
+    _, rows = _table(out)
+    assert [r["status"] for r in rows] == ["done", "failed"]
+    assert "mesh generation failed" in rows[1]["message"]
+    again = FakeRun()
+    monkeypatch.setattr(runner, "run_case", again)
+    assert main(["sweep", str(path), "--quiet"]) == 0
+    assert again.calls == ["mesh.size_band=0.25"]
+    assert not (out / "points" / "mesh.size_band=0.25" / "failed.json").exists()
