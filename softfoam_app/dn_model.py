@@ -119,19 +119,10 @@ class DNGelModel(StripModel):
 
         md = {"quadrature_degree": QUADRATURE_DEGREE}
         dx = ufl.dx(msh, metadata=md)
-        dx_vertex = ufl.dx(msh, metadata={"quadrature_rule": "vertex", "quadrature_degree": 1})
-        eta = fem.Constant(msh, mat.viscosity)
-        mobility = fem.Constant(msh, mat.mobility)
-        test = ufl.TestFunction(self.W)
-        residual = ufl.derivative(self.variational_density * dx, self.w, test)
+        residual = ufl.derivative(self.variational_density * dx, self.w,
+                                  ufl.TestFunction(self.W))
         residual += ufl.inner(self.first_network_stress, ufl.grad(v)) * dx
-        residual += eta / 2 * ufl.inner(ufl.grad(u - u_old) / self.dt, ufl.grad(v)) * dx
-        residual += (phi - phi_old) / (mobility * self.dt) * psi * dx_vertex
-        self.residual = residual
-        self.jacobian = ufl.derivative(residual, self.w, ufl.TrialFunction(self.W))
-
-        self.strain_energy_form = fem.form(self.strain_density * dx)
-        self.crack_energy_form = fem.form(self.crack_density * dx)
+        self._complete_residual(residual, dx, u, u_old, v, phi, phi_old, psi)
 
         self.oscillation = PressureOscillation(msh, p) if deg_p == 1 else None
         self._index_fields()

@@ -144,6 +144,22 @@ class StripModel:
                             fem.locate_dofs_topological(uy, fdim, facets("top")), uy),
         ]
 
+    def _complete_residual(self, residual, dx, u, u_old, v, phi, phi_old, psi) -> None:
+        """Add the rate terms every strip model has, the viscous stress (eta/2) Grad(du/dt)
+        and the phase kinetics (phi - phi_n)/(m dt) psi on the vertex rule, to the residual;
+        set residual, its Jacobian and the forms of the measured energies (strain_density
+        and crack_density over dx)."""
+        msh, mat = self.mesh, self.case.material
+        dx_vertex = ufl.dx(msh, metadata={"quadrature_rule": "vertex", "quadrature_degree": 1})
+        eta = fem.Constant(msh, mat.viscosity)
+        mobility = fem.Constant(msh, mat.mobility)
+        residual += eta / 2 * ufl.inner(ufl.grad(u - u_old) / self.dt, ufl.grad(v)) * dx
+        residual += (phi - phi_old) / (mobility * self.dt) * psi * dx_vertex
+        self.residual = residual
+        self.jacobian = ufl.derivative(residual, self.w, ufl.TrialFunction(self.W))
+        self.strain_energy_form = fem.form(self.strain_density * dx)
+        self.crack_energy_form = fem.form(self.crack_density * dx)
+
     # ------------------------------------------------------------------ state
     def set_time(self, t: float, stretch: float) -> None:
         """Top edge: ramp linearly to the hold stretch over ramp_time, then hold."""
@@ -229,18 +245,8 @@ class FoamModel(StripModel):
 
         degree = case.solver.quadrature_degree
         dx = ufl.dx(msh, metadata={"quadrature_degree": degree} if degree else None)
-        dx_vertex = ufl.dx(msh, metadata={"quadrature_rule": "vertex", "quadrature_degree": 1})
-        eta = fem.Constant(msh, mat.viscosity)
-        mobility = fem.Constant(msh, mat.mobility)
-        test = ufl.TestFunction(self.W)
-        residual = ufl.derivative(self.energy_density * dx, self.w, test)
-        residual += eta / 2 * ufl.inner(ufl.grad(u - u_old) / self.dt, ufl.grad(v)) * dx
-        residual += (phi - phi_old) / (mobility * self.dt) * psi * dx_vertex
-        self.residual = residual
-        self.jacobian = ufl.derivative(residual, self.w, ufl.TrialFunction(self.W))
-
-        self.strain_energy_form = fem.form(self.strain_density * dx)
-        self.crack_energy_form = fem.form(self.crack_density * dx)
+        residual = ufl.derivative(self.energy_density * dx, self.w, ufl.TestFunction(self.W))
+        self._complete_residual(residual, dx, u, u_old, v, phi, phi_old, psi)
         self.oscillation = (PressureOscillation(msh, self.pressure)
                             if self.fields["p"] is not None else None)
 

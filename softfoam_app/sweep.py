@@ -33,7 +33,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any
 
-import yaml
 from mpi4py import MPI
 from pydantic import BaseModel, ConfigDict, Field, StringConstraints, ValidationError
 

@@ -113,41 +113,50 @@ class CASE(Section):
 
 
 # ------------------------------------------------------------------ the law alone (numpy)
+def _branches(stretch: np.ndarray, stress: np.ndarray) -> tuple[int, int, int] | None:
+    """Indices of a loading curve's first peak, of its trough after it, and of where it
+    climbs back over the peak; None without a descending branch or without the climb."""
+    falling = np.flatnonzero(np.diff(stress) < 0)
+    if falling.size == 0:
+        return None
+    peak = int(falling[0])
+    back = np.flatnonzero(stress[peak + 1:] > stress[peak])
+    if back.size == 0:
+        return None
+    end = peak + 1 + int(back[0])
+    return peak, peak + int(np.argmin(stress[peak:end])), end
+
+
+def branch_stretches(stretch, stress, s: float) -> tuple[float, float]:
+    """l_a and l_b at which the rising and the re-stiffening branch carry the stress s."""
+    peak, trough, end = _branches(stretch, stress)
+    return (float(np.interp(s, stress[: peak + 1], stretch[: peak + 1])),
+            float(np.interp(s, stress[trough: end + 1], stretch[trough: end + 1])))
+
+
 def equal_area_stress(stretch: np.ndarray, stress: np.ndarray) -> dict | None:
     """The propagation stress s_p of the equal-area rule on a loading curve that rises,
     falls and rises again past its peak: s_p (l_b - l_a) = int_{l_a}^{l_b} s dl. None
     when the curve has no descending branch or never climbs back over its peak."""
     from scipy.optimize import brentq
 
-    falling = np.flatnonzero(np.diff(stress) < 0)
-    if falling.size == 0:
+    found = _branches(stretch, stress)
+    if found is None:
         return None
-    peak = int(falling[0])
-    high = stress[peak]
-    back = np.flatnonzero(stress[peak + 1:] > high)
-    if back.size == 0:
-        return None
-    end = peak + 1 + int(back[0])
-    trough = peak + int(np.argmin(stress[peak:end]))
-    low = stress[trough]
-
-    def ends(s):
-        a = np.interp(s, stress[: peak + 1], stretch[: peak + 1])
-        b = np.interp(s, stress[trough: end + 1], stretch[trough: end + 1])
-        return a, b
+    peak, trough, _ = found
 
     def excess(s):  # int (s(l) - s) dl over [l_a, l_b]: falls with s
-        a, b = ends(s)
+        a, b = branch_stretches(stretch, stress, s)
         inside = (stretch > a) & (stretch < b)
         x = np.concatenate([[a], stretch[inside], [b]])
         y = np.concatenate([[s], stress[inside], [s]])
         return float(np.trapezoid(y - s, x))
 
-    s_p = brentq(excess, low, high, xtol=1e-12)
-    a, b = ends(s_p)
-    return {"stress": float(s_p), "stretch_intact": float(a), "stretch_transformed": float(b),
-            "peak_stress": float(high), "peak_stretch": float(stretch[peak]),
-            "trough_stress": float(low), "trough_stretch": float(stretch[trough])}
+    s_p = brentq(excess, stress[trough], stress[peak], xtol=1e-12)
+    a, b = branch_stretches(stretch, stress, s_p)
+    return {"stress": float(s_p), "stretch_intact": a, "stretch_transformed": b,
+            "peak_stress": float(stress[peak]), "peak_stretch": float(stretch[peak]),
+            "trough_stress": float(stress[trough]), "trough_stretch": float(stretch[trough])}
 
 
 # ------------------------------------------------------------------ the strip (dolfinx)
@@ -414,20 +423,10 @@ def _measure(case: CASE, data: np.ndarray, rule: dict | None, law_stretch, law_s
             # At the plateau stress s the intact part sits at l_a(s) on the law's rising
             # branch and the neck at l_b(s) on its re-stiffening one, so each unit of
             # overall stretch transforms L / (l_b - l_a) of the strip.
-            a, b = _branch_stretches(law_stretch, law_stress, rule, float(np.mean(s)))
+            a, b = branch_stretches(law_stretch, law_stress, float(np.mean(s)))
             result.update(plateau_branch_stretches=[a, b],
                           front_length_per_stretch_expected=float(geo.length / (b - a)))
     return result
-
-
-def _branch_stretches(stretch, stress, rule: dict, s: float) -> tuple[float, float]:
-    """l_a and l_b at which the law's rising and re-stiffening branches carry s."""
-    peak = int(np.searchsorted(stretch, rule["peak_stretch"]))
-    trough = int(np.searchsorted(stretch, rule["trough_stretch"]))
-    rising = stress[trough:]
-    climbed = int(np.argmax(rising > rule["peak_stress"])) or len(rising)
-    return (float(np.interp(s, stress[: peak + 1], stretch[: peak + 1])),
-            float(np.interp(s, rising[:climbed], stretch[trough:][:climbed])))
 
 
 def _stress_figure(data, rule, law_stretch, law_stress) -> dict:
