@@ -23,8 +23,9 @@ def _parser() -> argparse.ArgumentParser:
                      help="override a case key, e.g. --set loading.hold_stretches=[1.9,2.0]")
     run.add_argument("--resume", metavar="DIR",
                      help="go on with the stopped run in results folder DIR (same case and "
-                          "--set options): finished levels are kept, the level it stopped "
-                          "in continues from its checkpoint")
+                          "--set options, or hold levels appended to its list): finished "
+                          "levels are kept, the level it stopped in continues from its "
+                          "checkpoint, the rest run")
     run.add_argument("--quiet", action="store_true",
                      help="print warnings and errors only (no progress line)")
     run.add_argument("--log-file", metavar="FILE",

@@ -27,6 +27,8 @@ from . import checkpoint, log
 from .errors import CaseError
 
 CHECKPOINT = "checkpoint.h5"
+# the keys a resumed run may change: hold levels appended to a run keep its finished ones
+HOLD_KEYS = ("loading.hold_stretches", "loading.hold_G")
 SIGNALS = (signal.SIGTERM, signal.SIGINT)
 
 
@@ -133,11 +135,17 @@ def previous_run(folder: Path, case) -> dict:
                         f"folder of softfoam run")
     before = yaml.safe_load(resolved.read_text())
     now = case.model_dump(mode="json")
-    if before != now:
-        changed = sorted(_differences(before, now))
+    changed = sorted(set(_differences(before, now)) - set(HOLD_KEYS))
+    if changed:
         raise CaseError(f"--resume {folder}: the case differs from the one that run used, at "
                         f"{', '.join(changed[:8])}; resume with the same case file and --set "
-                        f"options (compare {resolved})")
+                        f"options (only hold levels may be added: {', '.join(HOLD_KEYS)}; "
+                        f"compare {resolved})")
+    if before != now and not _appended(before, now):
+        key = _hold_key(before)
+        raise CaseError(f"--resume {folder}: loading.{key} {now['loading'].get(key)} does not "
+                        f"begin with the run's {before['loading'][key]}; new hold levels can "
+                        f"only be appended to the list")
     path = folder / "summary.json"
     if not path.is_file():  # stopped before the first level finished
         return {"levels": [], "status": "interrupted"}
@@ -150,10 +158,39 @@ def previous_run(folder: Path, case) -> dict:
 
 
 def check_levels(folder: Path, previous: dict, stretches: list[float]) -> None:
+    """The finished levels must be the first hold levels of the case resumed: levels may be
+    appended to a run (each is its own simulation from the undeformed state), not changed."""
     done = [level["stretch"] for level in previous["levels"]]
     if done != list(stretches[:len(done)]):
         raise CaseError(f"--resume {folder}: its finished levels {done} are not the first "
-                        f"hold levels of this case {list(stretches)}")
+                        f"hold levels of this case {list(stretches)}; new hold levels can "
+                        f"only be appended to the list")
+
+
+def only_levels_added(folder: Path, case) -> bool:
+    """Whether folder holds a run of case with fewer hold levels, all of them case's first:
+    resuming it runs only the levels added."""
+    import json
+
+    resolved, path = folder / "case.resolved.yaml", folder / "summary.json"
+    if not (resolved.is_file() and path.is_file()):
+        return False
+    before, now = yaml.safe_load(resolved.read_text()), case.model_dump(mode="json")
+    if before == now or set(_differences(before, now)) - set(HOLD_KEYS):
+        return False
+    done = json.loads(path.read_text()).get("levels", [])
+    return _appended(before, now) and len(done) == len(before["loading"][_hold_key(before)])
+
+
+def _hold_key(resolved: dict) -> str:
+    return "hold_G" if resolved["loading"].get("hold_G") else "hold_stretches"
+
+
+def _appended(before: dict, now: dict) -> bool:
+    """now's hold levels are before's with more after them (and nothing else differs)."""
+    key = _hold_key(before)
+    old, new = list(before["loading"][key]), list(now["loading"].get(key) or [])
+    return len(new) > len(old) and new[:len(old)] == old
 
 
 def _differences(a, b, prefix: str = "") -> list[str]:

@@ -364,7 +364,8 @@ def _run_case(case: Case, out, comm: MPI.Comm, resume, command: str, progress: b
     start = time.perf_counter()
     folder = Path(resume) if resume else results_dir(case, out)
     previous = restart.previous_run(folder, case) if resume else None
-    if previous and previous.get("status") == "done":
+    levels = case.loading.hold_G or case.loading.hold_stretches
+    if previous and previous.get("status") == "done" and len(previous["levels"]) >= len(levels):
         log.info(f"{folder}: this run is complete already; nothing to resume")
         return previous
     io.prepare_folder(folder, case.model_dump(mode="json"), comm)
@@ -375,6 +376,9 @@ def _run_case(case: Case, out, comm: MPI.Comm, resume, command: str, progress: b
     stretches, from_G = hold_levels(case, comm)
     if previous:
         restart.check_levels(folder, previous, stretches)
+        if len(previous["levels"]) and len(stretches) > len(previous["levels"]):
+            log.info(f"keeping the {len(previous['levels'])} finished level(s) of {folder}; "
+                     f"running the {len(stretches) - len(previous['levels'])} added")
     effective = effective_energies_at(case, stretches, comm)
     w_eff = dict(zip(effective["stretch"], effective["W_eff"]))
     log.info(f"W_eff ({effective['method']}): " + ", ".join(

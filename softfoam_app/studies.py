@@ -4,18 +4,18 @@
 each size (everything else as in the case), one results folder per size, and compares
 Gamma_0 and the band energy (both at v -> 0) against the bulk analytic value, then
 extrapolates them to h -> 0 (Richardson) with the observed order. Finished sizes are
-reused, so an interrupted study resumes where it stopped.
+reused, so an interrupted study resumes where it stopped; hold levels appended to the list
+run at each size while the finished ones are kept.
 """
 
 from __future__ import annotations
 
 import json
-import time
 from pathlib import Path
 
 from mpi4py import MPI
 
-from . import io, log, measure
+from . import io, log, measure, restart
 from .config import Case, load_case
 
 
@@ -43,13 +43,16 @@ def convergence(case_file: str, sizes: list[float], out: str | None,
         summary = _finished(sub, case) if comm.rank == 0 else None
         summary = comm.bcast(summary, root=0)
         if summary is None:
-            log.info(f"size_band {size:g}: running")
-            start = time.perf_counter()
-            summary = run_case(case, str(sub), comm)
-            wall = time.perf_counter() - start
+            added = restart.only_levels_added(sub, case) if comm.rank == 0 else None
+            added = comm.bcast(added, root=0)
+            log.info(f"size_band {size:g}: " + ("adding hold levels to " + str(sub) if added
+                                                else "running"))
+            summary = run_case(case, str(sub), comm, resume=str(sub) if added else None,
+                               progress=True)
+            wall = _wall(summary)
         else:
             log.info(f"size_band {size:g}: reusing {sub}")
-            wall = summary["wall_seconds"]["total"]
+            wall = _wall(summary)
         exact = summary["gamma_bulk_analytic"]
         rows.append({
             "size_band": size, "dofs": summary["mesh"]["dofs"],
@@ -72,6 +75,13 @@ def convergence(case_file: str, sizes: list[float], out: str | None,
     if comm.rank == 0:
         print(format_table(result))
     return result
+
+
+def _wall(summary: dict) -> float:
+    """A size's wall time: its levels' (however many sessions ran them) plus set-up."""
+    seconds = summary["wall_seconds"]
+    return (sum(level["wall_seconds"] for level in summary["levels"])
+            + seconds.get("meshing", 0.0) + seconds.get("setup", 0.0))
 
 
 def _rel(value, exact):

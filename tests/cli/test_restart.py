@@ -120,3 +120,52 @@ def test_resume_of_a_folder_without_a_run(tmp_path):
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2
     assert "not a results folder" in proc.stderr
+
+
+def test_levels_appended_to_a_finished_run_run_alone(reference):
+    """--resume with hold levels appended keeps the finished levels as they were and runs
+    only the new one, which equals the same level run on its own (levels are independent)."""
+    import shutil
+
+    from softfoam_app import restart
+    from softfoam_app.config import load_case
+
+    tmp, ref = reference
+    out = tmp / "extended"
+    shutil.copytree(tmp / "ref", out)
+    levels = "loading.hold_stretches=[1.8,2.3,2.6,2.8]"
+    case = load_case(str(CASE), [f"mesh.cache_dir={tmp / 'meshes'}", levels])
+    assert restart.only_levels_added(out, case)
+    assert not restart.only_levels_added(tmp / "ref", load_case(
+        str(CASE), [f"mesh.cache_dir={tmp / 'meshes'}"]))
+    proc = subprocess.run(_command(tmp, "--resume", str(out), "--set", levels),
+                          capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    assert "running the 1 added" in proc.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["levels"][:3] == ref["levels"]
+    assert summary["case"]["loading"]["hold_stretches"] == [1.8, 2.3, 2.6, 2.8]
+    assert summary["fit"]["levels_used"] == [*ref["fit"]["levels_used"], 2.8]
+    alone = subprocess.run(_command(tmp, "--out", str(tmp / "alone"),
+                                    "--set", "loading.hold_stretches=[2.8]"),
+                           capture_output=True, text=True, timeout=600)
+    assert alone.returncode == 0, alone.stderr
+    single = json.loads((tmp / "alone" / "summary.json").read_text())["levels"][0]
+    added = summary["levels"][3]
+    assert added["folder"] == "level_03"
+    assert added["solver"]["accepted_steps"] == single["solver"]["accepted_steps"]
+    for key in ("G", "v", "band_energy", "final_tip", "end_time"):
+        if key in single:
+            assert added[key] == pytest.approx(single[key], rel=1e-9), key
+
+
+@pytest.mark.parametrize("levels, why", [
+    ("loading.hold_stretches=[1.8,2.6,2.3,2.8]", "only be appended"),
+    ("loading.hold_stretches=[1.8,2.3]", "only be appended"),
+])
+def test_resume_refuses_changed_hold_levels(reference, levels, why):
+    tmp, _ = reference
+    proc = subprocess.run(_command(tmp, "--resume", str(tmp / "ref"), "--set", levels),
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    assert why in proc.stderr
