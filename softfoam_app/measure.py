@@ -137,6 +137,49 @@ def richardson(sizes, values) -> dict:
             "error_estimate": abs(float(f[2] - extrap))}
 
 
+def equal_speed_extrapolation(sizes, curves, points: int = 5) -> dict:
+    """Gamma_0 at h -> 0 from G(v) measured at three sizes, compared at equal crack speed.
+
+    curves[i]: the (v, G) pairs of size i's steady levels. A finer mesh lowers the
+    toughness, so at the same G its cracks run faster, and G(v) is convex: a straight line
+    through each size's own levels lands lower the faster its cracks run, which mixes where
+    the levels sit on the curve into the resolution error. Here each size's G(v) is
+    interpolated (least squares, quadratic where three or more levels ran, else linear) at
+    `points` speeds spread over the range every size covers; G at each speed is
+    extrapolated to h -> 0 (richardson), and the limit curve is fitted by
+    G = Gamma_0 + c v as a single run is. error_estimate: the distance of the finest size's
+    own fit over the same speeds from that limit.
+    """
+    curves = [sorted((float(v), float(g)) for v, g in c) for c in curves]
+    if len(curves) != 3 or any(len(c) < 2 for c in curves):
+        return {"status": "needs two steady levels at each of three sizes", "value": None}
+    lo, hi = max(c[0][0] for c in curves), min(c[-1][0] for c in curves)
+    if not hi > lo:
+        return {"status": f"no crack speed common to every size (the slowest of the "
+                          f"fastest is {hi:.3g}, the fastest of the slowest {lo:.3g}); add "
+                          f"hold levels", "value": None}
+    speeds = np.linspace(lo, hi, points)
+    at = []
+    for c in curves:
+        v, g = np.array(c).T
+        at.append(np.polyval(np.polyfit(v, g, min(2, v.size - 1)), speeds))
+    finest = int(np.argmin(sizes))
+    limit, orders, statuses = [], [], set()
+    for k in range(points):
+        ext = richardson(sizes, [a[k] for a in at])
+        limit.append(ext["value"])
+        orders.append(ext["order"])
+        statuses.add(ext["status"])
+    fit, own = linear_fit(speeds, np.array(limit)), linear_fit(speeds, at[finest])
+    ok = statuses == {"ok"}
+    return {"status": "ok" if ok else "; ".join(sorted(statuses - {"ok"})),
+            "value": fit["intercept"], "slope": fit["slope"],
+            "order": float(np.mean(orders)) if ok else None,
+            "orders": orders if ok else None,
+            "error_estimate": abs(own["intercept"] - fit["intercept"]),
+            "speeds": speeds.tolist(), "G_limit": limit, "v_range": [lo, hi]}
+
+
 def front_events(events: list[dict]) -> list[dict]:
     """The ruptures that advanced the crack: each farther than every earlier one."""
     front, farthest = [], -np.inf

@@ -3,7 +3,9 @@
 `softfoam converge CASE --sizes 0.5 0.25 0.125` reruns a case with mesh.size_band set to
 each size (everything else as in the case), one results folder per size, and compares
 Gamma_0 and the band energy (both at v -> 0) against the bulk analytic value, then
-extrapolates them to h -> 0 (Richardson) with the observed order. Finished sizes are
+extrapolates them to h -> 0 (Richardson) with the observed order: G(v) compared at equal
+crack speed (measure.equal_speed_extrapolation, the study's answer), and each size's own
+Gamma_0 and band energy. Finished sizes are
 reused, so an interrupted study resumes where it stopped; hold levels appended to the list
 run at each size while the finished ones are kept.
 """
@@ -61,6 +63,8 @@ def convergence(case_file: str, sizes: list[float], out: str | None,
             "band_energy_0": summary["fit"].get("band_energy_0"),
             "band_energy_error": _rel(summary["fit"].get("band_energy_0"), exact),
             "wall_seconds": wall, "folder": str(sub),
+            "curve": [[lv["v"], lv["G"]] for lv in summary["levels"]
+                      if lv.get("status") == "steady"],
         })
     result = {"case": str(case_file), "gamma_bulk_analytic": exact, "rows": rows}
     for key in ("gamma_0", "band_energy_0"):
@@ -69,6 +73,10 @@ def convergence(case_file: str, sizes: list[float], out: str | None,
             ext = measure.richardson(sizes, values)
             ext["error"] = _rel(ext["value"], exact)
             result[f"{key}_extrapolated"] = ext
+    if len(rows) == 3:
+        ext = measure.equal_speed_extrapolation(sizes, [r["curve"] for r in rows])
+        ext["error"] = _rel(ext["value"], exact)
+        result["gamma_0_equal_speed"] = ext
     if comm.rank == 0:
         folder.mkdir(parents=True, exist_ok=True)
     io.write_json_atomic(folder / "convergence.json", result, comm)
@@ -99,6 +107,16 @@ def format_table(result: dict) -> str:
         lines.append(f"{r['size_band']:7g} {r['dofs']:7d} {num(r['gamma_0'], '9.4f')} "
                      f"{num(r['gamma_0_error'], '+7.1%')} {num(r['band_energy_0'], '8.4f')} "
                      f"{num(r['band_energy_error'], '+7.1%')} {r['wall_seconds']:8.0f}")
+    ext = result.get("gamma_0_equal_speed")
+    if ext and ext["value"] is not None:
+        orders = (f"{ext['order']:.2f} ({min(ext['orders']):.2f}-{max(ext['orders']):.2f})"
+                  if ext["order"] is not None else "-")
+        lines.append(f"extrapolated at equal crack speed (v {ext['v_range'][0]:.2f}-"
+                     f"{ext['v_range'][1]:.2f}): Gamma_0 {ext['value']:.4f} "
+                     f"(error {num(ext['error'], '+.2%')}, estimate "
+                     f"+-{ext['error_estimate']:.4f}, observed order {orders}; {ext['status']})")
+    elif ext:
+        lines.append(f"extrapolated at equal crack speed: not possible ({ext['status']})")
     for key, label in (("gamma_0", "Gamma_0"), ("band_energy_0", "band energy")):
         ext = result.get(f"{key}_extrapolated")
         if ext:

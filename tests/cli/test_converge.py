@@ -44,6 +44,9 @@ def test_table_rows_are_the_size_runs(study):
     dofs = [r["dofs"] for r in result["rows"]]
     assert dofs == sorted(dofs) and len(set(dofs)) == 3
     assert "extrapolated Gamma_0" in proc.stdout and "analytic bulk value" in proc.stdout
+    # two levels a size: the coarse sizes' cracks run slower than the fine ones' at every G
+    assert "no crack speed common" in result["gamma_0_equal_speed"]["status"]
+    assert "extrapolated at equal crack speed: not possible (no crack speed" in proc.stdout
 
 
 def test_finished_sizes_are_reused(study):
@@ -62,7 +65,14 @@ def test_appended_level_runs_alone_at_each_size(study):
     assert proc.returncode == 0, proc.stderr
     assert proc.stderr.count("adding hold levels") == 3
     assert proc.stderr.count("running the 1 added") == 3
-    for row in json.loads((tmp / "study" / "convergence.json").read_text())["rows"]:
+    extended = json.loads((tmp / "study" / "convergence.json").read_text())
+    equal = extended["gamma_0_equal_speed"]
+    curves = [r["curve"] for r in extended["rows"]]
+    assert equal["v_range"] == [max(min(v for v, _ in c) for c in curves),
+                                min(max(v for v, _ in c) for c in curves)]
+    assert equal["value"] is not None and len(equal["G_limit"]) == 5
+    assert "extrapolated at equal crack speed (v" in proc.stdout
+    for row in extended["rows"]:
         summary = json.loads((Path(row["folder"]) / "summary.json").read_text())
         assert summary["levels"][:2] == before[row["size_band"]]["levels"]
         assert [lv["stretch"] for lv in summary["levels"]] == [2.6, 2.8, 3.0]

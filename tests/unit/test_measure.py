@@ -69,3 +69,35 @@ def test_richardson_recovers_limit_and_order():
     assert ext["order"] == pytest.approx(1.33, rel=1e-9)
     with pytest.raises(ValueError):
         measure.richardson([0.5, 0.3, 0.125], values)
+
+
+def test_equal_speed_extrapolation_recovers_limit_when_speeds_differ():
+    """G(v, h) = Gamma + C h^q + c v + d v^2 sampled at speeds that shift with h (as finer
+    meshes run faster at the same G): each size's quadratic is exact, Richardson at each
+    speed is exact, and the final straight line's intercept misses Gamma by exactly the
+    least-squares intercept of d v^2 over the speeds."""
+    gamma, C, q, c, d = 2.0268, 0.9, 1.8, 0.45, 0.03
+    sizes = [0.25, 0.25 / np.sqrt(2), 0.125]
+    curves = []
+    for i, h in enumerate(sizes):
+        speeds = np.array([0.4, 1.0, 1.6]) + 0.2 * i
+        curves.append([(v, gamma + C * h**q + c * v + d * v * v) for v in speeds])
+    ext = measure.equal_speed_extrapolation(sizes, curves, points=5)
+    assert ext["status"] == "ok"
+    assert ext["v_range"] == pytest.approx([0.8, 1.6])
+    assert ext["orders"] == pytest.approx([q] * 5, rel=1e-6)
+    v = np.linspace(0.8, 1.6, 5)
+    bias = np.polyfit(v, d * v * v, 1)[1]
+    assert ext["value"] == pytest.approx(gamma + bias, rel=1e-9)
+    assert ext["error_estimate"] == pytest.approx(C * 0.125**q, rel=1e-6)
+    linear = [[(v, gamma + C * h**q + c * v) for v, _ in curve] for h, curve in zip(sizes, curves)]
+    assert measure.equal_speed_extrapolation(sizes, linear)["value"] == pytest.approx(gamma, rel=1e-9)
+
+
+def test_equal_speed_extrapolation_says_why_it_cannot():
+    sizes = [0.5, 0.25, 0.125]
+    apart = [[(0.1, 2.0), (0.2, 2.1)], [(0.3, 2.0), (0.4, 2.1)], [(0.5, 2.0), (0.6, 2.1)]]
+    assert "no crack speed common" in measure.equal_speed_extrapolation(sizes, apart)["status"]
+    short = [[(0.1, 2.0)], [(0.3, 2.0), (0.4, 2.1)], [(0.5, 2.0), (0.6, 2.1)]]
+    out = measure.equal_speed_extrapolation(sizes, short)
+    assert out["value"] is None and "two steady levels" in out["status"]
