@@ -49,12 +49,9 @@ def convergence(case_file: str, sizes: list[float], out: str | None,
             added = comm.bcast(added, root=0)
             log.info(f"size_band {size:g}: " + ("adding hold levels to " + str(sub) if added
                                                 else "running"))
-            summary = run_case(case, str(sub), comm, resume=str(sub) if added else None,
-                               progress=True)
-            wall = _wall(summary)
+            summary = run_case(case, str(sub), comm, resume=str(sub) if added else None)
         else:
             log.info(f"size_band {size:g}: reusing {sub}")
-            wall = _wall(summary)
         exact = summary["gamma_bulk_analytic"]
         rows.append({
             "size_band": size, "dofs": summary["mesh"]["dofs"],
@@ -62,7 +59,7 @@ def convergence(case_file: str, sizes: list[float], out: str | None,
             "gamma_0_error": _rel(summary["gamma_0"], exact),
             "band_energy_0": summary["fit"].get("band_energy_0"),
             "band_energy_error": _rel(summary["fit"].get("band_energy_0"), exact),
-            "wall_seconds": wall, "folder": str(sub),
+            "wall_seconds": _wall(summary), "folder": str(sub),
             "curve": [[lv["v"], lv["G"]] for lv in summary["levels"]
                       if lv.get("status") == "steady"],
         })
