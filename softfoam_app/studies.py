@@ -5,9 +5,8 @@ each size (everything else as in the case), one results folder per size, and com
 Gamma_0 and the band energy (both at v -> 0) against the bulk analytic value, then
 extrapolates them to h -> 0 (Richardson) with the observed order: G(v) compared at equal
 crack speed (measure.equal_speed_extrapolation, the study's answer), and each size's own
-Gamma_0 and band energy. Finished sizes are
-reused, so an interrupted study resumes where it stopped; hold levels appended to the list
-run at each size while the finished ones are kept.
+Gamma_0 and band energy. Finished sizes are reused, so an interrupted study resumes where
+it stopped; hold levels appended to the list run at each size, the finished ones kept.
 """
 
 from __future__ import annotations

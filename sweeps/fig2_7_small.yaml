@@ -8,13 +8,13 @@ base: ../cases/honeycomb_zigzag.yaml
 set: {geometry.volume_fraction: 0.2, geometry.fillet_radius: 0.5, loading.hold_stretches: null, output.fields: false}
 points:
 - geometry.kind: honeycomb_zigzag
-  geometry.cells_x: 6
+  geometry.cells_x: 10
   geometry.cells_y: 2
   geometry.precrack_cells: 2
   geometry.half_model: true
   loading.hold_G: [1.16, 1.508, 1.972]
 - geometry.kind: honeycomb_armchair
-  geometry.cells_x: 7
+  geometry.cells_x: 10
   geometry.cells_y: 4
   geometry.precrack_cells: 2
   geometry.half_model: false
@@ -26,7 +26,7 @@ points:
   geometry.half_model: true
   loading.hold_G: [1.74, 2.262, 2.958]
 - geometry.kind: square45
-  geometry.cells_x: 7
+  geometry.cells_x: 10
   geometry.cells_y: 5
   geometry.precrack_cells: 2
   geometry.half_model: false
