@@ -4,6 +4,8 @@
 # take). Hold levels as G: 1.0, 1.3 and 1.7 times a first estimate of Gamma_0, 0.522 r Wc
 # x (volume fraction / 0.09) x a guessed factor per kind (armchair 2/sqrt(3), square 1.5);
 # a level below the true Gamma_0 arrests and is reported, not fitted.
+# Strip lengths: 10 cells for the zigzag, armchair and square45 lattices (at 6-7 cells
+# their faster cracks crossed the steady window in too few ruptures: "no_steady_window").
 base: ../cases/honeycomb_zigzag.yaml
 set: {geometry.volume_fraction: 0.2, geometry.fillet_radius: 0.5, loading.hold_stretches: null, output.fields: false}
 points:
