@@ -2,11 +2,13 @@
 
     .venv/bin/python benchmarks/chapter2_claims.py [--sweeps results/sweeps]
 
-Reads OUT/sweep.json of sweeps/fig2_5a_small.yaml and sweeps/fig2_5b_small.yaml (run them
-first with `softfoam sweep`), prints, next to the source's claims (MODEL.md section 1):
+Reads OUT/sweep.json of sweeps/fig2_5a_small.yaml, fig2_5b_small.yaml and fig2_7_small.yaml
+(run them first with `softfoam sweep`), prints, next to the source's claims (MODEL.md
+section 1):
 the armchair/zigzag ratio of Gamma_0 at each ligament length (ligament-density argument:
 2/sqrt(3) = 1.155), the linear fits of Gamma_0 against l/r (R^2) and against the volume
-fraction (intercept), and writes docs/chapter2/claims.md and claims.json. Points not
+fraction (intercept), Gamma_0 and its geometry factor alpha for each cell geometry, and
+writes docs/chapter2/claims.md and claims.json. Points not
 finished yet are listed as missing.
 """
 
@@ -109,6 +111,26 @@ def main() -> int:
         lines.append(f"\nlinear fit: Gamma_0 = {f['intercept']:.4f} + {f['slope']:.3f} x volume "
                      f"fraction (R^2 = {f['r2']:.4f}); intercept / Gamma_0 at the smallest "
                      f"fraction = {f['intercept'] / done[0][1]:+.2f}")
+    c = points(base / "fig2_7_small")
+    lines += ["", "Fig. 2.7 (cell geometries at one volume fraction and l; source: Gamma_0 = "
+              "alpha x volume fraction x Wc x l, square 0 degrees high, triangle and square 45 "
+              "lower):", "", "| cells | steady levels | Gamma_0 | alpha = Gamma_0 / (fraction l) |",
+              "|---|---|---|---|"]
+    out["fig2_7"] = {}
+    for p in c:
+        kind, g = p["values"]["geometry.kind"], p.get("gamma_0")
+        alpha = None
+        if g:
+            geo = json.loads((base / "fig2_7_small" / p["folder"] / "summary.json")
+                             .read_text())["case"]["geometry"]
+            alpha = g / (geo["volume_fraction"] * geo["ligament_length"])
+        why = {"failed": "failed", "done": "no fit", "interrupted": "stopped"}.get(
+            p.get("status"), "not run")
+        err = f" +- {p['gamma_0_stderr']:.4f}" if p.get("gamma_0_stderr") else ""
+        steady = p.get("steady_levels")
+        lines.append(f"| {kind} | {'-' if steady is None else steady} | "
+                     f"{f'{g:.4f}{err}' if g else why} | {f'{alpha:.3f}' if alpha else '-'} |")
+        out["fig2_7"][kind] = {"gamma_0": g, "alpha": alpha, "status": p.get("status")}
     if args.earlier and any(p.get("earlier") for p in [*a, *b]):
         lines += ["", "\\* from the sweep tables kept in docs/chapter2 (an earlier run of the "
                   "same sweep; --earlier)"]
