@@ -24,6 +24,13 @@ material:
   viscosity: 1.0e-4
 loading:
   hold_stretches: [1.7, 1.8, 1.85, 1.9, 2.0]
+# Solver: the defaults (P1P1, monolithic bound-constrained Newton, linear predictor). On
+# docs/bench's chart of this strip P1P1 is the fastest at every error reached, and P2P1 at
+# 0.5 r is dominated by P1P1 at 0.25 r. Staggered minimisation took 6.4x as long for the
+# same Gamma_0, and the linear predictor needs 10-16 % fewer factorisations than the
+# constant one. Accuracy comes from the band size (softfoam converge; README, "Crack-band
+# resolution"), not the element. --set solver.rtol=1e-4 --set solver.target_iterations=4
+# gave the same Gamma_0 in 1.28x less time (docs/bench); it is not the default yet.
 solver: {}
 output:
   field_interval: 10.0

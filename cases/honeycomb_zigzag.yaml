@@ -34,6 +34,12 @@ loading:
   hold_stretches: [2.75, 2.85, 3.0]
   max_time: 150.0
   arrest_time: 60.0          # a slow crack here takes 10-20 time units per cell
+# Solver: the defaults (P1P1, monolithic, linear predictor), as for the bulk strip (see
+# cases/bulk_strip.yaml). On the tiny honeycomb of docs/bench, 2, 3 and 4 elements across
+# a wall agree within their fit errors (2.5-3 %); this mesh is within 0.7 % of a 1.5x finer
+# one and the coarse far field changes Gamma_0 by 0.03 % (README, "The default honeycomb
+# run"). rtol 1e-4 with target_iterations 4 needed 15 % fewer factorisations on the tiny
+# honeycomb for the same Gamma_0 (docs/bench); it is not the default yet.
 solver: {}
 output:
   field_interval: 5.0

@@ -46,6 +46,8 @@ loading:
   max_time: 500.0
   arrest_time: 150.0
   stop_before_end: 10.0
+# Solver: the defaults, for the reasons given in cases/honeycomb_zigzag.yaml (measured on
+# the zigzag lattice and the bulk strip, not on this one).
 solver: {}
 output:
   field_interval: 10.0

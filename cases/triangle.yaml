@@ -23,6 +23,8 @@ loading:
   hold_stretches: [3.2, 3.3, 3.5]
   max_time: 150.0
   arrest_time: 60.0
+# Solver: the defaults, for the reasons given in cases/honeycomb_zigzag.yaml (measured on
+# the zigzag lattice and the bulk strip, not on this one).
 solver: {}
 output:
   field_interval: 5.0

@@ -14,6 +14,7 @@ geometry:
   half_model: false
 mesh:
   band_half_height: 2.0
+  max_cells: 3.0e+6          # about 2.4e6 cells (estimated before meshing): a cluster run
 material: {}
 loading:
   hold_G: [0.413, 0.461, 0.512]          # the G levels of cases/square45.yaml

@@ -14,6 +14,7 @@ geometry:
   half_model: false
 mesh:
   band_half_height: 2.0
+  max_cells: 8.0e+6          # about 7.2e6 cells (estimated before meshing): a cluster run
 material: {}
 loading:
   hold_G: [0.422, 0.456, 0.528]          # the G levels of cases/triangle.yaml
