@@ -106,8 +106,8 @@ def load(path: Path, functions: dict, comm: MPI.Comm, optional: tuple = ()) -> d
     in optional that the file does not hold are left untouched (see stored_names)."""
     import h5py
 
-    held = stored_names(path)
     with h5py.File(path, "r") as f:
+        held = set(f["functions"]) if "functions" in f else set()
         state = json.loads(f.attrs["state"])
         absent = [name for name in functions if name not in held]
         required = [name for name in absent if name not in optional]

@@ -168,18 +168,17 @@ def check_levels(folder: Path, previous: dict, stretches: list[float]) -> None:
 
 
 def only_levels_added(folder: Path, case) -> bool:
-    """Whether folder holds a run of case with fewer hold levels, all of them case's first:
-    resuming it runs only the levels added."""
-    import json
-
-    resolved, path = folder / "case.resolved.yaml", folder / "summary.json"
-    if not (resolved.is_file() and path.is_file()):
+    """Whether folder holds a finished-levels run of case with fewer hold levels, all of
+    them case's first (previous_run accepts it): resuming it runs only the levels added."""
+    if not (folder / "summary.json").is_file():
         return False
-    before, now = yaml.safe_load(resolved.read_text()), case.model_dump(mode="json")
-    if before == now or set(_differences(before, now)) - set(HOLD_KEYS):
+    try:
+        previous = previous_run(folder, case)
+    except CaseError:
         return False
-    done = json.loads(path.read_text()).get("levels", [])
-    return _appended(before, now) and len(done) == len(before["loading"][_hold_key(before)])
+    before = previous.get("case")
+    return (before is not None and before != case.model_dump(mode="json")
+            and len(previous["levels"]) == len(before["loading"][_hold_key(before)]))
 
 
 def _hold_key(resolved: dict) -> str:

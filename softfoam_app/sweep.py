@@ -44,6 +44,7 @@ from .errors import CaseError, SoftfoamError
 DottedKey = Annotated[str, StringConstraints(
     pattern=r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")]
 MAX_SLUG = 120  # longer names are cut and made unique by a hash (file names stop at 255)
+FAILED = "failed.json"  # in a point's folder: why its last run stopped before a summary
 
 
 class SweepFile(BaseModel):
@@ -295,9 +296,6 @@ def _previous(point: Point) -> tuple[str, Any]:
     return ("resume" if summary.get("status") == "interrupted" else "rerun"), None
 
 
-FAILED = "failed.json"  # in a point's folder: why its last run stopped before a summary
-
-
 def _row(sweep: Sweep, point: Point) -> dict:
     dump = point.case.model_dump(mode="json")
     values = {key: point.values[key] if key in point.values else _lookup(dump, key)
@@ -414,8 +412,9 @@ def sweep(path: str | Path, out: str | None = None, overrides: list[str] | None 
                                wall_seconds=time.perf_counter() - start)
                     if comm.rank == 0 and not (point.folder / "summary.json").exists():
                         point.folder.mkdir(parents=True, exist_ok=True)
-                        (point.folder / FAILED).write_text(json.dumps(
-                            {"message": str(exc), "case": point.case.model_dump(mode="json")}))
+                        io.write_json_atomic(point.folder / FAILED, {
+                            "message": str(exc), "case": point.case.model_dump(mode="json")},
+                            MPI.COMM_SELF)
                 else:
                     _fill(row, summary, time.perf_counter() - start)
                     if comm.rank == 0:

@@ -127,9 +127,10 @@ def _branches(stretch: np.ndarray, stress: np.ndarray) -> tuple[int, int, int] |
     return peak, peak + int(np.argmin(stress[peak:end])), end
 
 
-def branch_stretches(stretch, stress, s: float) -> tuple[float, float]:
-    """l_a and l_b at which the rising and the re-stiffening branch carry the stress s."""
-    peak, trough, end = _branches(stretch, stress)
+def branch_stretches(stretch, stress, s: float, branches=None) -> tuple[float, float]:
+    """l_a and l_b at which the rising and the re-stiffening branch carry the stress s
+    (branches: _branches(stretch, stress), where the caller has it already)."""
+    peak, trough, end = branches or _branches(stretch, stress)
     return (float(np.interp(s, stress[: peak + 1], stretch[: peak + 1])),
             float(np.interp(s, stress[trough: end + 1], stretch[trough: end + 1])))
 
@@ -146,14 +147,14 @@ def equal_area_stress(stretch: np.ndarray, stress: np.ndarray) -> dict | None:
     peak, trough, _ = found
 
     def excess(s):  # int (s(l) - s) dl over [l_a, l_b]: falls with s
-        a, b = branch_stretches(stretch, stress, s)
+        a, b = branch_stretches(stretch, stress, s, found)
         inside = (stretch > a) & (stretch < b)
         x = np.concatenate([[a], stretch[inside], [b]])
         y = np.concatenate([[s], stress[inside], [s]])
         return float(np.trapezoid(y - s, x))
 
     s_p = brentq(excess, stress[trough], stress[peak], xtol=1e-12)
-    a, b = branch_stretches(stretch, stress, s_p)
+    a, b = branch_stretches(stretch, stress, s_p, found)
     return {"stress": float(s_p), "stretch_intact": a, "stretch_transformed": b,
             "peak_stress": float(stress[peak]), "peak_stretch": float(stretch[peak]),
             "trough_stress": float(stress[trough]), "trough_stretch": float(stretch[trough])}
