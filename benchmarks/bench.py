@@ -415,6 +415,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--only", nargs="+", help="run only these configuration names")
     parser.add_argument("--bulk-set", action="append", default=[], metavar="KEY=VALUE",
                         help="one more --set for every bulk strip run (after the set's own)")
+    parser.add_argument("--set", dest="all_set", action="append", default=[],
+                        metavar="KEY=VALUE",
+                        help="one more --set for every run, of every scene (after the rest)")
     args = parser.parse_args(argv)
     out = Path(args.out) if args.out else ROOT / "results" / (
         "bench_quick" if args.quick else "bench")
@@ -423,6 +426,7 @@ def main(argv: list[str] | None = None) -> int:
     for config in configs:
         if config["scene"] == "bulk":
             config["overrides"] += args.bulk_set
+        config["overrides"] += args.all_set
     if args.only:
         configs = [c for c in configs if c["name"] in args.only]
     rows, started = [], time.perf_counter()
@@ -443,6 +447,7 @@ def main(argv: list[str] | None = None) -> int:
     table = format_table(rows)
     elapsed = time.perf_counter() - started
     result = {"quick": args.quick, "ranks": args.ranks, "bulk_set": args.bulk_set,
+              "set": args.all_set,
               "seconds_this_invocation": elapsed,
               "sum_of_run_wall_seconds": sum(r["wall_seconds"] for r in rows),
               "gamma_bulk_analytic": GAMMA_BULK,

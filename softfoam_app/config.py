@@ -525,6 +525,13 @@ class Solver(Section):
     """SNES relative tolerance on the residual norm."""
     atol: Positive = 1.0e-9
     """SNES absolute tolerance on the residual norm."""
+    active_set: Literal["reduced", "fixed_pattern"] = "reduced"
+    """How the bound-constrained Newton solves its linear systems. reduced: PETSc's
+    vinewtonrsls, which extracts the matrix of the free dofs, a different size whenever the
+    active set changes, so the direct solver analyses it afresh every iteration.
+    fixed_pattern: the same active-set Newton with the bound dofs eliminated in place (rows
+    and columns zeroed, 1 on the diagonal), so the matrix keeps one sparsity pattern and
+    its symbolic factorisation is reused. See docs/bench for what each costs."""
     petsc_options: dict[str, str | int | float | bool] = {}
     """Extra PETSc options merged over the defaults (prefix-free keys)."""
 

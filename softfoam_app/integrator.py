@@ -1,7 +1,8 @@
 """Implicit time stepping of the foam model: SNES VI, bounds, adaptive steps, failures.
 
 Each step solves the fully coupled (u, p, phi) system with backward Euler in the rates
-and 0 <= phi <= phi_n as SNES variable bounds (vinewtonrsls), starting from the last
+and 0 <= phi <= phi_n as SNES variable bounds (vinewtonrsls; or the same active-set Newton
+on a matrix of fixed sparsity, solver.active_set fixed_pattern), starting from the last
 accepted state carried on at its rate (solver.predictor linear) or from that state itself
 (constant). Step control:
 - a step whose SNES fails is rejected and retried at a quarter of its size;
@@ -45,6 +46,10 @@ from . import log
 from .model import FoamModel
 
 UNBOUNDED = 1.0e20
+# vinewtonrsls's distance from a bound within which a dof counts as on it, and PETSc's
+# default step tolerance (snes_stol): solver.active_set fixed_pattern uses the same.
+ACTIVE_TOLERANCE = 1.0e-8
+STEP_TOLERANCE = 1.0e-8
 # A step size that failed is likely to fail again soon (the next ligament or node snaps
 # through the same way): cap later steps below it and lift the cap slowly.
 CAP_AFTER_FAILURE = 0.7
@@ -146,6 +151,13 @@ class TimeIntegrator:
         self.snes = self.problem.solver
         self.lower = self.problem.x.duplicate()
         self.upper = self.problem.x.duplicate()
+        self.fixed_pattern = solver.active_set == "fixed_pattern"
+        if self.fixed_pattern:
+            # Zeroed rows and columns keep their entries: the pattern never changes.
+            self.problem.A.setOption(PETSc.Mat.Option.KEEP_NONZERO_PATTERN, True)
+            self.ksp = self.snes.getKSP()  # configured from the same options
+            self._dx = self.problem.x.duplicate()
+            self._rhs = self.problem.x.duplicate()
         self.direct = (options.get("ksp_type") == "preonly"
                        and options.get("pc_type") in ("lu", "cholesky"))
         n_owned = self.lower.getLocalSize()
@@ -194,15 +206,80 @@ class TimeIntegrator:
         self.snes.setVariableBounds(self.lower, self.upper)
 
     def _solve(self) -> tuple[bool, int]:
-        """One SNES solve from the current state and bounds: (converged, iterations)."""
+        """One bound-constrained Newton solve from the current state and bounds:
+        (converged, iterations)."""
         start = time.perf_counter()
-        self.problem.solve()
+        if self.fixed_pattern:
+            ok, its, linear = self._fixed_pattern_newton()
+        else:
+            self.problem.solve()
+            its = self.snes.getIterationNumber()
+            ok = self.snes.getConvergedReason() > 0
+            linear = self.snes.getLinearSolveIterations()
         self.stats.add_time("solve", time.perf_counter() - start)
-        its = self.snes.getIterationNumber()
         self.stats.newton_iterations += its
         self.stats.linear_solves += its
-        self.stats.linear_iterations += self.snes.getLinearSolveIterations()
-        return self.snes.getConvergedReason() > 0, its
+        self.stats.linear_iterations += linear
+        return ok, its
+
+    def _fixed_pattern_newton(self) -> tuple[bool, int, int]:
+        """solver.active_set fixed_pattern: the reduced-space active-set Newton of
+        vinewtonrsls (same active set, same step, same projection, same convergence
+        tests) with the active dofs eliminated in place, by zeroing their rows and columns
+        and putting 1 on the diagonal, instead of extracting the inactive submatrix. The
+        matrix keeps its size and sparsity, so the direct solver's symbolic factorisation
+        (ordering and analysis) is done once and reused by every later factorisation.
+
+        Returns (converged, Newton iterations, linear iterations)."""
+        problem, snes, cfg = self.problem, self.snes, self.model.case.solver
+        x, b, A, dx, rhs = problem.x, problem.b, problem.A, self._dx, self._rhs
+        comm = self.model.mesh.comm
+        fem_petsc.assign(self.model.w, x)
+        x.pointwiseMax(x, self.lower)  # project the starting guess onto the bounds
+        x.pointwiseMin(x, self.upper)
+        lower, upper = self.lower.getArray(readonly=True), self.upper.getArray(readonly=True)
+        start_row = A.getOwnershipRange()[0]
+        its = linear = 0
+        fnorm0 = snorm = 0.0
+        ok = False
+        while True:
+            snes.computeFunction(x, b)
+            xa, f = x.getArray(readonly=True), b.getArray(readonly=True)
+            # vinewtonrsls's rule (SNESVIGetActiveSetIS): a dof is active at a bound that
+            # the Newton step would cross; a dof with equal bounds always is.
+            free = (((xa > lower + ACTIVE_TOLERANCE) | (f < 0.0))
+                    & ((xa < upper - ACTIVE_TOLERANCE) | (f > 0.0)))
+            fnorm = np.sqrt(comm.allreduce(float(np.dot(f[free], f[free]))))
+            if not np.isfinite(fnorm):
+                break
+            if its == 0:
+                fnorm0 = fnorm
+            if fnorm <= cfg.atol or (its > 0 and (fnorm <= cfg.rtol * fnorm0
+                                                  or snorm <= STEP_TOLERANCE * x.norm())):
+                ok = True
+                break
+            if its >= cfg.max_iterations:
+                break
+            snes.computeJacobian(x, A, A)
+            active = np.nonzero(~free)[0].astype(PETSc.IntType) + start_row
+            A.zeroRowsColumns(active, diag=1.0)
+            r = rhs.getArray()
+            r[:] = -f
+            r[~free] = 0.0
+            del r
+            self.ksp.setOperators(A, A)
+            self.ksp.solve(rhs, dx)
+            linear += self.ksp.getIterationNumber()
+            its += 1
+            if self.ksp.getConvergedReason() < 0:
+                break
+            x.axpy(1.0, dx)
+            x.pointwiseMax(x, self.lower)
+            x.pointwiseMin(x, self.upper)
+            snorm = dx.norm()
+        x.ghostUpdate(PETSc.InsertMode.INSERT, PETSc.ScatterMode.FORWARD)
+        fem_petsc.assign(x, self.model.w)
+        return ok, its, linear
 
     def _staggered(self) -> tuple[bool, int]:
         """Alternate (u, p) and phi solves until phi changes by < staggered_tolerance.

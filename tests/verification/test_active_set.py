@@ -1,0 +1,66 @@
+"""solver.active_set = fixed_pattern against PETSc's reduced-space VI (vinewtonrsls).
+
+fixed_pattern is the same active-set Newton with the bound dofs eliminated in place
+(rows and columns zeroed, 1 on the diagonal) instead of cut out: the same active set, step,
+projection and convergence tests, so it must take the same iterations to the same state
+(to the round-off of a different but equivalent linear system), monolithic and staggered
+(whose held block is a set of dofs with equal bounds; there a solve that starts near
+convergence may stop one iteration apart, at the same state). What it is for: the matrix keeps one
+sparsity pattern, so the direct solver analyses it once, where vinewtonrsls analyses the
+reduced matrix at every iteration; PETSc's own event counts check both.
+
+The tests marked mpi pass under `mpiexec -n 2 python -m mpi4py -m pytest -m mpi FILE`.
+"""
+
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
+
+import numpy as np
+import pytest
+from petsc4py import PETSc
+
+from test_staggered import fixed_steps, tiny_case
+
+
+def symbolic_factorisations() -> int:
+    return PETSc.Log.Event("MatLUFactorSym").getPerfInfo()["count"]
+
+
+@pytest.mark.mpi
+@pytest.mark.parametrize("strategy", ["monolithic", "staggered"])
+def test_fixed_pattern_takes_the_same_iterations(tmp_path, strategy):
+    runs = {}
+    for active_set in ("reduced", "fixed_pattern"):
+        case = tiny_case(tmp_path, {"strategy": strategy, "active_set": active_set,
+                                    "staggered_tolerance": 1e-9})
+        _, integrator, history = fixed_steps(case, f"as_{strategy}_{active_set}_")
+        runs[active_set] = (integrator.stats, history)
+    (reduced, phi_reduced), (fixed, phi_fixed) = runs["reduced"], runs["fixed_pattern"]
+    assert float((phi_reduced[0] - phi_reduced[-1]).max()) > 1e-3  # the damage moved
+    for k, (a, b) in enumerate(zip(phi_reduced, phi_fixed)):
+        assert np.abs(a - b).max() < 1e-10, k
+    assert fixed.alternate_iterations == reduced.alternate_iterations
+    if strategy == "monolithic":
+        assert fixed.newton_iterations == reduced.newton_iterations
+    else:
+        # A held half often starts within a few times atol of convergence: the two
+        # linear systems' round-off then decides whether one more iteration is needed
+        # (108 against 103 here), not the step.
+        assert abs(fixed.newton_iterations - reduced.newton_iterations) \
+            <= 0.1 * reduced.newton_iterations
+
+
+def test_fixed_pattern_analyses_the_matrix_once(tmp_path):
+    PETSc.Log.begin()
+    counts = {}
+    for active_set in ("reduced", "fixed_pattern"):
+        before = symbolic_factorisations()
+        case = tiny_case(tmp_path, {"active_set": active_set})
+        model, integrator, _ = fixed_steps(case, f"as_count_{active_set}_")
+        counts[active_set] = (symbolic_factorisations() - before,
+                              integrator.stats.newton_iterations)
+        # bound dofs were eliminated: the pre-crack's phi has equal bounds throughout
+        assert np.count_nonzero(integrator.lower.array == integrator.upper.array) > 0
+    symbolic, newton = counts["reduced"]
+    assert newton > 6 and symbolic == newton  # one analysis per iteration
+    symbolic, newton = counts["fixed_pattern"]
+    assert newton > 6 and symbolic == 1  # one analysis for all of them
