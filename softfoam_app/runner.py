@@ -263,7 +263,7 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
         if hold_start is not None and measure.arrested(
                 history["t"][hold_start:], history["tip"][hold_start:],
                 load.arrest_time, load.arrest_distance):
-            status = "arrested"
+            status = arrest_status(case, tracker, tip)
             break
         if control.progress:
             control.progress.step(t, dt, integrator.stats.newton_iterations, tip,
@@ -295,6 +295,17 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
     return level
 
 
+def arrest_status(case: Case, tracker: RuptureTracker | None, tip: float) -> str:
+    """Why an arrested level stopped: arrested, or arrested_past_window when the crack
+    crossed the whole steady window first (on a lattice: broke every watched ligament up
+    to its end) and stopped beyond it, near the far end, where v is not measured."""
+    geo = case.geometry
+    end = measure.steady_window(geo.precrack_length, geo.length,
+                                case.loading.steady_window)[1]
+    crossed = not tracker.unbroken_before(end) if tracker else tip >= end
+    return "arrested_past_window" if crossed else "arrested"
+
+
 def summarise_level(case: Case, stretch: float, w_eff: float, history: dict, status: str,
                     message, events: list[dict] | None = None) -> dict:
     geo, load = case.geometry, case.loading
@@ -309,6 +320,10 @@ def summarise_level(case: Case, stretch: float, w_eff: float, history: dict, sta
     if status == "arrested":
         level["status"] = "arrested"
         return level
+    if status == "arrested_past_window":
+        level["message"] = (f"the crack arrested at x = {level['final_tip']:.6g}, beyond the "
+                            f"steady window [{window[0]:.6g}, {window[1]:.6g}], which it "
+                            "crossed; v is fitted there")
     if events is not None:  # a lattice: v from the ruptures that advanced the crack
         front = front_events(events)
         vel = measure.crack_velocity([e["t"] for e in front], [e["x"] for e in front],

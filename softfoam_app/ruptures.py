@@ -116,6 +116,12 @@ class RuptureTracker:
         xs = [x for x, y, _, _ in self.ligaments if abs(y) < 1e-9]
         return max(xs) if xs else np.inf
 
+    def unbroken_before(self, x: float) -> bool:
+        """True while a watched ligament ahead of the tip, at most at x, is still whole."""
+        tip = self.tip()
+        return any(tip < xm <= x and not r
+                   for (xm, _, _, _), r in zip(self.ligaments, self.ruptured))
+
     def tip(self) -> float:
         """The farthest undeformed x of a ruptured ligament (the pre-crack tip at least)."""
         xs = [x for (x, _, _, _), r in zip(self.ligaments, self.ruptured) if r]

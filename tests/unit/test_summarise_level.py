@@ -40,3 +40,35 @@ def test_resume_hint_of_a_run_and_of_a_sweep_point():
     # softfoam sweep has no --resume: run again, it resumes the stopped point itself
     assert resume_hint("softfoam sweep sweeps/s.yaml", "results/sweeps/s/points/p") == \
         "softfoam sweep sweeps/s.yaml"
+
+
+def test_a_crack_that_stopped_beyond_the_steady_window_is_fitted():
+    case = load_case(CASE)
+    level = summarise_level(case, 2.3, 0.35, _history(), "arrested_past_window", None)
+    assert level["status"] == "steady" and level["v"] == pytest.approx(0.5)
+    assert level["run_status"] == "arrested_past_window"
+    assert "beyond the steady window" in level["message"]
+    arrested = summarise_level(case, 2.3, 0.35, _history(), "arrested", None)
+    assert arrested["status"] == "arrested" and "v" not in arrested
+
+
+def test_arrest_status_asks_whether_the_window_was_crossed():
+    from softfoam_app.measure import steady_window
+    from softfoam_app.ruptures import RuptureTracker
+    from softfoam_app.runner import arrest_status
+
+    case = load_case(CASE)
+    geo = case.geometry
+    end = steady_window(geo.precrack_length, geo.length, case.loading.steady_window)[1]
+    assert arrest_status(case, None, end - 0.1) == "arrested"
+    assert arrest_status(case, None, end) == "arrested_past_window"
+    # a lattice: ligaments on the path at x = 1, 2, ...; the last inside the window decides
+    tracker = RuptureTracker.__new__(RuptureTracker)
+    tracker.precrack = geo.precrack_length
+    tracker.ligaments = [(float(x), 0.0, 0, 1) for x in range(1, int(geo.length))]
+    inside = [k for k, (x, *_) in enumerate(tracker.ligaments) if x <= end]
+    tracker.ruptured = np.zeros(len(tracker.ligaments), dtype=bool)
+    tracker.ruptured[:inside[-1]] = True  # the window's last ligament still whole
+    assert arrest_status(case, tracker, tracker.tip()) == "arrested"
+    tracker.ruptured[inside[-1]] = True  # every one broken, stopped beyond the window
+    assert arrest_status(case, tracker, tracker.tip()) == "arrested_past_window"
