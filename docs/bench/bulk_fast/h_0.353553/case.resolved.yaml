@@ -64,6 +64,7 @@ solver:
   max_iterations: 12
   rtol: 1.0e-09
   atol: 1.0e-09
+  active_set: reduced
   petsc_options: {}
 output:
   directory: results/{name}
