@@ -18,7 +18,11 @@
 # before its folds start to break, so G = 20-40 would need H of about 1500-3000 r; on this
 # strip it would take stretches of about 10-14 (peak Ws0 10-22 Wc). The levels span G from
 # about 0.3 to 1.2 r Wc instead, around the Lake-Thomas-like estimate (energy of one
-# straightened ligament per cell width, under 1 r Wc); no level has been run yet.
+# straightened ligament per cell width, under 1 r Wc).
+# Measured (README, "Serpentine foam"): every level arrested without breaking a ligament
+# beyond the pre-crack (112 s in all). Taller strips at the same stretches (G = W_eff H):
+# 8 rows, G = 3.34 and 4.61, and 16 rows, G = 6.69 (418k dofs): still no crack growth.
+# So this foam is not cracked at G up to 6.69 r Wc, 3.3 times the bulk solid's Gamma_0.
 #
 # stop_before_end 10 r: the last ligament on the crack line sits 9.4 r from the far end, so
 # its rupture ends a level. arrest_time 150: ruptures come 18.8 r apart, so a crack at
