@@ -7,7 +7,11 @@
 # The armchair strip's cell counts are chosen so that its length and height match the
 # zigzag's within 2 % (its cells are 1.5 l long and sqrt(3)/2 l high).
 # Armchair points refine (and watch for ruptures) a band of 4 r, one cell row: the
-# armchair crack meanders off the crack line.
+# armchair crack meanders off the crack line. The band grows with the cell: at l = 6.6 r
+# it is 6.3 r (4 r x 6.6 / 4.2), because with 4 r the ligaments the crack broke between
+# x = 25 and 84 lay outside it and no steady window could be fitted.
+# Armchair at l = 5.4 r: the mirror cell behind W_eff stops converging beyond stretch 3.32,
+# below the stretch of G = 1.047, so its levels are 0.80, 0.853 and 0.93.
 base: ../cases/honeycomb_zigzag.yaml
 set: {output.fields: false, loading.hold_stretches: null}
 points:
@@ -47,7 +51,7 @@ points:
   mesh.band_half_height: 4.0
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 5.4
-  loading.hold_G: [0.853, 0.93, 1.047]
+  loading.hold_G: [0.8, 0.853, 0.93]
   geometry.half_model: false
   geometry.cells_y: 4
   geometry.cells_x: 9
@@ -58,6 +62,6 @@ points:
   geometry.half_model: false
   geometry.cells_y: 4
   geometry.cells_x: 9
-  mesh.band_half_height: 4.0
+  mesh.band_half_height: 6.3
 x: geometry.ligament_length
 group: geometry.kind
