@@ -15,7 +15,8 @@
 every point's case before anything runs, runs each point as its own case into
 OUT/points/NAME and rewrites OUT/sweep.json and OUT/sweep.csv after every point, then
 plots Gamma_0 against x in OUT/sweep.png. Points already finished with the same case are
-reused, so a rerun of an interrupted sweep goes on where it stopped.
+reused, so a rerun of an interrupted sweep goes on where it stopped; a point whose hold
+levels were appended to goes on from its earlier folder and runs only the added levels.
 """
 
 from __future__ import annotations
@@ -280,7 +281,8 @@ def _previous(point: Point) -> tuple[str, Any]:
             record = None
         if record and record.get("case") == point.case.model_dump(mode="json"):
             return "failed", record.get("message")
-        return "run", None
+        earlier = _extended_from(point)
+        return ("extend", earlier) if earlier else ("run", None)
     try:
         summary = json.loads(path.read_text())
     except (OSError, json.JSONDecodeError):
@@ -294,6 +296,20 @@ def _previous(point: Point) -> tuple[str, Any]:
         return "reuse", summary
     # A point stopped part-way goes on from its finished levels and its checkpoint.
     return ("resume" if summary.get("status") == "interrupted" else "rerun"), None
+
+
+def _extended_from(point: Point) -> Path | None:
+    """A sibling folder holding this point's run with fewer hold levels, all of them its
+    first (the sweep file's list was extended): the point goes on from there, running
+    only the levels added. The one with the most levels, if several."""
+    from .restart import only_levels_added
+
+    if not point.folder.parent.is_dir():
+        return None
+    found = [(len(json.loads((f / "summary.json").read_text()).get("levels", [])), f.name, f)
+             for f in point.folder.parent.iterdir()
+             if f.is_dir() and f != point.folder and only_levels_added(f, point.case)]
+    return max(found)[2] if found else None
 
 
 def _row(sweep: Sweep, point: Point) -> dict:
@@ -376,7 +392,8 @@ def sweep(path: str | Path, out: str | None = None, overrides: list[str] | None 
     if dry_run:
         for row, (state, _) in zip(result["points"], previous):
             row["status"] = {"reuse": "reuse", "rerun": "rerun", "run": "to run",
-                             "resume": "resume", "failed": "rerun (failed)"}[state]
+                             "resume": "resume", "failed": "rerun (failed)",
+                             "extend": "add levels"}[state]
         if comm.rank == 0:
             print(format_table(result, dry_run=True))
         return result
@@ -399,6 +416,12 @@ def sweep(path: str | Path, out: str | None = None, overrides: list[str] | None 
                     row.update(status="failed", message=summary)
                 log.info(f"{label}: not among --points, left {row['status']}")
             else:
+                if state == "extend":  # the levels run before are kept; the new ones run
+                    log.info(f"{label}: adding hold levels to the run in {summary}")
+                    if comm.rank == 0:
+                        summary.rename(point.folder)
+                    comm.Barrier()
+                    state = "resume"
                 log.info(f"{label}: running")
                 row["status"] = "running"
                 start = time.perf_counter()

@@ -395,3 +395,51 @@ def test_a_failed_point_stays_failed_until_it_runs_again(work, monkeypatch):
     assert main(["sweep", str(path), "--quiet"]) == 0
     assert again.calls == ["mesh.size_band=0.25"]
     assert not (out / "points" / "mesh.size_band=0.25" / "failed.json").exists()
+
+
+class FakeLevelsRun(FakeRun):
+    """A fake run that also writes case.resolved.yaml and one level per hold stretch (the
+    levels a resumed run finds already done are kept, as run_case keeps them)."""
+
+    def __call__(self, case, out, comm=None, resume=None, command=None):
+        folder = Path(out)
+        done = []
+        if resume:
+            done = json.loads((folder / "summary.json").read_text())["levels"]
+        summary = super().__call__(case, out, comm, resume, command)
+        stretches = case.loading.hold_stretches
+        summary["levels"] = done + [{"stretch": s, "status": "steady"}
+                                    for s in stretches[len(done):]]
+        (folder / "summary.json").write_text(json.dumps(summary))
+        (folder / "case.resolved.yaml").write_text(
+            yaml.safe_dump(case.model_dump(mode="json"), sort_keys=False))
+        return summary
+
+
+def test_hold_levels_appended_to_a_point_run_only_the_new_levels(work, monkeypatch, capsys):
+    fake = FakeLevelsRun()
+    monkeypatch.setattr(runner, "run_case", fake)
+    spec = {"points": [{"material.viscosity": 1e-4, "loading.hold_stretches": [1.8, 2.3]}]}
+    path = _sweep_file(work, spec)
+    assert main(["sweep", str(path), "--quiet"]) == 0
+    points = work / "results" / "sweeps" / "study" / "points"
+    (first,) = points.iterdir()
+    (first / "marker").write_text("kept")
+
+    spec["points"][0]["loading.hold_stretches"] = [1.8, 2.3, 2.6]
+    _sweep_file(work, spec)
+    assert main(["sweep", str(path), "--dry-run"]) == 0
+    assert "add levels" in capsys.readouterr().out
+    assert main(["sweep", str(path), "--quiet"]) == 0
+    (extended,) = points.iterdir()  # the earlier folder, renamed to the point's name
+    assert extended != first and "2.6" in extended.name
+    assert (extended / "marker").read_text() == "kept"
+    assert fake.resumed == [extended.name]
+    levels = json.loads((extended / "summary.json").read_text())["levels"]
+    assert [lv["stretch"] for lv in levels] == [1.8, 2.3, 2.6]
+
+    # A list that does not begin with the run's levels is a new point, run from scratch.
+    spec["points"][0]["loading.hold_stretches"] = [2.0, 2.3, 2.6]
+    _sweep_file(work, spec)
+    assert main(["sweep", str(path), "--quiet"]) == 0
+    assert len(list(points.iterdir())) == 2 and fake.resumed == [extended.name]
