@@ -373,10 +373,51 @@ def power_fit(w_hys, gamma, gamma_stderr=None) -> dict:
     return out
 
 
-def sweep_report(sweep_json) -> dict:
+SPEED_TOLERANCE = 0.2
+
+
+def steady_state_fit(summary: dict, folder, tolerance: float = SPEED_TOLERANCE) -> dict:
+    """Gamma_0 refitted over the levels whose crack ran at a constant speed through the
+    steady window: a level the run called steady whose speed over the window's far half
+    differs from that over its near half by more than tolerance (measure.speed_change) is
+    set aside as not_steady. On this model's rising R-curve a slowing crack has not
+    reached steady state, and its v does not belong to the quasi-static G(v).
+
+    Returns the fit (measure.fracture_energy_fit) with levels: G, v, speed_change, status."""
+    import csv
+    from pathlib import Path
+
+    from . import measure
+
+    levels = []
+    for level in summary["levels"]:
+        level = dict(level)
+        vel = level.get("velocity_fit") or {}
+        change = vel.get("speed_change")
+        history = Path(folder) / level.get("folder", "") / "history.csv"
+        if change is None and level.get("status") == "steady" and history.is_file():
+            with history.open(newline="") as handle:
+                rows = list(csv.DictReader(handle))
+            change = measure.speed_change([float(r["t"]) for r in rows],
+                                          [float(r["tip"]) for r in rows], vel["window"])
+        if level.get("status") == "steady" and change is not None \
+                and abs(change - 1.0) > tolerance:
+            level["status"] = "not_steady"
+        level["speed_change"] = change
+        levels.append(level)
+    fit = measure.fracture_energy_fit(levels)
+    fit["levels"] = [{"G": lv["G"], "v": lv.get("v"), "speed_change": lv["speed_change"],
+                      "status": lv["status"]} for lv in levels]
+    return fit
+
+
+def sweep_report(sweep_json, speed_tolerance: float = SPEED_TOLERANCE) -> dict:
     """From a dn_gamma_whys sweep.json: per point W_hys, theta_T, Gamma_0, process zone and
     the Budiansky-Hutchinson height; the toughening against the point without a 1st
-    network (first_network_modulus below 1e-6), and the power fit of Gamma_0 on W_hys."""
+    network (first_network_modulus below 1e-6), and the power fit of Gamma_0 on W_hys.
+
+    Gamma_0 here is steady_state_fit's (levels at a constant speed only, within
+    speed_tolerance); the run's own fit is kept as gamma_0_run."""
     import json
     from pathlib import Path
 
@@ -394,8 +435,10 @@ def sweep_report(sweep_json) -> dict:
         material = DNGel.model_validate({k: v for k, v in summary["case"]["material"].items()
                                          if k in DNGel.model_fields})
         dn = summary.get("dn_gel", {})
-        entry = {"point": row["point"], "values": row["values"], "gamma_0": summary.get("gamma_0"),
-                 "gamma_0_stderr": summary.get("gamma_0_stderr"),
+        steady = steady_state_fit(summary, folder, speed_tolerance)
+        entry = {"point": row["point"], "values": row["values"],
+                 "gamma_0": steady.get("gamma_0"), "gamma_0_stderr": steady.get("gamma_0_stderr"),
+                 "gamma_0_run": summary.get("gamma_0"), "levels": steady["levels"],
                  "process_zone_height": dn.get("process_zone_height"),
                  "budiansky_hutchinson_height": dn.get("budiansky_hutchinson", {}).get("height")}
         if material.first_network_modulus < 1e-6:
@@ -407,7 +450,8 @@ def sweep_report(sweep_json) -> dict:
                          theta_T_over_theta_e=uni["theta_T_over_theta_e"])
         rows.append(entry)
     fitted = [r for r in rows if r.get("W_hys") and r["gamma_0"]]
-    report = {"points": rows, "gamma_second_network": second["gamma_0"] if second else None}
+    report = {"speed_tolerance": speed_tolerance, "points": rows,
+              "gamma_second_network": second["gamma_0"] if second else None}
     if report["gamma_second_network"]:
         for r in rows:
             if r.get("W_hys") and r["gamma_0"]:
@@ -427,10 +471,14 @@ def main(argv=None) -> int:
 
     parser = argparse.ArgumentParser(prog="python -m softfoam_app.dn_model")
     parser.add_argument("sweep", help="results folder of a dn_gamma_whys sweep (or its sweep.json)")
+    parser.add_argument("--speed-tolerance", type=float, default=SPEED_TOLERANCE,
+                        help="a steady level's crack speed may change by this fraction from "
+                             "the near to the far half of the steady window (default "
+                             f"{SPEED_TOLERANCE}; inf keeps every level the run fitted)")
     args = parser.parse_args(argv)
     path = Path(args.sweep)
     path = path / "sweep.json" if path.is_dir() else path
-    report = sweep_report(path)
+    report = sweep_report(path, args.speed_tolerance)
     text = json.dumps(report, indent=2)
     (path.parent / "gamma_whys.json").write_text(text + "\n")
     print(text)

@@ -67,7 +67,26 @@ def crack_velocity(times, tips, window: tuple[float, float], min_points: int = 5
                   rms_residual=fit["rms_residual"],
                   t_range=[float(times[inside].min()), float(times[inside].max())],
                   t_used=times[inside].tolist(), tip_used=tips[inside].tolist())
+    change = speed_change(times, tips, window)
+    if change is not None:
+        result["speed_change"] = change
     return result
+
+
+def speed_change(times, tips, window: tuple[float, float], min_points: int = 3):
+    """v over the far half of window divided by v over the near half (1 for a steady
+    crack, below 1 for one that slows down, as on a rising R-curve); None where a half
+    holds fewer than min_points tip positions."""
+    times = np.asarray(times, float)
+    tips = np.asarray(tips, float)
+    middle = 0.5 * (window[0] + window[1])
+    speeds = []
+    for lo, hi in ((window[0], middle), (middle, window[1])):
+        inside = (tips >= lo) & (tips <= hi)
+        if inside.sum() < min_points or np.ptp(tips[inside]) == 0:
+            return None
+        speeds.append(linear_fit(times[inside], tips[inside])["slope"])
+    return float(speeds[1] / speeds[0]) if speeds[0] > 0 else None
 
 
 def energy_per_length(tips, energies, window: tuple[float, float], min_points: int = 5):

@@ -25,12 +25,16 @@ set: {output.fields: false, material.fracture_energy_density: 0.5}
 points:
 - material.second_network_modulus: 0.5
   loading.hold_G: [3.0, 3.5, 4.0]
+- material.second_network_modulus: 0.3
+  loading.hold_G: [3.0, 3.5, 4.0]
 - material.second_network_modulus: 0.2
+  loading.hold_G: [3.0, 3.5, 4.0]
+- material.second_network_modulus: 0.15
   loading.hold_G: [3.0, 3.5, 4.0]
 - material.second_network_modulus: 0.1
   loading.hold_G: [3.0, 3.5, 4.0]
 - material.second_network_modulus: 0.05
-  loading.hold_G: [3.0, 3.5, 4.0, 4.5]
+  loading.hold_G: [3.0, 3.5, 4.0, 4.5, 5.0]
 - material.second_network_modulus: 0.02   # G = 3.0, 3.5, 4.0 arrested after 2-8 r (probe)
   loading.hold_G: [4.5, 5.0, 5.5]
 - material.first_network_modulus: 1.0e-9

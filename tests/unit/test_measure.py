@@ -101,3 +101,15 @@ def test_equal_speed_extrapolation_says_why_it_cannot():
     short = [[(0.1, 2.0)], [(0.3, 2.0), (0.4, 2.1)], [(0.5, 2.0), (0.6, 2.1)]]
     out = measure.equal_speed_extrapolation(sizes, short)
     assert out["value"] is None and "two steady levels" in out["status"]
+
+
+def test_speed_change_compares_the_two_halves_of_the_window():
+    window = (10.0, 30.0)
+    t = np.linspace(0.0, 60.0, 601)
+    steady = 5.0 + 0.5 * t
+    assert measure.speed_change(t, steady, window) == pytest.approx(1.0)
+    # 0.5 up to x = 20 (the window's middle), 0.3 after: the far half is 0.6 as fast
+    slowing = np.where(t <= 30.0, 5.0 + 0.5 * t, 20.0 + 0.3 * (t - 30.0))
+    assert measure.speed_change(t, slowing, window) == pytest.approx(0.6, rel=1e-9)
+    assert measure.crack_velocity(t, slowing, window)["speed_change"] == pytest.approx(0.6)
+    assert measure.speed_change(t[:4], steady[:4], window) is None  # too few points

@@ -294,3 +294,35 @@ def test_power_fit_recovers_a_known_power():
     mat = law.DNGel(second_network_modulus=0.05)
     assert hysteresis_energy(mat) == pytest.approx(
         0.5 * (mat.damage_onset_value + mat.damage_final_value) / 2, rel=1e-9)
+
+
+def test_steady_state_fit_sets_aside_levels_whose_crack_slowed(tmp_path):
+    from softfoam_app.dn_model import steady_state_fit
+    from softfoam_app.measure import crack_velocity
+
+    # G = 2 + 4 v at three levels; the fastest one's crack slows to half its speed
+    # over the window's far half (its fitted v then lies off the line).
+    window = (55.0, 78.0)
+    levels = []
+    for k, (G, v, slow) in enumerate([(2.8, 0.2, 1.0), (3.2, 0.3, 1.0), (4.0, 0.5, 0.5)]):
+        t = np.linspace(0.0, 400.0, 4001)
+        tip = 50.0 + v * t
+        turn = (66.5 - 50.0) / v  # the window's middle
+        tip = np.where(t <= turn, tip, 66.5 + slow * v * (t - turn))
+        folder = tmp_path / f"level_{k:02d}"
+        folder.mkdir()
+        np.savetxt(folder / "history.csv", np.column_stack([t, tip]), delimiter=",",
+                   header="t,tip", comments="")
+        vel = crack_velocity(t, tip, window)
+        vel.pop("speed_change")  # as in summaries written before it was recorded
+        levels.append({"G": G, "v": vel["v"], "status": "steady", "velocity_fit": vel,
+                       "stretch": 1.1 + k, "folder": folder.name})
+    levels.append({"G": 2.5, "status": "arrested", "stretch": 1.0})
+    fit = steady_state_fit({"levels": levels}, tmp_path)
+    assert [lv["status"] for lv in fit["levels"]] == ["steady", "steady", "not_steady",
+                                                      "arrested"]
+    assert fit["levels"][2]["speed_change"] == pytest.approx(0.5, rel=1e-6)
+    assert fit["gamma_0"] == pytest.approx(2.0, rel=1e-9)  # the line through the other two
+    everything = steady_state_fit({"levels": levels}, tmp_path, tolerance=np.inf)
+    # kept, the slowed level (its v is too low for its G) drags the intercept far off
+    assert everything["levels_used"] == [1.1, 2.1, 3.1] and everything["gamma_0"] < 1.5
