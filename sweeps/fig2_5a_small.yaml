@@ -7,11 +7,12 @@
 # The armchair strip's cell counts are chosen so that its length and height match the
 # zigzag's within 2 % (its cells are 1.5 l long and sqrt(3)/2 l high).
 # Armchair points refine (and watch for ruptures) a band of 4 r, one cell row: the
-# armchair crack meanders off the crack line. The band grows with the cell: at l = 6.6 r
-# it is 6.3 r (4 r x 6.6 / 4.2), because with 4 r the ligaments the crack broke between
-# x = 25 and 84 lay outside it and no steady window could be fitted.
+# armchair crack meanders off the crack line. The band grows with the cell, 4 r x l / 4.2:
+# 5.1 r at l = 5.4 r and 6.3 r at 6.6 r. With 4 r the ligaments the crack broke between
+# x = 36 and 61 (l = 5.4 r) and between 25 and 84 (6.6 r) lay outside it, and no steady
+# window could be fitted.
 # Armchair at l = 5.4 r: the mirror cell behind W_eff stops converging beyond stretch 3.32,
-# below the stretch of G = 1.047, so its levels are 0.80, 0.853 and 0.93.
+# below the stretch of G = 1.047, so its levels are 0.853, 0.93 and 1.0 (0.80 arrested).
 base: ../cases/honeycomb_zigzag.yaml
 set: {output.fields: false, loading.hold_stretches: null}
 points:
@@ -51,11 +52,11 @@ points:
   mesh.band_half_height: 4.0
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 5.4
-  loading.hold_G: [0.8, 0.853, 0.93]
+  loading.hold_G: [0.853, 0.93, 1.0]
   geometry.half_model: false
   geometry.cells_y: 4
   geometry.cells_x: 9
-  mesh.band_half_height: 4.0
+  mesh.band_half_height: 5.1
 - geometry.kind: honeycomb_armchair
   geometry.ligament_length: 6.6
   loading.hold_G: [1.042, 1.137, 1.279]
