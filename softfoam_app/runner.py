@@ -267,7 +267,7 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
             break
         if control.progress:
             control.progress.step(t, dt, integrator.stats.newton_iterations, tip,
-                                  int(tracker.ruptured.sum()) if tracker else None)
+                                  len(tracker.events) if tracker else None)
         due = time.perf_counter() - last_checkpoint >= case.output.checkpoint_interval
         signum, due = restart.agree(comm, control.stop.signum if control.stop else 0,
                                     due or wrote)
