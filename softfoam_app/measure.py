@@ -57,12 +57,11 @@ def crack_velocity(times, tips, window: tuple[float, float], min_points: int = 5
     """v from a linear fit of tip position against time over the tip positions in window."""
     times = np.asarray(times, float)
     tips = np.asarray(tips, float)
-    inside = (tips >= window[0]) & (tips <= window[1])
+    inside, fit = _tip_fit(times, tips, window, min_points)
     result = {"window": list(window), "points": int(inside.sum())}
-    if inside.sum() < min_points or np.ptp(tips[inside]) == 0:
+    if fit is None:
         result["status"] = "too few points in the steady window"
         return result
-    fit = linear_fit(times[inside], tips[inside])
     result.update(status="ok", v=fit["slope"], v_stderr=fit["slope_stderr"],
                   rms_residual=fit["rms_residual"],
                   t_range=[float(times[inside].min()), float(times[inside].max())],
@@ -81,12 +80,21 @@ def speed_change(times, tips, window: tuple[float, float], min_points: int = 3):
     tips = np.asarray(tips, float)
     middle = 0.5 * (window[0] + window[1])
     speeds = []
-    for lo, hi in ((window[0], middle), (middle, window[1])):
-        inside = (tips >= lo) & (tips <= hi)
-        if inside.sum() < min_points or np.ptp(tips[inside]) == 0:
+    for half in ((window[0], middle), (middle, window[1])):
+        fit = _tip_fit(times, tips, half, min_points)[1]
+        if fit is None:
             return None
-        speeds.append(linear_fit(times[inside], tips[inside])["slope"])
+        speeds.append(fit["slope"])
     return float(speeds[1] / speeds[0]) if speeds[0] > 0 else None
+
+
+def _tip_fit(times: np.ndarray, tips: np.ndarray, window, min_points: int):
+    """(tips inside window, the linear fit of tip against time there, or None where fewer
+    than min_points tip positions, or not two different ones, lie inside)."""
+    inside = (tips >= window[0]) & (tips <= window[1])
+    if inside.sum() < min_points or np.ptp(tips[inside]) == 0:
+        return inside, None
+    return inside, linear_fit(times[inside], tips[inside])
 
 
 def energy_per_length(tips, energies, window: tuple[float, float], min_points: int = 5):

@@ -167,18 +167,20 @@ def check_levels(folder: Path, previous: dict, stretches: list[float]) -> None:
                         f"only be appended to the list")
 
 
-def only_levels_added(folder: Path, case) -> bool:
-    """Whether folder holds a finished-levels run of case with fewer hold levels, all of
-    them case's first (previous_run accepts it): resuming it runs only the levels added."""
+def only_levels_added(folder: Path, case) -> dict | None:
+    """The summary of folder's run when it is a finished-levels run of case with fewer hold
+    levels, all of them case's first (previous_run accepts it), so that resuming it runs
+    only the levels added; None otherwise."""
     if not (folder / "summary.json").is_file():
-        return False
+        return None
     try:
         previous = previous_run(folder, case)
     except CaseError:
-        return False
+        return None
     before = previous.get("case")
-    return (before is not None and before != case.model_dump(mode="json")
-            and len(previous["levels"]) == len(before["loading"][_hold_key(before)]))
+    added = (before is not None and before != case.model_dump(mode="json")
+             and len(previous["levels"]) == len(before["loading"][_hold_key(before)]))
+    return previous if added else None
 
 
 def _hold_key(resolved: dict) -> str:

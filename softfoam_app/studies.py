@@ -44,7 +44,7 @@ def convergence(case_file: str, sizes: list[float], out: str | None,
         summary = _finished(sub, case) if comm.rank == 0 else None
         summary = comm.bcast(summary, root=0)
         if summary is None:
-            added = restart.only_levels_added(sub, case) if comm.rank == 0 else None
+            added = bool(restart.only_levels_added(sub, case)) if comm.rank == 0 else None
             added = comm.bcast(added, root=0)
             log.info(f"size_band {size:g}: " + ("adding hold levels to " + str(sub) if added
                                                 else "running"))

@@ -306,9 +306,12 @@ def _extended_from(point: Point) -> Path | None:
 
     if not point.folder.parent.is_dir():
         return None
-    found = [(len(json.loads((f / "summary.json").read_text()).get("levels", [])), f.name, f)
-             for f in point.folder.parent.iterdir()
-             if f.is_dir() and f != point.folder and only_levels_added(f, point.case)]
+    found = []
+    for folder in point.folder.parent.iterdir():
+        if folder.is_dir() and folder != point.folder:
+            earlier = only_levels_added(folder, point.case)
+            if earlier:
+                found.append((len(earlier["levels"]), folder.name, folder))
     return max(found)[2] if found else None
 
 
@@ -417,9 +420,10 @@ def sweep(path: str | Path, out: str | None = None, overrides: list[str] | None 
                 log.info(f"{label}: not among --points, left {row['status']}")
             else:
                 if state == "extend":  # the levels run before are kept; the new ones run
-                    log.info(f"{label}: adding hold levels to the run in {summary}")
+                    earlier = summary  # for "extend", _previous gives the earlier folder
+                    log.info(f"{label}: adding hold levels to the run in {earlier}")
                     if comm.rank == 0:
-                        summary.rename(point.folder)
+                        earlier.rename(point.folder)
                     comm.Barrier()
                     state = "resume"
                 log.info(f"{label}: running")
