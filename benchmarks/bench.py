@@ -187,6 +187,17 @@ def phase_times(events: dict) -> dict:
     return out
 
 
+def lu_cost(timing: dict) -> float | None:
+    """The direct solver's whole time, factorisations and triangular solves, in units of
+    one factorisation's mean time: what a kept (lagged) factorisation must beat, where the
+    count of factorisations alone would flatter it."""
+    lu, factor_s, solve_s = (timing.get(k) for k in
+                             ("lu_factorisations", "factorisation", "solve"))
+    if not lu or not factor_s or solve_s is None:
+        return None
+    return (factor_s + solve_s) * lu / factor_s
+
+
 def record(config: dict, folder: Path) -> dict:
     """One row of bench.json from the run's summary.json, run.json and log_view.txt."""
     summary = json.loads((folder / "summary.json").read_text())
@@ -207,6 +218,7 @@ def record(config: dict, folder: Path) -> dict:
                else summary.get("lattice", {}).get("element_size_band"))
     lu = timing.get("lu_factorisations")
     fit = summary.get("fit", {})
+    lu_equivalents = lu_cost(timing)
     return {
         "name": config["name"], "scene": config["scene"], "case": config["case"],
         "elements": config["elements"], "strategy": config.get("strategy", "monolithic"),
@@ -231,6 +243,8 @@ def record(config: dict, folder: Path) -> dict:
         "crack_advance": advance, "element_size": element,
         "lu_per_element_advance": (lu * element / advance
                                    if lu and element and advance else None),
+        "lu_cost_per_element_advance": (lu_equivalents * element / advance
+                                        if lu_equivalents and element and advance else None),
         "steps_per_element_advance": (total["accepted_steps"] * element / advance
                                       if element and advance else None),
         "gamma_0": summary.get("gamma_0"), "gamma_0_stderr": summary.get("gamma_0_stderr"),
@@ -333,6 +347,7 @@ COLUMNS = [  # header, key, format
     ("x wall", "wall_seconds_ratio", ".2f"), ("app s", "app_total_seconds", ".1f"), ("asm s", "assembly_seconds", ".1f"),
     ("LU s", "factorisation_seconds", ".1f"), ("solve s", "solve_seconds", ".1f"),
     ("LUs", "lu_factorisations", "d"), ("LU/h adv", "lu_per_element_advance", ".1f"),
+    ("LU cost/h adv", "lu_cost_per_element_advance", ".1f"),
     ("steps/h adv", "steps_per_element_advance", ".2f"),
     ("MB", "peak_memory_mb", ".0f"), ("fit", "levels_fitted", "d"),
     ("Gamma_0", "gamma_0", ".4f"), ("+-", "gamma_0_stderr", ".4f"),

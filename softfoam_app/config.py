@@ -532,6 +532,18 @@ class Solver(Section):
     fixed_pattern: the same active-set Newton with the bound dofs eliminated in place (rows
     and columns zeroed, 1 on the diagonal), so the matrix keeps one sparsity pattern and
     its symbolic factorisation is reused. See docs/bench for what each costs."""
+    linear_solver: Literal["lu", "lagged_lu"] = "lu"
+    """How each Newton iteration's linear system is solved. lu: a fresh LU factorisation
+    (MUMPS) of the Jacobian every iteration. lagged_lu (needs active_set fixed_pattern):
+    GMRES on the current Jacobian, right-preconditioned by the last LU factorisation, which
+    is kept across Newton iterations and time steps and redone only when GMRES needed more
+    than lagged_lu_iterations iterations or failed. The Newton iterates agree with lu's to
+    lagged_lu_rtol. See docs/bench for what each costs."""
+    lagged_lu_iterations: Annotated[int, Field(ge=1, le=200)] = 8
+    """lagged_lu: refactorise for the next solve when GMRES needed more iterations than
+    this; a solve that fails within 5 times as many is redone on a fresh factorisation."""
+    lagged_lu_rtol: Annotated[float, Field(gt=0.0, lt=1.0)] = 1.0e-10
+    """lagged_lu: GMRES relative tolerance on the true (unpreconditioned) residual."""
     petsc_options: dict[str, str | int | float | bool] = {}
     """Extra PETSc options merged over the defaults (prefix-free keys)."""
 
@@ -544,6 +556,10 @@ class Solver(Section):
             )
         if self.target_iterations >= self.max_iterations:
             raise ValueError("target_iterations must be smaller than max_iterations")
+        if self.linear_solver == "lagged_lu" and self.active_set != "fixed_pattern":
+            raise ValueError("linear_solver lagged_lu needs active_set fixed_pattern (a kept "
+                             "factorisation must match the matrix size, which the reduced "
+                             "active set changes)")
         if self.pressure_stabilisation > 0 and self.elements != "P1P1":
             raise ValueError(f"pressure_stabilisation is for elements P1P1 only, not "
                              f"{self.elements}")

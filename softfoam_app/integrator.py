@@ -86,7 +86,8 @@ class Statistics:
     alternate_iterations: int = 0  # staggered alternations (0 for monolithic)
     staggered_unconverged: int = 0  # steps accepted with alternations exhausted
     rejected_nonfinite: int = 0  # failed steps whose state held NaN or inf
-    direct_solver: bool = True  # each linear solve is then one LU factorisation
+    direct_solver: bool = True  # a (possibly lagged) LU factorisation is counted
+    factorisations: int = 0  # numeric LU factorisations (one per solve unless lagged_lu)
     max_healing: float = 0.0  # largest rise of phi over an accepted step
     max_pressure_oscillation: float = 0.0  # largest checkerboard indicator seen
     failures: dict[str, dict] = field(default_factory=dict)
@@ -117,7 +118,7 @@ class Statistics:
             "linear_iterations": self.linear_iterations,
             "newton_per_accepted_step": self.newton_iterations / steps,
             "linear_solves": self.linear_solves,
-            "lu_factorisations": self.linear_solves if self.direct_solver else None,
+            "lu_factorisations": self.factorisations if self.direct_solver else None,
             "linear_solves_per_accepted_step": self.linear_solves / steps,
             "alternate_iterations": self.alternate_iterations,
             "alternate_iterations_per_accepted_step": self.alternate_iterations / steps,
@@ -152,14 +153,17 @@ class TimeIntegrator:
         self.lower = self.problem.x.duplicate()
         self.upper = self.problem.x.duplicate()
         self.fixed_pattern = solver.active_set == "fixed_pattern"
+        self.lagged = solver.linear_solver == "lagged_lu"
+        self.direct = self.lagged or (options.get("ksp_type") == "preonly"
+                                      and options.get("pc_type") in ("lu", "cholesky"))
         if self.fixed_pattern:
             # Zeroed rows and columns keep their entries: the pattern never changes.
             self.problem.A.setOption(PETSc.Mat.Option.KEEP_NONZERO_PATTERN, True)
-            self.ksp = self.snes.getKSP()  # configured from the same options
             self._dx = self.problem.x.duplicate()
             self._rhs = self.problem.x.duplicate()
-        self.direct = (options.get("ksp_type") == "preonly"
-                       and options.get("pc_type") in ("lu", "cholesky"))
+            self.ksp = (self._lagged_ksp(model.mesh.comm, prefix, options) if self.lagged
+                        else self.snes.getKSP())  # configured from the same options
+            self._kept = None  # lagged_lu: the matrix whose factorisation is kept
         n_owned = self.lower.getLocalSize()
         mechanics = np.ones(n_owned, dtype=bool)
         mechanics[model.phi_owned] = False
@@ -174,6 +178,7 @@ class TimeIntegrator:
         self.dt_cap = np.inf
         self.stats = Statistics(direct_solver=self.direct)
         self._unconverged_change = None
+        self._refactorise = True  # lagged_lu: the next solve starts from a fresh LU
         self.rate.x.array[:] = 0.0
 
     def _predict(self, dt: float) -> None:
@@ -220,7 +225,61 @@ class TimeIntegrator:
         self.stats.newton_iterations += its
         self.stats.linear_solves += its
         self.stats.linear_iterations += linear
+        if not self.lagged:
+            self.stats.factorisations += its
         return ok, its
+
+    @staticmethod
+    def _lagged_ksp(comm, prefix: str, options: dict) -> PETSc.KSP:
+        """solver.linear_solver lagged_lu: GMRES, right-preconditioned (so that its
+        tolerance is on the true residual) by an LU factorisation that _linear_solve keeps.
+        The prefix lets the factor read the kept mat_mumps_ options."""
+        ksp = PETSc.KSP().create(comm)
+        ksp.setOptionsPrefix(prefix)
+        ksp.setType("gmres")
+        ksp.setPCSide(PETSc.PC.Side.RIGHT)
+        pc = ksp.getPC()
+        pc.setType("lu")
+        pc.setFactorSolverType(options.get("pc_factor_mat_solver_type", "mumps"))
+        return ksp
+
+    def _linear_solve(self, A: PETSc.Mat, rhs: PETSc.Vec, dx: PETSc.Vec) -> tuple[bool, int]:
+        """Solve A dx = rhs for _fixed_pattern_newton: (converged, linear iterations).
+
+        lu: the KSP of the SNES (preonly LU), a numeric factorisation of A every call.
+        lagged_lu: GMRES on A preconditioned by the factorisation of a kept copy of an
+        earlier A (same sparsity, so MUMPS reuses its analysis). The copy is refreshed
+        before a solve when the previous one needed more than lagged_lu_iterations, and a
+        solve that fails on a stale factorisation is redone on a fresh one."""
+        ksp = self.ksp
+        if not self.lagged:
+            ksp.setOperators(A, A)
+            ksp.solve(rhs, dx)
+            return ksp.getConvergedReason() > 0, ksp.getIterationNumber()
+        cfg = self.model.case.solver
+        most = 5 * cfg.lagged_lu_iterations
+        ksp.setTolerances(rtol=cfg.lagged_lu_rtol, atol=0.0, max_it=most)
+        ksp.setGMRESRestart(most)
+        fresh, total = self._refactorise or self._kept is None, 0
+        while True:
+            if fresh:
+                if self._kept is None:
+                    self._kept = A.duplicate(copy=True)
+                else:
+                    A.copy(self._kept, structure=PETSc.Mat.Structure.SAME_NONZERO_PATTERN)
+                self.stats.factorisations += 1
+            ksp.getPC().setReusePreconditioner(not fresh)
+            ksp.setOperators(A, self._kept)
+            ksp.solve(rhs, dx)
+            n = ksp.getIterationNumber()
+            total += n
+            if ksp.getConvergedReason() > 0:
+                self._refactorise = n > cfg.lagged_lu_iterations
+                return True, total
+            if fresh:
+                self._refactorise = True
+                return False, total
+            fresh = True
 
     def _fixed_pattern_newton(self) -> tuple[bool, int, int]:
         """solver.active_set fixed_pattern: the reduced-space active-set Newton of
@@ -267,11 +326,10 @@ class TimeIntegrator:
             r[:] = -f
             r[~free] = 0.0
             del r
-            self.ksp.setOperators(A, A)
-            self.ksp.solve(rhs, dx)
-            linear += self.ksp.getIterationNumber()
+            solved, n = self._linear_solve(A, rhs, dx)
+            linear += n
             its += 1
-            if self.ksp.getConvergedReason() < 0:
+            if not solved:
                 break
             x.axpy(1.0, dx)
             x.pointwiseMax(x, self.lower)

@@ -87,6 +87,9 @@ SNESJacobianEval    1594 1.0 6.3850e+00 1.0 2.94e+08 1.0 0.0e+00 0.0e+00 0.0e+00
     assert phases["solve"] == pytest.approx(0.51919)
     assert phases["lu_factorisations"] == 1594 and phases["snes_total"] == pytest.approx(16.299)
     assert bench.phase_times({}) == {}
+    # 1594 factorisations of 3.988 ms on average, plus 0.519 s of triangular solves
+    assert bench.lu_cost(phases) == pytest.approx(1594 * (1 + 0.51919 / (1.9144 + 4.4388)))
+    assert bench.lu_cost({"lu_factorisations": None}) is None
 
 
 def test_baseline_is_monolithic_p1p1_and_configurations_name_the_strategy():

@@ -64,3 +64,45 @@ def test_fixed_pattern_analyses_the_matrix_once(tmp_path):
     assert newton > 6 and symbolic == newton  # one analysis per iteration
     symbolic, newton = counts["fixed_pattern"]
     assert newton > 6 and symbolic == 1  # one analysis for all of them
+
+
+def numeric_factorisations() -> int:
+    return PETSc.Log.Event("MatLUFactorNum").getPerfInfo()["count"]
+
+
+@pytest.mark.mpi
+def test_lagged_lu_takes_the_same_iterations_with_fewer_factorisations(tmp_path):
+    """solver.linear_solver lagged_lu: GMRES on the current Jacobian preconditioned by a
+    kept factorisation solves each Newton system to lagged_lu_rtol, so Newton takes the
+    same iterations to the same state as with a fresh LU every iteration, and the
+    factorisations it reports are PETSc's own count, far fewer than the iterations."""
+    PETSc.Log.begin()
+    runs = {}
+    for linear in ("lu", "lagged_lu"):
+        before = numeric_factorisations()
+        case = tiny_case(tmp_path, {"active_set": "fixed_pattern", "linear_solver": linear})
+        _, integrator, history = fixed_steps(case, f"lag_{linear}_")
+        stats = integrator.stats.as_dict()
+        assert stats["lu_factorisations"] == numeric_factorisations() - before
+        runs[linear] = (stats, history)
+    (lu, phi_lu), (lagged, phi_lagged) = runs["lu"], runs["lagged_lu"]
+    assert float((phi_lu[0] - phi_lu[-1]).max()) > 1e-3  # the damage moved
+    for k, (a, b) in enumerate(zip(phi_lu, phi_lagged)):
+        assert np.abs(a - b).max() < 1e-9, k
+    assert lagged["newton_iterations"] == lu["newton_iterations"] > 6
+    assert lu["lu_factorisations"] == lu["newton_iterations"]
+    assert 1 <= lagged["lu_factorisations"] <= lu["newton_iterations"] / 3
+    # GMRES iterated on the stale factorisations: more than one Krylov step per solve
+    assert lagged["linear_iterations"] > lagged["newton_iterations"]
+
+
+def test_lagged_lu_refactorises_when_gmres_slows_down(tmp_path):
+    """lagged_lu_iterations 1: every solve that needed a second GMRES iteration is
+    followed by a fresh factorisation, so there are more of them than at the default."""
+    counts = {}
+    for limit in (1, 8):
+        case = tiny_case(tmp_path, {"active_set": "fixed_pattern", "linear_solver": "lagged_lu",
+                                    "lagged_lu_iterations": limit})
+        _, integrator, _ = fixed_steps(case, f"lag_limit{limit}_")
+        counts[limit] = integrator.stats.as_dict()["lu_factorisations"]
+    assert counts[1] > counts[8] >= 1

@@ -65,6 +65,9 @@ solver:
   rtol: 1.0e-09
   atol: 1.0e-09
   active_set: reduced
+  linear_solver: lu
+  lagged_lu_iterations: 8
+  lagged_lu_rtol: 1.0e-10
   petsc_options: {}
 output:
   directory: results/{name}
