@@ -3,7 +3,7 @@
 Runs (or reuses) each variant of cases/honeycomb_zigzag.yaml below into results/, then
 prints a markdown table of Gamma_0 and its change against the default, and writes it with
 the level data to docs/honeycomb_zigzag/checks.json. A variant whose folder already holds a
-finished run of the same case is not rerun.
+finished run of the same resolved case is not rerun.
 
     .venv/bin/python benchmarks/honeycomb_checks.py            # everything (about 1.5 h here)
     .venv/bin/python benchmarks/honeycomb_checks.py --only default eta_half
@@ -56,8 +56,19 @@ def folder(name: str) -> Path:
 
 
 def finished(name: str) -> bool:
+    """The variant's folder holds a finished run of the case it would run now."""
     path = folder(name) / "summary.json"
-    return path.exists() and json.loads(path.read_text()).get("status") == "done"
+    if not path.exists():
+        return False
+    summary = json.loads(path.read_text())
+    if summary.get("status") != "done":
+        return False
+    import softfoam_app  # noqa: F401
+    from softfoam_app.config import load_case
+
+    _, extra, _ = VARIANTS[name]
+    sets = [extra[k + 1] for k, arg in enumerate(extra) if arg == "--set"]
+    return summary.get("case") == load_case(ROOT / CASE, sets).model_dump(mode="json")
 
 
 def merged_fit(names) -> dict | None:

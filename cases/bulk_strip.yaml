@@ -24,13 +24,19 @@ material:
   viscosity: 1.0e-4
 loading:
   hold_stretches: [1.7, 1.8, 1.85, 1.9, 2.0]
-# Solver: the defaults (P1P1, monolithic bound-constrained Newton, linear predictor). On
-# docs/bench's chart of this strip P1P1 is the fastest at every error reached, and P2P1 at
-# 0.5 r is dominated by P1P1 at 0.25 r. Staggered minimisation took 6.4x as long for the
-# same Gamma_0, and the linear predictor needs 10-16 % fewer factorisations than the
-# constant one. Accuracy comes from the band size (softfoam converge; README, "Crack-band
-# resolution"), not the element. --set solver.rtol=1e-4 --set solver.target_iterations=4
-# gave the same Gamma_0 in 1.28x less time (docs/bench); it is not the default yet.
-solver: {}
+# Solver: P1P1, monolithic bound-constrained Newton, linear predictor (the defaults), with
+# a looser Newton tolerance and a lower step target than the defaults: rtol 1e-4 (default
+# 1e-9) and target_iterations 3 (default 5). On docs/bench's quick strip at 0.5 and 0.354 r
+# they took 1.36x and 1.48x less wall time than the defaults, run one after the other, with
+# 2.4-2.6 Newton iterations a step against 3.4-3.6, fewer rejected steps, and Gamma_0 within
+# 0.3 %, inside the fit errors (docs/bench, "Newton tolerance ... adopted"). On the chart
+# of this strip P1P1 is the fastest at every error reached, and P2P1 at 0.5 r is dominated
+# by P1P1 at 0.25 r. Staggered minimisation took 6.4x as long for the same Gamma_0, and the
+# linear predictor needs 10-16 % fewer factorisations than the constant one. Accuracy
+# comes from the band size (softfoam converge; README, "Crack-band resolution"), not the
+# element.
+solver:
+  rtol: 1.0e-4
+  target_iterations: 3
 output:
   field_interval: 10.0

@@ -34,12 +34,19 @@ loading:
   hold_stretches: [2.75, 2.85, 3.0]
   max_time: 150.0
   arrest_time: 60.0          # a slow crack here takes 10-20 time units per cell
-# Solver: the defaults (P1P1, monolithic, linear predictor), as for the bulk strip (see
-# cases/bulk_strip.yaml). On the tiny honeycomb of docs/bench, 2, 3 and 4 elements across
-# a wall agree within their fit errors (2.5-3 %); this mesh is within 0.7 % of a 1.5x finer
-# one and the coarse far field changes Gamma_0 by 0.03 % (README, "The default honeycomb
-# run"). rtol 1e-4 with target_iterations 4 needed 15 % fewer factorisations on the tiny
-# honeycomb for the same Gamma_0 (docs/bench); it is not the default yet.
-solver: {}
+# Solver: P1P1, monolithic, linear predictor (the defaults), with a looser Newton
+# tolerance and a lower step target than the defaults: rtol 1e-4 (default 1e-9) and
+# target_iterations 3 (default 5). Measured on this case side by side (docs/bench, "Newton
+# tolerance ... on the default honeycomb"): 1.33x less wall time, 3.0 Newton iterations a
+# step against 3.6, 3.3 LU factorisations per element length of crack advance against 4.6,
+# fewer steps per advance (1.06 against 1.26), and Gamma_0 0.25 % apart, inside the fit
+# errors. On the tiny honeycomb of docs/bench, 2, 3 and 4 elements across a wall agree
+# within their fit errors (2.5-3 %); this mesh is within 0.7 % of a 1.5x finer one and the
+# coarse far field changes Gamma_0 by 0.03 % (README, "The default honeycomb run").
+# fixed_pattern (active_set) is 8 % faster on 2 ranks and 3-15 % slower on 1; lagged_lu
+# (linear_solver) is slower here (docs/bench).
+solver:
+  rtol: 1.0e-4
+  target_iterations: 3
 output:
   field_interval: 5.0

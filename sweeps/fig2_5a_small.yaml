@@ -14,7 +14,10 @@
 # Armchair at l = 5.4 r: the mirror cell behind W_eff stops converging beyond stretch 3.32,
 # below the stretch of G = 1.047, so its levels are 0.853, 0.93 and 1.0 (0.80 arrested).
 base: ../cases/honeycomb_zigzag.yaml
-set: {output.fields: false, loading.hold_stretches: null}
+# Solver: this sweep keeps the Newton tolerance and step target its documented results
+# were made with (solver.rtol 1e-9, target_iterations 5, cases/honeycomb_zigzag.yaml's
+# before it took 1e-4 and 3), so that rerunning it reuses and reproduces them.
+set: {output.fields: false, loading.hold_stretches: null, solver.rtol: 1.0e-9, solver.target_iterations: 5}
 points:
 - geometry.kind: honeycomb_zigzag
   geometry.ligament_length: 3.0

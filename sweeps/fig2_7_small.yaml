@@ -7,7 +7,10 @@
 # Strip lengths: 10 cells for the zigzag, armchair and square45 lattices (at 6-7 cells
 # their faster cracks crossed the steady window in too few ruptures: "no_steady_window").
 base: ../cases/honeycomb_zigzag.yaml
-set: {geometry.volume_fraction: 0.2, geometry.fillet_radius: 0.5, loading.hold_stretches: null, output.fields: false}
+# Solver: this sweep keeps the Newton tolerance and step target its documented results
+# were made with (solver.rtol 1e-9, target_iterations 5, cases/honeycomb_zigzag.yaml's
+# before it took 1e-4 and 3), so that rerunning it reuses and reproduces them.
+set: {geometry.volume_fraction: 0.2, geometry.fillet_radius: 0.5, loading.hold_stretches: null, output.fields: false, solver.rtol: 1.0e-9, solver.target_iterations: 5}
 points:
 - geometry.kind: honeycomb_zigzag
   geometry.cells_x: 10
