@@ -2,9 +2,10 @@
 
 Each step solves the fully coupled (u, p, phi) system with backward Euler in the rates
 and 0 <= phi <= phi_n as SNES variable bounds (vinewtonrsls; or the same active-set Newton
-on a matrix of fixed sparsity, solver.active_set fixed_pattern), starting from the last
-accepted state carried on at its rate (solver.predictor linear) or from that state itself
-(constant). Step control:
+on a matrix of fixed sparsity, solver.active_set fixed_pattern, whose systems
+solver.linear_solver lagged_lu solves by GMRES on a kept factorisation), starting from the
+last accepted state carried on at its rate (solver.predictor linear) or from that state
+itself (constant). Step control:
 - a step whose SNES fails is rejected and retried at a quarter of its size;
 - a converged step whose largest nodal drop of phi exceeds twice damage_increment is
   rejected and retried at the size that would have met the target;
