@@ -31,7 +31,8 @@ loading:
 # 2.4-2.6 Newton iterations a step against 3.4-3.6, fewer rejected steps, and Gamma_0 within
 # 0.3 %, inside the fit errors (docs/bench, "Newton tolerance ... adopted"). On the chart
 # of this strip P1P1 is the fastest at every error reached, and P2P1 at 0.5 r is dominated
-# by P1P1 at 0.25 r. Staggered minimisation took 6.4x as long for the same Gamma_0, and the
+# by P1P1 at 0.25 r. Staggered minimisation took 3.9x as long for the same Gamma_0 (at its
+# loosest tolerance that keeps it, 1e-3; 12.9x at its default 1e-6), and the
 # linear predictor needs 10-16 % fewer factorisations than the constant one. Accuracy
 # comes from the band size (softfoam converge; README, "Crack-band resolution"), not the
 # element.
