@@ -22,8 +22,10 @@ loading:
   hold_stretches: [3.95, 4.1, 4.35]
   max_time: 150.0
   arrest_time: 60.0
-# Solver: the defaults, for the reasons given in cases/honeycomb_zigzag.yaml (measured on
-# the zigzag lattice and the bulk strip, not on this one).
+# Solver: the schema defaults. cases/honeycomb_zigzag.yaml takes rtol 1e-4 and
+# target_iterations 3, measured there and on the bulk strip (1.24-1.50x faster, the same
+# Gamma_0); not measured on this lattice, so not taken here (--set solver.rtol=1e-4
+# --set solver.target_iterations=3 to use them).
 solver: {}
 output:
   field_interval: 5.0

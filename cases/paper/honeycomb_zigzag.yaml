@@ -24,6 +24,10 @@ loading:
   hold_G: [0.535, 0.597, 0.694]          # the G levels of cases/honeycomb_zigzag.yaml
   max_time: 1000.0
   arrest_time: 60.0          # a slow crack here takes 10-20 time units per cell
-solver: {}
+# Solver: as cases/honeycomb_zigzag.yaml, which says why (1.33x faster there, the same
+# Gamma_0).
+solver:
+  rtol: 1.0e-4
+  target_iterations: 3
 output:
   field_interval: 20.0
