@@ -41,8 +41,8 @@ loading:
 # step against 3.6, 3.3 LU factorisations per element length of crack advance against 4.6,
 # fewer steps per advance (1.06 against 1.26), and Gamma_0 0.25 % apart, inside the fit
 # errors. On the tiny honeycomb of docs/bench, 2, 3 and 4 elements across a wall agree
-# within their fit errors (2.5-3 %); this mesh is within 0.7 % of a 1.5x finer one and the
-# coarse far field changes Gamma_0 by 0.03 % (README, "The default honeycomb run").
+# within their fit errors (2.5-3 %); this mesh is within 0.9 % of a 1.5x finer one and the
+# coarse far field changes Gamma_0 by 0.55 % (README, "The default honeycomb run").
 # fixed_pattern (active_set) is 8 % faster on 2 ranks and 3-15 % slower on 1; lagged_lu
 # (linear_solver) is slower here (docs/bench).
 solver:
