@@ -7,7 +7,9 @@ projection and convergence tests, so it must take the same iterations to the sam
 (whose held block is a set of dofs with equal bounds; there a solve that starts near
 convergence may stop one iteration apart, at the same state). What it is for: the matrix keeps one
 sparsity pattern, so the direct solver analyses it once, where vinewtonrsls analyses the
-reduced matrix at every iteration; PETSc's own event counts check both.
+reduced matrix at every iteration; PETSc's own event counts check both. With the fixed
+pattern, solver.linear_solver lagged_lu keeps a factorisation inside GMRES: the same
+iterates again, with fewer numeric factorisations (PETSc's count).
 
 The tests marked mpi pass under `mpiexec -n 2 python -m mpi4py -m pytest -m mpi FILE`.
 """
