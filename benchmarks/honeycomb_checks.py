@@ -57,18 +57,13 @@ def folder(name: str) -> Path:
 
 def finished(name: str) -> bool:
     """The variant's folder holds a finished run of the case it would run now."""
-    path = folder(name) / "summary.json"
-    if not path.exists():
-        return False
-    summary = json.loads(path.read_text())
-    if summary.get("status") != "done":
-        return False
     import softfoam_app  # noqa: F401
     from softfoam_app.config import load_case
+    from softfoam_app.studies import finished_run
 
     _, extra, _ = VARIANTS[name]
     sets = [extra[k + 1] for k, arg in enumerate(extra) if arg == "--set"]
-    return summary.get("case") == load_case(ROOT / CASE, sets).model_dump(mode="json")
+    return finished_run(folder(name), load_case(ROOT / CASE, sets)) is not None
 
 
 def merged_fit(names) -> dict | None:

@@ -384,10 +384,10 @@ def steady_state_fit(summary: dict, folder, tolerance: float = SPEED_TOLERANCE) 
     reached steady state, and its v does not belong to the quasi-static G(v).
 
     Returns the fit (measure.fracture_energy_fit) with levels: G, v, speed_change, status."""
-    import csv
     from pathlib import Path
 
     from . import measure
+    from .plots import read_history
 
     levels = []
     for level in summary["levels"]:
@@ -396,10 +396,8 @@ def steady_state_fit(summary: dict, folder, tolerance: float = SPEED_TOLERANCE) 
         change = vel.get("speed_change")
         history = Path(folder) / level.get("folder", "") / "history.csv"
         if change is None and level.get("status") == "steady" and history.is_file():
-            with history.open(newline="") as handle:
-                rows = list(csv.DictReader(handle))
-            change = measure.speed_change([float(r["t"]) for r in rows],
-                                          [float(r["tip"]) for r in rows], vel["window"])
+            columns = read_history(history)
+            change = measure.speed_change(columns["t"], columns["tip"], vel["window"])
         if level.get("status") == "steady" and change is not None \
                 and abs(change - 1.0) > tolerance:
             level["status"] = "not_steady"

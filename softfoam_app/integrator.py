@@ -162,8 +162,8 @@ class TimeIntegrator:
             self.problem.A.setOption(PETSc.Mat.Option.KEEP_NONZERO_PATTERN, True)
             self._dx = self.problem.x.duplicate()
             self._rhs = self.problem.x.duplicate()
-            self.ksp = (self._lagged_ksp(model.mesh.comm, prefix, options) if self.lagged
-                        else self.snes.getKSP())  # configured from the same options
+            self.ksp = (self._lagged_ksp(model.mesh.comm, prefix, options, solver)
+                        if self.lagged else self.snes.getKSP())  # from the same options
             self._kept = None  # lagged_lu: the matrix whose factorisation is kept
         n_owned = self.lower.getLocalSize()
         mechanics = np.ones(n_owned, dtype=bool)
@@ -231,14 +231,18 @@ class TimeIntegrator:
         return ok, its
 
     @staticmethod
-    def _lagged_ksp(comm, prefix: str, options: dict) -> PETSc.KSP:
+    def _lagged_ksp(comm, prefix: str, options: dict, cfg) -> PETSc.KSP:
         """solver.linear_solver lagged_lu: GMRES, right-preconditioned (so that its
-        tolerance is on the true residual) by an LU factorisation that _linear_solve keeps.
-        The prefix lets the factor read the kept mat_mumps_ options."""
+        tolerance is on the true residual) by an LU factorisation that _linear_solve keeps,
+        unrestarted up to 5 x lagged_lu_iterations iterations. The prefix lets the factor
+        read the kept mat_mumps_ options."""
+        most = 5 * cfg.lagged_lu_iterations
         ksp = PETSc.KSP().create(comm)
         ksp.setOptionsPrefix(prefix)
         ksp.setType("gmres")
         ksp.setPCSide(PETSc.PC.Side.RIGHT)
+        ksp.setTolerances(rtol=cfg.lagged_lu_rtol, atol=0.0, max_it=most)
+        ksp.setGMRESRestart(most)
         pc = ksp.getPC()
         pc.setType("lu")
         pc.setFactorSolverType(options.get("pc_factor_mat_solver_type", "mumps"))
@@ -258,9 +262,6 @@ class TimeIntegrator:
             ksp.solve(rhs, dx)
             return ksp.getConvergedReason() > 0, ksp.getIterationNumber()
         cfg = self.model.case.solver
-        most = 5 * cfg.lagged_lu_iterations
-        ksp.setTolerances(rtol=cfg.lagged_lu_rtol, atol=0.0, max_it=most)
-        ksp.setGMRESRestart(most)
         fresh, total = self._refactorise or self._kept is None, 0
         while True:
             if fresh:

@@ -20,7 +20,8 @@ from . import io, log, measure, restart
 from .config import Case, load_case
 
 
-def _finished(folder: Path, case: Case) -> dict | None:
+def finished_run(folder: Path, case: Case) -> dict | None:
+    """The summary of folder's run when it is a finished (done) run of exactly case."""
     path = folder / "summary.json"
     if not path.exists():
         return None
@@ -41,7 +42,7 @@ def convergence(case_file: str, sizes: list[float], out: str | None,
     for size in sizes:
         case = load_case(case_file, [*overrides, f"mesh.size_band={size}"])
         sub = folder / f"h_{size:g}"
-        summary = _finished(sub, case) if comm.rank == 0 else None
+        summary = finished_run(sub, case) if comm.rank == 0 else None
         summary = comm.bcast(summary, root=0)
         if summary is None:
             added = bool(restart.only_levels_added(sub, case)) if comm.rank == 0 else None
