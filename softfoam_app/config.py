@@ -513,6 +513,18 @@ class Solver(Section):
     """Largest step."""
     damage_increment: Fraction = 0.1
     """Step control: the largest drop of phi at a node allowed in one step."""
+    error_tolerance: Positive | None = None
+    """Step control: the largest local error estimate of phi allowed in a step, the
+    largest nodal difference between the converged phi and phi_n + dt (phi_n - phi_n-1)/dt_n,
+    which grows like dt^2 phi''. The next step is sized to meet it (it may shrink to a tenth
+    a step), so steps shorten while a ligament's damage accelerates towards its rupture,
+    before Newton fails. null: off (the steps follow target_iterations and damage_increment
+    only). See docs/bench, "Step control by the local error"."""
+    time_scheme: Literal["euler", "bdf2"] = "euler"
+    """Time discretisation of the rates (the phase kinetics and the viscous stress): euler,
+    backward Euler (first order); bdf2, the variable-step two-step backward differentiation
+    formula through the last two accepted states (second order; backward Euler for a
+    level's first step). See docs/bench, "Time discretisation"."""
     predictor: Literal["constant", "linear"] = "linear"
     """Newton's starting guess for a step: the last accepted state (constant), or that state
     carried on at the last accepted step's rate, w_n + dt (w_n - w_n-1)/dt_n (linear; the

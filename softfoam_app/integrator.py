@@ -169,14 +169,20 @@ class TimeIntegrator:
         mechanics = np.ones(n_owned, dtype=bool)
         mechanics[model.phi_owned] = False
         self.mechanics_owned = np.nonzero(mechanics)[0]  # u (and p): held in phi's half
-        # (w_n - w_n-1) / dt_n of the last accepted step: the linear predictor's rate.
-        self.rate = fem.Function(model.W, name="rate")
+        # (w_n - w_n-1) / dt_n of the last accepted step: the linear predictor's rate (and
+        # BDF2's, where the model's residual reads it).
+        self.rate = model.rate if hasattr(model, "rate") else fem.Function(model.W, name="rate")
+        self.bdf2 = solver.time_scheme == "bdf2"
+        if self.bdf2 and not hasattr(model, "bdf_a"):
+            raise ValueError(f"{type(model).__name__} has no BDF2 rate terms")
         self.reset()
 
     def reset(self) -> None:
         """Start a new simulation: initial step size, no cap, fresh statistics."""
         self.dt = self.model.case.solver.dt_initial
         self.dt_cap = np.inf
+        self.dt_last = None  # the last accepted step (BDF2's second point), none yet
+        self.error = None  # its local error estimate (solver.error_tolerance)
         self.stats = Statistics(direct_solver=self.direct)
         self._unconverged_change = None
         self._refactorise = True  # lagged_lu: the next solve starts from a fresh LU
@@ -188,6 +194,28 @@ class TimeIntegrator:
         model.w.x.array[:] = model.w_old.x.array
         if model.case.solver.predictor == "linear":
             model.w.x.array[:] += dt * self.rate.x.array
+
+    def accept(self, dt: float) -> None:
+        """Book a converged step of size dt from w_old to w as accepted: its local error
+        estimate (where solver.error_tolerance is set and a rate exists), then the rate
+        and step that the next step's predictor and BDF2 use."""
+        model = self.model
+        self.error = None
+        if model.case.solver.error_tolerance is not None and self.dt_last is not None:
+            self.error = self._local_error(dt)  # before the rate is replaced
+        self.rate.x.array[:] = (model.w.x.array - model.w_old.x.array) / dt
+        self.dt_last = dt
+
+    def _local_error(self, dt: float) -> float:
+        """The step's local error estimate: the largest nodal difference between the
+        converged phi and phi_n + dt rate_n (the linear extrapolation, before the bounds),
+        on every rank. It is (dt (dt + dt_n) / 2) phi'' to leading order."""
+        model = self.model
+        owned = model.phi_owned
+        w, old = model.w.x.array, model.w_old.x.array
+        local = (float(np.abs(w[owned] - old[owned] - dt * self.rate.x.array[owned]).max())
+                 if owned.size else 0.0)
+        return model.mesh.comm.allreduce(local, op=_max())
 
     def _set_bounds(self, held=None) -> None:
         """Unbounded but for the phase field: model.set_bounds(lower, upper) where the
@@ -372,6 +400,12 @@ class TimeIntegrator:
         """Try one step from t to t + dt. Returns (converged, Newton iterations)."""
         model = self.model
         model.dt.value = dt
+        if self.bdf2:
+            # Variable-step BDF2 through w_n-1, w_n (omega = dt / dt_n); backward Euler
+            # for the first step of a level.
+            omega = dt / self.dt_last if self.dt_last else 0.0
+            model.bdf_a.value = (1 + 2 * omega) / (1 + omega)
+            model.bdf_c.value = omega / (1 + omega)
         model.set_time(t + dt, stretch)
         if model.case.solver.strategy == "staggered":
             ok, its = self._staggered()
@@ -449,14 +483,17 @@ class TimeIntegrator:
                 self.dt = dt * 0.9 * target / drop
                 continue
             self.stats.accepted += 1
-            self.rate.x.array[:] = (model.w.x.array - model.w_old.x.array) / dt
+            self.accept(dt)
+            by_error = 2.0
+            if self.error:
+                by_error = max(0.1, 0.9 * (cfg.error_tolerance / self.error) ** 0.5)
             if hasattr(model, "accept_step"):  # history variables follow accepted steps only
                 model.accept_step()
             self._check(t + dt)
             self.dt_cap *= CAP_RECOVERY
             by_damage = 0.9 * target / drop if drop > 0 else 2.0
             by_newton = (cfg.target_iterations / max(its, 1)) ** 0.5
-            growth = min(2.0, max(0.5, min(by_damage, by_newton)))
+            growth = min(2.0, max(0.5, min(by_damage, by_newton)), by_error)
             clipped = dt < self.dt  # by dt_max or t_stop: keep the controller's size
             if not clipped:
                 self.dt = dt * growth

@@ -96,7 +96,14 @@ class StripModel:
         self.W = fem.functionspace(msh, basix.ufl.mixed_element(subs))
         self.w = fem.Function(self.W, name="state")
         self.w_old = fem.Function(self.W, name="state_old")
+        # (w_n - w_n-1) / dt_n of the last accepted step: the linear predictor's rate and
+        # BDF2's second point.
+        self.rate = fem.Function(self.W, name="rate")
         self.dt = fem.Constant(msh, 1.0)
+        # The rate of a step is (bdf_a (w - w_n) - bdf_c dt rate) / dt: backward Euler with
+        # (1, 0), BDF2 on the last two accepted states with a, c of the step ratio.
+        self.bdf_a = fem.Constant(msh, 1.0)
+        self.bdf_c = fem.Constant(msh, 0.0)
         self.top_displacement = fem.Constant(msh, 0.0)
 
     def _scatter(self, name: str = "modulus_factor"):
@@ -153,8 +160,12 @@ class StripModel:
         dx_vertex = ufl.dx(msh, metadata={"quadrature_rule": "vertex", "quadrature_degree": 1})
         eta = fem.Constant(msh, mat.viscosity)
         mobility = fem.Constant(msh, mat.mobility)
-        residual += eta / 2 * ufl.inner(ufl.grad(u - u_old) / self.dt, ufl.grad(v)) * dx
-        residual += (phi - phi_old) / (mobility * self.dt) * psi * dx_vertex
+        rates = ufl.split(self.rate)
+        a, c, dt = self.bdf_a, self.bdf_c, self.dt
+        u_rate = (a * (u - u_old) - c * dt * rates[self.fields["u"]]) / dt
+        phi_rate = (a * (phi - phi_old) - c * dt * rates[self.fields["phi"]]) / dt
+        residual += eta / 2 * ufl.inner(ufl.grad(u_rate), ufl.grad(v)) * dx
+        residual += phi_rate / mobility * psi * dx_vertex
         self.residual = residual
         self.jacobian = ufl.derivative(residual, self.w, ufl.TrialFunction(self.W))
         self.strain_energy_form = fem.form(self.strain_density * dx)

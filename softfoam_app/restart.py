@@ -82,7 +82,7 @@ def agree(comm: MPI.Comm, signum: int, due: bool) -> tuple[int, bool]:
 def save_level(folder: Path, model, integrator, tracker, state: dict) -> None:
     """Write the level's checkpoint: model.w and the state of the run around it."""
     state = {**state,
-             "dt": integrator.dt, "dt_cap": integrator.dt_cap,
+             "dt": integrator.dt, "dt_cap": integrator.dt_cap, "dt_last": integrator.dt_last,
              "statistics": dataclasses.asdict(integrator.stats),
              "scatter_seed": model.case.material.scatter.seed}
     if tracker is not None:
@@ -108,6 +108,8 @@ def load_level(folder: Path, model, integrator, tracker) -> dict:
                         f"{model.case.material.scatter.seed}")
     model.w_old.x.array[:] = model.w.x.array
     integrator.dt, integrator.dt_cap = state["dt"], state["dt_cap"]
+    # None (the first step's backward Euler, no error estimate) in an earlier checkpoint
+    integrator.dt_last = state.get("dt_last")
     integrator.stats = Statistics(**state["statistics"])
     if tracker is not None:
         tracker.ruptured[:] = np.asarray(state["ruptured"], dtype=bool)

@@ -16,11 +16,15 @@ import numpy as np
 import pytest
 
 CASE = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
+# BDF2 and the local-error control carry the most state across a restart: the last
+# accepted step's rate and size (both read by the next step), beside the step size and cap.
+SOLVER = ["solver.time_scheme=bdf2", "solver.error_tolerance=0.01"]
 
 
 def _command(tmp: Path, *extra: str) -> list[str]:
     return [sys.executable, "-m", "softfoam_app.cli", "run", str(CASE),
-            "--set", f"mesh.cache_dir={tmp / 'meshes'}", *extra]
+            "--set", f"mesh.cache_dir={tmp / 'meshes'}",
+            *[a for key in SOLVER for a in ("--set", key)], *extra]
 
 
 def _interrupted(tmp: Path, out: Path, sig: int) -> subprocess.CompletedProcess:
@@ -134,10 +138,10 @@ def test_levels_appended_to_a_finished_run_run_alone(reference):
     out = tmp / "extended"
     shutil.copytree(tmp / "ref", out)
     levels = "loading.hold_stretches=[1.8,2.3,2.6,2.8]"
-    case = load_case(str(CASE), [f"mesh.cache_dir={tmp / 'meshes'}", levels])
+    case = load_case(str(CASE), [f"mesh.cache_dir={tmp / 'meshes'}", *SOLVER, levels])
     assert restart.only_levels_added(out, case)
     assert not restart.only_levels_added(tmp / "ref", load_case(
-        str(CASE), [f"mesh.cache_dir={tmp / 'meshes'}"]))
+        str(CASE), [f"mesh.cache_dir={tmp / 'meshes'}", *SOLVER]))
     proc = subprocess.run(_command(tmp, "--resume", str(out), "--set", levels),
                           capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr
