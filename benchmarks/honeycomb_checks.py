@@ -5,7 +5,7 @@ prints a markdown table of Gamma_0 and its change against the default, and write
 the level data to docs/honeycomb_zigzag/checks.json. A variant whose folder already holds a
 finished run of the same resolved case is not rerun.
 
-    .venv/bin/python benchmarks/honeycomb_checks.py            # everything (about 1.5 h here)
+    .venv/bin/python benchmarks/honeycomb_checks.py            # everything (about 1.5 h here at the euler settings)
     .venv/bin/python benchmarks/honeycomb_checks.py --only default eta_half
 """
 
@@ -20,6 +20,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 CASE = "cases/honeycomb_zigzag.yaml"
 G_LEVELS = "loading.hold_G=[0.5353, 0.5969, 0.6944]"  # the default levels' G values
+G_LEVELS_PLUS = "loading.hold_G=[0.5353, 0.5969, 0.6944, 0.77]"
 VARIANTS = {
     # name: (what it checks, extra arguments of `softfoam run`, ranks)
     "default": ("the default case", [], 1),
@@ -37,6 +38,14 @@ VARIANTS = {
                     ["--set", "geometry.cells_x=16", "--set", "geometry.cells_y=4",
                      "--set", "geometry.precrack_cells=4", "--set", "loading.hold_stretches=null",
                      "--set", "loading.hold_G=[0.77, 0.85]"], 1),
+    # Which of the two dimensions makes the doubled strip tougher: each doubled alone, at
+    # the default's G levels and one more (the doubled strip's lowest two did not start).
+    "long": ("strip twice as long only (16 x 2 cells, pre-crack 4 cells)",
+             ["--set", "geometry.cells_x=16", "--set", "geometry.precrack_cells=4",
+              "--set", "loading.hold_stretches=null", "--set", G_LEVELS_PLUS], 1),
+    "high": ("strip twice as high only (8 x 4 cells)",
+             ["--set", "geometry.cells_y=4", "--set", "loading.hold_stretches=null",
+              "--set", G_LEVELS_PLUS], 1),
     "source_mesh": ("the source's discretisation: P1, elements of 0.5 r (under 1 across a wall)",
                     ["--set", "mesh.elements_across=0.5", "--set", "mesh.elements_across_far=0.5"],
                     1),

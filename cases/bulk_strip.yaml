@@ -25,18 +25,23 @@ material:
 loading:
   hold_stretches: [1.7, 1.8, 1.85, 1.9, 2.0]
 # Solver: P1P1, monolithic bound-constrained Newton, linear predictor (the defaults), with
-# a looser Newton tolerance and a lower step target than the defaults: rtol 1e-4 (default
-# 1e-9) and target_iterations 3 (default 5). On docs/bench's quick strip at 0.5 and 0.354 r
-# they took 1.36x and 1.48x less wall time than the defaults, run one after the other, with
-# 2.4-2.6 Newton iterations a step against 3.4-3.6, fewer rejected steps, and Gamma_0 within
-# 0.3 %, inside the fit errors (docs/bench, "Newton tolerance ... adopted"). On the chart
-# of this strip P1P1 is the fastest at every error reached, and P2P1 at 0.5 r is dominated
-# by P1P1 at 0.25 r. Staggered minimisation took 3.9x as long for the same Gamma_0 (at its
-# loosest tolerance that keeps it, 1e-3; 12.9x at its default 1e-6), and the
-# linear predictor needs 10-16 % fewer factorisations than the constant one. Accuracy
-# comes from the band size (softfoam converge; README, "Crack-band resolution"), not the
-# element.
+# BDF2 in time, a looser Newton tolerance and a lower step target than the defaults:
+# time_scheme bdf2 (default euler), rtol 1e-4 (default 1e-9) and target_iterations 3
+# (default 5). BDF2 took 0.84x the wall time of backward Euler on docs/bench's quick strip
+# at 0.5 r, with 8 rejected steps against 12 and the crack speeds within 2.5 % of the
+# time-converged answer against 6.3 % (docs/bench, "Time discretisation and step
+# control"); the local-error step control (error_tolerance) gets the rejected steps under
+# 1 % here only at 1.6x the wall time, so it is off. rtol 1e-4 and target 3 took 1.36x
+# and 1.48x less wall time than 1e-9 and 5 at 0.5 and 0.354 r, with 2.4-2.6 Newton
+# iterations a step against 3.4-3.6 and Gamma_0 within 0.3 %, inside the fit errors
+# (docs/bench, "Newton tolerance ... adopted"). On the chart of this strip P1P1 is the
+# fastest at every error reached, and P2P1 at 0.5 r is dominated by P1P1 at 0.25 r.
+# Staggered minimisation took 3.9x as long for the same Gamma_0 (at its loosest tolerance
+# that keeps it, 1e-3; 12.9x at its default 1e-6), and the linear predictor needs 10-16 %
+# fewer factorisations than the constant one. Accuracy comes from the band size
+# (softfoam converge; README, "Crack-band resolution"), not the element.
 solver:
+  time_scheme: bdf2
   rtol: 1.0e-4
   target_iterations: 3
 output:

@@ -34,18 +34,26 @@ loading:
   hold_stretches: [2.75, 2.85, 3.0]
   max_time: 150.0
   arrest_time: 60.0          # a slow crack here takes 10-20 time units per cell
-# Solver: P1P1, monolithic, linear predictor (the defaults), with a looser Newton
-# tolerance and a lower step target than the defaults: rtol 1e-4 (default 1e-9) and
-# target_iterations 3 (default 5). Measured on this case side by side (docs/bench, "Newton
-# tolerance ... on the default honeycomb"): 1.33x less wall time, 3.0 Newton iterations a
-# step against 3.6, 3.3 LU factorisations per element length of crack advance against 4.6,
-# fewer steps per advance (1.06 against 1.26), and Gamma_0 0.25 % apart, inside the fit
-# errors. On the tiny honeycomb of docs/bench, 2, 3 and 4 elements across a wall agree
-# within their fit errors (2.5-3 %); this mesh is within 0.9 % of a 1.5x finer one and the
-# coarse far field changes Gamma_0 by 0.55 % (README, "The default honeycomb run").
-# fixed_pattern (active_set) is 8 % faster on 2 ranks and 3-15 % slower on 1; lagged_lu
-# (linear_solver) is slower here (docs/bench).
+# Solver: P1P1, monolithic, linear predictor (the defaults), with BDF2 in time, steps sized
+# by phi's local error estimate, a looser Newton tolerance and a lower step target than
+# the defaults: time_scheme bdf2 (default euler), error_tolerance 5e-3 (default none),
+# rtol 1e-4 (default 1e-9) and target_iterations 3 (default 5). Each rupture is a snap
+# whose damage accelerates over a few steps: the error estimate shortens the steps before
+# Newton fails, where the Newton target only reacts after. Measured on this case
+# (docs/bench, "Time discretisation and step control"): 0.8 % of steps rejected against
+# 6.4 % with euler and no error control, 2.2 Newton iterations a step against 3.0, 2.4
+# LU factorisations per element length of crack advance against 3.3; on the tiny
+# honeycomb, BDF2 with that control puts Gamma_0 within 0.3-0.9 % and the crack speeds
+# within 2-7 % of the time-converged answer, where euler was 1.3 % and 19 % off. The
+# rtol and target were measured before (1.33x less wall time than 1e-9 and 5, Gamma_0
+# 0.25 % apart). On the tiny honeycomb of docs/bench, 2, 3 and 4 elements across a wall
+# agree within their fit errors (2.5-3 %); this mesh is within 0.9 % of a 1.5x finer one
+# and the coarse far field changes Gamma_0 by 0.55 % (README, "The default honeycomb
+# run"). fixed_pattern (active_set) is 8 % faster on 2 ranks and 3-15 % slower on 1;
+# lagged_lu (linear_solver) is slower here (docs/bench).
 solver:
+  time_scheme: bdf2
+  error_tolerance: 5.0e-3
   rtol: 1.0e-4
   target_iterations: 3
 output:

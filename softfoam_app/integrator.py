@@ -70,6 +70,12 @@ DEFAULT_PETSC = {
 # Options of the MUMPS factor, created after SNES set-up: they must stay in the options
 # database (NonlinearProblem removes the options it is given once the SNES has read them).
 PERSISTENT_PREFIXES = ("mat_mumps_",)
+# steps.csv: every step tried, from t with size dt; accepted and converged 1 or 0 (a
+# converged step whose phi drop exceeded twice damage_increment is converged, not
+# accepted); Newton iterations; the largest drop of phi at a node and the local error
+# estimate (NaN where not measured: the drop of a failed solve, the estimate without
+# solver.error_tolerance or before a rate exists).
+ATTEMPT_COLUMNS = ("t", "dt", "accepted", "converged", "newton", "phi_drop", "error_estimate")
 # A rise of phi larger than this over a step breaks irreversibility (the VI bounds keep it
 # exactly 0; rounding of the projection stays far below).
 HEALING_TOLERANCE = 1.0e-10
@@ -183,6 +189,7 @@ class TimeIntegrator:
         self.dt_cap = np.inf
         self.dt_last = None  # the last accepted step (BDF2's second point), none yet
         self.error = None  # its local error estimate (solver.error_tolerance)
+        self.attempts = {name: [] for name in ATTEMPT_COLUMNS}  # every step tried
         self.stats = Statistics(direct_solver=self.direct)
         self._unconverged_change = None
         self._refactorise = True  # lagged_lu: the next solve starts from a fresh LU
@@ -194,6 +201,13 @@ class TimeIntegrator:
         model.w.x.array[:] = model.w_old.x.array
         if model.case.solver.predictor == "linear":
             model.w.x.array[:] += dt * self.rate.x.array
+
+    def _attempt(self, t: float, dt: float, accepted: int, converged: int, its: int,
+                 drop: float = np.nan, error: float | None = None) -> None:
+        """Log one step tried (steps.csv): from t, of size dt, its outcome and measures."""
+        for name, value in zip(ATTEMPT_COLUMNS, (t, dt, accepted, converged, its, drop,
+                                                 np.nan if error is None else error)):
+            self.attempts[name].append(value)
 
     def accept(self, dt: float) -> None:
         """Book a converged step of size dt from w_old to w as accepted: its local error
@@ -470,6 +484,7 @@ class TimeIntegrator:
             self._predict(dt)
             converged, its = self.step(t, dt, stretch)
             if not converged:
+                self._attempt(t, dt, 0, 0, its)
                 self.stats.rejected_failed += 1
                 model.w.x.array[:] = model.w_old.x.array
                 self.dt = dt / 4
@@ -478,12 +493,14 @@ class TimeIntegrator:
             drop = model.max_damage_increment()
             target = cfg.damage_increment
             if drop > 2 * target:
+                self._attempt(t, dt, 0, 1, its, drop)
                 self.stats.rejected_damage += 1
                 model.w.x.array[:] = model.w_old.x.array
                 self.dt = dt * 0.9 * target / drop
                 continue
             self.stats.accepted += 1
             self.accept(dt)
+            self._attempt(t, dt, 1, 1, its, drop, self.error)
             by_error = 2.0
             if self.error:
                 by_error = max(0.1, 0.9 * (cfg.error_tolerance / self.error) ** 0.5)

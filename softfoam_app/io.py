@@ -5,6 +5,8 @@ Layout of a run's folder:
     summary.json             versions, mesh, solver statistics, measurements (see README)
     level_NN/fields.xdmf/.h5 u, p, phi and W/Wc of hold level NN over time
     level_NN/history.csv     t, tip position, energies at every accepted step
+    level_NN/steps.csv       every step tried: t, dt, accepted, converged, Newton
+                             iterations, phi drop, local error estimate
 """
 
 from __future__ import annotations
@@ -70,6 +72,16 @@ def write_history(path: Path, columns: dict[str, list[float]], comm=MPI.COMM_WOR
         tmp = path.with_suffix(".tmp")
         np.savetxt(tmp, data, delimiter=",", header=",".join(names), comments="")
         os.replace(tmp, path)
+
+
+def read_columns(path: Path, empty: dict[str, list]) -> dict[str, list[float]]:
+    """The columns write_history wrote to path, as lists (every rank reads them), or empty
+    where the file is missing (a folder written before it existed)."""
+    if not path.exists():
+        return empty
+    names = path.read_text().splitlines()[0].split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2).reshape(-1, len(names))
+    return {name: data[:, k].tolist() for k, name in enumerate(names)}
 
 
 class FieldWriter:

@@ -202,6 +202,7 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
         state = restart.load_level(folder, model, integrator, tracker)
         t, next_output, hold_start = state["t"], state["next_output"], state["hold_start"]
         history = state["history"]
+        integrator.attempts = io.read_columns(folder / "steps.csv", integrator.attempts)
         control.resumed_from = {"t": t, "wall_seconds": state["wall_seconds"]}
     prior_wall = control.resumed_from["wall_seconds"] if control.resumed_from else 0.0
     started = time.perf_counter()
@@ -226,6 +227,7 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
             "hold_start": hold_start, "history": history,
             "wall_seconds": prior_wall + time.perf_counter() - started})
         io.write_history(folder / "history.csv", history, comm)
+        io.write_history(folder / "steps.csv", integrator.attempts, comm)
 
     if not control.resume:
         record(0.0)
@@ -284,6 +286,7 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
         writer.write(t)
         writer.close()
     io.write_history(folder / "history.csv", history, comm)
+    io.write_history(folder / "steps.csv", integrator.attempts, comm)
     events = tracker.events if tracker else None
     level = summarise_level(case, stretch, w_eff, history, status, message, events)
     if case.material.kind == "dn_gel":

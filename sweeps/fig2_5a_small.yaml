@@ -14,10 +14,12 @@
 # Armchair at l = 5.4 r: the mirror cell behind W_eff stops converging beyond stretch 3.32,
 # below the stretch of G = 1.047, so its levels are 0.853, 0.93 and 1.0 (0.80 arrested).
 base: ../cases/honeycomb_zigzag.yaml
-# Solver: this sweep keeps the Newton tolerance and step target its documented results
-# were made with (solver.rtol 1e-9, target_iterations 5, cases/honeycomb_zigzag.yaml's
-# before it took 1e-4 and 3), so that rerunning it reuses and reproduces them.
-set: {output.fields: false, loading.hold_stretches: null, solver.rtol: 1.0e-9, solver.target_iterations: 5}
+# Solver: this sweep keeps the Newton tolerance, step target and time stepping its
+# documented results were made with (solver.rtol 1e-9, target_iterations 5, backward
+# Euler without the local-error control: cases/honeycomb_zigzag.yaml's before it took
+# 1e-4 and 3, then BDF2 with error_tolerance 5e-3), so that rerunning it reuses and
+# reproduces them.
+set: {output.fields: false, loading.hold_stretches: null, solver.rtol: 1.0e-9, solver.target_iterations: 5, solver.time_scheme: euler, solver.error_tolerance: null}
 points:
 - geometry.kind: honeycomb_zigzag
   geometry.ligament_length: 3.0

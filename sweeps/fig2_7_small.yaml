@@ -7,10 +7,12 @@
 # Strip lengths: 10 cells for the zigzag, armchair and square45 lattices (at 6-7 cells
 # their faster cracks crossed the steady window in too few ruptures: "no_steady_window").
 base: ../cases/honeycomb_zigzag.yaml
-# Solver: this sweep keeps the Newton tolerance and step target its documented results
-# were made with (solver.rtol 1e-9, target_iterations 5, cases/honeycomb_zigzag.yaml's
-# before it took 1e-4 and 3), so that rerunning it reuses and reproduces them.
-set: {geometry.volume_fraction: 0.2, geometry.fillet_radius: 0.5, loading.hold_stretches: null, output.fields: false, solver.rtol: 1.0e-9, solver.target_iterations: 5}
+# Solver: this sweep keeps the Newton tolerance, step target and time stepping its
+# documented results were made with (solver.rtol 1e-9, target_iterations 5, backward
+# Euler without the local-error control: cases/honeycomb_zigzag.yaml's before it took
+# 1e-4 and 3, then BDF2 with error_tolerance 5e-3), so that rerunning it reuses and
+# reproduces them.
+set: {geometry.volume_fraction: 0.2, geometry.fillet_radius: 0.5, loading.hold_stretches: null, output.fields: false, solver.rtol: 1.0e-9, solver.target_iterations: 5, solver.time_scheme: euler, solver.error_tolerance: null}
 points:
 - geometry.kind: honeycomb_zigzag
   geometry.cells_x: 10

@@ -24,9 +24,12 @@ loading:
   hold_G: [0.535, 0.597, 0.694]          # the G levels of cases/honeycomb_zigzag.yaml
   max_time: 1000.0
   arrest_time: 60.0          # a slow crack here takes 10-20 time units per cell
-# Solver: as cases/honeycomb_zigzag.yaml, which says why (1.33x faster there, the same
-# Gamma_0).
+# Solver: as cases/honeycomb_zigzag.yaml, which says why (BDF2 with the local-error step
+# control, rtol 1e-4, target_iterations 3: faster there, with fewer rejected steps and a
+# smaller time-stepping error).
 solver:
+  time_scheme: bdf2
+  error_tolerance: 5.0e-3
   rtol: 1.0e-4
   target_iterations: 3
 output:

@@ -90,6 +90,16 @@ def test_stopped_and_resumed_run_matches_uninterrupted(reference, sig):
     history = np.loadtxt(out / "level_01" / "history.csv", delimiter=",", skiprows=1)
     expected = np.loadtxt(tmp / "ref" / "level_01" / "history.csv", delimiter=",", skiprows=1)
     np.testing.assert_allclose(history, expected, rtol=1e-9, atol=1e-12)
+    # Every step tried, the ones before the checkpoint read back from steps.csv.
+    steps = np.loadtxt(out / "level_01" / "steps.csv", delimiter=",", skiprows=1)
+    expected = np.loadtxt(tmp / "ref" / "level_01" / "steps.csv", delimiter=",", skiprows=1)
+    np.testing.assert_allclose(steps, expected, rtol=1e-9, atol=1e-12)
+    solver = ref["levels"][1]["solver"]  # the log adds up to the level's statistics
+    assert int(steps[:, 2].sum()) == solver["accepted_steps"] == len(history) - 1
+    assert int((steps[:, 2] == 0).sum()) == solver["rejected_steps"]
+    assert int(steps[:, 4].sum()) == solver["newton_iterations"]
+    np.testing.assert_allclose(steps[steps[:, 2] == 1, 0] + steps[steps[:, 2] == 1, 1],
+                               history[1:, 0], rtol=1e-12)  # accepted steps end at history's t
     # One time series, nothing written twice or lost, every dataset readable.
     times = _xdmf_times(out / "level_01" / "fields.xdmf")
     assert times == _xdmf_times(tmp / "ref" / "level_01" / "fields.xdmf")

@@ -44,6 +44,8 @@ solver:
   dt_min: 1.0e-07
   dt_max: 2.0
   damage_increment: 0.1
+  error_tolerance: null
+  time_scheme: euler
   target_iterations: 5
   max_iterations: 12
   rtol: 1.0e-09
