@@ -3,10 +3,10 @@
 # symmetry line. Each hold stretch is its own simulation from the undeformed state;
 # G = W_eff H; Gamma_0 from the linear fit G = Gamma_0 + c v over the levels that ran
 # steadily. Analytic bulk value 2.0268 r Wc, approached as size_band -> 0: at 0.5 r this mesh
-# gives about 1.3x (the excess is made at the crack tip; see README, "Crack-band resolution").
+# gives about 1.24x (the excess is made at the crack tip; see README, "Crack-band resolution").
 #
-# Hold levels: at size_band 0.5 the effective toughness is about 2.6 r Wc, so 1.7
-# (G = 2.47) arrests and is reported as such, not fitted; 1.8-2.0 run at v of about 0.8-2.9.
+# Hold levels: at size_band 0.5 the effective toughness is about 2.5 r Wc, so 1.7
+# (G = 2.47) arrests and is reported as such, not fitted; 1.8-2.0 run at v of about 0.75-2.7.
 name: bulk_strip
 geometry:
   kind: bulk_strip
