@@ -8,7 +8,8 @@
 # version for a cluster is cases/paper/honeycomb_zigzag.yaml. How much the small domain and
 # the mesh change Gamma_0 is measured in README, "The default honeycomb run": the mesh is
 # within 1 % of a 1.5x finer one, but the strip is too small to be free of size effects (a
-# strip twice as long and high needs a higher G for the same crack speed).
+# strip twice as long and high gives a 12 % higher Gamma_0; twice as high alone +10 %,
+# twice as long alone -0.6 %).
 #
 # Hold levels: below a stretch of about 2.7 (G = 0.51 r Wc) the crack does not start within
 # the hold; 2.75 runs slowly (v of about 0.5 r m Wc), 3.0 at about 6.6.
@@ -47,8 +48,8 @@ loading:
 # within 2-7 % of the time-converged answer, where euler was 1.3 % and 19 % off. The
 # rtol and target were measured before (1.33x less wall time than 1e-9 and 5, Gamma_0
 # 0.25 % apart). On the tiny honeycomb of docs/bench, 2, 3 and 4 elements across a wall
-# agree within their fit errors (2.5-3 %); this mesh is within 0.9 % of a 1.5x finer one
-# and the coarse far field changes Gamma_0 by 0.55 % (README, "The default honeycomb
+# agree within their fit errors (2.5-3 %); this mesh is within 0.75 % of a 1.5x finer one
+# and the coarse far field changes Gamma_0 by 0.23 % (README, "The default honeycomb
 # run"). fixed_pattern (active_set) is 8 % faster on 2 ranks and 3-15 % slower on 1;
 # lagged_lu (linear_solver) is slower here (docs/bench).
 solver:
