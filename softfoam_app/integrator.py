@@ -1,7 +1,8 @@
 """Implicit time stepping of the foam model: SNES VI, bounds, adaptive steps, failures.
 
 Each step solves the fully coupled (u, p, phi) system with backward Euler in the rates
-and 0 <= phi <= phi_n as SNES variable bounds (vinewtonrsls; or the same active-set Newton
+(or variable-step BDF2 through the last two accepted states, solver.time_scheme bdf2) and
+0 <= phi <= phi_n as SNES variable bounds (vinewtonrsls; or the same active-set Newton
 on a matrix of fixed sparsity, solver.active_set fixed_pattern, whose systems
 solver.linear_solver lagged_lu solves by GMRES on a kept factorisation), starting from the
 last accepted state carried on at its rate (solver.predictor linear) or from that state
@@ -10,7 +11,10 @@ itself (constant). Step control:
 - a converged step whose largest nodal drop of phi exceeds twice damage_increment is
   rejected and retried at the size that would have met the target;
 - otherwise it is accepted and the next size is chosen from the two targets (Newton
-  iterations and phi drop), at most doubling and not below half;
+  iterations and phi drop), at most doubling and not below half, and, with
+  solver.error_tolerance, from phi's local error estimate (converged phi against the
+  linear extrapolation of the last two states), down to a tenth;
+- every step tried is logged (attempts, written to the level's steps.csv);
 - a failed size caps the following steps at 0.7 of it, the cap growing 5 % a step;
 - below dt_min the level stops cleanly and reports why.
 
