@@ -19,8 +19,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = "cases/honeycomb_zigzag.yaml"
-G_LEVELS = "loading.hold_G=[0.5353, 0.5969, 0.6944]"  # the default levels' G values
-G_LEVELS_PLUS = "loading.hold_G=[0.5353, 0.5969, 0.6944, 0.77]"
+DEFAULT_G = [0.5353, 0.5969, 0.6944]  # the default levels' G values
+G_LEVELS = f"loading.hold_G={DEFAULT_G}"
+G_LEVELS_PLUS = f"loading.hold_G={[*DEFAULT_G, 0.77]}"  # and one more
 VARIANTS = {
     # name: (what it checks, extra arguments of `softfoam run`, ranks)
     "default": ("the default case", [], 1),

@@ -20,9 +20,10 @@ import numpy as np
 
 
 def load(path: Path) -> dict[str, np.ndarray]:
-    names = path.read_text().splitlines()[0].split(",")
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2).reshape(-1, len(names))
-    return {name: data[:, k] for k, name in enumerate(names)}
+    """steps.csv's columns as arrays (softfoam_app.io.read_columns reads it)."""
+    from softfoam_app.io import read_columns
+
+    return {name: np.asarray(values) for name, values in read_columns(path, {}).items()}
 
 
 def before_failures(steps: dict[str, np.ndarray], before: int) -> list[dict]:
