@@ -108,6 +108,22 @@ def energy_per_length(tips, energies, window: tuple[float, float], min_points: i
     return {"value": fit["slope"], "stderr": fit["slope_stderr"], "points": fit["points"]}
 
 
+def released_per_length(times, energies, velocity: dict, sides: int = 1):
+    """Strain energy given up per unit crack advance over the steady window, with its
+    standard error: the slope of the energy against the tip at the times v was fitted
+    from (every record in the window for a continuous tip, the ruptures for a lattice,
+    whose energy falls in steps). sides = 2 for a half model. Under fixed grips this is
+    the energy release rate itself, so it checks G = W_eff H without assuming that the
+    strip ahead of the tip is in W_eff's uniform state."""
+    if velocity.get("status") != "ok":
+        return None
+    at = np.interp(velocity["t_used"], np.asarray(times, float), np.asarray(energies, float))
+    fit = linear_fit(velocity["tip_used"], at)
+    stderr = fit["slope_stderr"]
+    return {"value": -fit["slope"] * sides, "stderr": None if stderr is None else stderr * sides,
+            "points": fit["points"]}
+
+
 def arrested(times, tips, arrest_time: float, arrest_distance: float) -> bool:
     """True when the tip moved less than arrest_distance over the last arrest_time."""
     times = np.asarray(times, float)

@@ -16,12 +16,13 @@ def _num(value, fmt: str) -> str:
 
 
 def format_summary(summary: dict) -> str:
-    lines = [f"{'stretch':>8} {'G':>7} {'status':>17} {'v':>8} {'band':>7} {'steps':>6} "
+    lines = [f"{'stretch':>8} {'G':>7} {'G_rel':>7} {'status':>17} {'v':>8} {'band':>7} {'steps':>6} "
              f"{'rejected':>8} {'newton/step':>11} {'wall_s':>7}"]
     for lv in summary["levels"]:
         s = lv["solver"]
         lines.append(
-            f"{lv['stretch']:8.3f} {lv['G']:7.3f} {lv['status']:>17} {_num(lv.get('v'), '8.4f')} "
+            f"{lv['stretch']:8.3f} {lv['G']:7.3f} {_num(lv.get('G_released'), '7.3f')} "
+            f"{lv['status']:>17} {_num(lv.get('v'), '8.4f')} "
             f"{_num(lv.get('band_energy'), '7.4f')} {s['accepted_steps']:6d} "
             f"{s['rejected_steps']:8d} {s['newton_per_accepted_step']:11.2f} "
             f"{lv['wall_seconds']:7.0f}")
@@ -32,6 +33,8 @@ def format_summary(summary: dict) -> str:
             times = ", ".join(f"{e['t']:.2f}@{e['x']:.1f}" for e in events[:12])
             lines.append(f"stretch {lv['stretch']:.3f}: {len(events)} ruptures (t@x: {times}"
                          f"{', ...' if len(events) > 12 else ''}), {fitted} fitted for v")
+    lines.append("G = W_eff H; G_rel: the strain energy released per unit crack advance over "
+                 "the steady window (equal to G in a steady state)")
     fit = summary["fit"]
     if summary.get("gamma_0") is not None:
         lines.append(

@@ -338,9 +338,13 @@ def summarise_level(case: Case, stretch: float, w_eff: float, history: dict, sta
         level["status"] = "no_steady_window" if status != "solver_failed" else "solver_failed"
         return level
     level["v"] = vel["v"]
+    sides = 2 if geo.half_model else 1
+    released = measure.released_per_length(history["t"], history["strain_energy"], vel, sides)
+    if released:
+        level["G_released"] = released["value"]
+        level["G_released_stderr"] = released["stderr"]
     band = measure.energy_per_length(history["tip"], history["crack_energy"], window)
     if band and events is None:
-        sides = 2 if geo.half_model else 1
         level["band_energy"] = band["value"] * sides
         level["band_energy_stderr"] = (band["stderr"] or 0.0) * sides
     # A level the solver could not finish is reported with its v, never fitted: what it

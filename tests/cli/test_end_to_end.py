@@ -44,6 +44,18 @@ def test_summary_has_the_headline_and_every_level(finished_run):
     assert "Gamma_0" in proc.stderr
 
 
+def test_energy_released_by_the_strip_is_W_H(finished_run):
+    # In a steady run under fixed grips the strain energy falls by G per unit advance, so
+    # the measured release checks G = W_eff H independently (3 % short here: this strip is
+    # only 2.5 heights long, so the far field ahead of the tip is not quite uniform).
+    out, _ = finished_run
+    summary = json.loads((out / "res" / "summary.json").read_text())
+    for level in summary["levels"][1:]:
+        assert level["G_released"] == pytest.approx(level["G"], rel=0.05)
+        assert level["G_released_stderr"] < 0.01 * level["G"]
+    assert "G_released" not in summary["levels"][0]  # arrested: nothing is released
+
+
 def test_resolved_case_reloads_to_the_same_case(finished_run):
     from softfoam_app.config import case_from_dict
 

@@ -48,6 +48,13 @@ def test_G_is_W_eff_times_height_from_the_mirror_cell(summary):
         assert level["W_eff"] == w and level["G"] == pytest.approx(w * H)
 
 
+def test_strain_energy_falls_by_W_eff_H_per_unit_advance(summary):
+    # The strain energy measured at the ruptures falls by G per unit advance: the mirror
+    # cell's W_eff is the strip's own far field, and the tip draws W_eff H.
+    for level in summary["levels"]:
+        assert level["G_released"] == pytest.approx(level["G"], rel=0.03)
+
+
 def test_gamma_0_and_geometry_report(summary):
     assert summary["gamma_0"] is not None and summary["gamma_0_error"] is None
     lat = summary["lattice"]

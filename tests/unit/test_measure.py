@@ -113,3 +113,20 @@ def test_speed_change_compares_the_two_halves_of_the_window():
     assert measure.speed_change(t, slowing, window) == pytest.approx(0.6, rel=1e-9)
     assert measure.crack_velocity(t, slowing, window)["speed_change"] == pytest.approx(0.6)
     assert measure.speed_change(t[:4], steady[:4], window) is None  # too few points
+
+
+def test_released_per_length_is_the_strain_energy_lost_per_unit_advance():
+    # A crack at v = 0.8 through a strip that stores W H = 2.5 per unit length ahead of
+    # the tip (half model: 1.25 in the modelled half), with a start-up transient outside
+    # the steady window that the fit must ignore.
+    t = np.linspace(0.0, 50.0, 201)
+    tip = np.where(t < 10.0, 2.0 + 0.1 * t, 3.0 + 0.8 * (t - 10.0))
+    energy = 100.0 - 1.25 * tip + 0.01 * np.sin(3.0 * t)
+    vel = measure.crack_velocity(t, tip, (10.0, 30.0))
+    released = measure.released_per_length(t, energy, vel, sides=2)
+    assert released["value"] == pytest.approx(2.5, rel=1e-3)
+    assert 0 < released["stderr"] < 0.01
+    # Energy that does not fall with the advance (an arrested or unloaded strip) is not G.
+    flat = measure.released_per_length(t, np.full_like(t, 100.0), vel, sides=2)
+    assert flat["value"] == pytest.approx(0.0, abs=1e-12)
+    assert measure.released_per_length(t, energy, {"status": "too few points"}) is None
