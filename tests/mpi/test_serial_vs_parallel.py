@@ -49,6 +49,8 @@ def test_parallel_run_matches_serial(shared_tmp):
         assert hist_par.shape == hist_ser.shape
         np.testing.assert_allclose(hist_par, hist_ser, rtol=1e-6, atol=1e-8)
         assert parallel["levels"][1]["v"] == pytest.approx(serial["levels"][1]["v"], rel=1e-6)
+        assert parallel["levels"][1]["G_released"] == pytest.approx(
+            serial["levels"][1]["G_released"], rel=1e-6)
     world.Barrier()
 
 

@@ -1,0 +1,101 @@
+"""How tall a fracture strip is against the length its crack tip deforms: Gamma_0 / E_t.
+
+    .venv/bin/python benchmarks/strip_size.py RESULTS_FOLDER [RESULTS_FOLDER ...]
+        [--out benchmarks/out/strip_size.json]
+
+For each finished run (a folder `softfoam run` wrote, with a fitted Gamma_0), the tangent
+modulus E_t = d(nominal stress)/d(stretch) of the uncracked structure in plane-strain
+uniaxial tension at each fitted hold stretch (central differences of +-0.01 on the same
+W_eff solve the run used: the mirror cell for a lattice, the closed form for a solid),
+the fracto-elastic length Gamma_0 / E_t, and the strip height H in units of it. Where H
+is not large against Gamma_0 / E_t, the whole strip height deforms with the crack tip
+and a pure-shear strip's Gamma_0 can depend on H. Also prints each level's G = W_eff H
+next to G_released, the strain energy released per unit advance (computed from the
+level's history.csv for runs made before summary.json had it). Prints a table and writes
+the JSON.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import softfoam_app  # noqa: F401  (orders the MPI libraries before dolfinx)
+
+import yaml
+
+from softfoam_app import io
+from softfoam_app.config import case_from_dict
+from softfoam_app.measure import released_per_length
+from softfoam_app.runner import effective_energies_at
+
+OUT = Path(__file__).parent / "out" / "strip_size.json"
+STEP = 0.01
+
+
+def tangent_moduli(case, stretches: list[float]) -> list[float]:
+    """d(nominal stress)/d(stretch) at each stretch, by central differences of STEP."""
+    points = sorted({round(s + k * STEP, 9) for s in stretches for k in (-1, 1)})
+    curve = effective_energies_at(case, points)
+    sigma = dict(zip((round(s, 9) for s in curve["stretch"]), curve["nominal_stress"]))
+    return [(sigma[round(s + STEP, 9)] - sigma[round(s - STEP, 9)]) / (2 * STEP)
+            for s in stretches]
+
+
+def released(folder: Path, level: dict, sides: int) -> float | None:
+    """The level's G_released, from its history where summary.json predates it."""
+    if "G_released" in level:
+        return level["G_released"]
+    history = io.read_columns(folder / level["folder"] / "history.csv", {})
+    found = released_per_length(history["t"], history["strain_energy"],
+                                level["velocity_fit"], sides) if history else None
+    return found and found["value"]
+
+
+def measure(folder: Path) -> dict:
+    summary = json.loads((folder / "summary.json").read_text())
+    if summary.get("gamma_0") is None:
+        raise SystemExit(f"{folder}: no fitted Gamma_0 ({summary['fit'].get('status')})")
+    case = case_from_dict(yaml.safe_load((folder / "case.resolved.yaml").read_text()))
+    height = summary.get("lattice", {}).get("height", case.geometry.height)
+    used = [lv for lv in summary["levels"] if lv["stretch"] in summary["fit"]["levels_used"]]
+    moduli = tangent_moduli(case, [lv["stretch"] for lv in used])
+    gamma = summary["gamma_0"]
+    sides = 2 if getattr(case.geometry, "half_model", False) else 1
+    rows = [{"stretch": lv["stretch"], "G": lv["G"], "G_released": released(folder, lv, sides),
+             "v": lv["v"], "tangent_modulus": e, "length": gamma / e,
+             "height_over_length": height * e / gamma} for lv, e in zip(used, moduli)]
+    return {"folder": str(folder), "name": case.name, "height": height, "gamma_0": gamma,
+            "gamma_0_stderr": summary.get("gamma_0_stderr"), "levels": rows}
+
+
+def table(runs: list[dict]) -> str:
+    lines = ["| run | H (r) | Gamma_0 (r Wc) | stretch | G | G_released | v | E_t (Wc) | "
+             "Gamma_0/E_t (r) | H / (Gamma_0/E_t) |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for run in runs:
+        for k, lv in enumerate(run["levels"]):
+            released = "-" if lv["G_released"] is None else f"{lv['G_released']:.4f}"
+            head = (f"{run['folder']} | {run['height']:.1f} | {run['gamma_0']:.4f}" if k == 0
+                    else " | |")
+            lines.append(f"| {head} | {lv['stretch']:.4f} | {lv['G']:.4f} | {released} | "
+                         f"{lv['v']:.3f} | {lv['tangent_modulus']:.5f} | {lv['length']:.1f} | "
+                         f"{lv['height_over_length']:.2f} |")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("folders", nargs="+", type=Path)
+    parser.add_argument("--out", type=Path, default=OUT)
+    args = parser.parse_args(argv)
+    runs = [measure(folder) for folder in args.folders]
+    print(table(runs))
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps({"runs": runs}, indent=1) + "\n")
+    print(f"written {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
