@@ -34,7 +34,7 @@ def format_summary(summary: dict) -> str:
             lines.append(f"stretch {lv['stretch']:.3f}: {len(events)} ruptures (t@x: {times}"
                          f"{', ...' if len(events) > 12 else ''}), {fitted} fitted for v")
     lines.append("G = W_eff H; G_rel: the strain energy released per unit crack advance over "
-                 "the steady window (equal to G in a steady state)")
+                 "the steady window (equal to G in a steady state of an elastic strip)")
     fit = summary["fit"]
     if summary.get("gamma_0") is not None:
         lines.append(
