@@ -11,8 +11,8 @@ the fracto-elastic length Gamma_0 / E_t, and the strip height H in units of it. 
 is not large against Gamma_0 / E_t, the whole strip height deforms with the crack tip
 and a pure-shear strip's Gamma_0 can depend on H. Also prints each level's G = W_eff H
 next to G_released, the strain energy released per unit advance (computed from the
-level's history.csv for runs made before summary.json had it). Prints a table and writes
-the JSON.
+level's history.csv for runs made before summary.json had it), and the phase-field crack
+energy left per unit advance. Prints a table and writes the JSON.
 """
 
 from __future__ import annotations
@@ -43,14 +43,19 @@ def tangent_moduli(case, stretches: list[float]) -> list[float]:
             for s in stretches]
 
 
-def released(folder: Path, level: dict, sides: int) -> float | None:
-    """The level's G_released, from its history where summary.json predates it."""
-    if "G_released" in level:
-        return level["G_released"]
+def per_length(folder: Path, level: dict, sides: int) -> tuple[float | None, float | None]:
+    """(G_released, crack energy left per unit advance) over the level's steady window,
+    from its history (G_released from summary.json where it has it)."""
     history = io.read_columns(folder / level["folder"] / "history.csv", {})
-    found = released_per_length(history["t"], history["strain_energy"],
-                                level["velocity_fit"], sides) if history else None
-    return found and found["value"]
+    if not history:
+        return level.get("G_released"), None
+    fit = level["velocity_fit"]
+    crack = released_per_length(history["t"], history["crack_energy"], fit, sides)
+    released = level.get("G_released")
+    if released is None:
+        released = released_per_length(history["t"], history["strain_energy"], fit, sides)
+        released = released and released["value"]
+    return released, crack and -crack["value"]
 
 
 def measure(folder: Path) -> dict:
@@ -63,22 +68,27 @@ def measure(folder: Path) -> dict:
     moduli = tangent_moduli(case, [lv["stretch"] for lv in used])
     gamma = summary["gamma_0"]
     sides = 2 if getattr(case.geometry, "half_model", False) else 1
-    rows = [{"stretch": lv["stretch"], "G": lv["G"], "G_released": released(folder, lv, sides),
-             "v": lv["v"], "tangent_modulus": e, "length": gamma / e,
-             "height_over_length": height * e / gamma} for lv, e in zip(used, moduli)]
+    rows = []
+    for lv, e in zip(used, moduli):
+        released, crack = per_length(folder, lv, sides)
+        rows.append({"stretch": lv["stretch"], "G": lv["G"], "G_released": released,
+                     "crack_energy": crack, "v": lv["v"], "tangent_modulus": e,
+                     "length": gamma / e, "height_over_length": height * e / gamma})
     return {"folder": str(folder), "name": case.name, "height": height, "gamma_0": gamma,
             "gamma_0_stderr": summary.get("gamma_0_stderr"), "levels": rows}
 
 
 def table(runs: list[dict]) -> str:
-    lines = ["| run | H (r) | Gamma_0 (r Wc) | stretch | G | G_released | v | E_t (Wc) | "
-             "Gamma_0/E_t (r) | H / (Gamma_0/E_t) |", "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| run | H (r) | Gamma_0 (r Wc) | stretch | G | G_released | crack energy | v | "
+             "E_t (Wc) | Gamma_0/E_t (r) | H / (Gamma_0/E_t) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for run in runs:
         for k, lv in enumerate(run["levels"]):
-            released = "-" if lv["G_released"] is None else f"{lv['G_released']:.4f}"
+            released, crack = ("-" if lv[k] is None else f"{lv[k]:.4f}"
+                               for k in ("G_released", "crack_energy"))
             head = (f"{run['folder']} | {run['height']:.1f} | {run['gamma_0']:.4f}" if k == 0
                     else " | |")
-            lines.append(f"| {head} | {lv['stretch']:.4f} | {lv['G']:.4f} | {released} | "
+            lines.append(f"| {head} | {lv['stretch']:.4f} | {lv['G']:.4f} | {released} | {crack} | "
                          f"{lv['v']:.3f} | {lv['tangent_modulus']:.5f} | {lv['length']:.1f} | "
                          f"{lv['height_over_length']:.2f} |")
     return "\n".join(lines)
