@@ -63,11 +63,11 @@ def measure(folder: Path) -> dict:
     if summary.get("gamma_0") is None:
         raise SystemExit(f"{folder}: no fitted Gamma_0 ({summary['fit'].get('status')})")
     case = case_from_dict(yaml.safe_load((folder / "case.resolved.yaml").read_text()))
-    height = summary.get("lattice", {}).get("height", case.geometry.height)
+    height = case.geometry.height  # what G = W_eff H used
     used = [lv for lv in summary["levels"] if lv["stretch"] in summary["fit"]["levels_used"]]
     moduli = tangent_moduli(case, [lv["stretch"] for lv in used])
     gamma = summary["gamma_0"]
-    sides = 2 if getattr(case.geometry, "half_model", False) else 1
+    sides = 2 if case.geometry.half_model else 1
     rows = []
     for lv, e in zip(used, moduli):
         released, crack = per_length(folder, lv, sides)
@@ -83,10 +83,10 @@ def table(runs: list[dict]) -> str:
              "E_t (Wc) | Gamma_0/E_t (r) | H / (Gamma_0/E_t) |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for run in runs:
-        for k, lv in enumerate(run["levels"]):
-            released, crack = ("-" if lv[k] is None else f"{lv[k]:.4f}"
-                               for k in ("G_released", "crack_energy"))
-            head = (f"{run['folder']} | {run['height']:.1f} | {run['gamma_0']:.4f}" if k == 0
+        for row, lv in enumerate(run["levels"]):
+            released, crack = ("-" if lv[key] is None else f"{lv[key]:.4f}"
+                               for key in ("G_released", "crack_energy"))
+            head = (f"{run['folder']} | {run['height']:.1f} | {run['gamma_0']:.4f}" if row == 0
                     else " | |")
             lines.append(f"| {head} | {lv['stretch']:.4f} | {lv['G']:.4f} | {released} | {crack} | "
                          f"{lv['v']:.3f} | {lv['tangent_modulus']:.5f} | {lv['length']:.1f} | "
