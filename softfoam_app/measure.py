@@ -72,6 +72,23 @@ def crack_velocity(times, tips, window: tuple[float, float], min_points: int = 5
     return result
 
 
+# A crack whose speed over the far half of the steady window differs from that over its
+# near half by more than this fraction has not settled yet (the strip is too short for its
+# height, or the pre-crack's start still shows): the level is fitted, with a warning.
+UNSTEADY_TOLERANCE = 0.1
+
+
+def unsteady_message(change: float | None) -> str | None:
+    """The warning for a level whose speed_change is beyond UNSTEADY_TOLERANCE, else None."""
+    if change is None or abs(change - 1.0) <= UNSTEADY_TOLERANCE:
+        return None
+    trend = "faster" if change > 1.0 else "slower"
+    return (f"the crack ran {abs(change - 1.0):.0%} {trend} over the far half of the steady "
+            f"window than over its near half (speed_change {change:.3f}): it has not settled, "
+            "so its v is not a steady-state one; a longer strip (geometry.cells_x or "
+            "geometry.length) gives it room")
+
+
 def speed_change(times, tips, window: tuple[float, float], min_points: int = 3):
     """v over the far half of window divided by v over the near half (1 for a steady
     crack, below 1 for one that slows down, as on a rising R-curve); None where a half

@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 from .errors import SoftfoamError
+from .measure import unsteady_message
 
 
 def _num(value, fmt: str) -> str:
@@ -16,13 +17,14 @@ def _num(value, fmt: str) -> str:
 
 
 def format_summary(summary: dict) -> str:
-    lines = [f"{'stretch':>8} {'G':>7} {'G_rel':>7} {'status':>17} {'v':>8} {'band':>7} {'steps':>6} "
+    lines = [f"{'stretch':>8} {'G':>7} {'G_rel':>7} {'status':>17} {'v':>8} {'far/near':>8} {'band':>7} {'steps':>6} "
              f"{'rejected':>8} {'newton/step':>11} {'wall_s':>7}"]
     for lv in summary["levels"]:
         s = lv["solver"]
         lines.append(
             f"{lv['stretch']:8.3f} {lv['G']:7.3f} {_num(lv.get('G_released'), '7.3f')} "
             f"{lv['status']:>17} {_num(lv.get('v'), '8.4f')} "
+            f"{_num((lv.get('velocity_fit') or {}).get('speed_change'), '8.3f')} "
             f"{_num(lv.get('band_energy'), '7.4f')} {s['accepted_steps']:6d} "
             f"{s['rejected_steps']:8d} {s['newton_per_accepted_step']:11.2f} "
             f"{lv['wall_seconds']:7.0f}")
@@ -34,7 +36,14 @@ def format_summary(summary: dict) -> str:
             lines.append(f"stretch {lv['stretch']:.3f}: {len(events)} ruptures (t@x: {times}"
                          f"{', ...' if len(events) > 12 else ''}), {fitted} fitted for v")
     lines.append("G = W_eff H; G_rel: the strain energy released per unit crack advance over "
-                 "the steady window (equal to G in a steady state of an elastic strip)")
+                 "the steady window (equal to G in a steady state of an elastic strip); "
+                 "far/near: v over the window's far half / over its near half (1 when "
+                 "steady)")
+    for lv in summary["levels"]:  # folders written before the runner flagged it too
+        unsteady = lv.get("unsteady") or (lv.get("v") is not None and unsteady_message(
+            (lv.get("velocity_fit") or {}).get("speed_change")))
+        if unsteady:
+            lines.append(f"stretch {lv['stretch']:.3f}: {unsteady}")
     fit = summary["fit"]
     if summary.get("gamma_0") is not None:
         lines.append(

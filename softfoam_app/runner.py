@@ -338,6 +338,10 @@ def summarise_level(case: Case, stretch: float, w_eff: float, history: dict, sta
         level["status"] = "no_steady_window" if status != "solver_failed" else "solver_failed"
         return level
     level["v"] = vel["v"]
+    unsteady = measure.unsteady_message(vel.get("speed_change"))
+    if unsteady:
+        level["unsteady"] = unsteady
+        log.warn(f"stretch {stretch:.6g}: {unsteady}")
     sides = 2 if geo.half_model else 1
     released = measure.released_per_length(history["t"], history["strain_energy"], vel, sides)
     if released:

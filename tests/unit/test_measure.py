@@ -115,6 +115,33 @@ def test_speed_change_compares_the_two_halves_of_the_window():
     assert measure.speed_change(t[:4], steady[:4], window) is None  # too few points
 
 
+def test_unsteady_message_flags_a_crack_whose_speed_drifts_beyond_the_tolerance():
+    assert measure.unsteady_message(None) is None
+    assert measure.unsteady_message(1.0) is None
+    assert measure.unsteady_message(1.0 + 0.99 * measure.UNSTEADY_TOLERANCE) is None
+    assert measure.unsteady_message(1.0 - 0.99 * measure.UNSTEADY_TOLERANCE) is None
+    faster = measure.unsteady_message(1.147)
+    assert "15% faster" in faster and "1.147" in faster and "geometry.cells_x" in faster
+    assert "29% slower" in measure.unsteady_message(0.709)
+
+
+def test_report_lists_the_unsteady_levels():
+    from softfoam_app.report import format_summary
+
+    solver = {"accepted_steps": 10, "rejected_steps": 0, "newton_per_accepted_step": 2.0}
+    levels = [{"stretch": s, "G": 1.0, "status": "steady", "v": 1.0, "wall_seconds": 1.0,
+               "solver": solver, "velocity_fit": {"speed_change": c}}
+              for s, c in ((1.5, 0.709), (1.6, 0.98), (1.7, None))]
+    summary = {"levels": levels, "fit": {"status": "ok", "levels_used": [1.5, 1.6, 1.7]},
+               "gamma_0": 2.0, "gamma_0_stderr": 0.01, "slope": 0.5,
+               "mesh": {"cells": 1, "dofs": 1}, "ranks": 1,
+               "wall_seconds": {"total": 3.0}, "status": "done"}
+    text = format_summary(summary)
+    assert "   0.709" in text and "   0.980" in text
+    flagged = [line for line in text.splitlines() if "has not settled" in line]
+    assert len(flagged) == 1 and flagged[0].startswith("stretch 1.500: the crack ran 29% slower")
+
+
 def test_released_per_length_is_the_strain_energy_lost_per_unit_advance():
     # A crack at v = 0.8 through a strip that stores W H = 2.5 per unit length ahead of
     # the tip (half model: 1.25 in the modelled half), with a start-up transient outside
