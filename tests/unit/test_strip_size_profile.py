@@ -1,5 +1,5 @@
-"""benchmarks/crack_speed_profile.py: the crack speed along the path, from ruptures or the
-tip history, and its table."""
+"""benchmarks/strip_size.py --profile: the crack speed along the path, from ruptures or
+the tip history, and its table."""
 
 import importlib.util
 import json
@@ -10,8 +10,8 @@ import pytest
 
 from softfoam_app import io
 
-_PATH = Path(__file__).resolve().parents[2] / "benchmarks" / "crack_speed_profile.py"
-_spec = importlib.util.spec_from_file_location("crack_speed_profile", _PATH)
+_PATH = Path(__file__).resolve().parents[2] / "benchmarks" / "strip_size.py"
+_spec = importlib.util.spec_from_file_location("strip_size", _PATH)
 profile = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(profile)
 
@@ -45,5 +45,5 @@ def test_solid_speeds_are_fitted_over_equal_parts_of_the_path(tmp_path):
     io.write_history(tmp_path / "level_00" / "history.csv", {"t": t, "tip": tip})
     run = profile.profile(tmp_path, 4)
     assert run["size"] == "50 x 20 r" and len(run["levels"]) == 1
-    line = profile.table([run]).splitlines()[2]
+    line = profile.profile_table([run]).splitlines()[2]
     assert "| 3.200 | 0.300 | 0.600 | 15: 0.50, 25: 0.50*, 35: 0.25*, 45: 0.25 |" in line
