@@ -150,7 +150,8 @@ def profile(folder: Path, bins: int) -> dict:
 
 
 def profile_table(runs: list[dict]) -> str:
-    lines = ["| run | strip | G | v (fit) | far/near | speed along the path: x (r): v (* in the steady window) |",
+    lines = ["| run | strip | G | v (fit) | far/near "
+             "| speed along the path: x (r): v (* in the steady window) |",
              "|---|---|---|---|---|---|"]
     for run in runs:
         for row, lv in enumerate(run["levels"]):

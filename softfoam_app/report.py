@@ -17,8 +17,8 @@ def _num(value, fmt: str) -> str:
 
 
 def format_summary(summary: dict) -> str:
-    lines = [f"{'stretch':>8} {'G':>7} {'G_rel':>7} {'status':>17} {'v':>8} {'far/near':>8} {'band':>7} {'steps':>6} "
-             f"{'rejected':>8} {'newton/step':>11} {'wall_s':>7}"]
+    lines = [f"{'stretch':>8} {'G':>7} {'G_rel':>7} {'status':>17} {'v':>8} {'far/near':>8} "
+             f"{'band':>7} {'steps':>6} {'rejected':>8} {'newton/step':>11} {'wall_s':>7}"]
     for lv in summary["levels"]:
         s = lv["solver"]
         lines.append(
