@@ -9,7 +9,10 @@
 # the mesh change Gamma_0 is measured in README, "The default honeycomb run": the mesh is
 # within 1 % of a 1.5x finer one, but the strip is too small to be free of size effects (a
 # strip twice as long and high gives a 12 % higher Gamma_0; twice as high alone +10 %,
-# twice as long alone -0.6 %).
+# twice as long alone -0.6 %). On strips 24 cells long, where the cracks run steadily,
+# Gamma_0 is 0.58 on 4 rows and 0.65 on 8 rows against this case's 0.52: +12 % for each
+# doubling of the height, not levelling off at 8 rows (docs/strip_size.md). Read this
+# case's Gamma_0 as that of a 25 r high strip: compare trends and ratios, not absolutes.
 #
 # Hold levels: below a stretch of about 2.7 (G = 0.51 r Wc) the crack does not start within
 # the hold; 2.75 runs slowly (v of about 0.5 r m Wc), 3.0 at about 6.6.
