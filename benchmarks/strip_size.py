@@ -39,7 +39,7 @@ import yaml
 
 from softfoam_app import io
 from softfoam_app.config import case_from_dict
-from softfoam_app.measure import front_events, released_per_length
+from softfoam_app.measure import crack_velocity, front_events, released_per_length
 from softfoam_app.runner import effective_energies_at
 
 OUT = Path(__file__).parent / "out" / "strip_size.json"
@@ -91,20 +91,30 @@ def measure(folder: Path) -> dict:
             "gamma_0_stderr": summary.get("gamma_0_stderr"), "levels": rows}
 
 
-def table(runs: list[dict]) -> str:
-    lines = ["| run | H (r) | Gamma_0 (r Wc) | stretch | G | G_released | crack energy | v | "
-             "E_t (Wc) | Gamma_0/E_t (r) | H / (Gamma_0/E_t) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+def _markdown(header: list[str], runs: list[dict], head, row) -> str:
+    """A markdown table with a line per level: head(run) (its columns) on a run's first
+    line, blank cells below it, then row(level)."""
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for run in runs:
-        for row, lv in enumerate(run["levels"]):
-            released, crack = ("-" if lv[key] is None else f"{lv[key]:.4f}"
-                               for key in ("G_released", "crack_energy"))
-            head = (f"{run['folder']} | {run['height']:.1f} | {run['gamma_0']:.4f}" if row == 0
-                    else " | |")
-            lines.append(f"| {head} | {lv['stretch']:.4f} | {lv['G']:.4f} | {released} | {crack} | "
-                         f"{lv['v']:.3f} | {lv['tangent_modulus']:.5f} | {lv['length']:.1f} | "
-                         f"{lv['height_over_length']:.2f} |")
+        first = head(run)
+        blank = " |" * first.count("|")
+        for k, lv in enumerate(run["levels"]):
+            lines.append(f"| {first if k == 0 else blank} | {row(lv)} |")
     return "\n".join(lines)
+
+
+def table(runs: list[dict]) -> str:
+    def row(lv):
+        released, crack = ("-" if lv[key] is None else f"{lv[key]:.4f}"
+                           for key in ("G_released", "crack_energy"))
+        return (f"{lv['stretch']:.4f} | {lv['G']:.4f} | {released} | {crack} | "
+                f"{lv['v']:.3f} | {lv['tangent_modulus']:.5f} | {lv['length']:.1f} | "
+                f"{lv['height_over_length']:.2f}")
+
+    return _markdown(["run", "H (r)", "Gamma_0 (r Wc)", "stretch", "G", "G_released",
+                      "crack energy", "v", "E_t (Wc)", "Gamma_0/E_t (r)", "H / (Gamma_0/E_t)"],
+                     runs, lambda r: f"{r['folder']} | {r['height']:.1f} | {r['gamma_0']:.4f}",
+                     row)
 
 
 def segments(level: dict, history: dict | None, start: float, end: float,
@@ -122,11 +132,10 @@ def segments(level: dict, history: dict | None, start: float, end: float,
     for x0, x1 in zip(edges, edges[1:]):
         # up to the first time the tip reaches x1 (not while it stands there, arrested)
         reached = np.nonzero(tip >= x1)[0]
-        until = t[reached[0]] if reached.size else np.inf
-        inside = (tip >= x0) & (tip <= x1) & (t <= until)
-        if inside.sum() >= 3 and np.ptp(tip[inside]) > 0:
-            rows.append({"x0": float(x0), "x1": float(x1),
-                         "v": float(np.polyfit(t[inside], tip[inside], 1)[0])})
+        until = reached[0] + 1 if reached.size else tip.size
+        fit = crack_velocity(t[:until], tip[:until], (x0, x1), min_points=3)
+        if fit["status"] == "ok":
+            rows.append({"x0": float(x0), "x1": float(x1), "v": fit["v"]})
     return rows
 
 
@@ -150,20 +159,17 @@ def profile(folder: Path, bins: int) -> dict:
 
 
 def profile_table(runs: list[dict]) -> str:
-    lines = ["| run | strip | G | v (fit) | far/near "
-             "| speed along the path: x (r): v (* in the steady window) |",
-             "|---|---|---|---|---|---|"]
-    for run in runs:
-        for row, lv in enumerate(run["levels"]):
-            lo, hi = lv["window"]
-            path = ", ".join(
-                f"{0.5 * (s['x0'] + s['x1']):.0f}: {s['v']:.2f}"
-                + ("*" if s["x0"] >= lo - 1e-9 and s["x1"] <= hi + 1e-9 else "")
-                for s in lv["segments"])
-            change = "-" if lv["speed_change"] is None else f"{lv['speed_change']:.3f}"
-            head = f"{run['folder']} | {run['size']}" if row == 0 else " |"
-            lines.append(f"| {head} | {lv['G']:.3f} | {lv['v']:.3f} | {change} | {path} |")
-    return "\n".join(lines)
+    def row(lv):
+        lo, hi = lv["window"]
+        path = ", ".join(f"{0.5 * (s['x0'] + s['x1']):.0f}: {s['v']:.2f}"
+                         + ("*" if s["x0"] >= lo - 1e-9 and s["x1"] <= hi + 1e-9 else "")
+                         for s in lv["segments"])
+        change = "-" if lv["speed_change"] is None else f"{lv['speed_change']:.3f}"
+        return f"{lv['G']:.3f} | {lv['v']:.3f} | {change} | {path}"
+
+    return _markdown(["run", "strip", "G", "v (fit)", "far/near",
+                      "speed along the path: x (r): v (* in the steady window)"],
+                     runs, lambda r: f"{r['folder']} | {r['size']}", row)
 
 
 def main(argv=None) -> int:

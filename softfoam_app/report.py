@@ -39,9 +39,9 @@ def format_summary(summary: dict) -> str:
                  "the steady window (equal to G in a steady state of an elastic strip); "
                  "far/near: v over the window's far half / over its near half (1 when "
                  "steady)")
-    for lv in summary["levels"]:  # folders written before the runner flagged it too
-        unsteady = lv.get("unsteady") or (lv.get("v") is not None and unsteady_message(
-            (lv.get("velocity_fit") or {}).get("speed_change")))
+    for lv in summary["levels"]:  # from speed_change: folders made before `unsteady` too
+        unsteady = lv.get("v") is not None and unsteady_message(
+            (lv.get("velocity_fit") or {}).get("speed_change"))
         if unsteady:
             lines.append(f"stretch {lv['stretch']:.3f}: {unsteady}")
     fit = summary["fit"]
