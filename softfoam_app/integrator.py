@@ -48,6 +48,7 @@ from dolfinx.fem import petsc as fem_petsc
 from petsc4py import PETSc
 
 from . import log
+from .assembly import JIT_OPTIONS, use_csr_jacobian
 from .model import FoamModel
 
 UNBOUNDED = 1.0e20
@@ -158,9 +159,10 @@ class TimeIntegrator:
             database[f"{prefix}{key}"] = options.pop(key)
         self.problem = fem_petsc.NonlinearProblem(
             model.residual, model.w, bcs=model.bcs, J=model.jacobian,
-            petsc_options_prefix=prefix, petsc_options=options,
+            petsc_options_prefix=prefix, petsc_options=options, jit_options=JIT_OPTIONS,
         )
         self.snes = self.problem.solver
+        use_csr_jacobian(self.problem, model.bcs)
         self.lower = self.problem.x.duplicate()
         self.upper = self.problem.x.duplicate()
         self.fixed_pattern = solver.active_set == "fixed_pattern"

@@ -1,0 +1,131 @@
+"""Time one assembly of a case's Newton system: dolfinx's PETSc assembler against the CSR
+route of softfoam_app.assembly, and the kernels compiled with dolfinx's default flags
+against softfoam_app.assembly.JIT_OPTIONS.
+
+    .venv/bin/python benchmarks/assembly.py cases/honeycomb_zigzag.yaml [--set KEY=VALUE]
+    .venv/bin/mpiexec -n 2 .venv/bin/python benchmarks/assembly.py cases/honeycomb_zigzag.yaml
+    ... --repeat 20 --out results/assembly.json
+
+The state is the case's initial one at its first hold stretch (the matrix values do not
+change the cost). Each variant is timed --repeat times after one warm-up; the table gives
+the median and the smallest, in ms, the largest over ranks, and each median's ratio to
+dolfinx's default (PETSc assembler, default flags). It also prints the largest difference
+between the Jacobians of the two routes, relative to the matrix norm, which must be
+round-off. The machine is shared: compare the ratios of one invocation.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+try:
+    import dolfinx_solver  # noqa: F401  (the PyPI wheel's PETSc, before dolfinx)
+except ImportError:
+    pass
+import numpy as np
+from dolfinx import fem
+from dolfinx.fem import petsc as fem_petsc
+from mpi4py import MPI
+
+from softfoam_app.assembly import JIT_OPTIONS, CsrJacobian
+from softfoam_app.config import load_case
+from softfoam_app.geometry import build_domain
+from softfoam_app.runner import hold_levels, make_model
+
+DEFAULT_FLAGS = {"cffi_extra_compile_args": ["-O2", "-g0"]}  # dolfinx's own default
+
+
+def timed(call, repeat: int, comm) -> tuple[float, float]:
+    call()
+    seconds = []
+    for _ in range(repeat):
+        comm.Barrier()
+        start = time.perf_counter()
+        call()
+        seconds.append(comm.allreduce(time.perf_counter() - start, op=MPI.MAX))
+    return float(np.median(seconds)), float(min(seconds))
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("case")
+    parser.add_argument("--set", dest="overrides", action="append", default=[])
+    parser.add_argument("--repeat", type=int, default=20)
+    parser.add_argument("--out", help="write the table as JSON here")
+    args = parser.parse_args(argv)
+    comm = MPI.COMM_WORLD
+    case = load_case(args.case, args.overrides)
+    model = make_model(build_domain(case, comm), case)
+    model.initial_state()
+    stretches, _ = hold_levels(case, comm)
+    model.set_time(0.0, stretches[0])
+    x = fem_petsc.create_vector(model.W)
+    fem_petsc.assign(model.w, x)
+
+    rows, matrices = [], {}
+    for flags_name, flags in (("default flags", DEFAULT_FLAGS), ("JIT_OPTIONS", JIT_OPTIONS)):
+        jacobian = fem.form(model.jacobian, jit_options=flags)
+        residual = fem.form(model.residual, jit_options=flags)
+        b = fem_petsc.create_vector(model.W)
+
+        def assemble_residual():
+            with b.localForm() as local:
+                local.set(0.0)
+            fem_petsc.assemble_vector(b, residual)
+            b.ghostUpdate()
+
+        A_petsc = fem_petsc.create_matrix(jacobian)
+
+        def assemble_petsc():
+            A_petsc.zeroEntries()
+            fem_petsc.assemble_matrix(A_petsc, jacobian, bcs=model.bcs, diag=1.0)
+            A_petsc.assemble()
+
+        A_csr = fem_petsc.create_matrix(jacobian)
+        csr = CsrJacobian(jacobian, model.bcs, model.w, A_csr)
+        variants = (("residual", assemble_residual),
+                    ("Jacobian, PETSc assembler", assemble_petsc),
+                    ("Jacobian, CSR route", lambda: csr(None, x, A_csr, A_csr)))
+        for name, call in variants:
+            median, best = timed(call, args.repeat, comm)
+            rows.append({"assembly": name, "flags": flags_name, "median_ms": 1e3 * median,
+                         "min_ms": 1e3 * best})
+        matrices[flags_name] = (A_petsc, A_csr)
+
+    reference, csr_matrix = matrices["default flags"]
+    norm = reference.norm()
+    differences = {}
+    for flags_name, (A_petsc, A_csr) in matrices.items():
+        for route, A in (("PETSc assembler", A_petsc), ("CSR route", A_csr)):
+            d = A.copy()
+            d.axpy(-1.0, reference)
+            differences[f"{route}, {flags_name}"] = d.norm() / norm
+    base = {r["assembly"].split(",")[0]: r["median_ms"] for r in rows
+            if r["flags"] == "default flags" and "CSR" not in r["assembly"]}
+    for r in rows:
+        r["ratio_to_default"] = base[r["assembly"].split(",")[0]] / r["median_ms"]
+    if comm.rank == 0:
+        print(f"{args.case}: {model.num_dofs()} dofs, {model.num_cells()} cells, "
+              f"{comm.size} rank(s), {args.repeat} repeats")
+        print("| assembly | flags | median ms | min ms | speed-up on dolfinx's default |")
+        print("|---|---|---|---|---|")
+        for r in rows:
+            print(f"| {r['assembly']} | {r['flags']} | {r['median_ms']:.2f} | "
+                  f"{r['min_ms']:.2f} | {r['ratio_to_default']:.2f}x |")
+        print("Jacobian against the PETSc assembler with default flags, relative to its norm: "
+              + ", ".join(f"{k} {v:.1e}" for k, v in differences.items()))
+        if args.out:
+            Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+            Path(args.out).write_text(json.dumps({
+                "case": args.case, "overrides": args.overrides, "ranks": comm.size,
+                "dofs": model.num_dofs(), "cells": model.num_cells(), "repeat": args.repeat,
+                "jit_options": JIT_OPTIONS, "rows": rows,
+                "relative_difference": differences}, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

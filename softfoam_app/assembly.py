@@ -1,0 +1,62 @@
+"""Faster assembly of the Newton systems: compiler flags for the form kernels, and the
+Jacobian inserted through dolfinx's own CSR matrix.
+
+Measured on the default honeycomb (24k dofs, 8.9k cells, one rank), per assembly:
+- PETSc's MatSetValuesLocal, which dolfinx's PETSc assembler calls once per cell with the
+  cell's 12 x 12 block, spends about 15 of the Jacobian's 51 ms placing values. dolfinx's
+  MatrixCSR places them directly (its rows are sorted once); one MatSetValuesCOO call then
+  copies the owned rows into the PETSc matrix through a map PETSc builds once. 51 -> 36 ms
+  (22 -> 18 ms on each of 2 ranks), the same matrix (difference 0 serial, 4e-16 on 2).
+- The kernels of finite-strain energies are chains of divisions, powers and logarithms.
+  -funsafe-math-optimizations (reassociation, reciprocals) with -fno-math-errno lets the C
+  compiler vectorise them: residual 6.6 -> 2.7 ms, Jacobian 52 -> 46 ms. It keeps IEEE
+  infinities and NaN (not -ffinite-math-only, which -ffast-math adds), so a state that
+  overflows still reads as non-finite and its step is rejected.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from dolfinx import fem
+from dolfinx.fem import petsc as fem_petsc
+from petsc4py import PETSc
+
+JIT_OPTIONS = {"cffi_extra_compile_args": [
+    "-O2", "-g0", "-funsafe-math-optimizations", "-fno-math-errno"]}
+
+
+class CsrJacobian:
+    """SNES Jacobian callback that assembles `form` (with `bcs` and 1 on their diagonal, as
+    dolfinx's assemble_jacobian) into a dolfinx CSR matrix and copies it into `A`, a
+    matrix created by dolfinx for the same form, whose pattern this makes COO."""
+
+    def __init__(self, form: fem.Form, bcs, u: fem.Function, A: PETSc.Mat):
+        self.form, self.bcs, self.u = form, list(bcs), u
+        self.csr = fem.create_matrix(form)
+        rows_map, cols_map = self.csr.index_map(0), self.csr.index_map(1)
+        if self.csr.block_size != [1, 1]:
+            raise ValueError(f"CsrJacobian needs a block size of 1, got {self.csr.block_size}")
+        owned = rows_map.size_local
+        indptr = self.csr.indptr
+        self.entries = int(indptr[owned])
+        local_rows = np.repeat(np.arange(owned, dtype=np.int32), np.diff(indptr[: owned + 1]))
+        global_rows = rows_map.local_to_global(local_rows).astype(PETSc.IntType)
+        global_cols = cols_map.local_to_global(
+            self.csr.indices[: self.entries]).astype(PETSc.IntType)
+        A.setPreallocationCOO(global_rows, global_cols)
+
+    def __call__(self, snes, x: PETSc.Vec, A: PETSc.Mat, P: PETSc.Mat) -> None:
+        x.ghostUpdate(PETSc.InsertMode.INSERT, PETSc.ScatterMode.FORWARD)
+        fem_petsc.assign(x, self.u)
+        self.csr.set_value(0.0)
+        fem.assemble_matrix(self.csr, self.form, self.bcs, diag=1.0)
+        self.csr.scatter_reverse()
+        A.setValuesCOO(self.csr.data[: self.entries], addv=PETSc.InsertMode.INSERT_VALUES)
+
+
+def use_csr_jacobian(problem: fem_petsc.NonlinearProblem, bcs) -> CsrJacobian:
+    """Replace a NonlinearProblem's Jacobian assembly (one form, no preconditioner form)
+    by CsrJacobian; returns it."""
+    callback = CsrJacobian(problem.J, bcs, problem.u, problem.A)
+    problem.solver.setJacobian(callback, problem.A, problem.A)
+    return callback
