@@ -71,6 +71,10 @@ DEFAULT_PETSC = {
     # automatic choice on the bulk strip at 0.25 r (17.7k dofs), where the reduced VI
     # system is analysed afresh every iteration.
     "mat_mumps_icntl_7": 2,
+    # No MUMPS scaling (its automatic choice scales rows and columns at every numeric
+    # factorisation): 0.86x the LU time on the default honeycomb, 2.3-2.5 % fewer Newton
+    # iterations on the bulk strip, the same steps and Gamma_0 (docs/bench, "MUMPS scaling").
+    "mat_mumps_icntl_8": 0,
 }
 # Options of the MUMPS factor, created after SNES set-up: they must stay in the options
 # database (NonlinearProblem removes the options it is given once the SNES has read them).

@@ -1,0 +1,33 @@
+"""The integrator's PETSc defaults reach the MUMPS factorisation, and a case's
+solver.petsc_options override them: AMF ordering (ICNTL(7) = 2) and no scaling
+(ICNTL(8) = 0, docs/bench "MUMPS scaling"), read back from the factor MUMPS used."""
+
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
+
+import pytest
+
+from test_staggered import DT, STRETCH, tiny_case
+from softfoam_app.geometry import build_domain
+from softfoam_app.integrator import TimeIntegrator
+from softfoam_app.model import FoamModel
+
+
+def factor_controls(case, prefix: str) -> tuple[int, int]:
+    model = FoamModel(build_domain(case), case)
+    integrator = TimeIntegrator(model, prefix=prefix)
+    model.initial_state()
+    converged, _ = integrator.step(0.0, DT, STRETCH)
+    assert converged
+    factor = integrator.snes.getKSP().getPC().getFactorMatrix()
+    return factor.getMumpsIcntl(7), factor.getMumpsIcntl(8)
+
+
+@pytest.mark.parametrize("active_set", ["reduced", "fixed_pattern"])
+def test_mumps_defaults_reach_the_factorisation(tmp_path, active_set):
+    case = tiny_case(tmp_path, {"active_set": active_set})
+    assert factor_controls(case, f"opts_{active_set}_") == (2, 0)
+
+
+def test_case_petsc_options_override_the_defaults(tmp_path):
+    case = tiny_case(tmp_path, {"petsc_options": {"mat_mumps_icntl_8": 77}})
+    assert factor_controls(case, "opts_override_") == (2, 77)
