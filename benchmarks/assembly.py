@@ -1,6 +1,6 @@
-"""Time one assembly of a case's Newton system: dolfinx's PETSc assembler against the CSR
-route of softfoam_app.assembly, and the kernels compiled with dolfinx's default flags
-against softfoam_app.assembly.JIT_OPTIONS.
+"""Time one assembly of a case's Newton system (and of its strain energy, assembled after
+every step): dolfinx's PETSc assembler against the CSR route of softfoam_app.assembly, and
+the kernels compiled with dolfinx's default flags against softfoam_app.assembly.JIT_OPTIONS.
 
     .venv/bin/python benchmarks/assembly.py cases/honeycomb_zigzag.yaml [--set KEY=VALUE]
     .venv/bin/mpiexec -n 2 .venv/bin/python benchmarks/assembly.py cases/honeycomb_zigzag.yaml
@@ -26,6 +26,7 @@ try:
 except ImportError:
     pass
 import numpy as np
+import ufl
 from dolfinx import fem
 from dolfinx.fem import petsc as fem_petsc
 from mpi4py import MPI
@@ -69,6 +70,7 @@ def main(argv=None) -> int:
     for flags_name, flags in (("default flags", DEFAULT_FLAGS), ("JIT_OPTIONS", JIT_OPTIONS)):
         jacobian = fem.form(model.jacobian, jit_options=flags)
         residual = fem.form(model.residual, jit_options=flags)
+        energy = fem.form(model.strain_density * ufl.dx(model.mesh), jit_options=flags)
         b = fem_petsc.create_vector(model.W)
 
         def assemble_residual():
@@ -86,7 +88,9 @@ def main(argv=None) -> int:
 
         A_csr = fem_petsc.create_matrix(jacobian)
         csr = CsrJacobian(jacobian, model.bcs, model.w, A_csr)
-        variants = (("residual", assemble_residual),
+        variants = (("strain energy (a scalar, every step)",
+                     lambda: model.assemble_scalar(energy)),
+                    ("residual", assemble_residual),
                     ("Jacobian, PETSc assembler", assemble_petsc),
                     ("Jacobian, CSR route", lambda: csr(None, x, A_csr, A_csr)))
         for name, call in variants:

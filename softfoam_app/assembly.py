@@ -1,17 +1,18 @@
 """Faster assembly of the Newton systems: compiler flags for the form kernels, and the
 Jacobian inserted through dolfinx's own CSR matrix.
 
-Measured on the default honeycomb (24k dofs, 8.9k cells, one rank), per assembly:
-- PETSc's MatSetValuesLocal, which dolfinx's PETSc assembler calls once per cell with the
-  cell's 12 x 12 block, spends about 15 of the Jacobian's 51 ms placing values. dolfinx's
-  MatrixCSR places them directly (its rows are sorted once); one MatSetValuesCOO call then
-  copies the owned rows into the PETSc matrix through a map PETSc builds once. 51 -> 36 ms
-  (22 -> 18 ms on each of 2 ranks), the same matrix (difference 0 serial, 4e-16 on 2).
+Measured with benchmarks/assembly.py on the default honeycomb (24k dofs, 8.9k cells, one
+rank; docs/bench/README.md, "Assembly through dolfinx's CSR matrix"):
+- dolfinx's PETSc assembler places each cell's 12 x 12 block with MatSetValuesLocal;
+  dolfinx's MatrixCSR places it directly, and one MatSetValuesCOO call then copies the
+  owned rows into the PETSc matrix through a map PETSc builds once: a Jacobian in 33 ms
+  instead of 47 ms, the same matrix (difference 0 serial, 2e-18 on 2 ranks).
 - The kernels of finite-strain energies are chains of divisions, powers and logarithms.
   -funsafe-math-optimizations (reassociation, reciprocals) with -fno-math-errno lets the C
-  compiler vectorise them: residual 6.6 -> 2.7 ms, Jacobian 52 -> 46 ms. It keeps IEEE
-  infinities and NaN (not -ffinite-math-only, which -ffast-math adds), so a state that
-  overflows still reads as non-finite and its step is rejected.
+  compiler vectorise them: residual 5.9 -> 2.4 ms, strain energy 3.2 -> 0.8 ms, and with
+  the CSR route the Jacobian 28.5 ms. It keeps IEEE infinities and NaN (not
+  -ffinite-math-only, which -ffast-math adds), so a state that overflows still reads as
+  non-finite and its step is rejected.
 """
 
 from __future__ import annotations

@@ -101,6 +101,6 @@ def test_assembly_benchmark_runs_and_compares(tmp_path):
     assert bench.main([str(CASE), "--set", f"mesh.cache_dir={tmp_path / 'meshes'}",
                        "--repeat", "2", "--out", str(out)]) == 0
     result = json.loads(out.read_text())
-    assert len(result["rows"]) == 6
+    assert len(result["rows"]) == 8
     assert all(r["median_ms"] > 0 for r in result["rows"])
     assert max(result["relative_difference"].values()) < 1e-12
