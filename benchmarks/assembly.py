@@ -30,6 +30,7 @@ import ufl
 from dolfinx import fem
 from dolfinx.fem import petsc as fem_petsc
 from mpi4py import MPI
+from petsc4py import PETSc
 
 from softfoam_app.assembly import JIT_OPTIONS, CsrJacobian
 from softfoam_app.config import load_case
@@ -77,7 +78,7 @@ def main(argv=None) -> int:
             with b.localForm() as local:
                 local.set(0.0)
             fem_petsc.assemble_vector(b, residual)
-            b.ghostUpdate()
+            b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
 
         A_petsc = fem_petsc.create_matrix(jacobian)
 
@@ -99,7 +100,7 @@ def main(argv=None) -> int:
                          "min_ms": 1e3 * best})
         matrices[flags_name] = (A_petsc, A_csr)
 
-    reference, csr_matrix = matrices["default flags"]
+    reference = matrices["default flags"][0]
     norm = reference.norm()
     differences = {}
     for flags_name, (A_petsc, A_csr) in matrices.items():

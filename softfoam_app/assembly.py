@@ -5,12 +5,12 @@ Measured with benchmarks/assembly.py on the default honeycomb (24k dofs, 8.9k ce
 rank; docs/bench/README.md, "Assembly through dolfinx's CSR matrix"):
 - dolfinx's PETSc assembler places each cell's 12 x 12 block with MatSetValuesLocal;
   dolfinx's MatrixCSR places it directly, and one MatSetValuesCOO call then copies the
-  owned rows into the PETSc matrix through a map PETSc builds once: a Jacobian in 33 ms
-  instead of 47 ms, the same matrix (difference 0 serial, 2e-18 on 2 ranks).
+  owned rows into the PETSc matrix through a map PETSc builds once: a Jacobian in 31 ms
+  instead of 45 ms, the same matrix (difference 0 serial, 2e-18 on 2 ranks).
 - The kernels of finite-strain energies are chains of divisions, powers and logarithms.
   -funsafe-math-optimizations (reassociation, reciprocals) with -fno-math-errno lets the C
-  compiler vectorise them: residual 5.9 -> 2.4 ms, strain energy 3.2 -> 0.8 ms, and with
-  the CSR route the Jacobian 28.5 ms. It keeps IEEE infinities and NaN (not
+  compiler vectorise them: residual 5.6 -> 2.3 ms, strain energy 3.1 -> 0.8 ms, and with
+  the CSR route the Jacobian 26.8 ms. It keeps IEEE infinities and NaN (not
   -ffinite-math-only, which -ffast-math adds), so a state that overflows still reads as
   non-finite and its step is rejected.
 """

@@ -170,7 +170,7 @@ class StripModel:
         self.residual = residual
         self.jacobian = ufl.derivative(residual, self.w, ufl.TrialFunction(self.W))
         # Assembled after every accepted step: with the Newton system's kernel flags the
-        # strain energy takes 0.8 ms instead of 3.2 ms on the default honeycomb.
+        # strain energy takes 0.8 ms instead of 3.1 ms on the default honeycomb.
         self.strain_energy_form = fem.form(self.strain_density * dx, jit_options=JIT_OPTIONS)
         self.crack_energy_form = fem.form(self.crack_density * dx, jit_options=JIT_OPTIONS)
 

@@ -14,6 +14,8 @@ CASE = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
 def deformed_model(comm, tmp_path):
     """The tiny strip's model at a smooth, non-homogeneous state: u and phi vary from cell
     to cell, so every block of the Jacobian is non-trivial."""
+    from dolfinx import fem
+
     from softfoam_app.config import load_case
     from softfoam_app.geometry import build_domain
     from softfoam_app.model import FoamModel
@@ -26,7 +28,6 @@ def deformed_model(comm, tmp_path):
                          ("phi", lambda x: 1.0 - 0.3 * np.exp(-(x[0] ** 2 + x[1] ** 2) / 4))):
         sub = model.W.sub(model.fields[name])
         space, dofs = sub.collapse()
-        from dolfinx import fem
         f = fem.Function(space)
         f.interpolate(values)
         model.w.x.array[dofs] = f.x.array
@@ -62,6 +63,7 @@ def check_csr_jacobian_equals_petsc_assembly(comm, tmp_path):
 def check_nan_state_gives_nan_residual(comm, tmp_path):
     from dolfinx import fem
     from dolfinx.fem import petsc as fem_petsc
+    from petsc4py import PETSc
 
     from softfoam_app.assembly import JIT_OPTIONS
 
@@ -75,7 +77,7 @@ def check_nan_state_gives_nan_residual(comm, tmp_path):
         model.w.x.array[owned[0]] = np.nan
     model.w.x.scatter_forward()
     b = fem_petsc.assemble_vector(residual)
-    b.ghostUpdate()
+    b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
     assert not np.isfinite(b.norm())
 
 
