@@ -23,7 +23,8 @@ state a step; staggered alternate minimisation, which solves the same residual t
 alternation, once with phi held (lower = upper bound = its current value) and once with u
 and p held, until phi moves by less than staggered_tolerance. Holding a block through its
 bounds keeps one SNES, one matrix layout and the same LU: the reduced-space VI drops held
-dofs from the linear system, so each half solves only the free block.
+dofs from the linear system, so each half solves only the free block, and assembles only
+that block's Jacobian (model.block_jacobian, where the model has one).
 
 Failure detection after each accepted step (listed in the level's solver.failures, logged,
 and, as solver.on_failure says, ending the level as solver_failed with the reason):
@@ -166,7 +167,13 @@ class TimeIntegrator:
             petsc_options_prefix=prefix, petsc_options=options, jit_options=JIT_OPTIONS,
         )
         self.snes = self.problem.solver
-        use_csr_jacobian(self.problem, model.bcs)
+        self.jacobian = use_csr_jacobian(self.problem, model.bcs)
+        # Staggered halves assemble only the block they solve (same pattern, fewer terms).
+        self.block_jacobians = None
+        if solver.strategy == "staggered" and hasattr(model, "block_jacobian"):
+            self.block_jacobians = {
+                free: fem.form(model.block_jacobian(free), jit_options=JIT_OPTIONS)
+                for free in ("mechanics", "phi")}
         self.lower = self.problem.x.duplicate()
         self.upper = self.problem.x.duplicate()
         self.fixed_pattern = solver.active_set == "fixed_pattern"
@@ -404,8 +411,10 @@ class TimeIntegrator:
         self._unconverged_change = None
         for _ in range(cfg.staggered_max_iterations):
             previous = model.w.x.array[phi].copy()
-            for held in (phi, self.mechanics_owned):
+            for held, free in ((phi, "mechanics"), (self.mechanics_owned, "phi")):
                 self._set_bounds(held)
+                if self.block_jacobians:
+                    self.jacobian.form = self.block_jacobians[free]
                 ok, its = self._solve()
                 worst = max(worst, its)
                 if not ok:

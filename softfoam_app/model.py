@@ -174,6 +174,31 @@ class StripModel:
         self.strain_energy_form = fem.form(self.strain_density * dx, jit_options=JIT_OPTIONS)
         self.crack_energy_form = fem.form(self.crack_density * dx, jit_options=JIT_OPTIONS)
 
+    def block_jacobian(self, free: str):
+        """The Jacobian of one block only, `free` "mechanics" (u and p) or "phi": the
+        derivative of that block's rows in that block's directions, the other block's test
+        and trial components set to 0 but for a mass matrix on the held block. A staggered
+        half holds the other block, which the reduced-space solve drops, so its free block
+        has the entries of self.jacobian, while the kernel skips the coupling."""
+        sizes = [int(np.prod(e.reference_value_shape)) for e in self.W.ufl_element().sub_elements]
+        start = sum(sizes[: self.fields["phi"]])
+        phi = range(start, start + sizes[self.fields["phi"]])
+        if free not in ("mechanics", "phi"):
+            raise ValueError(f"block_jacobian: free must be 'mechanics' or 'phi', not {free!r}")
+
+        def masked(argument, solved=True):
+            return ufl.as_vector([argument[i] if ((i in phi) == (free == "phi")) == solved
+                                  else 0 for i in range(argument.ufl_shape[0])])
+
+        test, trial = self.residual.arguments()[0], ufl.TrialFunction(self.W)
+        residual = ufl.replace(self.residual, {test: masked(test)})
+        # PETSc's reduced-space VI keeps a held dof whose residual is exactly 0 (intact
+        # phi, for one) in the linear system: a mass term on the held block keeps those
+        # rows regular, and their step is 0 since their residual is.
+        held = ufl.inner(masked(trial, False), masked(test, False)) * ufl.dx(
+            self.mesh, metadata={"quadrature_degree": 2})
+        return ufl.derivative(residual, self.w, masked(trial)) + held
+
     # ------------------------------------------------------------------ state
     def set_time(self, t: float, stretch: float) -> None:
         """Top edge: ramp linearly to the hold stretch over ramp_time, then hold."""

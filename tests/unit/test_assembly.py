@@ -106,3 +106,34 @@ def test_assembly_benchmark_runs_and_compares(tmp_path):
     assert len(result["rows"]) == 8
     assert all(r["median_ms"] > 0 for r in result["rows"])
     assert max(result["relative_difference"].values()) < 1e-12
+
+
+def test_block_jacobian_free_block_equals_full(tmp_path):
+    """model.block_jacobian(free): the free block's entries are the full Jacobian's, the
+    coupling is dropped and the held block is regular (a mass matrix), so that a staggered
+    half may assemble it instead of the full Jacobian."""
+    from dolfinx import fem
+    from dolfinx.fem import petsc as fem_petsc
+    from petsc4py import PETSc
+
+    model = deformed_model(MPI.COMM_SELF, tmp_path)
+    full = fem_petsc.assemble_matrix(fem.form(model.jacobian), bcs=model.bcs)
+    full.assemble()
+    phi = np.asarray(model.phi_dofs, dtype=PETSc.IntType)
+    mechanics = np.setdiff1d(np.arange(full.getSize()[0]), phi).astype(PETSc.IntType)
+
+    def block(A, rows, cols):
+        return A.createSubMatrix(PETSc.IS().createGeneral(rows),
+                                 PETSc.IS().createGeneral(cols))
+
+    for free, solved, held in (("mechanics", mechanics, phi), ("phi", phi, mechanics)):
+        B = fem_petsc.assemble_matrix(fem.form(model.block_jacobian(free)), bcs=model.bcs)
+        B.assemble()
+        reference = block(full, solved, solved)
+        difference = block(B, solved, solved)
+        difference.axpy(-1.0, reference)
+        assert difference.norm() <= 1e-13 * reference.norm()
+        assert block(full, solved, held).norm() > 0  # there was a coupling to drop
+        assert block(B, solved, held).norm() == 0
+        diagonal = block(B, held, held).getDiagonal().getArray()
+        assert diagonal.min() > 0
