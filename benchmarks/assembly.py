@@ -21,13 +21,12 @@ import json
 import time
 from pathlib import Path
 
-try:
-    import dolfinx_solver  # noqa: F401  (the PyPI wheel's PETSc, before dolfinx)
-except ImportError:
-    pass
+import softfoam_app  # noqa: F401  (orders the MPI libraries before dolfinx)
+
 import numpy as np
 import ufl
 from dolfinx import fem
+from dolfinx.jit import get_options as get_jit_options
 from dolfinx.fem import petsc as fem_petsc
 from mpi4py import MPI
 from petsc4py import PETSc
@@ -37,7 +36,7 @@ from softfoam_app.config import load_case
 from softfoam_app.geometry import build_domain
 from softfoam_app.runner import hold_levels, make_model
 
-DEFAULT_FLAGS = {"cffi_extra_compile_args": ["-O2", "-g0"]}  # dolfinx's own default
+DEFAULT_FLAGS = {"cffi_extra_compile_args": get_jit_options()["cffi_extra_compile_args"]}
 
 
 def timed(call, repeat: int, comm) -> tuple[float, float]:
@@ -89,15 +88,16 @@ def main(argv=None) -> int:
 
         A_csr = fem_petsc.create_matrix(jacobian)
         csr = CsrJacobian(jacobian, model.bcs, model.w, A_csr)
-        variants = (("strain energy (a scalar, every step)",
+        # (what is assembled, how, the call); each quantity's first row is its baseline
+        variants = (("strain energy", "strain energy (a scalar, every step)",
                      lambda: model.assemble_scalar(energy)),
-                    ("residual", assemble_residual),
-                    ("Jacobian, PETSc assembler", assemble_petsc),
-                    ("Jacobian, CSR route", lambda: csr(None, x, A_csr, A_csr)))
-        for name, call in variants:
+                    ("residual", "residual", assemble_residual),
+                    ("Jacobian", "Jacobian, PETSc assembler", assemble_petsc),
+                    ("Jacobian", "Jacobian, CSR route", lambda: csr(None, x, A_csr, A_csr)))
+        for quantity, name, call in variants:
             median, best = timed(call, args.repeat, comm)
-            rows.append({"assembly": name, "flags": flags_name, "median_ms": 1e3 * median,
-                         "min_ms": 1e3 * best})
+            rows.append({"quantity": quantity, "assembly": name, "flags": flags_name,
+                         "median_ms": 1e3 * median, "min_ms": 1e3 * best})
         matrices[flags_name] = (A_petsc, A_csr)
 
     reference = matrices["default flags"][0]
@@ -108,10 +108,10 @@ def main(argv=None) -> int:
             d = A.copy()
             d.axpy(-1.0, reference)
             differences[f"{route}, {flags_name}"] = d.norm() / norm
-    base = {r["assembly"].split(",")[0]: r["median_ms"] for r in rows
-            if r["flags"] == "default flags" and "CSR" not in r["assembly"]}
+    base = {}
     for r in rows:
-        r["ratio_to_default"] = base[r["assembly"].split(",")[0]] / r["median_ms"]
+        base.setdefault(r["quantity"], r["median_ms"])
+        r["ratio_to_default"] = base[r["quantity"]] / r["median_ms"]
     if comm.rank == 0:
         print(f"{args.case}: {model.num_dofs()} dofs, {model.num_cells()} cells, "
               f"{comm.size} rank(s), {args.repeat} repeats")

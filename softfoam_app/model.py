@@ -180,11 +180,11 @@ class StripModel:
         and trial components set to 0 but for a mass matrix on the held block. A staggered
         half holds the other block, which the reduced-space solve drops, so its free block
         has the entries of self.jacobian, while the kernel skips the coupling."""
+        if free not in ("mechanics", "phi"):
+            raise ValueError(f"block_jacobian: free must be 'mechanics' or 'phi', not {free!r}")
         sizes = [int(np.prod(e.reference_value_shape)) for e in self.W.ufl_element().sub_elements]
         start = sum(sizes[: self.fields["phi"]])
         phi = range(start, start + sizes[self.fields["phi"]])
-        if free not in ("mechanics", "phi"):
-            raise ValueError(f"block_jacobian: free must be 'mechanics' or 'phi', not {free!r}")
 
         def masked(argument, solved=True):
             return ufl.as_vector([argument[i] if ((i in phi) == (free == "phi")) == solved
