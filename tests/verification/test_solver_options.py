@@ -31,3 +31,25 @@ def test_mumps_defaults_reach_the_factorisation(tmp_path, active_set):
 def test_case_petsc_options_override_the_defaults(tmp_path):
     case = tiny_case(tmp_path, {"petsc_options": {"mat_mumps_icntl_8": 77}})
     assert factor_controls(case, "opts_override_") == (2, 77)
+
+
+@pytest.mark.parametrize("active_set", ["reduced", "fixed_pattern"])
+def test_sub_solver_options_reach_the_block_preconditioner(tmp_path, active_set):
+    """A block preconditioner's sub_ options in solver.petsc_options reach its
+    sub-solvers, also after the reduced system of a later step was set up afresh."""
+    options = {"ksp_type": "gmres", "ksp_rtol": 1e-10, "pc_type": "bjacobi",
+               "sub_ksp_type": "preonly", "sub_pc_type": "lu",
+               "sub_pc_factor_mat_solver_type": "petsc"}
+    case = tiny_case(tmp_path, {"active_set": active_set, "petsc_options": options})
+    model = FoamModel(build_domain(case), case)
+    integrator = TimeIntegrator(model, prefix=f"opts_sub_{active_set}_")
+    model.initial_state()
+    for step in range(2):  # the second step's reduced system is set up afresh
+        converged, _ = integrator.step(step * DT, DT, STRETCH)
+        assert converged
+        integrator.accept(DT)
+        model.w_old.x.array[:] = model.w.x.array
+    ksp = integrator.ksp if integrator.fixed_pattern else integrator.snes.getKSP()
+    sub = ksp.getPC().getBJacobiSubKSP()[0]
+    assert sub.getPC().getType() == "lu"
+    assert sub.getPC().getFactorSolverType() == "petsc"
