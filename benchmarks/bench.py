@@ -95,7 +95,7 @@ def configurations(quick: bool) -> list[dict]:
             "case": BULK_CASE, "elements": elements, "strategy": strategy,
             "resolution": size, "resolution_key": "mesh.size_band",
             "overrides": [*bulk_set, f"mesh.size_band={size}", f"solver.elements={elements}",
-                          *_strategy_set(strategy), *COMMON_SET]})
+                          *_elements_set(elements), *_strategy_set(strategy), *COMMON_SET]})
     for elements, across, *rest in plan["honeycomb"]:
         strategy = rest[0] if rest else "monolithic"
         # Finer resolution: more elements across a wall, the far field kept at half of it.
@@ -105,8 +105,8 @@ def configurations(quick: bool) -> list[dict]:
             "resolution": 1.0 / across, "resolution_key": "1 / mesh.elements_across",
             "overrides": [*honeycomb_set, f"mesh.elements_across={across}",
                           f"mesh.elements_across_far={across / 2:g}",
-                          f"solver.elements={elements}", *_strategy_set(strategy),
-                          *COMMON_SET]})
+                          f"solver.elements={elements}", *_elements_set(elements),
+                          *_strategy_set(strategy), *COMMON_SET]})
     if not quick:  # the shipped default honeycomb, as it is: the 2-rank speed-up target
         configs.append({
             "name": "honeycomb_default", "scene": "honeycomb_default", "case": DEFAULT_CASE,
@@ -117,6 +117,12 @@ def configurations(quick: bool) -> list[dict]:
 
 def _tag(strategy: str) -> str:
     return "" if strategy == "monolithic" else f"_{strategy}"
+
+
+def _elements_set(elements: str) -> list[str]:
+    # A P1P1 row runs the case's own pressure stabilisation; the other pairs are stable and
+    # take none (the schema allows it for P1P1 only).
+    return [] if elements == "P1P1" else ["solver.pressure_stabilisation=0"]
 
 
 def _strategy_set(strategy: str) -> list[str]:

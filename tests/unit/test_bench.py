@@ -104,3 +104,15 @@ def test_baseline_is_monolithic_p1p1_and_configurations_name_the_strategy():
     quick = bench.configurations(quick=True)
     assert all(not any(o.startswith("solver.strategy") for o in c["overrides"]) for c in quick)
     assert len({c["name"] for c in quick}) == len(quick)
+
+
+@pytest.mark.parametrize("quick", [True, False])
+def test_every_configuration_is_a_valid_case(quick):
+    """Each run's overrides load against its case file (a P2P1 or MINI row must switch the
+    case's P1P1 pressure stabilisation off, which the schema allows for P1P1 only)."""
+    from softfoam_app.config import load_case
+
+    root = Path(bench.__file__).resolve().parent.parent
+    for config in bench.configurations(quick=quick):
+        case = load_case(root / config["case"], config["overrides"])
+        assert case.solver.elements == config["elements"], config["name"]
