@@ -5,6 +5,7 @@ solver.petsc_options override them: AMF ordering (ICNTL(7) = 2) and no scaling
 import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
 
 import pytest
+from petsc4py import PETSc
 
 from test_staggered import DT, STRETCH, tiny_case
 from softfoam_app.geometry import build_domain
@@ -53,3 +54,8 @@ def test_sub_solver_options_reach_the_block_preconditioner(tmp_path, active_set)
     sub = ksp.getPC().getBJacobiSubKSP()[0]
     assert sub.getPC().getType() == "lu"
     assert sub.getPC().getFactorSolverType() == "petsc"
+    # The integrator's MUMPS defaults stay unread here: drop them, so that PETSc does not
+    # list them as unused options at exit.
+    database = PETSc.Options()
+    for key in [k for k in database.getAll() if k.startswith(f"opts_sub_{active_set}_")]:
+        database.delValue(key)
