@@ -308,7 +308,7 @@ def _maps(strip: NeckStrip, snapshots: list[tuple[float, np.ndarray]], path: Pat
     fig, axes = plt.subplots(1, len(snapshots), figsize=(1.6 + 1.5 * len(snapshots), 4.8),
                              squeeze=False)
     x, y = strip.mesh.geometry.x[:, 0], strip.mesh.geometry.x[:, 1]
-    triangles = strip.mesh.geometry.dofmap  # cell i, in the order of the DG0 values
+    triangles = strip.mesh.geometry.dofmaps[0]  # cell i, in the order of the DG0 values
     for ax, (stretch, dmg) in zip(axes[0], snapshots):
         image = ax.tripcolor(x, y, triangles, facecolors=dmg, vmin=0, vmax=1, cmap="viridis")
         ax.set_aspect("equal")
