@@ -13,12 +13,21 @@ from softfoam_app.integrator import TimeIntegrator
 from softfoam_app.model import FoamModel
 
 
-def factor_controls(case, prefix: str) -> tuple[int, int]:
+def stepped(case, prefix: str, steps: int = 1) -> TimeIntegrator:
+    """An integrator of case after `steps` accepted steps of size DT from the initial state."""
     model = FoamModel(build_domain(case), case)
     integrator = TimeIntegrator(model, prefix=prefix)
     model.initial_state()
-    converged, _ = integrator.step(0.0, DT, STRETCH)
-    assert converged
+    for step in range(steps):
+        converged, _ = integrator.step(step * DT, DT, STRETCH)
+        assert converged
+        integrator.accept(DT)
+        model.w_old.x.array[:] = model.w.x.array
+    return integrator
+
+
+def factor_controls(case, prefix: str) -> tuple[int, int]:
+    integrator = stepped(case, prefix)
     factor = integrator.snes.getKSP().getPC().getFactorMatrix()
     return factor.getMumpsIcntl(7), factor.getMumpsIcntl(8)
 
@@ -42,14 +51,8 @@ def test_sub_solver_options_reach_the_block_preconditioner(tmp_path, active_set)
                "sub_ksp_type": "preonly", "sub_pc_type": "lu",
                "sub_pc_factor_mat_solver_type": "petsc"}
     case = tiny_case(tmp_path, {"active_set": active_set, "petsc_options": options})
-    model = FoamModel(build_domain(case), case)
-    integrator = TimeIntegrator(model, prefix=f"opts_sub_{active_set}_")
-    model.initial_state()
-    for step in range(2):  # the second step's reduced system is set up afresh
-        converged, _ = integrator.step(step * DT, DT, STRETCH)
-        assert converged
-        integrator.accept(DT)
-        model.w_old.x.array[:] = model.w.x.array
+    # the second step's reduced system is set up afresh
+    integrator = stepped(case, f"opts_sub_{active_set}_", steps=2)
     ksp = integrator.ksp if integrator.fixed_pattern else integrator.snes.getKSP()
     sub = ksp.getPC().getBJacobiSubKSP()[0]
     assert sub.getPC().getType() == "lu"
