@@ -54,7 +54,10 @@ loading:
 # agree within their fit errors (2.5-3 %); this mesh is within 0.75 % of a 1.5x finer one
 # and the coarse far field changes Gamma_0 by 0.23 % (README, "The default honeycomb
 # run"). fixed_pattern (active_set) is 8 % faster on 2 ranks and 3-15 % slower on 1;
-# lagged_lu (linear_solver) is slower here (docs/bench).
+# lagged_lu (linear_solver) is slower here (docs/bench). Staggered minimisation with the
+# same step control took 2.5x the wall time at staggered_tolerance 1e-3 and 3.3x at 1e-4,
+# still with 1.7-1.9x the time-stepping error (docs/bench, "Monolithic against staggered
+# on the honeycomb").
 solver:
   time_scheme: bdf2
   error_tolerance: 5.0e-3
