@@ -9,7 +9,8 @@ Every configuration is its own `softfoam run` subprocess (with --set overrides),
 time and peak resident memory (ru_maxrss from os.wait4 of that child: the largest rank's under
 mpiexec) are its own. PETSc's -log_view is switched on through the PETSC_OPTIONS environment
 variable and written to log_view.txt in the run's folder; from it come the seconds in
-assembly (SNESFunctionEval + SNESJacobianEval), factorisation (MatLUFactorSym + MatLUFactorNum)
+assembly (SNESFunctionEval + SNESJacobianEval), factorisation (MatLUFactorSym + MatLUFactorNum,
+or MatLUFactor for SuperLU_DIST)
 and triangular solves (MatSolve), and the number of LU factorisations. Steps, rejected steps,
 Newton and linear iterations come from summary.json (solver statistics of each level).
 
@@ -72,7 +73,9 @@ COMMON_SET = ["output.fields=false", "output.checkpoint_interval=1e9"]
 # PETSc events of -log_view, grouped into the phases reported.
 PHASES = {
     "assembly": ("SNESFunctionEval", "SNESJacobianEval"),
-    "factorisation": ("MatLUFactorSym", "MatLUFactorNum"),
+    # SuperLU_DIST's factorisations are logged as MatLUFactor, MUMPS's and PETSc's own as
+    # MatLUFactorSym + MatLUFactorNum (one package per run, so none is counted twice).
+    "factorisation": ("MatLUFactor", "MatLUFactorSym", "MatLUFactorNum"),
     "solve": ("MatSolve",),
 }
 
@@ -188,7 +191,8 @@ def phase_times(events: dict) -> dict:
     out = {phase: sum(events.get(e, {}).get("seconds", 0.0) for e in names)
            for phase, names in PHASES.items()}
     out["snes_total"] = events.get("SNESSolve", {}).get("seconds")
-    out["lu_factorisations"] = events.get("MatLUFactorNum", {}).get("count")
+    counts = [events[e]["count"] for e in ("MatLUFactorNum", "MatLUFactor") if e in events]
+    out["lu_factorisations"] = sum(counts) if counts else None
     out["lu_symbolic"] = events.get("MatLUFactorSym", {}).get("count")
     return out
 

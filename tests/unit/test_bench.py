@@ -92,6 +92,23 @@ SNESJacobianEval    1594 1.0 6.3850e+00 1.0 2.94e+08 1.0 0.0e+00 0.0e+00 0.0e+00
     assert bench.lu_cost({"lu_factorisations": None}) is None
 
 
+def test_log_view_phases_count_superlu_dist_factorisations():
+    # SuperLU_DIST logs its factorisations as MatLUFactor; the 89 MatLUFactorNum are the
+    # effective-energy solves, which use the default package
+    text = """\
+MatSolve            1427 1.0 1.0523e+00 1.0 6.60e+05 1.0 0.0e+00 0.0e+00 0.0e+00  3  2  0
+MatLUFactor         1338 1.0 2.1409e+01 1.0 0.00e+00 0.0 0.0e+00 0.0e+00 0.0e+00 57  0  0
+MatLUFactorSym         1 1.0 4.8459e-04 1.0 0.00e+00 0.0 0.0e+00 0.0e+00 0.0e+00  0  0  0
+MatLUFactorNum        89 1.0 1.9093e-02 1.0 4.81e+04 1.0 0.0e+00 0.0e+00 0.0e+00  0  0  0
+SNESSolve            727 1.0 3.3457e+01 1.0 3.55e+07 1.0 0.0e+00 0.0e+00 0.0e+00 89 100 0
+"""
+    phases = bench.phase_times(bench.parse_log_view(text))
+    assert phases["factorisation"] == pytest.approx(21.409 + 4.8459e-4 + 1.9093e-2)
+    assert phases["lu_factorisations"] == 1338 + 89
+    no_lu = bench.phase_times({"SNESSolve": {"seconds": 1.0, "count": 1}})
+    assert no_lu["lu_factorisations"] is None and no_lu["factorisation"] == 0
+
+
 def test_baseline_is_monolithic_p1p1_and_configurations_name_the_strategy():
     rows = [_row("bulk_P1P1_staggered_h0.7", "bulk", "P1P1", 0.7, 50.0, 2.5,
                  strategy="staggered"),
