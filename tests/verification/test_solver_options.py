@@ -7,27 +7,11 @@ import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, befor
 import pytest
 from petsc4py import PETSc
 
-from test_staggered import DT, STRETCH, tiny_case
-from softfoam_app.geometry import build_domain
-from softfoam_app.integrator import TimeIntegrator
-from softfoam_app.model import FoamModel
-
-
-def stepped(case, prefix: str, steps: int = 1) -> TimeIntegrator:
-    """An integrator of case after `steps` accepted steps of size DT from the initial state."""
-    model = FoamModel(build_domain(case), case)
-    integrator = TimeIntegrator(model, prefix=prefix)
-    model.initial_state()
-    for step in range(steps):
-        converged, _ = integrator.step(step * DT, DT, STRETCH)
-        assert converged
-        integrator.accept(DT)
-        model.w_old.x.array[:] = model.w.x.array
-    return integrator
+from test_staggered import fixed_steps, tiny_case
 
 
 def factor_controls(case, prefix: str) -> tuple[int, int]:
-    integrator = stepped(case, prefix)
+    _, integrator, _ = fixed_steps(case, prefix, steps=1)
     factor = integrator.snes.getKSP().getPC().getFactorMatrix()
     return factor.getMumpsIcntl(7), factor.getMumpsIcntl(8)
 
@@ -52,7 +36,7 @@ def test_sub_solver_options_reach_the_block_preconditioner(tmp_path, active_set)
                "sub_pc_factor_mat_solver_type": "petsc"}
     case = tiny_case(tmp_path, {"active_set": active_set, "petsc_options": options})
     # the second step's reduced system is set up afresh
-    integrator = stepped(case, f"opts_sub_{active_set}_", steps=2)
+    _, integrator, _ = fixed_steps(case, f"opts_sub_{active_set}_", steps=2)
     ksp = integrator.ksp if integrator.fixed_pattern else integrator.snes.getKSP()
     sub = ksp.getPC().getBJacobiSubKSP()[0]
     assert sub.getPC().getType() == "lu"

@@ -35,13 +35,13 @@ def tiny_case(cache_dir, solver):
     })
 
 
-def fixed_steps(case, prefix):
-    """STEPS steps of size DT with integrator.step (no step control): the phi history."""
+def fixed_steps(case, prefix, steps=STEPS):
+    """`steps` steps of size DT with integrator.step (no step control): the phi history."""
     model = FoamModel(build_domain(case), case)
     integrator = TimeIntegrator(model, prefix=prefix)
     model.initial_state()
     history = []
-    for k in range(STEPS):
+    for k in range(steps):
         model.w_old.x.array[:] = model.w.x.array
         converged, _ = integrator.step(k * DT, DT, STRETCH)
         assert converged, k
