@@ -21,20 +21,21 @@ import json
 import time
 from pathlib import Path
 
-import softfoam_app  # noqa: F401  (orders the MPI libraries before dolfinx)
-
 import numpy as np
 import ufl
 from dolfinx import fem
-from dolfinx.jit import get_options as get_jit_options
 from dolfinx.fem import petsc as fem_petsc
+from dolfinx.jit import get_options as get_jit_options
 from mpi4py import MPI
 from petsc4py import PETSc
 
-from softfoam_app.assembly import JIT_OPTIONS, CsrJacobian
-from softfoam_app.config import load_case
-from softfoam_app.geometry import build_domain
-from softfoam_app.runner import hold_levels, make_model
+import softfoam_app  # noqa: F401  (orders the MPI libraries before dolfinx)
+from softfoam_app.case.loading import load_case
+from softfoam_app.geometry.cache import build_domain
+from softfoam_app.measure.effective import hold_levels
+from softfoam_app.models import make_model
+from softfoam_app.models.kernels import JIT_OPTIONS
+from softfoam_app.solve.assembly import CsrJacobian
 
 DEFAULT_FLAGS = {"cffi_extra_compile_args": get_jit_options()["cffi_extra_compile_args"]}
 

@@ -17,10 +17,10 @@ import time
 
 import softfoam_app  # noqa: F401  (dolfinx_solver before dolfinx, where present)
 from softfoam_app import log
-from softfoam_app.config import load_case
-from softfoam_app.dn_model import DNGelModel
-from softfoam_app.geometry import build_domain
-from softfoam_app.integrator import TimeIntegrator
+from softfoam_app.case.loading import load_case
+from softfoam_app.geometry.cache import build_domain
+from softfoam_app.models.dn_gel import DNGelModel
+from softfoam_app.solve.integrator import TimeIntegrator
 
 CASE = "tests/cases/tiny_dn_strip.yaml"
 CONFIGS = [("P1P1", 0.0), ("P1P1", 0.1), ("P1P1", 0.3), ("MINI", 0.0), ("P2P1", 0.0)]

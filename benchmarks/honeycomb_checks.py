@@ -68,8 +68,8 @@ def folder(name: str) -> Path:
 def finished(name: str) -> bool:
     """The variant's folder holds a finished run of the case it would run now."""
     import softfoam_app  # noqa: F401
-    from softfoam_app.config import load_case
-    from softfoam_app.studies import finished_run
+    from softfoam_app.case.loading import load_case
+    from softfoam_app.studies.convergence import finished_run
 
     _, extra, _ = VARIANTS[name]
     sets = [extra[k + 1] for k, arg in enumerate(extra) if arg == "--set"]
@@ -79,7 +79,7 @@ def finished(name: str) -> bool:
 def merged_fit(names) -> dict | None:
     """Gamma_0 from the steady levels of several runs of one strip (same mesh)."""
     import softfoam_app  # noqa: F401
-    from softfoam_app.measure import fracture_energy_fit
+    from softfoam_app.measure.crack import fracture_energy_fit
 
     levels, dofs = [], None
     for name in names:

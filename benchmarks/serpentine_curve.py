@@ -24,13 +24,12 @@ import tempfile
 import time
 from pathlib import Path
 
-import softfoam_app  # noqa: F401  (orders the MPI libraries before dolfinx)
-
 import numpy as np
 
-from softfoam_app.config import case_from_dict
-from softfoam_app.curves import onset_stretch, peak_driving_energy, stress_stretch
-from softfoam_app.geometry import serpentine
+import softfoam_app  # noqa: F401  (orders the MPI libraries before dolfinx)
+from softfoam_app.case.loading import case_from_dict
+from softfoam_app.geometry import serpentine_layout
+from softfoam_app.studies.curves import onset_stretch, peak_driving_energy, stress_stretch
 
 OUT = Path(__file__).parent / "out" / "serpentine_curve.json"
 
@@ -56,7 +55,7 @@ def main(argv=None) -> int:
     start = time.perf_counter()
     cache = tempfile.mkdtemp(prefix="serpentine_curve_")
     case = make_case(args.volume_fraction, args.folds, cache)
-    lay = serpentine.layout(case.geometry)
+    lay = serpentine_layout.layout(case.geometry)
     stretches = sorted(set(np.round(np.concatenate([
         np.arange(1.05, 2.0, 0.05), np.arange(2.0, args.top + 1e-9, 0.1)]), 6)))
     curve = stress_stretch(case, stretches)

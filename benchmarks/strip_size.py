@@ -32,14 +32,13 @@ import argparse
 import json
 from pathlib import Path
 
-import softfoam_app  # noqa: F401  (orders the MPI libraries before dolfinx)
-
 import numpy as np
 import yaml
 
-from softfoam_app import io
-from softfoam_app.config import case_from_dict
-from softfoam_app.measure import crack_velocity, front_events, released_per_length
+import softfoam_app  # noqa: F401  (orders the MPI libraries before dolfinx)
+from softfoam_app.case.loading import case_from_dict
+from softfoam_app.io import results
+from softfoam_app.measure.crack import crack_velocity, front_events, released_per_length
 from softfoam_app.runner import effective_energies_at
 
 OUT = Path(__file__).parent / "out" / "strip_size.json"
@@ -59,7 +58,7 @@ def tangent_moduli(case, stretches: list[float]) -> list[float]:
 def per_length(folder: Path, level: dict, sides: int) -> tuple[float | None, float | None]:
     """(G_released, crack energy left per unit advance) over the level's steady window,
     from its history (G_released from summary.json where it has it)."""
-    history = io.read_columns(folder / level["folder"] / "history.csv", {})
+    history = results.read_columns(folder / level["folder"] / "history.csv", {})
     if not history:
         return level.get("G_released"), None
     fit = level["velocity_fit"]
@@ -149,7 +148,7 @@ def profile(folder: Path, bins: int) -> dict:
         if level.get("v") is None:
             continue
         fit = level["velocity_fit"]
-        history = io.read_columns(folder / level["folder"] / "history.csv", {})
+        history = results.read_columns(folder / level["folder"] / "history.csv", {})
         levels.append({"stretch": level["stretch"], "G": level["G"], "v": level["v"],
                        "window": fit["window"], "speed_change": fit.get("speed_change"),
                        "segments": segments(level, history, start, end, bins)})

@@ -22,8 +22,10 @@ import sys
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import bench  # noqa: E402
+try:  # python -m benchmarks.time_steps, or imported as benchmarks.time_steps
+    from benchmarks import bench
+except ImportError:  # python benchmarks/time_steps.py: its folder is first on sys.path
+    import bench
 
 SCENES = ["bulk_P1P1_h0.5", "honeycomb_P1P1_n3"]
 NEWTON = ["solver.rtol=1e-4", "solver.target_iterations=3"]

@@ -7,8 +7,16 @@ import shlex
 import sys
 from pathlib import Path
 
-from . import __version__
-from .errors import CaseError, SoftfoamError
+from softfoam_app import __version__, log
+from softfoam_app.case.defaults import describe_defaults
+from softfoam_app.case.loading import load_case
+from softfoam_app.errors import CaseError, SoftfoamError
+from softfoam_app.io.plots import plot_results
+from softfoam_app.io.restart import Interrupted
+from softfoam_app.measure.report import report
+from softfoam_app.scenes import run_scene
+from softfoam_app.studies.convergence import convergence
+from softfoam_app.studies.sweep import sweep
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -85,24 +93,19 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    from . import log
-    from .config import load_case
 
     log.set_quiet(getattr(args, "quiet", False))
     log.set_file(getattr(args, "log_file", None))
     try:
         if args.command == "defaults":
-            from .config import describe_defaults
 
             print(describe_defaults())
             return 0
         if args.command == "report":
-            from .report import report
 
             print(report(args.folder))
             return 0
         if args.command == "plot":
-            from .plots import plot_results
 
             for path in plot_results(args.folder, out=args.out, times=args.times):
                 log.info(str(path))
@@ -118,9 +121,6 @@ def main(argv: list[str] | None = None) -> int:
                     failed += 1
             return 1 if failed else 0
         if args.command == "sweep":
-            from .sweep import sweep
-
-            from .restart import Interrupted
 
             try:
                 result = sweep(args.sweep, args.out, args.overrides, dry_run=args.dry_run,
@@ -136,29 +136,26 @@ def main(argv: list[str] | None = None) -> int:
             raise CaseError(f"{args.case}: scene: `softfoam {args.command}` works on fracture "
                             f"cases only (this case is scene {case.scene}); use softfoam run")
         if args.command == "converge":
-            from .studies import convergence
 
             for size in args.sizes:  # every size must make a valid case before any run
                 load_case(args.case, [*args.overrides, f"mesh.size_band={size}"])
             convergence(args.case, args.sizes, args.out, args.overrides)
             return 0
         if args.command == "curve":
-            from .curves import write_curve
+            from softfoam_app.studies.curves import write_curve
 
             print(write_curve(case, args.stretches, args.out))
             return 0
         if args.command == "effective":
-            from .runner import effective_table
+            from softfoam_app.measure.effective import effective_table
 
             print(effective_table(case, args.stretches, args.targets))
             return 0
         if case.scene != "fracture":
-            from .scenes import run_scene
 
             summary = run_scene(case, args.out)
             return 0 if summary["status"] == "done" else 3
-        from .restart import Interrupted
-        from .runner import run_case
+        from softfoam_app.runner import run_case
 
         if args.resume and args.out and Path(args.out).resolve() != Path(args.resume).resolve():
             raise CaseError(f"--out {args.out} and --resume {args.resume}: a resumed run "

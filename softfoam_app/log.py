@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import shutil
 import sys
 import time
+from pathlib import Path
 
 from mpi4py import MPI
 
@@ -29,7 +31,6 @@ def set_file(path: str | None) -> None:
         _FILE.close()
         _FILE = None
     if path and MPI.COMM_WORLD.rank == 0:
-        from pathlib import Path
 
         Path(path).parent.mkdir(parents=True, exist_ok=True)
         _FILE = open(path, "a", buffering=1)
@@ -84,6 +85,5 @@ def progress(message: str) -> None:
 
 
 def _width() -> int:
-    import shutil
 
     return max(shutil.get_terminal_size((100, 20)).columns - 1, 20)

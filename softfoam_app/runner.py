@@ -14,143 +14,22 @@ from pathlib import Path
 
 from mpi4py import MPI
 
-from . import io, log, measure, restart
-from .config import Case, is_lattice
-from .errors import SoftfoamError
-from .geometry import build_domain
-from .integrator import StepTooSmall, TimeIntegrator
-from .materials.closed_form import bulk_fracture_energy, uniaxial_state
-from .model import FoamModel
-from .progress import Progress
-from .restart import StopRequest
-from .ruptures import RuptureTracker, front_events
-
-
-def effective_energies(case: Case, comm: MPI.Comm) -> dict:
-    """W_eff at every hold stretch: plane-strain uniaxial tension of the uncracked structure.
-
-    Closed form for a bulk solid (bulk_strip, mesh_file); for a lattice, solved on its
-    mirror cell.
-    """
-    mat = case.material
-    stretches = sorted(case.loading.hold_stretches)
-    if mat.kind == "dn_gel":  # the loading work of the damaging gel, from its law
-        from .dn_model import strip_loading
-
-        return strip_loading(mat, stretches)
-    if not is_lattice(case.geometry.kind):
-        states = [uniaxial_state(s, mat.shear_modulus, mat.bulk_modulus) for s in stretches]
-        return {"method": "closed form", "stretch": stretches,
-                **{key: [st[name] for st in states] for key, name in (
-                    ("W_eff", "energy_density"), ("nominal_stress", "nominal_stress"),
-                    ("lateral_stretch", "lateral_stretch"))}}
-    from .effective import effective_energy_curve
-    from .curves import mirror_rectangle
-
-    cell = build_domain(case, comm, part="cell")
-    _, _, width, height = mirror_rectangle(case.geometry)
-    curve = effective_energy_curve(cell.mesh, cell.facet_tags, cell.markers, mat, stretches,
-                                   (width, height), elements=case.solver.elements)
-    return {"method": "mirror cell", "mesh": str(cell.mesh_file), **curve}
-
-
-def effective_energies_at(case: Case, stretches, comm: MPI.Comm = MPI.COMM_WORLD) -> dict:
-    """effective_energies at other stretches than the case's hold levels."""
-    load = case.loading.model_copy(update={"hold_stretches": sorted(set(stretches)),
-                                           "hold_G": None})
-    return effective_energies(case.model_copy(update={"loading": load}), comm)
-
-
-def hold_levels(case: Case, comm: MPI.Comm = MPI.COMM_WORLD) -> tuple[list[float], dict | None]:
-    """The hold stretches, solved from loading.hold_G where the case gives G levels."""
-    import numpy as np
-
-    targets = case.loading.hold_G
-    if targets is None:
-        return list(case.loading.hold_stretches), None
-    height = case.geometry.height
-    top = 2.0
-    while True:
-        grid = list(np.linspace(1.01, top, 40))
-        dense = effective_energies_at(case, grid, comm)
-        G = np.asarray(dense["W_eff"]) * height
-        if G[-1] >= max(targets) or top >= 50:
-            break
-        top *= 1.5
-    if G[-1] < max(targets) or np.any(np.diff(G) <= 0):
-        from .errors import CaseError
-
-        raise CaseError(f"loading.hold_G: G = W_eff H of this structure reaches only "
-                        f"{G[-1]:.4g} r Wc at stretch {top:g} (asked for {max(targets)})")
-    guess = [float(np.interp(g, G, dense["stretch"])) for g in targets]
-    # One Newton correction with the exact slope dG/dstretch = H x nominal stress.
-    at = effective_energies_at(case, guess, comm)
-    exact = dict(zip(at["stretch"], zip(at["W_eff"], at["nominal_stress"])))
-    stretches = []
-    for g, s in zip(targets, guess):
-        w, sigma = exact[s]
-        stretches.append(round(s - (w * height - g) / (sigma * height), 6))
-    return stretches, {"hold_G": list(targets), "stretches": stretches}
-
-
-def effective_table(case: Case, stretches=None, targets=None) -> str:
-    """Text table of W_eff, G = W_eff H and nominal stress; stretches for target G values."""
-    import numpy as np
-
-    height = case.geometry.height
-    curve = effective_energies_at(case, stretches or hold_levels(case)[0])
-    lines = [f"{case.name}: H = {height:.4g} r, W_eff by {curve['method']}",
-             f"{'stretch':>8} {'W_eff/Wc':>11} {'G/(r Wc)':>10}"]
-    for s, w in zip(curve["stretch"], curve["W_eff"]):
-        lines.append(f"{s:8.4f} {w:11.5g} {w * height:10.4f}")
-    if targets:
-        top = 1.5
-        dense = effective_energies_at(case, list(np.linspace(1.02, top, 25)))
-        while dense["W_eff"][-1] * height < max(targets) and top < 20:
-            top *= 1.5
-            dense = effective_energies_at(case, list(np.linspace(1.02, top, 40)))
-        G = np.asarray(dense["W_eff"]) * height
-        lines.append(f"{'G/(r Wc)':>10} {'stretch':>8}")
-        for g in targets:
-            if not G[0] <= g <= G[-1]:
-                lines.append(f"{g:10.4f} {'out of range':>8}")
-                continue
-            lines.append(f"{g:10.4f} {float(np.interp(g, G, dense['stretch'])):8.4f}")
-    return "\n".join(lines)
-
-
-def lattice_report(case: Case, model: FoamModel) -> dict:
-    """Wall thickness, fillet and solid fraction: the target, the exact and the meshed one."""
-    import ufl
-    from dolfinx import fem
-
-    from .geometry import lattice
-
-    geo = case.geometry
-    if geo.kind == "serpentine":
-        from .geometry import serpentine
-
-        area = model.assemble_scalar(fem.form(fem.Constant(model.mesh, 1.0) * ufl.dx(model.mesh)))
-        return serpentine.report(geo, case.mesh, area)
-    lay = lattice.layout(geo, warn_fillet=False)
-    area = model.assemble_scalar(fem.form(fem.Constant(model.mesh, 1.0) * ufl.dx(model.mesh)))
-    strip = geo.length * (lay.top - lay.bottom)
-    h_in, h_out = lattice.element_sizes(lay, case.mesh)
-    return {"wall_thickness": lay.thickness, "fillet_radius": lay.fillet_radius,
-            "volume_fraction_target": geo.volume_fraction,
-            "volume_fraction_lattice": lay.volume_fraction,
-            "volume_fraction_meshed": area / strip, "meshed_area": area,
-            "length": geo.length, "height": geo.height, "precrack_length": geo.precrack_length,
-            "element_size_band": h_in, "element_size_far": h_out}
-
-
-def make_model(domain, case: Case):
-    """The phase-field model of the case's material: FoamModel or DNGelModel."""
-    if case.material.kind == "dn_gel":
-        from .dn_model import DNGelModel
-
-        return DNGelModel(domain, case)
-    return FoamModel(domain, case)
+from softfoam_app import log
+from softfoam_app.case.geometry import is_lattice
+from softfoam_app.case.schema import Case
+from softfoam_app.errors import SoftfoamError
+from softfoam_app.geometry.cache import build_domain
+from softfoam_app.io import restart, results
+from softfoam_app.io.plots import plot_results
+from softfoam_app.io.progress import Progress
+from softfoam_app.io.restart import StopRequest
+from softfoam_app.measure import crack
+from softfoam_app.measure.crack import front_events
+from softfoam_app.measure.effective import effective_energies_at, hold_levels
+from softfoam_app.measure.ruptures import RuptureTracker
+from softfoam_app.measure.solid_fraction import lattice_report
+from softfoam_app.models import StripModel, make_model
+from softfoam_app.solve.integrator import StepTooSmall, TimeIntegrator
 
 
 def results_dir(case: Case, out: str | None) -> Path:
@@ -176,7 +55,7 @@ def resume_hint(command: str, folder) -> str:
     return f"{command} --resume {folder}"
 
 
-def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, folder: Path,
+def run_level(model: StripModel, integrator: TimeIntegrator, stretch: float, folder: Path,
               w_eff: float, tracker: RuptureTracker | None = None,
               control: LevelControl | None = None) -> dict:
     """Ramp to stretch, hold, track the tip until it nears the far end or arrests.
@@ -202,11 +81,11 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
         state = restart.load_level(folder, model, integrator, tracker)
         t, next_output, hold_start = state["t"], state["next_output"], state["hold_start"]
         history = state["history"]
-        integrator.attempts = io.read_columns(folder / "steps.csv", integrator.attempts)
+        integrator.attempts = results.read_columns(folder / "steps.csv", integrator.attempts)
         control.resumed_from = {"t": t, "wall_seconds": state["wall_seconds"]}
     prior_wall = control.resumed_from["wall_seconds"] if control.resumed_from else 0.0
     started = time.perf_counter()
-    writer = (io.FieldWriter(folder / "fields.xdmf", model, append=control.resume)
+    writer = (results.FieldWriter(folder / "fields.xdmf", model, append=control.resume)
               if case.output.fields else None)
 
     def record(t: float) -> float:
@@ -214,7 +93,7 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
             tracker.update(t)
             tip = tracker.tip()
         else:
-            tip = measure.crack_tip(*model.crack_line(), load.tip_threshold)
+            tip = crack.crack_tip(*model.crack_line(), load.tip_threshold)
         history["t"].append(t)
         history["tip"].append(max(tip, geo.precrack_length))
         history["crack_energy"].append(model.assemble_scalar(model.crack_energy_form))
@@ -226,8 +105,8 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
             "level": control.index, "stretch": stretch, "t": t, "next_output": next_output,
             "hold_start": hold_start, "history": history,
             "wall_seconds": prior_wall + time.perf_counter() - started})
-        io.write_history(folder / "history.csv", history, comm)
-        io.write_history(folder / "steps.csv", integrator.attempts, comm)
+        results.write_history(folder / "history.csv", history, comm)
+        results.write_history(folder / "steps.csv", integrator.attempts, comm)
 
     if not control.resume:
         record(0.0)
@@ -262,7 +141,7 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
             break
         if hold_start is None and t >= load.ramp_time:
             hold_start = len(history["t"]) - 1
-        if hold_start is not None and measure.arrested(
+        if hold_start is not None and crack.arrested(
                 history["t"][hold_start:], history["tip"][hold_start:],
                 load.arrest_time, load.arrest_distance):
             status = arrest_status(case, tracker, tip)
@@ -285,14 +164,11 @@ def run_level(model: FoamModel, integrator: TimeIntegrator, stretch: float, fold
     if writer:
         writer.write(t)
         writer.close()
-    io.write_history(folder / "history.csv", history, comm)
-    io.write_history(folder / "steps.csv", integrator.attempts, comm)
+    results.write_history(folder / "history.csv", history, comm)
+    results.write_history(folder / "steps.csv", integrator.attempts, comm)
     events = tracker.events if tracker else None
     level = summarise_level(case, stretch, w_eff, history, status, message, events)
-    if case.material.kind == "dn_gel":
-        from .dn_model import level_extras
-
-        level_extras(model, level)
+    model.level_extras(level)
     if control.resumed_from:
         level["resumed_from"] = control.resumed_from
     return level
@@ -303,7 +179,7 @@ def arrest_status(case: Case, tracker: RuptureTracker | None, tip: float) -> str
     crossed the whole steady window first (on a lattice: broke every watched ligament up
     to its end) and stopped beyond it, near the far end, where v is not measured."""
     geo = case.geometry
-    end = measure.steady_window(geo.precrack_length, geo.length,
+    end = crack.steady_window(geo.precrack_length, geo.length,
                                 case.loading.steady_window)[1]
     crossed = not tracker.unbroken_before(end) if tracker else tip >= end
     return "arrested_past_window" if crossed else "arrested"
@@ -317,7 +193,7 @@ def summarise_level(case: Case, stretch: float, w_eff: float, history: dict, sta
              "run_status": status}
     if message:
         level["message"] = message
-    window = measure.steady_window(geo.precrack_length, geo.length, load.steady_window)
+    window = crack.steady_window(geo.precrack_length, geo.length, load.steady_window)
     if events is not None:
         level["ruptures"] = events
     if status == "arrested":
@@ -329,25 +205,25 @@ def summarise_level(case: Case, stretch: float, w_eff: float, history: dict, sta
                             "crossed; v is fitted there")
     if events is not None:  # a lattice: v from the ruptures that advanced the crack
         front = front_events(events)
-        vel = measure.crack_velocity([e["t"] for e in front], [e["x"] for e in front],
+        vel = crack.crack_velocity([e["t"] for e in front], [e["x"] for e in front],
                                      window, min_points=3)
     else:
-        vel = measure.crack_velocity(history["t"], history["tip"], window)
+        vel = crack.crack_velocity(history["t"], history["tip"], window)
     level["velocity_fit"] = vel
     if vel["status"] != "ok":
         level["status"] = "no_steady_window" if status != "solver_failed" else "solver_failed"
         return level
     level["v"] = vel["v"]
-    unsteady = measure.unsteady_message(vel.get("speed_change"))
+    unsteady = crack.unsteady_message(vel.get("speed_change"))
     if unsteady:
         level["unsteady"] = unsteady
         log.warn(f"stretch {stretch:.6g}: {unsteady}")
     sides = 2 if geo.half_model else 1
-    released = measure.released_per_length(history["t"], history["strain_energy"], vel, sides)
+    released = crack.released_per_length(history["t"], history["strain_energy"], vel, sides)
     if released:
         level["G_released"] = released["value"]
         level["G_released_stderr"] = released["stderr"]
-    band = measure.energy_per_length(history["tip"], history["crack_energy"], window)
+    band = crack.energy_per_length(history["tip"], history["crack_energy"], window)
     if band and events is None:
         level["band_energy"] = band["value"] * sides
         level["band_energy_stderr"] = (band["stderr"] or 0.0) * sides
@@ -394,7 +270,7 @@ def _run_case(case: Case, out, comm: MPI.Comm, resume, command: str, progress: b
     if previous and previous.get("status") == "done" and len(previous["levels"]) >= len(levels):
         log.info(f"{folder}: this run is complete already; nothing to resume")
         return previous
-    io.prepare_folder(folder, case.model_dump(mode="json"), comm)
+    results.prepare_folder(folder, case.model_dump(mode="json"), comm)
     domain = build_domain(case, comm)
     log.info(f"mesh {domain.mesh_file} ({'generated' if domain.generated else 'cached'}, "
              f"{domain.seconds:.1f} s)")
@@ -418,13 +294,13 @@ def _run_case(case: Case, out, comm: MPI.Comm, resume, command: str, progress: b
     mat = case.material
     summary = {
         "softfoam_summary_version": 1,
-        "versions": io.versions(),
+        "versions": results.versions(),
         "case": case.model_dump(mode="json"),
         "ranks": comm.size,
         "mesh": {"file": str(domain.mesh_file), "cells": model.num_cells(),
                  "dofs": model.num_dofs()},
         "units": "lengths in r, energies in Wc, time in 1/(m Wc); Gamma in r Wc",
-        "gamma_bulk_analytic": _bulk_fracture_energy(mat) * mat.intrinsic_length
+        "gamma_bulk_analytic": type(model).bulk_fracture_energy() * mat.intrinsic_length
         * mat.fracture_energy_density,
         "effective_energy": effective,
         "levels": [],
@@ -471,8 +347,8 @@ def _run_case(case: Case, out, comm: MPI.Comm, resume, command: str, progress: b
                 if meter:
                     meter.end_level(level["wall_seconds"])
                 log.info(_describe(level))
-                _finish(summary, case, start, setup_seconds, domain.seconds)
-                io.write_json_atomic(folder / "summary.json", summary, comm)
+                _finish(summary, case, type(model), start, setup_seconds, domain.seconds)
+                results.write_json_atomic(folder / "summary.json", summary, comm)
                 if comm.rank == 0:  # the level is in summary.json: its checkpoint is spent
                     (level_dir / restart.CHECKPOINT).unlink(missing_ok=True)
     except BaseException as exc:  # keep what finished, say how to go on, re-raise
@@ -486,8 +362,8 @@ def _run_case(case: Case, out, comm: MPI.Comm, resume, command: str, progress: b
         summary["resume_command"] = hint
         summary["message"] = (f"stopped during level {index} ({type(exc).__name__}: {exc}); "
                               f"{kept}. To go on: {hint}")
-        _finish(summary, case, start, setup_seconds, domain.seconds)
-        io.write_json_atomic(folder / "summary.json", summary, comm)
+        _finish(summary, case, type(model), start, setup_seconds, domain.seconds)
+        results.write_json_atomic(folder / "summary.json", summary, comm)
         log.error(summary["message"])
         raise
     failed = [lv["stretch"] for lv in summary["levels"] if lv["run_status"] == "solver_failed"]
@@ -500,13 +376,11 @@ def _run_case(case: Case, out, comm: MPI.Comm, resume, command: str, progress: b
             f"far are kept and not fitted. Rerun them with "
             f"{_rerun_option(failed, stretches, from_G)} and other solver settings (see "
             f"docs/stability.md).")
-    _finish(summary, case, start, setup_seconds, domain.seconds)
-    io.write_json_atomic(folder / "summary.json", summary, comm)
+    _finish(summary, case, type(model), start, setup_seconds, domain.seconds)
+    results.write_json_atomic(folder / "summary.json", summary, comm)
     if failed:
         log.error(summary["message"])
     if comm.rank == 0:  # the default figures, from the folder's files alone
-        from .plots import plot_results
-
         try:
             paths = plot_results(folder)
             log.info(f"{len(paths)} figures in {paths[0].parent}" if paths else "no figures")
@@ -523,31 +397,23 @@ def _run_case(case: Case, out, comm: MPI.Comm, resume, command: str, progress: b
     return summary
 
 
-def _bulk_fracture_energy(mat) -> float:
-    """Gamma of the bulk solid in r Wc: the foam's g, or the DN gel's 2nd network."""
-    if mat.kind == "dn_gel":
-        from .dn_model import bulk_fracture_energy as dn_bulk
-
-        return dn_bulk()
-    return bulk_fracture_energy(1.0, 1.0)
 
 
-def _finish(summary: dict, case: Case, start: float, setup: float, meshing: float) -> None:
-    fit = measure.fracture_energy_fit(summary["levels"])
+def _finish(summary: dict, case: Case, model_type: type[StripModel], start: float, setup: float,
+            meshing: float) -> None:
+    fit = crack.fracture_energy_fit(summary["levels"])
     summary["fit"] = fit
     summary["gamma_0"] = fit.get("gamma_0")
     summary["gamma_0_stderr"] = fit.get("gamma_0_stderr")
     summary["slope"] = fit.get("slope")
     exact = summary["gamma_bulk_analytic"]
-    # the analytic value is the bulk solid's (for a DN gel: its 2nd network's, see "dn_gel")
-    bulk = not is_lattice(case.geometry.kind) and case.material.kind != "dn_gel"
+    # the analytic value is the bulk solid's; a model whose analytic value is not its own
+    # (the DN gel's is its 2nd network's, see "dn_gel") reports no error against it
+    bulk = not is_lattice(case.geometry.kind) and model_type.analytic_is_bulk
     summary["gamma_0_error"] = (fit["gamma_0"] / exact - 1) if fit.get("gamma_0") and bulk else None
     bands = [lv["band_energy"] for lv in summary["levels"] if "band_energy" in lv]
     summary["band_energy_mean"] = sum(bands) / len(bands) if bands else None
-    if case.material.kind == "dn_gel":
-        from .dn_model import summary_extras
-
-        summary["dn_gel"] = summary_extras(case, summary)
+    model_type.add_summary_extras(case, summary)
     totals = {"meshing": meshing, "setup": setup}
     for level in summary["levels"]:
         for phase, sec in level["solver"]["seconds"].items():

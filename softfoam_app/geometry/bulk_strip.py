@@ -7,7 +7,7 @@ x = precrack_length, the strip spans 0 <= x <= length. A half model spans
 
 from __future__ import annotations
 
-from ..config import BulkStrip, MeshSpec
+from softfoam_app.case.geometry import BulkStrip, MeshSpec
 
 # Facet markers shared with the model's boundary conditions.
 MARKERS = {"bottom": 1, "right": 2, "top": 3, "left": 4, "symmetry": 5, "precrack": 6}

@@ -15,10 +15,10 @@ from pathlib import Path
 
 from mpi4py import MPI
 
-from ..config import Case
-from ..errors import MeshError
-from ..config import LATTICE_KINDS
-from . import bulk_strip, external, lattice, serpentine
+from softfoam_app.case.geometry import LATTICE_KINDS
+from softfoam_app.case.schema import Case
+from softfoam_app.errors import MeshError
+from softfoam_app.geometry import bulk_strip, external, lattice, serpentine
 
 GENERATORS = {"bulk_strip": bulk_strip, **{kind: lattice for kind in LATTICE_KINDS},
               "serpentine": serpentine, "mesh_file": external}

@@ -16,9 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..config import Case, MeshFile
-from ..errors import MeshError
-from .bulk_strip import MARKERS
+from softfoam_app.case.geometry import MeshFile
+from softfoam_app.case.schema import Case
+from softfoam_app.errors import MeshError
+from softfoam_app.geometry.bulk_strip import MARKERS
 
 # Bump when the conversion changes, to retire converted meshes in the cache.
 CONVERTER_VERSION = 1

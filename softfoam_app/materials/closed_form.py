@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import math
 
-from scipy.optimize import brentq
+import numpy as np
+
+from softfoam_app.materials import foam
 
 
 def uniaxial_state(stretch: float, mu: float, K: float) -> dict[str, float]:
@@ -32,16 +34,16 @@ def reference_jacobian(mu: float, K: float) -> float:
     return l * l
 
 
-def bulk_fracture_energy(Wc: float, kappa: float, n: int = 20001) -> float:
-    """Gamma_bulk = 2 sqrt(2 kappa Wc) int_0^1 sqrt(1 - g) dphi (the 1D profile)."""
-    import numpy as np
+def bulk_fracture_energy(Wc: float, kappa: float, degradation=foam.degradation,
+                         n: int = 20001) -> float:
+    """Gamma_bulk = 2 sqrt(2 kappa Wc) int_0^1 sqrt(1 - g) dphi (the 1D profile).
 
+    g is the model's degradation function; the integral over the whole of [0, 1] does not
+    depend on which end is intact (the foam's g has phi = 1 intact, the DN gel's phi = 0).
+    """
     phi = np.linspace(0.0, 1.0, n)
-    g = 4 * phi**3 - 3 * phi**4
+    g = degradation(phi)
     integrand = np.sqrt(np.clip(1 - g, 0, None))
     return 2 * math.sqrt(2 * kappa * Wc) * float(np.trapezoid(integrand, phi))
 
 
-def stretch_for_energy(target: float, mu: float, K: float) -> float:
-    """The stretch at which the uniaxial energy density equals target."""
-    return brentq(lambda s: uniaxial_state(s, mu, K)["energy_density"] - target, 1.0, 50.0)

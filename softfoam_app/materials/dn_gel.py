@@ -23,13 +23,9 @@ ufl is imported only when a UFL expression is passed, so that config stays light
 from __future__ import annotations
 
 from functools import lru_cache
-from typing import Annotated, Literal
+from typing import Literal
 
 import numpy as np
-from pydantic import Field, model_validator
-
-from ..schema import NonNegative, Positive, Section
-from .scatter import Scatter
 
 StepShape = Literal["linear", "cubic", "quintic"]
 
@@ -244,98 +240,91 @@ def _intact_stretch(mu1, mu2, C2, C3, stress):
                   xtol=1e-14)
 
 
-# ------------------------------------------------------------------------------ section
-class DNGel(Section):
-    """Neo-Hookean 1st network damaged by the history of I1 - 3, Yeoh 2nd network."""
+# ------------------------------------------------------------ the uncracked strip (numpy)
+def strip_loading(material, stretches, points: int = 4001) -> dict:
+    """Plane-strain uniaxial tension of the uncracked strip along its loading path.
 
-    kind: Literal["dn_gel"] = "dn_gel"
-    """dn_gel (chapter 5); in a fracture case material.kind selects it."""
-    first_network_modulus: Positive = 1.0
-    """mu1 of W1st = mu1/2 (I1 - 3); the unit of stresses in chapter 5."""
-    second_network_modulus: Positive = 0.05
-    """mu2 of the Yeoh 2nd network; Fig. 5.8 runs 0.5 to 0.0005 (with mu1 = 1)."""
-    yeoh_c2: float = 2.0
-    """C2 of W2nd = mu2/2 [x + C2 x^2 + C3 x^3], x = I1 - 3. Not given in the source: chosen,
-    with yeoh_c3, so that at yield 0.75 mu1 the transformation strain spans 14 % (mu2 = 0.5)
-    to 443 % (mu2 = 0.0005), the source's 15 % to 400 % (docs/dn_gel/uniaxial.md)."""
-    yeoh_c3: NonNegative = 0.05
-    """C3 of the Yeoh 2nd network (the stiffening at large stretch); a documented choice."""
-    damage_onset: Positive | None = None
-    """xi = max(I1 - 3) at which dmg starts to fall. None: calibrated from yield_stress (the
-    onset whose uniaxial loading curve peaks at yield_stress; see damage_onset_value)."""
-    damage_final_ratio: Annotated[float, Field(gt=1)] = 2.0
-    """xi_final / xi_onset: dmg reaches 0 at this multiple of the onset (a documented choice:
-    short enough that the 1st network is gone before the plateau ends at every mu2)."""
-    damage_shape: StepShape = "cubic"
-    """The smooth step of dmg between onset and final: linear, cubic (C1) or quintic (C2)."""
-    yield_stress: Positive = 0.75
-    """Nominal uniaxial yield stress (the loading curve's peak) that the onset is calibrated
-    to when damage_onset is None; 0.75 mu1 in Fig. 5.8."""
-    fracture_energy_density: Positive = 1.0
-    """Wc, the energy density that breaking the 2nd network costs; Wc/mu1 = 1 is a
-    documented choice (the source leaves it undefined)."""
-    intrinsic_length: Positive = 1.0
-    """r = sqrt(kappa / Wc)."""
-    mobility: Positive = 1.0
-    """m of the phase kinetics (chapter 2's value)."""
-    viscosity: NonNegative = 1.0e-4
-    """eta of the viscous stress (chapter 2's eta m = 1e-4)."""
-    pressure_law: Literal["degrading", "finite_bulk"] = "degrading"
-    """degrading: (5.10), -p g (J - 1) - phi^2 p^2 / (2 ((1 - phi)^4 + floor)), incompressible
-    where intact; finite_bulk: -p g (J - 1) - p^2 / (2 K) with bulk_modulus, for comparison."""
-    compliance_floor: Positive = 1.0e-6
-    """floor added to (1 - phi)^4 in the degrading pressure law, where it is singular (phi = 1)."""
-    bulk_modulus: Positive = 1000.0
-    """K of the finite_bulk pressure law (used only there), in units of mu1."""
-    scatter: Scatter = Scatter()
-    """Scatter of both moduli (one field) and of sqrt(kappa Wc) (another), as the foam's;
-    used by the scenes on a mesh (fracture, neck), not by the material-point scene."""
+    F = diag(lx, l, 1), s_xx = 0; the history xi = max of I1 - 3 follows the path (it grows
+    monotonically on it), dmg(xi) degrades the 1st network. W_eff is the loading work
+    int_1^l s dl (path dependent: stored energy plus what the damage dissipated), so
+    G = W_eff H. Incompressible (lx = 1/l) for the degrading pressure law, lx from
+    s_xx = 0 with p = -K (J - 1) for finite_bulk.
+    """
+    from scipy.optimize import brentq
 
-    @model_validator(mode="after")
-    def _onset_can_be_calibrated(self):
-        if self.damage_onset is None:
-            try:
-                self.damage_onset_value
-            except ValueError as exc:
-                raise ValueError(f"{exc}; give damage_onset instead") from None
-        return self
+    mu1 = material.first_network_modulus
+    mu2, c2, c3 = material.yeoh
+    stretches = sorted(float(s) for s in stretches)
+    grid = np.unique(np.concatenate([np.linspace(1.0, max(stretches), points), stretches]))
+    lateral, stress, stored, history = [], [], [], []
+    xi_max = 0.0
+    for lam in grid:
+        def slope(lx):
+            I1 = lx * lx + lam * lam + 1
+            d = material.damage(max(xi_max, I1 - 3))
+            return d * mu1 / 2 + second_network_slope(I1, mu2, c2, c3), d
 
-    @property
-    def kappa(self) -> float:
-        return self.fracture_energy_density * self.intrinsic_length**2
+        if material.pressure_law == "finite_bulk":
+            K = material.bulk_modulus
+            lx = brentq(lambda x: 2 * slope(x)[0] * x + K * (x * lam - 1) * lam, 1e-9, 1 / lam
+                        + 1e-9 + 2 * slope(1 / lam)[0] / (K * lam * lam), xtol=1e-15)
+            p = -K * (lx * lam - 1)
+        else:
+            lx = 1 / lam
+            p = 2 * slope(lx)[0] * lx / lam  # the multiplier that makes s_xx = 0
+        I1 = lx * lx + lam * lam + 1
+        xi_max = max(xi_max, I1 - 3)
+        a, d = slope(lx)
+        lateral.append(lx)
+        stress.append(2 * a * lam - p * lx)
+        energy = float(elastic_energy(I1, d, mu1, mu2, c2, c3))
+        if material.pressure_law == "finite_bulk":
+            energy += material.bulk_modulus / 2 * (lx * lam - 1) ** 2
+        stored.append(energy)
+        history.append(xi_max)
+    stress = np.asarray(stress)
+    work = np.concatenate([[0.0], np.cumsum(np.diff(grid) * (stress[1:] + stress[:-1]) / 2)])
+    at = [int(np.searchsorted(grid, s)) for s in stretches]
+    xi_at = [history[i] for i in at]
+    return {"method": "loading path of the material law (plane-strain uniaxial tension)",
+            "stretch": stretches, "W_eff": [float(work[i]) for i in at],
+            "nominal_stress": [float(stress[i]) for i in at],
+            "lateral_stretch": [float(lateral[i]) for i in at],
+            "stored_energy": [stored[i] for i in at],
+            "far_field_xi": xi_at,
+            "far_field_damage": [float(material.damage(x)) for x in xi_at]}
 
-    @property
-    def yeoh(self) -> tuple[float, float, float]:
-        """(mu2, C2, C3)."""
-        return self.second_network_modulus, self.yeoh_c2, self.yeoh_c3
 
-    @property
-    def damage_onset_value(self) -> float:
-        """The onset in use: damage_onset, or the one calibrated from yield_stress."""
-        if self.damage_onset is not None:
-            return self.damage_onset
-        return calibrated_onset(self.first_network_modulus, *self.yeoh, self.yield_stress,
-                                self.damage_final_ratio, self.damage_shape)
 
-    @property
-    def damage_final_value(self) -> float:
-        return self.damage_final_ratio * self.damage_onset_value
 
-    def damage(self, xi):
-        """dmg(xi) with this section's onset, final value and shape."""
-        return damage(xi, self.damage_onset_value, self.damage_final_value, self.damage_shape)
+def budiansky_hutchinson_height(material, gamma: float, nu: float = 0.5) -> dict:
+    """H = sqrt(3)(1+nu)^2/(12 pi) (K/sigma_c)^2 for a crack of toughness gamma.
 
-    def history_damage(self, I1, xi_previous):
-        """dmg(max(xi_n, I1 - 3)): the damage of the current step given the last accepted
-        history xi_n. For stresses and residuals only, never inside a differentiated energy."""
-        return self.damage(_max(xi_previous, I1 - 3))
+    K^2 = E' gamma with the plane-strain modulus E' = 4 (mu1 + mu2) of the intact,
+    incompressible gel; sigma_c = the uniaxial yield stress (the loading curve's peak)
+    stands for the critical stress of the transformation (a documented choice).
+    """
+    mu1 = material.first_network_modulus
+    peak = uniaxial_peak(mu1, *material.yeoh, material.damage_onset_value,
+                             material.damage_final_value, material.damage_shape)
+    if peak is None or gamma is None:
+        return {"height": None, "sigma_c": None}
+    modulus = 4 * (mu1 + material.second_network_modulus)
+    sigma_c = peak[0]
+    K2 = modulus * gamma
+    height = np.sqrt(3) * (1 + nu) ** 2 / (12 * np.pi) * K2 / sigma_c**2
+    return {"height": float(height / material.intrinsic_length), "sigma_c": sigma_c,
+            "plane_strain_modulus": modulus, "nu": nu}
 
-    def damage_slope(self, xi):
-        return damage_slope(xi, self.damage_onset_value, self.damage_final_value,
-                            self.damage_shape)
 
-    def pressure(self, J, p, phi):
-        """The pressure term of the chosen pressure_law."""
-        if self.pressure_law == "finite_bulk":
-            return pressure_term_finite(J, p, phi, self.bulk_modulus)
-        return pressure_term(J, p, phi, self.compliance_floor)
+# ------------------------------------------------- Gamma against W_hys over a sweep (numpy)
+def hysteresis_energy(material) -> float:
+    """W_hys of a load to full 1st-network damage and back: int W1st(xi) (-d dmg), the
+    uniaxial scene's W_hys_damage_integral (docs/dn_gel/uniaxial.md)."""
+    from scipy.integrate import quad
+
+    onset, final = material.damage_onset_value, material.damage_final_value
+    value, _ = quad(lambda x: first_network_energy(x + 3, material.first_network_modulus)
+                    * -float(material.damage_slope(x)), onset, final, epsabs=1e-14,
+                    epsrel=1e-12, limit=200)
+    return float(value)

@@ -8,25 +8,7 @@ every partition and number of ranks sees the same values at the same points.
 
 from __future__ import annotations
 
-from typing import Annotated
-
 import numpy as np
-from pydantic import Field
-
-from ..schema import NonNegative, Positive, Section
-
-
-class Scatter(Section):
-    """Spatial scatter of mu and of the intrinsic fracture energy sqrt(kappa Wc)."""
-
-    relative_std: NonNegative = 0.01
-    """Standard deviation of both fields relative to their mean."""
-    correlation_length: Positive = 1.0
-    """Correlation length of the Gaussian covariance (in the units of lengths)."""
-    seed: Annotated[int, Field(ge=0)] = 1
-    """Same seed, same fields, on any mesh and any number of ranks."""
-    modes: Annotated[int, Field(ge=16, le=4096)] = 256
-    """Number of random Fourier modes that synthesise each field."""
 
 
 class RandomField:

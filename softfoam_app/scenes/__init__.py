@@ -20,28 +20,26 @@ import importlib
 import time
 from pathlib import Path
 
+from mpi4py import MPI
+
+from softfoam_app import log
+from softfoam_app.io import results
+
 SCENES = {
-    "uniaxial": "softfoam_app.scenes.dn_uniaxial",
+    "uniaxial": "softfoam_app.scenes.uniaxial",
     "magnet_chain": "softfoam_app.scenes.magnet_chain",
-    "dn_composite": "softfoam_app.scenes.shear_lag",
-    "neck": "softfoam_app.scenes.dn_neck",
+    "dn_composite": "softfoam_app.scenes.dn_composite",
+    "neck": "softfoam_app.scenes.neck",
 }
-
-
-def case_model(scene: str):
-    """The schema of a scene's case file."""
-    return importlib.import_module(SCENES[scene]).CASE
 
 
 def run_scene(case, out: str | None = None) -> dict:
     """Run a non-fracture scene into its results folder; summary.json is written there."""
-    from mpi4py import MPI
 
-    from .. import io, log
 
     comm = MPI.COMM_WORLD
     folder = Path(out) if out else Path(case.output.directory.format(name=case.name))
-    io.prepare_folder(folder, case.model_dump(mode="json"), comm)
+    results.prepare_folder(folder, case.model_dump(mode="json"), comm)
     start = time.perf_counter()
     summary: dict = {}
     if comm.rank == 0:  # a material point or a chain: nothing to distribute
@@ -52,6 +50,6 @@ def run_scene(case, out: str | None = None) -> dict:
         summary.setdefault("case", case.model_dump(mode="json"))
         summary["wall_seconds"] = {"total": time.perf_counter() - start}
     summary = comm.bcast(summary, root=0)
-    io.write_json_atomic(folder / "summary.json", summary, comm)
+    results.write_json_atomic(folder / "summary.json", summary, comm)
     log.info(f"{case.scene}: {summary.get('status')}; results in {folder}")
     return summary

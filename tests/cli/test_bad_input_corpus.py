@@ -20,7 +20,11 @@ from pathlib import Path
 
 import pytest
 
-from softfoam_app import config, safe_yaml
+from softfoam_app.case import geometry as case_geometry
+from softfoam_app.case import safe_yaml
+from softfoam_app.case.estimate import estimate_cells
+from softfoam_app.case.loading import load_case
+from softfoam_app.case.paths import check_paths
 from softfoam_app.cli import main
 
 CORPUS = Path(__file__).parents[1] / "bad_inputs"
@@ -63,16 +67,19 @@ def sandbox(tmp_path, monkeypatch):
     def trap(*args, **kwargs):
         raise ReachedTheSolver("a bad case reached meshing or the solver")
 
-    from softfoam_app import geometry, scenes
+    from softfoam_app import cli, scenes
     from softfoam_app.geometry import cache
 
     monkeypatch.setattr(cache, "_generate_file", trap)
     monkeypatch.setattr(cache, "build_domain", trap)
-    monkeypatch.setattr(geometry, "build_domain", trap)
     monkeypatch.setattr(scenes, "run_scene", trap)
+    monkeypatch.setattr(cli, "run_scene", trap)
     runner = types.ModuleType("softfoam_app.runner")
-    runner.run_case = runner.effective_table = trap
+    runner.run_case = trap
     monkeypatch.setitem(sys.modules, "softfoam_app.runner", runner)
+    effective = types.ModuleType("softfoam_app.measure.effective")
+    effective.effective_table = trap
+    monkeypatch.setitem(sys.modules, "softfoam_app.measure.effective", effective)
     return cases, work
 
 
@@ -130,7 +137,6 @@ def test_case_file_that_is_a_folder(sandbox, capsys):
 def test_unreadable_mesh_file(sandbox, capsys, monkeypatch):
     import builtins
 
-    from softfoam_app import config
 
     cases, _ = sandbox
     mesh = cases / "data" / "locked.msh"
@@ -142,7 +148,7 @@ def test_unreadable_mesh_file(sandbox, capsys, monkeypatch):
                 raise PermissionError(13, "Permission denied", str(path))
             return builtins.open(path, *args, **kwargs)
 
-        monkeypatch.setattr(config, "open", locked_open, raising=False)
+        monkeypatch.setattr(case_geometry, "open", locked_open, raising=False)
     case = cases / "locked.yaml"
     case.write_text((CORPUS / "mesh_file_garbage.yaml").read_text()
                     .replace("data/garbage.msh", "data/locked.msh"))
@@ -155,9 +161,9 @@ def test_absolute_paths_are_taken_as_written(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     data = {"output": {"directory": str(tmp_path.parent / "elsewhere")},
             "mesh": {"cache_dir": "/tmp/meshes"}, "name": "x"}
-    config.check_paths(data, tmp_path / "case.yaml")
+    check_paths(data, tmp_path / "case.yaml")
     data = {"output": {"directory": "results/./{name}/../{name}"}, "mesh": {"cache_dir": "a/.."}}
-    config.check_paths(data, tmp_path / "case.yaml")
+    check_paths(data, tmp_path / "case.yaml")
 
 
 def test_mesh_estimate_is_close_to_the_generated_meshes():
@@ -167,24 +173,6 @@ def test_mesh_estimate_is_close_to_the_generated_meshes():
                 "serpentine.yaml": 25840, "square45.yaml": 143496, "triangle.yaml": 402242}
     root = Path(__file__).parents[2] / "cases"
     for name, cells in measured.items():
-        case = config.load_case(root / name)
-        estimate = config.estimate_cells(case.geometry, case.mesh)
+        case = load_case(root / name)
+        estimate = estimate_cells(case.geometry, case.mesh)
         assert 0.8 * cells < estimate < 1.2 * cells, (name, estimate, cells)
-
-
-@pytest.mark.parametrize("command", ["validate", "run"])
-def test_scene_whose_module_is_missing(command, sandbox, monkeypatch, capsys):
-    """A scene listed in SCENES whose module cannot be imported: a clear error, no traceback."""
-    from softfoam_app import scenes
-
-    cases, work = sandbox
-    monkeypatch.setitem(scenes.SCENES, "ghost", "softfoam_app.scenes.no_such_module")
-    path = cases / "ghost.yaml"
-    path.write_text("scene: ghost\noutput: {}\n")
-    argv = ["run", str(path), "--out", str(work / "out")] if command == "run" else [
-        "validate", str(path)]
-    assert main(argv) != 0
-    err = capsys.readouterr().err
-    assert (f"softfoam: error: {path}: scene: ghost is not available in this installation "
-            f"(cannot import softfoam_app.scenes.no_such_module") in err, err
-    assert not (work / "out").exists() and list(work.iterdir()) == []

@@ -37,8 +37,8 @@ def test_base_image_is_the_fenicsx_version_of_the_wheel():
     wheel = re.search(r"dolfinx-solver-real==(\d+\.\d+\.\d+)", pyproject).group(1)
     (base,) = [args for op, args in instructions() if op == "FROM"]
     assert base == f"ghcr.io/fenics/dolfinx/dolfinx:v{wheel}"
-    import dolfinx_solver  # noqa: F401
     import dolfinx
+    import dolfinx_solver  # noqa: F401
 
     assert dolfinx.__version__.startswith(wheel)
 

@@ -57,7 +57,7 @@ def test_energy_released_by_the_strip_is_W_H(finished_run):
 
 
 def test_resolved_case_reloads_to_the_same_case(finished_run):
-    from softfoam_app.config import case_from_dict
+    from softfoam_app.case.loading import case_from_dict
 
     out, _ = finished_run
     resolved = yaml.safe_load((out / "res" / "case.resolved.yaml").read_text())

@@ -83,7 +83,7 @@ def test_a_time_no_level_reached_is_an_error(strip_run, tmp_path, capsys):
 
 
 def test_python_api_draws_every_level(strip_run, tmp_path):
-    from softfoam_app.plots import plot_results
+    from softfoam_app.io.plots import plot_results
 
     paths = plot_results(strip_run, out=tmp_path, levels="all")
     levels = {p.name.split("_t")[0] for p in paths if p.name.startswith("fields_")}
@@ -166,7 +166,7 @@ def test_scene_figures_are_redrawn_from_the_summary(tmp_path, capsys):
 
 
 def test_lattice_figures(tmp_path):
-    from softfoam_app.plots import plot_results
+    from softfoam_app.io.plots import plot_results
 
     res = tmp_path / "res"
     assert main(["run", str(CASES / "tiny_honeycomb.yaml"), "--out", str(res), "--quiet",
@@ -202,7 +202,7 @@ def test_a_dataset_the_xdmf_names_but_the_h5_lacks(strip_copy, capsys):
 
 def test_a_time_written_twice_is_drawn_once(strip_copy):
     """A resumed level may append its own collections: they merge, the last write wins."""
-    from softfoam_app.plots import FieldSeries
+    from softfoam_app.io.plots import FieldSeries
 
     xdmf = strip_copy / "level_01" / "fields.xdmf"
     text = xdmf.read_text()

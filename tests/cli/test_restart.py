@@ -141,8 +141,8 @@ def test_levels_appended_to_a_finished_run_run_alone(reference):
     only the new one, which equals the same level run on its own (levels are independent)."""
     import shutil
 
-    from softfoam_app import restart
-    from softfoam_app.config import load_case
+    from softfoam_app.case.loading import load_case
+    from softfoam_app.io import restart
 
     tmp, ref = reference
     out = tmp / "extended"

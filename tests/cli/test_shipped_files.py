@@ -4,8 +4,8 @@ from pathlib import Path
 
 import pytest
 
-from softfoam_app.config import load_case
-from softfoam_app.sweep import load_sweep
+from softfoam_app.case.loading import load_case
+from softfoam_app.studies.sweep import load_sweep
 
 ROOT = Path(__file__).resolve().parents[2]
 CASES = sorted((ROOT / "cases").rglob("*.yaml"))

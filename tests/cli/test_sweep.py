@@ -18,7 +18,7 @@ import yaml
 from softfoam_app import runner
 from softfoam_app.cli import main
 from softfoam_app.errors import MeshError
-from softfoam_app.sweep import MAX_SLUG, load_sweep, slug
+from softfoam_app.studies.sweep import MAX_SLUG, load_sweep, slug
 
 TINY = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
 

@@ -15,9 +15,9 @@ import pytest
 import yaml
 
 import softfoam_app  # noqa: F401  (sets up the FEniCSx environment before dolfinx)
-from softfoam_app.config import case_from_dict, load_case
+from softfoam_app.case.loading import case_from_dict, load_case
 from softfoam_app.errors import CaseError, MeshError
-from softfoam_app.geometry import build_domain
+from softfoam_app.geometry.cache import build_domain
 
 TINY = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
 STRIP = {"height": 8.0, "length": 20.0, "precrack_length": 4.0}
@@ -73,7 +73,7 @@ def _signature(domain):
 
 @pytest.mark.parametrize("suffix", ["msh", "vtu"])
 def test_external_mesh_is_the_generated_mesh(files, suffix):
-    from softfoam_app.model import FoamModel
+    from softfoam_app.models.foam import FoamModel
 
     folder, bulk = files
     reference = build_domain(bulk)

@@ -5,11 +5,11 @@ from __future__ import annotations
 import math
 
 import pytest
+from conftest import gmsh_session, mesh_area
 
-from softfoam_app.config import LATTICE_KINDS, case_from_dict
-from softfoam_app.geometry import lattice
-
-from gmsh_tools import gmsh_session, mesh_area
+from softfoam_app.case.geometry import LATTICE_KINDS
+from softfoam_app.case.loading import case_from_dict
+from softfoam_app.geometry import lattice, lattice_layout
 
 
 def lattice_case(kind, **geometry):
@@ -23,7 +23,7 @@ def lattice_case(kind, **geometry):
 def test_honeycomb_thickness_without_fillets_is_closed_form(kind):
     # A hexagonal pore inset by t/2: 1 - vf = (1 - t / (2 a))^2 with a the edge apothem.
     l, vf = 4.2, 0.09
-    t, fillet, achieved = lattice.solve_thickness(kind, l, vf, 0.0)
+    t, fillet, achieved = lattice_layout.solve_thickness(kind, l, vf, 0.0)
     apothem = l * math.sqrt(3) / 2
     assert t == pytest.approx(2 * apothem * (1 - math.sqrt(1 - vf)), rel=1e-10)
     assert fillet == 0.0 and achieved == pytest.approx(vf, rel=1e-12)
@@ -31,26 +31,26 @@ def test_honeycomb_thickness_without_fillets_is_closed_form(kind):
 
 def test_square_thickness_without_fillets_is_closed_form():
     l, vf = 4.0, 0.19
-    t, _, _ = lattice.solve_thickness("square", l, vf, 0.0)
+    t, _, _ = lattice_layout.solve_thickness("square", l, vf, 0.0)
     assert (l - t) ** 2 / l**2 == pytest.approx(1 - vf, rel=1e-10)
 
 
 def test_rounded_pore_area_limits():
     # No rounding: the polygon; full rounding (radius = apothem): the inscribed disk.
-    assert lattice.pore_area(4, 1.0, 0.0) == pytest.approx(4.0)
-    assert lattice.pore_area(6, 1.0, 1.0) == pytest.approx(math.pi)
-    assert lattice.pore_area(3, 2.0, 0.0) == pytest.approx(3 * math.sqrt(3) * 4)
+    assert lattice_layout.pore_area(4, 1.0, 0.0) == pytest.approx(4.0)
+    assert lattice_layout.pore_area(6, 1.0, 1.0) == pytest.approx(math.pi)
+    assert lattice_layout.pore_area(3, 2.0, 0.0) == pytest.approx(3 * math.sqrt(3) * 4)
 
 
 def test_fillets_grow_the_walls_thinner():
-    t0, _, _ = lattice.solve_thickness("honeycomb_zigzag", 4.2, 0.09, 0.0)
-    t1, r1, _ = lattice.solve_thickness("honeycomb_zigzag", 4.2, 0.09, 1.0)
+    t0, _, _ = lattice_layout.solve_thickness("honeycomb_zigzag", 4.2, 0.09, 0.0)
+    t1, r1, _ = lattice_layout.solve_thickness("honeycomb_zigzag", 4.2, 0.09, 1.0)
     assert r1 == 1.0 and t1 < t0
 
 
 def test_fillet_too_large_is_reduced_with_a_warning(capsys):
     case = lattice_case("triangle", half_model=False)
-    lay = lattice.layout(case.geometry)
+    lay = lattice_layout.layout(case.geometry)
     assert lay.fillet_radius < 1.0
     assert lay.volume_fraction == pytest.approx(0.09, rel=1e-9)
     assert "does not fit the pores of triangle" in capsys.readouterr().err
@@ -68,7 +68,7 @@ def test_mirror_cell_area_matches_volume_fraction(kind):
         names = {gmsh.model.getPhysicalName(d, t) for d, t in gmsh.model.getPhysicalGroups(1)}
     finally:
         gmsh.finalize()
-    lay = lattice.layout(case.geometry, warn_fillet=False)
+    lay = lattice_layout.layout(case.geometry, warn_fillet=False)
     exact = lay.volume_fraction * width * height
     assert lay.volume_fraction == pytest.approx(0.15, rel=1e-9)
     assert cad == pytest.approx(exact, rel=1e-6)
@@ -88,7 +88,7 @@ def test_strip_area_and_markers(kind):
                   for d, t in gmsh.model.getPhysicalGroups(1)}
     finally:
         gmsh.finalize()
-    lay = lattice.layout(geo, warn_fillet=False)
+    lay = lattice_layout.layout(geo, warn_fillet=False)
     # The edges lie on mirror lines, so the strip holds whole mirror cells.
     strip = geo.length * (lay.top - lay.bottom)
     assert meshed == pytest.approx(lay.volume_fraction * strip, rel=0.01)
@@ -102,7 +102,7 @@ def test_ligaments_crossing_the_crack_line_per_length():
     counts = {}
     for kind in ("honeycomb_zigzag", "honeycomb_armchair"):
         case = lattice_case(kind, cells_x=20, half_model=False)
-        lay = lattice.layout(case.geometry, warn_fillet=False)
+        lay = lattice_layout.layout(case.geometry, warn_fillet=False)
         crossing = [g for g in lay.ligaments
                     if (g.start[1] < 0 < g.end[1] or g.end[1] < 0 < g.start[1])
                     and 0 <= g.midpoint[0] < case.geometry.length]

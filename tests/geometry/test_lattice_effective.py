@@ -5,9 +5,9 @@ from __future__ import annotations
 import pytest
 from mpi4py import MPI
 
-from softfoam_app.config import case_from_dict
-from softfoam_app.effective import effective_energy_curve
-from softfoam_app.geometry import lattice
+from softfoam_app.case.loading import case_from_dict
+from softfoam_app.geometry import lattice, lattice_layout
+from softfoam_app.measure.effective import effective_energy_curve
 
 
 def block_curve(case, rows, columns, stretches):
@@ -22,7 +22,7 @@ def block_curve(case, rows, columns, stretches):
         data = dolfinx_gmsh.model_to_mesh(gmsh.model, MPI.COMM_SELF, 0, gdim=2)
     finally:
         gmsh.finalize()
-    return effective_energy_curve(data.mesh, data.facet_tags, lattice.MARKERS,
+    return effective_energy_curve(data.mesh, data.facet_tags, lattice_layout.MARKERS,
                                   case.material, stretches, size)
 
 

@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import gmsh_session, mesh_area
 
-from softfoam_app.config import case_from_dict
+from softfoam_app.case.loading import case_from_dict
 from softfoam_app.errors import CaseError
-from softfoam_app.geometry import serpentine
-
-from gmsh_tools import gmsh_session, mesh_area
+from softfoam_app.geometry import serpentine, serpentine_layout
 
 
 def serpentine_case(**geometry):
@@ -40,7 +39,7 @@ def test_mirror_cell_area_matches_volume_fraction(folds, volume_fraction):
     finally:
         gmsh.finalize()
     assert (width, height) == (18.8, 18.8)
-    assert serpentine.layout(case.geometry).volume_fraction == pytest.approx(volume_fraction,
+    assert serpentine_layout.layout(case.geometry).volume_fraction == pytest.approx(volume_fraction,
                                                                              rel=1e-9)
     exact = volume_fraction * width * height
     assert cad == pytest.approx(exact, rel=1e-6)
@@ -52,7 +51,7 @@ def test_mirror_cell_area_matches_volume_fraction(folds, volume_fraction):
 def test_strip_area_and_markers(half_model):
     case = serpentine_case(volume_fraction=0.75, half_model=half_model)
     geo = case.geometry
-    lay = serpentine.layout(geo)
+    lay = serpentine_layout.layout(geo)
     gmsh = gmsh_session()
     try:
         serpentine.generate(gmsh, geo, case.mesh)
@@ -84,18 +83,18 @@ def test_strip_area_and_markers(half_model):
 @pytest.mark.parametrize("folds", [3, 5, 7])
 def test_volume_fraction_grows_with_the_width(folds):
     a, t = 18.8, 1.0
-    w_min, w_max = serpentine.width_range(a, t, folds)
+    w_min, w_max = serpentine_layout.width_range(a, t, folds)
     widths = np.linspace(w_min, w_max, 200)
-    fractions = [serpentine.volume_fraction(a, t, folds, w, 1.0) for w in widths]
+    fractions = [serpentine_layout.volume_fraction(a, t, folds, w, 1.0) for w in widths]
     assert np.all(np.diff(fractions) > 0)
     # The limits: slits MIN_GAP t wide, slit ends MIN_FOLD_OFFSET t past the axis.
-    span, gap, _ = serpentine._dimensions(a, t, folds, w_max)
-    assert gap == pytest.approx(serpentine.MIN_GAP * t)
-    _, _, offset = serpentine._dimensions(a, t, folds, w_min)
-    assert offset == pytest.approx(serpentine.MIN_FOLD_OFFSET * t)
+    span, gap, _ = serpentine_layout._dimensions(a, t, folds, w_max)
+    assert gap == pytest.approx(serpentine_layout.MIN_GAP * t)
+    _, _, offset = serpentine_layout._dimensions(a, t, folds, w_min)
+    assert offset == pytest.approx(serpentine_layout.MIN_FOLD_OFFSET * t)
     target = 0.5 * (fractions[0] + fractions[-1])
-    w = serpentine.solve_width(a, t, folds, target, 1.0)
-    assert serpentine.volume_fraction(a, t, folds, w, 1.0) == pytest.approx(target, rel=1e-12)
+    w = serpentine_layout.solve_width(a, t, folds, target, 1.0)
+    assert serpentine_layout.volume_fraction(a, t, folds, w, 1.0) == pytest.approx(target, rel=1e-12)
 
 
 def test_half_model_is_symmetric_about_the_crack_line():
@@ -106,7 +105,7 @@ def test_half_model_is_symmetric_about_the_crack_line():
     for name, case in (("half", half), ("full", full)):
         gmsh = gmsh_session()
         try:
-            lay = serpentine.layout(case.geometry)
+            lay = serpentine_layout.layout(case.geometry)
             serpentine._solid(gmsh, lay, 0.0, lay.bottom, case.geometry.length, lay.top)
             areas[name] = sum(gmsh.model.occ.getMass(2, s) for _, s in gmsh.model.getEntities(2))
         finally:
@@ -117,13 +116,13 @@ def test_half_model_is_symmetric_about_the_crack_line():
 def test_rupture_segments_lie_in_the_walls():
     case = serpentine_case(volume_fraction=0.75, cells_x=2)
     geo = case.geometry
-    segments, section = serpentine.rupture_segments(geo, case.mesh)
+    segments, section = serpentine_layout.rupture_segments(geo, case.mesh)
     assert section == pytest.approx(1 / 3)
     positions = sorted({s.position for s in segments})
     assert np.allclose(positions, [(9.4, 0.0), (28.2, 0.0)])
     gmsh = gmsh_session()
     try:
-        lay = serpentine.layout(geo, window=(0.0, -geo.height / 2, geo.length, geo.height / 2))
+        lay = serpentine_layout.layout(geo, window=(0.0, -geo.height / 2, geo.length, geo.height / 2))
         surfaces = serpentine._solid(gmsh, lay, 0.0, -geo.height / 2, geo.length,
                                      geo.height / 2)
         for seg in segments:
@@ -150,9 +149,9 @@ def test_bad_geometry_names_the_key(geometry, key, words):
 
 def test_rupture_tracker_on_a_serpentine_strip(tmp_path):
     """A cut across one wall of a crack-line ligament is a rupture; half a wall is not."""
-    from softfoam_app.geometry import build_domain
-    from softfoam_app.model import FoamModel
-    from softfoam_app.ruptures import RuptureTracker
+    from softfoam_app.geometry.cache import build_domain
+    from softfoam_app.measure.ruptures import RuptureTracker
+    from softfoam_app.models.foam import FoamModel
 
     case = case_from_dict({
         "geometry": {"kind": "serpentine", "cells_x": 3, "cells_y": 1, "precrack_cells": 1,
@@ -160,7 +159,7 @@ def test_rupture_tracker_on_a_serpentine_strip(tmp_path):
         "mesh": {"band_half_height": 2.5, "transition": 3.0, "cache_dir": str(tmp_path)},
         "material": {}, "loading": {}, "solver": {}, "output": {}})
     model = FoamModel(build_domain(case), case)
-    lay = serpentine.layout(case.geometry)
+    lay = serpentine_layout.layout(case.geometry)
     tracker = RuptureTracker(model, threshold=0.5, band=case.mesh.band_half_height)
     V, _ = model.W.sub(2).collapse()
     X = V.tabulate_dof_coordinates()[:, :2]
@@ -182,7 +181,7 @@ def test_rupture_tracker_on_a_serpentine_strip(tmp_path):
     assert tracker.tip() == pytest.approx(column)
     # The middle fold's apex wall, cut along the crack line (what a symmetric crack does).
     tracker.reset()
-    apex_x = column + serpentine._middle_side(1) * (lay.fold_offset + lay.gap / 2 + 0.5)
+    apex_x = column + serpentine_layout._middle_side(1) * (lay.fold_offset + lay.gap / 2 + 0.5)
     apex = (np.abs(X[:, 0] - apex_x) < 0.8) & (X[:, 1] < 0.4)
     events = cut(apex)
     assert events and {e["x"] for e in events} == {column}

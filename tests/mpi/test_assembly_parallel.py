@@ -4,10 +4,11 @@ rank of the MPI run (2 under the README's command)."""
 from pathlib import Path
 
 import pytest
+from conftest import (
+    check_csr_jacobian_equals_petsc_assembly,
+    check_nan_state_gives_nan_residual,
+)
 from mpi4py import MPI
-
-from tests.unit.test_assembly import (check_csr_jacobian_equals_petsc_assembly,
-                                      check_nan_state_gives_nan_residual)
 
 pytestmark = pytest.mark.mpi
 

@@ -18,9 +18,9 @@ CASE = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
 
 
 def _write(comm, folder: Path, case):
-    from softfoam_app import io
-    from softfoam_app.geometry import build_domain
-    from softfoam_app.model import FoamModel
+    from softfoam_app.geometry.cache import build_domain
+    from softfoam_app.io import results
+    from softfoam_app.models.foam import FoamModel
 
     model = FoamModel(build_domain(case, comm), case)
     model.initial_state()
@@ -31,7 +31,7 @@ def _write(comm, folder: Path, case):
     model.w.x.array[dofs[:, 0]] = 0.02 * x[:, 0] * x[:, 1]
     model.w.x.array[dofs[:, 1]] = 0.05 * x[:, 1] ** 2 / 4 + 0.01 * x[:, 0]
     model.w.x.scatter_forward()
-    writer = io.FieldWriter(folder / "fields.xdmf", model)
+    writer = results.FieldWriter(folder / "fields.xdmf", model)
     writer.write(0.0)
     writer.close()
 
@@ -45,7 +45,7 @@ def _nodal(path: Path, name: str) -> dict:
 
 
 def test_energy_density_output_is_rank_independent(tmp_path):
-    from softfoam_app.config import load_case
+    from softfoam_app.case.loading import load_case
 
     world = MPI.COMM_WORLD
     folder = Path(world.bcast(str(tmp_path), root=0))

@@ -25,15 +25,15 @@ def shared_tmp(tmp_path):
 
 
 def _case(folder: Path):
-    from softfoam_app.config import load_case
+    from softfoam_app.case.loading import load_case
 
     return load_case(CASE, [*OVERRIDES, f"mesh.cache_dir={folder / 'meshes'}"])
 
 
 def test_signal_on_one_rank_stops_all_and_resume_matches(shared_tmp, monkeypatch):
-    from softfoam_app.integrator import TimeIntegrator
-    from softfoam_app.restart import Interrupted
+    from softfoam_app.io.restart import Interrupted
     from softfoam_app.runner import run_case
+    from softfoam_app.solve.integrator import TimeIntegrator
 
     world = MPI.COMM_WORLD
     case = _case(shared_tmp)
@@ -71,11 +71,11 @@ def test_signal_on_one_rank_stops_all_and_resume_matches(shared_tmp, monkeypatch
 
 def test_checkpoint_reads_back_on_another_number_of_ranks(shared_tmp):
     import dolfinx_solver  # noqa: F401
-    from dolfinx import fem, mesh
     from basix.ufl import element, mixed_element
+    from dolfinx import fem, mesh
 
-    from softfoam_app import checkpoint
     from softfoam_app.errors import SoftfoamError
+    from softfoam_app.io import checkpoint
 
     def mixed(comm, degree_u=2):
         msh = mesh.create_unit_square(comm, 6, 5)
@@ -121,8 +121,8 @@ def test_checkpoint_without_an_optional_field(tmp_path):
     import dolfinx_solver  # noqa: F401
     from dolfinx import fem, mesh
 
-    from softfoam_app import checkpoint
     from softfoam_app.errors import SoftfoamError
+    from softfoam_app.io import checkpoint
 
     if MPI.COMM_WORLD.rank != 0:
         return

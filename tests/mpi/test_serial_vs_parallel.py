@@ -23,7 +23,7 @@ def shared_tmp(tmp_path):
 
 
 def _run(comm, folder: Path):
-    from softfoam_app.config import load_case
+    from softfoam_app.case.loading import load_case
     from softfoam_app.runner import run_case
 
     case = load_case(CASE, ["loading.hold_stretches=[1.8, 2.6]", "output.fields=false",
@@ -56,7 +56,7 @@ def test_parallel_run_matches_serial(shared_tmp):
 
 def test_lattice_ruptures_match_serial(shared_tmp):
     """Rupture events (time and ligament) and W_eff do not depend on the partition."""
-    from softfoam_app.config import load_case
+    from softfoam_app.case.loading import load_case
     from softfoam_app.runner import run_case
 
     lattice_case = Path(__file__).parents[1] / "cases" / "tiny_honeycomb.yaml"

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from softfoam_app.cli import main
-from softfoam_app.scenes.dn_neck import CASE, equal_area_stress
+from softfoam_app.scenes.neck import CASE, equal_area_stress
 
 COARSE = ["geometry.cell_size=0.25", "loading.max_stretch=1.85",
           "loading.step=0.01", "loading.snapshots=[1.5]"]
@@ -58,7 +58,7 @@ def test_strip_follows_the_law_until_its_peak(necked):
 
 def test_the_neck_nucleates_and_propagates(necked):
     out, summary, curve = necked
-    stretch, stress, length = curve[:, 0], curve[:, 1], curve[:, 2]
+    length = curve[:, 2]
     assert summary["localised"]
     # The transformed part never shrinks, and it grows through the whole strip.
     assert np.all(np.diff(length) >= -1e-12)

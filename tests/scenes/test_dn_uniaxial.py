@@ -8,12 +8,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from softfoam_app.case.loading import case_from_dict
+from softfoam_app.case.material import DNGel
 from softfoam_app.cli import main
-from softfoam_app.config import case_from_dict
 from softfoam_app.errors import CaseError
 from softfoam_app.materials import dn_gel as law
-from softfoam_app.materials.dn_gel import DNGel
-from softfoam_app.scenes.dn_uniaxial import CASE, UniaxialLoading, curve
+from softfoam_app.scenes.uniaxial import CASE, UniaxialLoading, curve
 
 CASE_FILE = Path(__file__).resolve().parents[2] / "cases" / "dn_gel_uniaxial.yaml"
 FIG_5_8 = [0.5, 0.05, 0.005, 0.0005]

@@ -113,7 +113,7 @@ def test_softfoam_run_end_to_end(tmp_path):
 
 
 def test_bad_values_name_the_key(tmp_path):
-    from softfoam_app.config import load_case
+    from softfoam_app.case.loading import load_case
     from softfoam_app.errors import CaseError
 
     bad = tmp_path / "bad.yaml"

@@ -14,7 +14,7 @@ import pytest
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-from softfoam_app.scenes.shear_lag import CASE, composition_curve, sliding_stress
+from softfoam_app.scenes.dn_composite import CASE, composition_curve, sliding_stress
 
 K, F_STAR, MU, LAYER = 1170.0, 420.0, 38.0e3, 1.0e-3
 RATIOS = {"2:3": 1.5e-3, "1:2": 2e-3, "1:3": 3e-3, "1:4": 4e-3, "1:5": 5e-3}
@@ -134,7 +134,7 @@ def test_softfoam_run_and_validate(tmp_path):
 
 
 def test_bad_values_name_the_key(tmp_path):
-    from softfoam_app.config import load_case
+    from softfoam_app.case.loading import load_case
     from softfoam_app.errors import CaseError
 
     bad = tmp_path / "bad.yaml"

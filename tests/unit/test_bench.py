@@ -1,14 +1,10 @@
 """The benchmark's bookkeeping on synthetic records: Pareto front, errors, ratios, table."""
 
-import importlib.util
 from pathlib import Path
 
 import pytest
 
-_PATH = Path(__file__).resolve().parents[2] / "benchmarks" / "bench.py"
-_SPEC = importlib.util.spec_from_file_location("bench", _PATH)
-bench = importlib.util.module_from_spec(_SPEC)
-_SPEC.loader.exec_module(bench)
+from benchmarks import bench
 
 
 def _row(name, scene, elements, resolution, wall, gamma_0, **extra):
@@ -127,7 +123,7 @@ def test_baseline_is_monolithic_p1p1_and_configurations_name_the_strategy():
 def test_every_configuration_is_a_valid_case(quick):
     """Each run's overrides load against its case file (a P2P1 or MINI row must switch the
     case's P1P1 pressure stabilisation off, which the schema allows for P1P1 only)."""
-    from softfoam_app.config import load_case
+    from softfoam_app.case.loading import load_case
 
     root = Path(bench.__file__).resolve().parent.parent
     for config in bench.configurations(quick=quick):

@@ -9,11 +9,13 @@ import yaml
 from mpi4py import MPI
 from pydantic import BaseModel, TypeAdapter
 
-from softfoam_app import io
+from softfoam_app.case.geometry import BulkStrip, Lattice
+from softfoam_app.case.loading import case_from_dict, load_case
+from softfoam_app.case.material import DNGel, Foam
+from softfoam_app.case.schema import SECTIONS, Case
 from softfoam_app.cli import main
-from softfoam_app.config import (SECTIONS, BulkStrip, Case, DNGel, Foam, Lattice, case_from_dict,
-                                 load_case)
 from softfoam_app.errors import CaseError
+from softfoam_app.io import results
 
 MINIMAL = {"geometry": {"kind": "bulk_strip"}, "mesh": {}, "material": {}, "loading": {},
            "solver": {}, "output": {}}
@@ -119,8 +121,8 @@ def test_resolved_dump_has_every_default_and_round_trips(tmp_path):
     case = case_from_dict(copy.deepcopy(MINIMAL))
     dumped = case.model_dump(mode="json")
     assert _assert_every_default(Case, dumped) > 40
-    # What the runner writes (io.prepare_folder) reads back as the same case.
-    io.prepare_folder(tmp_path / "run", dumped, MPI.COMM_SELF)
+    # What the runner writes (results.prepare_folder) reads back as the same case.
+    results.prepare_folder(tmp_path / "run", dumped, MPI.COMM_SELF)
     text = (tmp_path / "run" / "case.resolved.yaml").read_text()
     again = yaml.safe_load(text)
     assert again == dumped

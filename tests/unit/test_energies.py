@@ -5,14 +5,14 @@ the assembled value is the density itself; the closed forms below are written in
 of foam.py (from MODEL.md section 1).
 """
 
-import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
-
 import numpy as np
 import pytest
 import ufl
-from dolfinx import fem, mesh as dmesh
+from dolfinx import fem
+from dolfinx import mesh as dmesh
 from mpi4py import MPI
 
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
 from softfoam_app.materials import foam
 
 MU, K, WC, KAPPA = 0.2, 200.0, 1.0, 1.3

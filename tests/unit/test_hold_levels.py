@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from softfoam_app.config import case_from_dict
+from softfoam_app.case.loading import case_from_dict
 from softfoam_app.errors import CaseError
 from softfoam_app.materials.closed_form import uniaxial_state
 from softfoam_app.runner import hold_levels

@@ -1,30 +1,21 @@
 """FoamModel.jacobian against central finite differences of FoamModel.residual."""
 
-import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
-
 import numpy as np
 import pytest
+from conftest import tiny_strip
 from dolfinx import fem
 from dolfinx.fem import petsc as fem_petsc
 from petsc4py import PETSc
 
-from softfoam_app.config import case_from_dict
-from softfoam_app.geometry import build_domain
-from softfoam_app.model import FoamModel
-
-
-def tiny_case(cache_dir, **solver):
-    return case_from_dict({
-        "geometry": {"kind": "bulk_strip", "height": 4, "length": 8, "precrack_length": 2},
-        "mesh": {"size_band": 1, "size_far": 2, "band_half_height": 1,
-                 "cache_dir": str(cache_dir)},
-        "material": {}, "loading": {}, "solver": dict(solver), "output": {},
-    })
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
+from softfoam_app.geometry.cache import build_domain
+from softfoam_app.models.foam import FoamModel
 
 
 @pytest.fixture(scope="module", params=["P1P1", "P2P1"])
 def model(request, tmp_path_factory):
-    case = tiny_case(tmp_path_factory.mktemp("meshes"), elements=request.param)
+    case = tiny_strip(tmp_path_factory.mktemp("meshes"), {"elements": request.param},
+                      loading={}, output={})
     m = FoamModel(build_domain(case), case)
     m.dt.value = 0.05
     return m

@@ -3,58 +3,58 @@
 import numpy as np
 import pytest
 
-from softfoam_app import measure
+from softfoam_app.measure import crack
 
 
 def test_crack_tip_interpolates_between_nodes():
     x = np.array([0.0, 1.0, 2.0, 3.0])
     phi = np.array([0.0, 0.2, 0.8, 1.0])
     # phi crosses 0.5 halfway between x = 1 (0.2) and x = 2 (0.8).
-    assert measure.crack_tip(x, phi, 0.5) == pytest.approx(1.5)
-    assert measure.crack_tip(x, np.ones(4), 0.5) == 0.0
+    assert crack.crack_tip(x, phi, 0.5) == pytest.approx(1.5)
+    assert crack.crack_tip(x, np.ones(4), 0.5) == 0.0
 
 
 def test_velocity_from_steady_window_ignores_transients():
     t = np.linspace(0, 20, 201)
     tip = np.where(t < 5, 10 + 0.1 * t, 10.5 + 2.0 * (t - 5))  # slow start, then v = 2
     tip = np.minimum(tip, 50.0)  # stops at the far end
-    vel = measure.crack_velocity(t, tip, measure.steady_window(10.0, 60.0, (0.3, 0.7)))
+    vel = crack.crack_velocity(t, tip, crack.steady_window(10.0, 60.0, (0.3, 0.7)))
     assert vel["status"] == "ok"
     assert vel["v"] == pytest.approx(2.0, rel=1e-9)
     assert vel["rms_residual"] < 1e-9
 
 
 def test_velocity_reports_too_few_points():
-    vel = measure.crack_velocity([0, 1, 2], [10, 10, 10], (20, 40))
+    vel = crack.crack_velocity([0, 1, 2], [10, 10, 10], (20, 40))
     assert vel["status"] != "ok" and "v" not in vel
 
 
 def test_arrest_detection():
     t = np.linspace(0, 100, 101)
-    assert measure.arrested(t, 10 + 0.001 * t, arrest_time=40, arrest_distance=1)
-    assert not measure.arrested(t, 10 + 0.1 * t, arrest_time=40, arrest_distance=1)
-    assert not measure.arrested(t[:10], 10 + 0 * t[:10], arrest_time=40, arrest_distance=1)
+    assert crack.arrested(t, 10 + 0.001 * t, arrest_time=40, arrest_distance=1)
+    assert not crack.arrested(t, 10 + 0.1 * t, arrest_time=40, arrest_distance=1)
+    assert not crack.arrested(t[:10], 10 + 0 * t[:10], arrest_time=40, arrest_distance=1)
 
 
 def test_fracture_energy_fit_recovers_line_and_skips_arrested_levels():
     levels = [{"stretch": s, "status": "steady", "v": v, "G": 2.0 + 0.5 * v, "band_energy": 2.0}
               for s, v in ((1.8, 1.0), (1.9, 2.0), (2.0, 4.0))]
     levels.append({"stretch": 1.5, "status": "arrested", "G": 1.0})
-    fit = measure.fracture_energy_fit(levels)
+    fit = crack.fracture_energy_fit(levels)
     assert fit["status"] == "ok"
     assert fit["levels_used"] == [1.8, 1.9, 2.0]
     assert fit["gamma_0"] == pytest.approx(2.0)
     assert fit["slope"] == pytest.approx(0.5)
     assert fit["gamma_0_stderr"] == pytest.approx(0.0, abs=1e-9)
     assert fit["band_energy_0"] == pytest.approx(2.0)
-    assert measure.fracture_energy_fit(levels[:1])["status"].startswith("needs at least two")
+    assert crack.fracture_energy_fit(levels[:1])["status"].startswith("needs at least two")
 
 
 def test_linear_fit_stderr_matches_textbook():
     rng = np.random.default_rng(3)
     x = np.linspace(0, 1, 50)
     y = 1.0 + 2.0 * x + rng.normal(0, 0.1, x.size)
-    fit = measure.linear_fit(x, y)
+    fit = crack.linear_fit(x, y)
     sxx = ((x - x.mean()) ** 2).sum()
     sigma = np.sqrt(((y - fit["intercept"] - fit["slope"] * x) ** 2).sum() / (x.size - 2))
     assert fit["slope_stderr"] == pytest.approx(sigma / np.sqrt(sxx))
@@ -63,12 +63,12 @@ def test_linear_fit_stderr_matches_textbook():
 def test_richardson_recovers_limit_and_order():
     h = [0.5, 0.25, 0.125]
     values = [2.0 + 0.7 * hh**1.33 for hh in h]
-    ext = measure.richardson(h, values)
+    ext = crack.richardson(h, values)
     assert ext["status"] == "ok"
     assert ext["value"] == pytest.approx(2.0, rel=1e-9)
     assert ext["order"] == pytest.approx(1.33, rel=1e-9)
     with pytest.raises(ValueError):
-        measure.richardson([0.5, 0.3, 0.125], values)
+        crack.richardson([0.5, 0.3, 0.125], values)
 
 
 def test_equal_speed_extrapolation_recovers_limit_when_speeds_differ():
@@ -82,7 +82,7 @@ def test_equal_speed_extrapolation_recovers_limit_when_speeds_differ():
     for i, h in enumerate(sizes):
         speeds = np.array([0.4, 1.0, 1.6]) + 0.2 * i
         curves.append([(v, gamma + C * h**q + c * v + d * v * v) for v in speeds])
-    ext = measure.equal_speed_extrapolation(sizes, curves, points=5)
+    ext = crack.equal_speed_extrapolation(sizes, curves, points=5)
     assert ext["status"] == "ok"
     assert ext["v_range"] == pytest.approx([0.8, 1.6])
     assert ext["orders"] == pytest.approx([q] * 5, rel=1e-6)
@@ -91,15 +91,15 @@ def test_equal_speed_extrapolation_recovers_limit_when_speeds_differ():
     assert ext["value"] == pytest.approx(gamma + bias, rel=1e-9)
     assert ext["error_estimate"] == pytest.approx(C * 0.125**q, rel=1e-6)
     linear = [[(v, gamma + C * h**q + c * v) for v, _ in curve] for h, curve in zip(sizes, curves)]
-    assert measure.equal_speed_extrapolation(sizes, linear)["value"] == pytest.approx(gamma, rel=1e-9)
+    assert crack.equal_speed_extrapolation(sizes, linear)["value"] == pytest.approx(gamma, rel=1e-9)
 
 
 def test_equal_speed_extrapolation_says_why_it_cannot():
     sizes = [0.5, 0.25, 0.125]
     apart = [[(0.1, 2.0), (0.2, 2.1)], [(0.3, 2.0), (0.4, 2.1)], [(0.5, 2.0), (0.6, 2.1)]]
-    assert "no crack speed common" in measure.equal_speed_extrapolation(sizes, apart)["status"]
+    assert "no crack speed common" in crack.equal_speed_extrapolation(sizes, apart)["status"]
     short = [[(0.1, 2.0)], [(0.3, 2.0), (0.4, 2.1)], [(0.5, 2.0), (0.6, 2.1)]]
-    out = measure.equal_speed_extrapolation(sizes, short)
+    out = crack.equal_speed_extrapolation(sizes, short)
     assert out["value"] is None and "two steady levels" in out["status"]
 
 
@@ -107,26 +107,26 @@ def test_speed_change_compares_the_two_halves_of_the_window():
     window = (10.0, 30.0)
     t = np.linspace(0.0, 60.0, 601)
     steady = 5.0 + 0.5 * t
-    assert measure.speed_change(t, steady, window) == pytest.approx(1.0)
+    assert crack.speed_change(t, steady, window) == pytest.approx(1.0)
     # 0.5 up to x = 20 (the window's middle), 0.3 after: the far half is 0.6 as fast
     slowing = np.where(t <= 30.0, 5.0 + 0.5 * t, 20.0 + 0.3 * (t - 30.0))
-    assert measure.speed_change(t, slowing, window) == pytest.approx(0.6, rel=1e-9)
-    assert measure.crack_velocity(t, slowing, window)["speed_change"] == pytest.approx(0.6)
-    assert measure.speed_change(t[:4], steady[:4], window) is None  # too few points
+    assert crack.speed_change(t, slowing, window) == pytest.approx(0.6, rel=1e-9)
+    assert crack.crack_velocity(t, slowing, window)["speed_change"] == pytest.approx(0.6)
+    assert crack.speed_change(t[:4], steady[:4], window) is None  # too few points
 
 
 def test_unsteady_message_flags_a_crack_whose_speed_drifts_beyond_the_tolerance():
-    assert measure.unsteady_message(None) is None
-    assert measure.unsteady_message(1.0) is None
-    assert measure.unsteady_message(1.0 + 0.99 * measure.UNSTEADY_TOLERANCE) is None
-    assert measure.unsteady_message(1.0 - 0.99 * measure.UNSTEADY_TOLERANCE) is None
-    faster = measure.unsteady_message(1.147)
+    assert crack.unsteady_message(None) is None
+    assert crack.unsteady_message(1.0) is None
+    assert crack.unsteady_message(1.0 + 0.99 * crack.UNSTEADY_TOLERANCE) is None
+    assert crack.unsteady_message(1.0 - 0.99 * crack.UNSTEADY_TOLERANCE) is None
+    faster = crack.unsteady_message(1.147)
     assert "15% faster" in faster and "1.147" in faster and "geometry.cells_x" in faster
-    assert "29% slower" in measure.unsteady_message(0.709)
+    assert "29% slower" in crack.unsteady_message(0.709)
 
 
 def test_report_lists_the_unsteady_levels():
-    from softfoam_app.report import format_summary
+    from softfoam_app.measure.report import format_summary
 
     solver = {"accepted_steps": 10, "rejected_steps": 0, "newton_per_accepted_step": 2.0}
     levels = [{"stretch": s, "G": 1.0, "status": "steady", "v": 1.0, "wall_seconds": 1.0,
@@ -149,11 +149,11 @@ def test_released_per_length_is_the_strain_energy_lost_per_unit_advance():
     t = np.linspace(0.0, 50.0, 201)
     tip = np.where(t < 10.0, 2.0 + 0.1 * t, 3.0 + 0.8 * (t - 10.0))
     energy = 100.0 - 1.25 * tip + 0.01 * np.sin(3.0 * t)
-    vel = measure.crack_velocity(t, tip, (10.0, 30.0))
-    released = measure.released_per_length(t, energy, vel, sides=2)
+    vel = crack.crack_velocity(t, tip, (10.0, 30.0))
+    released = crack.released_per_length(t, energy, vel, sides=2)
     assert released["value"] == pytest.approx(2.5, rel=1e-3)
     assert 0 < released["stderr"] < 0.01
     # Energy that does not fall with the advance (an arrested or unloaded strip) is not G.
-    flat = measure.released_per_length(t, np.full_like(t, 100.0), vel, sides=2)
+    flat = crack.released_per_length(t, np.full_like(t, 100.0), vel, sides=2)
     assert flat["value"] == pytest.approx(0.0, abs=1e-12)
-    assert measure.released_per_length(t, energy, {"status": "too few points"}) is None
+    assert crack.released_per_length(t, energy, {"status": "too few points"}) is None

@@ -2,8 +2,9 @@
 
 import re
 
+import softfoam_app.io.progress as progress
 from softfoam_app import log
-from softfoam_app.progress import Progress, _clock
+from softfoam_app.io.progress import Progress, _clock
 
 
 def test_clock_format():
@@ -11,7 +12,6 @@ def test_clock_format():
 
 
 def test_plain_lines_every_interval_with_every_field(capsys, tmp_path, monkeypatch):
-    import softfoam_app.progress as progress
 
     now = [100.0]
     monkeypatch.setattr(progress.time, "perf_counter", lambda: now[0])

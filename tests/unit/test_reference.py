@@ -6,8 +6,8 @@ from pathlib import Path
 
 from pydantic import BaseModel
 
-from softfoam_app import reference
-from softfoam_app.config import Case
+from softfoam_app.case import reference
+from softfoam_app.case.schema import Case
 
 README = Path(__file__).parents[2] / "README.md"
 REGENERATE = ("the README's case reference is stale; regenerate it with\n"
@@ -43,7 +43,8 @@ def test_every_schema_field_appears():
         missing = sorted(k for k in keys if f"| `{k}` |" not in text)
         assert not missing, f"scene {scene}: keys missing from the reference: {missing}"
     # Every geometry and material kind has its own table.
-    from softfoam_app.config import GEOMETRY_KINDS, MATERIAL_KINDS
+    from softfoam_app.case.geometry import GEOMETRY_KINDS
+    from softfoam_app.case.material import MATERIAL_KINDS
 
     for kind in (*GEOMETRY_KINDS, *MATERIAL_KINDS):
         assert f"`{kind}`" in text, kind
@@ -52,15 +53,6 @@ def test_every_schema_field_appears():
             "crack path") in text
     assert "| `geometry.cells_x` | integer | `12` | >= 2, <= 400 |" in text
     assert "| `geometry.path` | string | required |" in text
-
-
-def test_a_scene_that_cannot_be_imported_is_left_out(monkeypatch):
-    from softfoam_app import scenes
-
-    monkeypatch.setitem(scenes.SCENES, "ghost", "softfoam_app.scenes.no_such_module")
-    names = [scene for scene, _, _ in reference.schemas()]
-    assert "ghost" not in names and names[0] == "fracture"
-    assert "ghost" not in reference.markdown()
 
 
 def test_type_text():

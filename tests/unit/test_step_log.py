@@ -1,25 +1,10 @@
 """benchmarks/step_log.py and benchmarks/time_steps.py on synthetic step logs and rows."""
 
-import importlib.util
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-_DIR = Path(__file__).resolve().parents[2] / "benchmarks"
-
-
-def _load(name):
-    sys.path.insert(0, str(_DIR))  # time_steps imports bench
-    spec = importlib.util.spec_from_file_location(name, _DIR / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-step_log = _load("step_log")
-time_steps = _load("time_steps")
+from benchmarks import step_log, time_steps
 
 
 def _steps(rows):

@@ -1,16 +1,10 @@
 """benchmarks/strip_size.py: the tangent modulus of the uncracked solid and the table."""
 
-import importlib.util
-from pathlib import Path
 
 import pytest
 
-from softfoam_app.config import case_from_dict
-
-_PATH = Path(__file__).resolve().parents[2] / "benchmarks" / "strip_size.py"
-_spec = importlib.util.spec_from_file_location("strip_size", _PATH)
-strip_size = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(strip_size)
+from benchmarks import strip_size
+from softfoam_app.case.loading import case_from_dict
 
 
 def _bulk_case(mu=0.2, K=200.0):

@@ -1,19 +1,13 @@
 """benchmarks/strip_size.py --profile: the crack speed along the path, from ruptures or
 the tip history, and its table."""
 
-import importlib.util
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-from softfoam_app import io
-
-_PATH = Path(__file__).resolve().parents[2] / "benchmarks" / "strip_size.py"
-_spec = importlib.util.spec_from_file_location("strip_size", _PATH)
-profile = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(profile)
+from benchmarks import strip_size as profile
+from softfoam_app.io import results
 
 
 def test_lattice_speeds_are_between_the_ruptures_that_advance_the_crack():
@@ -42,7 +36,7 @@ def test_solid_speeds_are_fitted_over_equal_parts_of_the_path(tmp_path):
                "levels": [level, {"stretch": 1.7, "G": 2.5, "v": None}]}
     (tmp_path / "summary.json").write_text(json.dumps(summary))
     (tmp_path / "level_00").mkdir()
-    io.write_history(tmp_path / "level_00" / "history.csv", {"t": t, "tip": tip})
+    results.write_history(tmp_path / "level_00" / "history.csv", {"t": t, "tip": tip})
     run = profile.profile(tmp_path, 4)
     assert run["size"] == "50 x 20 r" and len(run["levels"]) == 1
     line = profile.profile_table([run]).splitlines()[2]

@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from softfoam_app.config import load_case
+from softfoam_app.case.loading import load_case
 from softfoam_app.runner import summarise_level
 
 CASE = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
@@ -53,8 +53,8 @@ def test_a_crack_that_stopped_beyond_the_steady_window_is_fitted():
 
 
 def test_arrest_status_asks_whether_the_window_was_crossed():
-    from softfoam_app.measure import steady_window
-    from softfoam_app.ruptures import RuptureTracker
+    from softfoam_app.measure.crack import steady_window
+    from softfoam_app.measure.ruptures import RuptureTracker
     from softfoam_app.runner import arrest_status
 
     case = load_case(CASE)

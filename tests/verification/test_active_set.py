@@ -14,13 +14,12 @@ iterates again, with fewer numeric factorisations (PETSc's count).
 The tests marked mpi pass under `mpiexec -n 2 python -m mpi4py -m pytest -m mpi FILE`.
 """
 
-import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
-
 import numpy as np
 import pytest
+from conftest import fixed_steps, tiny_strip
 from petsc4py import PETSc
 
-from test_staggered import fixed_steps, tiny_case
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
 
 
 def symbolic_factorisations() -> int:
@@ -32,7 +31,7 @@ def symbolic_factorisations() -> int:
 def test_fixed_pattern_takes_the_same_iterations(tmp_path, strategy):
     runs = {}
     for active_set in ("reduced", "fixed_pattern"):
-        case = tiny_case(tmp_path, {"strategy": strategy, "active_set": active_set,
+        case = tiny_strip(tmp_path, {"strategy": strategy, "active_set": active_set,
                                     "staggered_tolerance": 1e-9})
         _, integrator, history = fixed_steps(case, f"as_{strategy}_{active_set}_")
         runs[active_set] = (integrator.stats, history)
@@ -56,7 +55,7 @@ def test_fixed_pattern_analyses_the_matrix_once(tmp_path):
     counts = {}
     for active_set in ("reduced", "fixed_pattern"):
         before = symbolic_factorisations()
-        case = tiny_case(tmp_path, {"active_set": active_set})
+        case = tiny_strip(tmp_path, {"active_set": active_set})
         model, integrator, _ = fixed_steps(case, f"as_count_{active_set}_")
         counts[active_set] = (symbolic_factorisations() - before,
                               integrator.stats.newton_iterations)
@@ -82,7 +81,7 @@ def test_lagged_lu_takes_the_same_iterations_with_fewer_factorisations(tmp_path)
     runs = {}
     for linear in ("lu", "lagged_lu"):
         before = numeric_factorisations()
-        case = tiny_case(tmp_path, {"active_set": "fixed_pattern", "linear_solver": linear})
+        case = tiny_strip(tmp_path, {"active_set": "fixed_pattern", "linear_solver": linear})
         _, integrator, history = fixed_steps(case, f"lag_{linear}_")
         stats = integrator.stats.as_dict()
         assert stats["lu_factorisations"] == numeric_factorisations() - before
@@ -103,7 +102,7 @@ def test_lagged_lu_refactorises_when_gmres_slows_down(tmp_path):
     followed by a fresh factorisation, so there are more of them than at the default."""
     counts = {}
     for limit in (1, 8):
-        case = tiny_case(tmp_path, {"active_set": "fixed_pattern", "linear_solver": "lagged_lu",
+        case = tiny_strip(tmp_path, {"active_set": "fixed_pattern", "linear_solver": "lagged_lu",
                                     "lagged_lu_iterations": limit})
         _, integrator, _ = fixed_steps(case, f"lag_limit{limit}_")
         counts[limit] = integrator.stats.as_dict()["lu_factorisations"]

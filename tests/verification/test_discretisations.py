@@ -13,8 +13,6 @@ closed forms and against the P1P1 answer.
 The tests marked mpi pass under `mpiexec -n 2 python -m mpi4py -m pytest -m mpi FILE`.
 """
 
-import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
-
 import json
 import subprocess
 import sys
@@ -24,11 +22,12 @@ import pytest
 import ufl
 from dolfinx import fem
 
-from softfoam_app.config import case_from_dict
-from softfoam_app.geometry import build_domain
-from softfoam_app.integrator import TimeIntegrator
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
+from softfoam_app.case.loading import case_from_dict
+from softfoam_app.geometry.cache import build_domain
 from softfoam_app.materials import closed_form
-from softfoam_app.model import FoamModel
+from softfoam_app.models.foam import FoamModel
+from softfoam_app.solve.integrator import TimeIntegrator
 
 STRETCH = 1.5
 STEPS = 6
@@ -94,7 +93,7 @@ def test_intact_uniaxial_state_is_exact(tmp_path, name):
 @pytest.mark.mpi
 def test_field_layout():
     """fields says which sub-space holds what; no p field for the displacement-only form."""
-    from softfoam_app.model import DISPLACEMENT_FIELDS, MIXED_FIELDS
+    from softfoam_app.models.base import DISPLACEMENT_FIELDS, MIXED_FIELDS
 
     assert MIXED_FIELDS == {"u": 0, "p": 1, "phi": 2}
     assert DISPLACEMENT_FIELDS == {"u": 0, "p": None, "phi": 1}
@@ -113,7 +112,7 @@ def test_dof_counts(tmp_path):
 
 
 def test_stabilisation_only_for_p1p1():
-    from softfoam_app.config import Solver
+    from softfoam_app.case.schema import Solver
 
     with pytest.raises(ValueError, match="P1P1 only"):
         Solver(elements="P2P1", pressure_stabilisation=0.1)

@@ -11,8 +11,6 @@ Requirements checked here, on a tiny pre-cracked strip:
 - a tiny DN case runs end to end through softfoam_app.cli.main.
 """
 
-import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
-
 import json
 from pathlib import Path
 
@@ -22,12 +20,14 @@ import ufl
 from dolfinx import fem
 from dolfinx.fem import petsc as fem_petsc
 
-from softfoam_app.config import Scatter, load_case
-from softfoam_app.dn_model import DNGelModel, strip_loading
-from softfoam_app.geometry import build_domain
-from softfoam_app.integrator import TimeIntegrator
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
+from softfoam_app.case.loading import load_case
+from softfoam_app.case.material import DNGel, Scatter
+from softfoam_app.geometry.cache import build_domain
 from softfoam_app.materials import dn_gel as law
-from softfoam_app.materials.dn_gel import DNGel
+from softfoam_app.materials.dn_gel import strip_loading
+from softfoam_app.models.dn_gel import DNGelModel
+from softfoam_app.solve.integrator import TimeIntegrator
 
 CASE = Path(__file__).parents[1] / "cases" / "tiny_dn_strip.yaml"
 STRETCH = 1.25
@@ -211,7 +211,7 @@ def test_pressure_stabilisation_adds_the_brezzi_pitkaranta_term(tmp_path):
 
 
 def test_resumed_level_matches_uninterrupted(tmp_path):
-    from softfoam_app import restart
+    from softfoam_app.io import restart
     from softfoam_app.runner import LevelControl, run_level
 
     case = tiny_case(tmp_path)
@@ -265,11 +265,11 @@ def test_tiny_dn_case_end_to_end(tmp_path):
 
 def case_onset():
     """The uniaxial calibration's onset for mu2 = 0.05 (cases/dn_gel_uniaxial.yaml)."""
-    return law.DNGel(second_network_modulus=0.05).damage_onset_value
+    return DNGel(second_network_modulus=0.05).damage_onset_value
 
 
 def test_loading_work_is_the_integral_of_the_stress():
-    mat = law.DNGel()
+    mat = DNGel()
     stretches = [1.1, 1.2, 1.3, 1.5]
     curve = strip_loading(mat, stretches, points=8001)
     # Incompressible plane strain before the onset: W = (mu1/2 + W2') ... exactly the energy.
@@ -283,7 +283,8 @@ def test_loading_work_is_the_integral_of_the_stress():
 
 
 def test_power_fit_recovers_a_known_power():
-    from softfoam_app.dn_model import hysteresis_energy, power_fit
+    from softfoam_app.materials.dn_gel import hysteresis_energy
+    from softfoam_app.studies.dn_whys import power_fit
 
     w = np.array([0.05, 0.08, 0.12, 0.16])
     noise = np.array([1.01, 0.99, 1.0, 1.005])
@@ -291,14 +292,14 @@ def test_power_fit_recovers_a_known_power():
     assert fit["power"] == pytest.approx(0.52, abs=0.03)
     assert 0 < fit["power_stderr"] < 0.05 and fit["power_stderr_from_gamma_0"] > 0
     # W_hys of the law is mu1/2 (xi_on + xi_f)/2 for the symmetric cubic step (uniaxial.md).
-    mat = law.DNGel(second_network_modulus=0.05)
+    mat = DNGel(second_network_modulus=0.05)
     assert hysteresis_energy(mat) == pytest.approx(
         0.5 * (mat.damage_onset_value + mat.damage_final_value) / 2, rel=1e-9)
 
 
 def test_steady_state_fit_sets_aside_levels_whose_crack_slowed(tmp_path):
-    from softfoam_app.dn_model import steady_state_fit
-    from softfoam_app.measure import crack_velocity
+    from softfoam_app.measure.crack import crack_velocity
+    from softfoam_app.studies.dn_whys import steady_state_fit
 
     # G = 2 + 4 v at three levels; the fastest one's crack slows to half its speed
     # over the window's far half (its fitted v then lies off the line).

@@ -16,8 +16,6 @@ Under `mpiexec -n 2 python -m mpi4py -m pytest -m mpi tests/verification/test_ef
 the mpi-marked tests check that the results do not depend on the number of ranks.
 """
 
-import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
-
 import basix.ufl
 import numpy as np
 import pytest
@@ -25,9 +23,10 @@ from dolfinx import mesh as dmesh
 from dolfinx.io import gmsh as dolfinx_gmsh
 from mpi4py import MPI
 
-from softfoam_app.config import Foam
-from softfoam_app.effective import REACTION_TOL, MirrorCell, effective_energy_curve
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
+from softfoam_app.case.material import Foam
 from softfoam_app.materials.closed_form import uniaxial_state
+from softfoam_app.measure.effective import REACTION_TOL, MirrorCell, effective_energy_curve
 
 MATERIAL = Foam()
 MU, K = MATERIAL.shear_modulus, MATERIAL.bulk_modulus

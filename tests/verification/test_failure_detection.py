@@ -11,8 +11,6 @@ the level as solver_failed with the reason instead of a silently wrong Gamma_0.
 The tests marked mpi pass under `mpiexec -n 2 python -m mpi4py -m pytest -m mpi FILE`.
 """
 
-import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
-
 import json
 import subprocess
 import sys
@@ -20,27 +18,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from dolfinx import fem, mesh as dmesh
+from conftest import STRETCH, tiny_strip
+from dolfinx import fem
+from dolfinx import mesh as dmesh
 from mpi4py import MPI
 
-from softfoam_app.config import case_from_dict
-from softfoam_app.geometry import build_domain
-from softfoam_app.integrator import FailureDetected, StepTooSmall, TimeIntegrator
-from softfoam_app.model import PressureOscillation, FoamModel
-
-STRETCH = 2.5
-
-
-def tiny_case(cache_dir, solver, **material):
-    return case_from_dict({
-        "geometry": {"kind": "bulk_strip", "height": 4, "length": 8, "precrack_length": 2},
-        "mesh": {"size_band": 1, "size_far": 2, "band_half_height": 1,
-                 "cache_dir": str(cache_dir)},
-        "material": material,
-        "loading": {"hold_stretches": [STRETCH], "ramp_time": 0.1},
-        "solver": solver,
-        "output": {"fields": False},
-    })
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
+from softfoam_app.geometry.cache import build_domain
+from softfoam_app.models.base import PressureOscillation
+from softfoam_app.models.foam import FoamModel
+from softfoam_app.solve.integrator import FailureDetected, StepTooSmall, TimeIntegrator
 
 
 def advance(case, prefix, steps=4):
@@ -56,21 +43,21 @@ def advance(case, prefix, steps=4):
 @pytest.mark.mpi
 def test_healing_is_detected(tmp_path):
     # The initial phi = 1 - 1e-3 heals towards 1 wherever the solid is lightly loaded.
-    case = tiny_case(tmp_path, {"irreversibility": False, "on_failure": "warn"})
+    case = tiny_strip(tmp_path, {"irreversibility": False, "on_failure": "warn"})
     _, integrator = advance(case, "fail_heal_warn_")
     stats = integrator.stats.as_dict()
     assert stats["max_healing"] > 1e-6
     assert stats["failures"]["phi_rising"]["count"] == stats["accepted_steps"]
     assert "irreversibility broken" in stats["failures"]["phi_rising"]["message"]
 
-    case = tiny_case(tmp_path, {"irreversibility": False})  # on_failure = stop
+    case = tiny_strip(tmp_path, {"irreversibility": False})  # on_failure = stop
     with pytest.raises(FailureDetected, match="phi rose by"):
         advance(case, "fail_heal_stop_")
 
 
 @pytest.mark.mpi
 def test_irreversible_default_reports_nothing(tmp_path):
-    _, integrator = advance(tiny_case(tmp_path, {"elements": "MINI"}), "fail_clean_")
+    _, integrator = advance(tiny_strip(tmp_path, {"elements": "MINI"}), "fail_clean_")
     stats = integrator.stats.as_dict()
     assert stats["max_healing"] == 0.0
     assert stats["failures"] == {}
@@ -78,7 +65,7 @@ def test_irreversible_default_reports_nothing(tmp_path):
 
 @pytest.mark.mpi
 def test_nonfinite_state_fails_the_step(tmp_path, monkeypatch):
-    case = tiny_case(tmp_path, {"dt_min": 1e-3})
+    case = tiny_strip(tmp_path, {"dt_min": 1e-3})
     model = FoamModel(build_domain(case), case)
     integrator = TimeIntegrator(model, prefix="fail_nan_")
     model.initial_state()
@@ -136,7 +123,7 @@ def test_checkerboard_p1p1_flagged_mini_not(tmp_path):
     values = {}
     for name, solver in (("P1P1", {}), ("MINI", {"elements": "MINI"}),
                          ("stabilised", {"pressure_stabilisation": 0.5})):
-        case = tiny_case(tmp_path, {**solver, "on_failure": "warn"})
+        case = tiny_strip(tmp_path, {**solver, "on_failure": "warn"})
         _, integrator = advance(case, f"fail_cb_{name}_", steps=3)
         values[name] = integrator.stats.max_pressure_oscillation
         bound = case.solver.checkerboard_bound
@@ -146,8 +133,8 @@ def test_checkerboard_p1p1_flagged_mini_not(tmp_path):
     assert values["stabilised"] < 1.0
     # strict: the checkerboard ends the level; stop (the default) only warns.
     with pytest.raises(FailureDetected, match="pressure oscillation"):
-        advance(tiny_case(tmp_path, {"on_failure": "strict"}), "fail_cb_strict_", steps=2)
-    advance(tiny_case(tmp_path, {}), "fail_cb_stop_", steps=2)
+        advance(tiny_strip(tmp_path, {"on_failure": "strict"}), "fail_cb_strict_", steps=2)
+    advance(tiny_strip(tmp_path, {}), "fail_cb_stop_", steps=2)
 
 
 def test_cli_level_reports_the_failure(tmp_path):

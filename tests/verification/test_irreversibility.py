@@ -6,35 +6,23 @@ field at every node must satisfy 0 <= phi_new <= phi_old (to 1e-14), and some no
 actually decrease (so the check is not vacuous).
 """
 
-import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
-
 import numpy as np
 import pytest
+from conftest import STRETCH, tiny_strip
 
-from softfoam_app.config import case_from_dict
-from softfoam_app.geometry import build_domain
-from softfoam_app.integrator import TimeIntegrator
-from softfoam_app.model import FoamModel
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
+from softfoam_app.geometry.cache import build_domain
+from softfoam_app.models.foam import FoamModel
+from softfoam_app.solve.integrator import TimeIntegrator
 
-STRETCH = 2.5
 STEPS = 12
 
 
-def tiny_case(cache_dir, elements):
-    return case_from_dict({
-        "geometry": {"kind": "bulk_strip", "height": 4, "length": 8, "precrack_length": 2},
-        "mesh": {"size_band": 1, "size_far": 2, "band_half_height": 1,
-                 "cache_dir": str(cache_dir)},
-        "material": {},
-        "loading": {"hold_stretches": [STRETCH], "ramp_time": 0.05},
-        "solver": {"elements": elements},
-        "output": {"fields": False},
-    })
 
 
 @pytest.mark.parametrize("elements", ["P1P1", "P2P1"])
 def test_phase_field_never_increases(tmp_path, elements):
-    case = tiny_case(tmp_path, elements)
+    case = tiny_strip(tmp_path, {"elements": elements}, loading={"hold_stretches": [STRETCH], "ramp_time": 0.05})
     model = FoamModel(build_domain(case), case)
     integrator = TimeIntegrator(model, prefix=f"irrev_{elements}_")
     model.initial_state()

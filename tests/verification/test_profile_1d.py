@@ -17,17 +17,17 @@ Which discretisation gives those numbers (checked when this test was written):
 So the tested discretisation is: P1, default (= exact) quadrature, 0 <= phi <= 1 enforced.
 """
 
-import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
-
 import math
 
 import numpy as np
 import pytest
 import ufl
-from dolfinx import fem, mesh as dmesh
+from dolfinx import fem
+from dolfinx import mesh as dmesh
 from dolfinx.fem import petsc as fem_petsc
 from mpi4py import MPI
 
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
 from softfoam_app.materials import closed_form, foam
 
 LX = 15.0

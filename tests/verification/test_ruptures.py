@@ -5,10 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from softfoam_app.config import case_from_dict
-from softfoam_app.geometry import build_domain
-from softfoam_app.model import FoamModel
-from softfoam_app.ruptures import RuptureTracker, front_events
+from softfoam_app.case.loading import case_from_dict
+from softfoam_app.geometry.cache import build_domain
+from softfoam_app.measure.crack import front_events
+from softfoam_app.measure.ruptures import RuptureTracker
+from softfoam_app.models.foam import FoamModel
 
 
 @pytest.fixture(scope="module")

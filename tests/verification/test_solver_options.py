@@ -2,12 +2,11 @@
 solver.petsc_options override them: AMF ordering (ICNTL(7) = 2) and no scaling
 (ICNTL(8) = 0, docs/bench "MUMPS scaling"), read back from the factor MUMPS used."""
 
-import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
-
 import pytest
+from conftest import fixed_steps, tiny_strip
 from petsc4py import PETSc
 
-from test_staggered import fixed_steps, tiny_case
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
 
 
 def factor_controls(case, prefix: str) -> tuple[int, int]:
@@ -18,12 +17,12 @@ def factor_controls(case, prefix: str) -> tuple[int, int]:
 
 @pytest.mark.parametrize("active_set", ["reduced", "fixed_pattern"])
 def test_mumps_defaults_reach_the_factorisation(tmp_path, active_set):
-    case = tiny_case(tmp_path, {"active_set": active_set})
+    case = tiny_strip(tmp_path, {"active_set": active_set})
     assert factor_controls(case, f"opts_{active_set}_") == (2, 0)
 
 
 def test_case_petsc_options_override_the_defaults(tmp_path):
-    case = tiny_case(tmp_path, {"petsc_options": {"mat_mumps_icntl_8": 77}})
+    case = tiny_strip(tmp_path, {"petsc_options": {"mat_mumps_icntl_8": 77}})
     assert factor_controls(case, "opts_override_") == (2, 77)
 
 
@@ -34,7 +33,7 @@ def test_sub_solver_options_reach_the_block_preconditioner(tmp_path, active_set)
     options = {"ksp_type": "gmres", "ksp_rtol": 1e-10, "pc_type": "bjacobi",
                "sub_ksp_type": "preonly", "sub_pc_type": "lu",
                "sub_pc_factor_mat_solver_type": "petsc"}
-    case = tiny_case(tmp_path, {"active_set": active_set, "petsc_options": options})
+    case = tiny_strip(tmp_path, {"active_set": active_set, "petsc_options": options})
     # the second step's reduced system is set up afresh
     _, integrator, _ = fixed_steps(case, f"opts_sub_{active_set}_", steps=2)
     ksp = integrator.ksp if integrator.fixed_pattern else integrator.snes.getKSP()

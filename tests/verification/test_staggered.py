@@ -8,53 +8,22 @@ the statistics must count alternations and linear solves.
 The tests marked mpi pass under `mpiexec -n 2 python -m mpi4py -m pytest -m mpi FILE`.
 """
 
-import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
-
 import numpy as np
 import pytest
+from conftest import STEPS, STRETCH, fixed_steps, tiny_strip
 
-from softfoam_app.config import case_from_dict
-from softfoam_app.geometry import build_domain
-from softfoam_app.integrator import FailureDetected, TimeIntegrator
-from softfoam_app.model import FoamModel
-
-STRETCH = 2.5
-DT = 0.05
-STEPS = 6
-
-
-def tiny_case(cache_dir, solver):
-    return case_from_dict({
-        "geometry": {"kind": "bulk_strip", "height": 4, "length": 8, "precrack_length": 2},
-        "mesh": {"size_band": 1, "size_far": 2, "band_half_height": 1,
-                 "cache_dir": str(cache_dir)},
-        "material": {},
-        "loading": {"hold_stretches": [STRETCH], "ramp_time": 0.1},
-        "solver": solver,
-        "output": {"fields": False},
-    })
-
-
-def fixed_steps(case, prefix, steps=STEPS):
-    """`steps` steps of size DT with integrator.step (no step control): the phi history."""
-    model = FoamModel(build_domain(case), case)
-    integrator = TimeIntegrator(model, prefix=prefix)
-    model.initial_state()
-    history = []
-    for k in range(steps):
-        model.w_old.x.array[:] = model.w.x.array
-        converged, _ = integrator.step(k * DT, DT, STRETCH)
-        assert converged, k
-        history.append(model.w.x.array[model.phi_dofs].copy())
-    return model, integrator, history
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
+from softfoam_app.geometry.cache import build_domain
+from softfoam_app.models.foam import FoamModel
+from softfoam_app.solve.integrator import FailureDetected, TimeIntegrator
 
 
 @pytest.mark.mpi
 def test_staggered_matches_monolithic(tmp_path):
-    mono_model, mono, phi_mono = fixed_steps(tiny_case(tmp_path, {}), "stag_mono_")
+    mono_model, mono, phi_mono = fixed_steps(tiny_strip(tmp_path, {}), "stag_mono_")
     tol = 1e-9
     stag_model, stag, phi_stag = fixed_steps(
-        tiny_case(tmp_path, {"strategy": "staggered", "staggered_tolerance": tol}), "stag_alt_")
+        tiny_strip(tmp_path, {"strategy": "staggered", "staggered_tolerance": tol}), "stag_alt_")
     drops = [float((phi_mono[0] - h).max()) for h in phi_mono]
     assert drops[-1] > 1e-3  # the damage moved: the comparison is not vacuous
     for k, (a, b) in enumerate(zip(phi_mono, phi_stag)):
@@ -72,7 +41,7 @@ def test_staggered_matches_monolithic(tmp_path):
 
 @pytest.mark.mpi
 def test_too_few_alternations_are_reported(tmp_path):
-    case = tiny_case(tmp_path, {"strategy": "staggered", "staggered_max_iterations": 1,
+    case = tiny_strip(tmp_path, {"strategy": "staggered", "staggered_max_iterations": 1,
                                 "on_failure": "warn"})
     model = FoamModel(build_domain(case), case)
     integrator = TimeIntegrator(model, prefix="stag_few_")
@@ -89,7 +58,7 @@ def test_too_few_alternations_are_reported(tmp_path):
     assert "staggered alternation stopped after 1 iterations" in failure["message"]
 
     # on_failure = stop (the default): the level ends at the first such step.
-    case = tiny_case(tmp_path, {"strategy": "staggered", "staggered_max_iterations": 1})
+    case = tiny_strip(tmp_path, {"strategy": "staggered", "staggered_max_iterations": 1})
     model = FoamModel(build_domain(case), case)
     integrator = TimeIntegrator(model, prefix="stag_few_stop_")
     model.initial_state()
@@ -130,8 +99,8 @@ def _advance(case, prefix, t_end=1.5):
 def test_linear_predictor_starts_from_the_last_rate(tmp_path):
     """solver.predictor linear: Newton starts at w_n + dt (w_n - w_n-1)/dt_n, constant at
     w_n; both converge to the same states, the linear one in fewer Newton iterations."""
-    lin_model, lin = _advance(tiny_case(tmp_path, {}), "pred_lin_")
-    const_model, const = _advance(tiny_case(tmp_path, {"predictor": "constant"}),
+    lin_model, lin = _advance(tiny_strip(tmp_path, {}), "pred_lin_")
+    const_model, const = _advance(tiny_strip(tmp_path, {"predictor": "constant"}),
                                   "pred_const_")
     # The guess it builds is exactly the extrapolation of the last accepted step.
     w_n = lin_model.w.x.array.copy()

@@ -11,15 +11,14 @@ against the linear extrapolation) must shrink like dt^2, and with error_toleranc
 adaptive steps must keep it near the tolerance where without it they do not.
 """
 
-import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
-
 import numpy as np
 import pytest
+from conftest import STRETCH, tiny_strip
 
-from softfoam_app.geometry import build_domain
-from softfoam_app.integrator import TimeIntegrator
-from softfoam_app.model import FoamModel
-from test_staggered import STRETCH, tiny_case
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
+from softfoam_app.geometry.cache import build_domain
+from softfoam_app.models.foam import FoamModel
+from softfoam_app.solve.integrator import TimeIntegrator
 
 T = 0.3  # the ramp (0.1) and two of its lengths of hold
 TIGHT = {"rtol": 1e-12, "atol": 1e-12}
@@ -31,7 +30,7 @@ def phi_at_T(tmp_path, scheme, sizes, prefix, tolerance=None):
     solver = {"time_scheme": scheme, **TIGHT}
     if tolerance is not None:
         solver["error_tolerance"] = tolerance
-    case = tiny_case(tmp_path, solver)
+    case = tiny_strip(tmp_path, solver)
     model = FoamModel(build_domain(case), case)
     integrator = TimeIntegrator(model, prefix=prefix)
     model.initial_state()
@@ -66,7 +65,7 @@ def test_euler_is_first_and_bdf2_second_order(tmp_path):
                                           f"ts_{scheme}_{n}_")[0] - fine[scheme]).max()
                           for n in (6, 12, 24)]
     # The damage moved by far more than the errors compared: the test is not vacuous.
-    start = tiny_case(tmp_path, {})
+    start = tiny_strip(tmp_path, {})
     model = FoamModel(build_domain(start), start)
     model.initial_state()
     moved = np.abs(fine["bdf2"] - model.w.x.array[model.phi_dofs]).max()
@@ -108,7 +107,7 @@ def test_error_tolerance_sizes_the_steps(tmp_path):
     tolerance = 1e-3
     worst = {}
     for name, value in (("on", tolerance), ("measuring", 1e6)):
-        case = tiny_case(tmp_path, {"target_iterations": 10, "damage_increment": 0.5,
+        case = tiny_strip(tmp_path, {"target_iterations": 10, "damage_increment": 0.5,
                                     "error_tolerance": value})
         model = FoamModel(build_domain(case), case)
         integrator = TimeIntegrator(model, prefix=f"ts_adapt_{name}_")

@@ -6,18 +6,18 @@ F = diag(lx, ly), so the mixed (u, p) FE solution must reproduce it to solver pr
 The energy is foam.strain_energy with phi = 1 (the (1 - g) Wc and gradient terms vanish).
 """
 
-import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
-
 import math
 
 import basix.ufl
 import numpy as np
 import pytest
 import ufl
-from dolfinx import fem, mesh as dmesh
+from dolfinx import fem
+from dolfinx import mesh as dmesh
 from dolfinx.fem import petsc as fem_petsc
 from mpi4py import MPI
 
+import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
 from softfoam_app.materials import closed_form, foam
 
 MU, K = 0.2, 200.0

@@ -1,0 +1,317 @@
+"""The geometry and mesh sections of a fracture case: strips, lattices, meshes from files.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Annotated, Literal
+
+from pydantic import Field, field_validator, model_validator
+
+from softfoam_app.case.fields import Folder, Fraction, NonNegative, Positive, Section
+from softfoam_app.geometry.lattice_layout import cell_size, strip_height
+from softfoam_app.geometry.serpentine_layout import check_fillet, solve_width
+
+
+# ---------------------------------------------------------------------------- geometry
+class BulkStrip(Section):
+    """A strip of solid without pores, pre-cracked from its left edge along the mid-line."""
+
+    kind: Literal["bulk_strip"] = "bulk_strip"
+    height: Positive = 20.0
+    """Undeformed height H of the whole strip (G = W_eff H uses it, also in a half model)."""
+    length: Positive = 60.0
+    """Undeformed length L; the crack runs from the pre-crack tip towards x = L."""
+    precrack_length: Positive = 10.0
+    """Length of the pre-broken line (phi = 0) from the left edge along y = 0."""
+    half_model: bool = True
+    """Model the upper half with u_y = 0 on the crack line ahead of the pre-crack."""
+
+    @model_validator(mode="after")
+    def _precrack_inside(self) -> BulkStrip:
+        if self.precrack_length >= self.length:
+            raise ValueError(
+                f"precrack_length ({self.precrack_length}) must be shorter than "
+                f"length ({self.length})"
+            )
+        return self
+
+
+LATTICE_KINDS = ("honeycomb_zigzag", "honeycomb_armchair", "triangle", "square", "square45")
+
+
+# Lattices whose crack line is a mirror line of the structure (a half model is exact).
+SYMMETRIC_CRACK_LINE = ("honeycomb_zigzag", "square")
+
+
+class Lattice(Section):
+    """A strip of a periodic foam of straight ligaments, pre-cracked from its left edge.
+
+    The pores are the regular polygons of the tiling (hexagons, triangles or squares)
+    inset by half the wall thickness, every corner rounded with the fillet radius. The
+    crack line y = 0 crosses ligaments at their middle; the strip's edges lie on mirror
+    lines of the lattice. Length, height and pre-crack are whole numbers of cells; the
+    cell widths and heights of each kind are listed in the README.
+    """
+
+    kind: Literal["honeycomb_zigzag", "honeycomb_armchair", "triangle", "square", "square45"]
+    ligament_length: Positive = 4.2
+    """l, node-to-node length of a ligament."""
+    volume_fraction: Fraction = 0.09
+    """Target solid area fraction of the lattice, fillets included; sets the wall thickness."""
+    fillet_radius: NonNegative = 1.0
+    """Radius at every corner of every pore (reduced, with a warning, where a pore is too
+    small for it)."""
+    cells_x: Annotated[int, Field(ge=2, le=400)] = 12
+    """Strip length in cells along the crack line."""
+    cells_y: Annotated[int, Field(ge=1, le=200)] = 3
+    """Strip half-height in cell rows above the crack line."""
+    precrack_cells: Annotated[int, Field(ge=1)] = 2
+    """Pre-broken length from the left edge, in cells along the crack line."""
+    half_model: bool = True
+    """Model the upper half with u_y = 0 on the crack line; only where the crack line is a
+    mirror line (honeycomb_zigzag, square)."""
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Lattice:
+        if self.precrack_cells >= self.cells_x:
+            raise ValueError(f"precrack_cells ({self.precrack_cells}) must be smaller than "
+                             f"cells_x ({self.cells_x})")
+        if self.half_model and self.kind not in SYMMETRIC_CRACK_LINE:
+            raise ValueError(
+                f"half_model: the crack line of {self.kind} is not a mirror line of the "
+                f"lattice; set half_model: false (a half model is exact only for "
+                f"{', '.join(SYMMETRIC_CRACK_LINE)})")
+        return self
+
+    @property
+    def _cell(self) -> tuple[float, float]:
+
+        return cell_size(self.kind, self.ligament_length)
+
+    @property
+    def length(self) -> float:
+        return self.cells_x * self._cell[0]
+
+    @property
+    def height(self) -> float:
+        """Undeformed height H of the whole strip (both halves)."""
+
+        return strip_height(self.kind, self.ligament_length, self.cells_y)
+
+    @property
+    def precrack_length(self) -> float:
+        return self.precrack_cells * self._cell[0]
+
+
+class Serpentine(Section):
+    """A strip of serpentine foam, pre-cracked from its left edge along a mirror line.
+
+    A square lattice of node blocks (w x w squares, w the serpentine width) whose
+    ligaments are meanders of constant wall thickness with rounded folds: each band
+    segment between two blocks is cut by `folds` slits from alternating sides. The
+    serpentine width is solved from the volume fraction. Length, height and pre-crack are
+    whole numbers of cells; drawings and the choices made are in
+    softfoam_app/geometry/serpentine.py and the README.
+    """
+
+    kind: Literal["serpentine"]
+    cell_size: Positive = 18.8
+    """a, node-to-node spacing of the square lattice (the source's unit cell)."""
+    ligament_thickness: Positive = 1.0
+    """t, wall thickness of the serpentine, runs and folds alike."""
+    volume_fraction: Fraction = 0.5
+    """Target solid area fraction, fillets included; sets the serpentine width w."""
+    folds: Annotated[int, Field(ge=3, le=15)] = 3
+    """Folds (slits) per ligament; odd, so that the middle fold lies on the mirror line."""
+    fillet_radius: NonNegative = 1.0
+    """Radius of the node blocks' convex corners (their re-entrant ones are rounded into
+    the folds with half the slit width)."""
+    cells_x: Annotated[int, Field(ge=2, le=200)] = 6
+    """Strip length in cells along the crack line."""
+    cells_y: Annotated[int, Field(ge=1, le=100)] = 1
+    """Strip half-height in cells above the crack line."""
+    precrack_cells: Annotated[int, Field(ge=1)] = 2
+    """Pre-broken length from the left edge, in cells along the crack line."""
+    half_model: bool = True
+    """Model the upper half with u_y = 0 on the crack line (exact: it is a mirror line)."""
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Serpentine:
+
+        if self.folds % 2 == 0:
+            raise ValueError(f"folds ({self.folds}) must be odd: the middle fold of each "
+                             f"ligament lies on its mirror line, the crack line")
+        if self.precrack_cells >= self.cells_x:
+            raise ValueError(f"precrack_cells ({self.precrack_cells}) must be smaller than "
+                             f"cells_x ({self.cells_x})")
+        width = solve_width(self.cell_size, self.ligament_thickness, self.folds,
+                            self.volume_fraction, self.fillet_radius)
+        check_fillet(self.cell_size, self.ligament_thickness, self.folds, width,
+                     self.fillet_radius)
+        return self
+
+    @property
+    def length(self) -> float:
+        return self.cells_x * self.cell_size
+
+    @property
+    def height(self) -> float:
+        """Undeformed height H of the whole strip (both halves)."""
+        return 2 * self.cells_y * self.cell_size
+
+    @property
+    def precrack_length(self) -> float:
+        return self.precrack_cells * self.cell_size
+
+
+MARKER_NAMES = ("bottom", "right", "top", "left", "symmetry", "precrack")
+
+
+class MeshFile(Section):
+    """A strip of bulk solid read from a mesh file that meshio reads (gmsh .msh, .vtu, ...).
+
+    The same frame as bulk_strip: crack line y = 0, pre-crack from x = 0 to
+    precrack_length, 0 <= x <= length, y up to height/2 (from 0 in a half model, from
+    -height/2 otherwise). 2D triangles only; the boundary lines carry integer tags in the
+    cell data array cell_data, named in markers. The file is converted once into the mesh
+    cache (softfoam_app/geometry/external.py).
+    """
+
+    kind: Literal["mesh_file"]
+    path: str
+    """The mesh file; a relative path is relative to the case file's folder (the resolved
+    case holds the absolute path)."""
+    markers: dict[str, int]
+    """Tag in the file of each boundary: top, right, precrack, and symmetry (half model) or
+    bottom (full model); left is optional."""
+    cell_data: str = "gmsh:physical"
+    """Name of the meshio cell-data array that holds the tags."""
+    height: Positive
+    """Undeformed height H of the whole strip (G = W_eff H uses it, also in a half model)."""
+    length: Positive
+    """Undeformed length L; the crack runs from the pre-crack tip towards x = L."""
+    precrack_length: Positive
+    """Length of the pre-broken line (phi = 0) from the left edge along y = 0."""
+    half_model: bool = True
+    """The mesh is the upper half, with u_y = 0 on the crack line ahead of the pre-crack."""
+    solid: bool = True
+    """The strip is bulk solid, so W_eff has its closed form (porous meshes: not yet)."""
+
+    @field_validator("path")
+    @classmethod
+    def _readable(cls, value: str) -> str:
+        import meshio
+
+        path = Path(value).expanduser()
+        if path.is_dir():
+            raise ValueError("is a folder, not a mesh file")
+        if path.exists() and not path.is_file():
+            raise ValueError("is not a regular file (a device, pipe or socket)")
+        if not path.is_file():
+            raise ValueError("no such mesh file"
+                             + ("" if path.is_absolute() else
+                                " (in a case file, a relative path is relative to its folder)"))
+        suffixes = [s.lower() for s in path.suffixes]
+        known = any("".join(suffixes[i:]) in meshio.extension_to_filetypes
+                    for i in range(len(suffixes)))
+        if not known:
+            raise ValueError(f"meshio reads no format with the extension of {path.name!r} "
+                             f"(known: {', '.join(sorted(meshio.extension_to_filetypes))})")
+        _sniff_mesh_file(path, suffixes[-1])
+        return os.path.abspath(path)
+
+    @field_validator("markers")
+    @classmethod
+    def _known_names(cls, value: dict[str, int]) -> dict[str, int]:
+        unknown = sorted(set(value) - set(MARKER_NAMES))
+        if unknown:
+            raise ValueError(f"unknown marker name(s) {', '.join(map(repr, unknown))} "
+                             f"(allowed: {', '.join(MARKER_NAMES)})")
+        for tag in sorted(set(value.values())):
+            names = [name for name, t in value.items() if t == tag]
+            if len(names) > 1:
+                raise ValueError(f"tag {tag} is given to {' and '.join(names)}; each "
+                                 f"boundary needs its own tag")
+        return value
+
+    @model_validator(mode="after")
+    def _consistent(self) -> MeshFile:
+        if not self.solid:
+            raise ValueError("only solid strips for now: W_eff of an arbitrary porous mesh "
+                             "is not available (no closed form, no mirror cell); use a "
+                             "lattice kind (got false)")
+        required = ["top", "right", "precrack", "symmetry" if self.half_model else "bottom"]
+        missing = [name for name in required if name not in self.markers]
+        if missing:
+            model = "a half model" if self.half_model else "a full model (half_model: false)"
+            raise ValueError(f"missing {', '.join(missing)} in markers ({model} needs "
+                             f"{', '.join(required)})")
+        if self.precrack_length >= self.length:
+            raise ValueError(f"precrack_length ({self.precrack_length}) must be shorter than "
+                             f"length ({self.length})")
+        return self
+
+
+# How the files of common formats begin; a file that does not is refused before meshing.
+_MESH_SIGNATURES = {".msh": (b"$MeshFormat",), ".vtk": (b"# vtk DataFile",),
+                    ".vtu": (b"<",), ".xdmf": (b"<",), ".xml": (b"<",),
+                    ".med": (b"\x89HDF\r\n\x1a\n",), ".h5": (b"\x89HDF\r\n\x1a\n",)}
+
+
+def _sniff_mesh_file(path: Path, suffix: str) -> None:
+    """Refuse an unreadable or empty mesh file, or one whose first bytes are not its format's."""
+    try:
+        with open(path, "rb") as stream:
+            head = stream.read(64)
+    except OSError as exc:
+        raise ValueError(f"cannot read the mesh file ({exc.strerror})") from None
+    if not head:
+        raise ValueError("the mesh file is empty")
+    signatures = _MESH_SIGNATURES.get(suffix)
+    start = head.removeprefix(b"\xef\xbb\xbf").lstrip()
+    if signatures and not any(start.startswith(sig) for sig in signatures):
+        raise ValueError(f"{path.name} does not look like a {suffix} file (it starts with "
+                         f"{head[:16]!r}, not {signatures[0]!r})")
+
+
+Geometry = Annotated[BulkStrip | Lattice | Serpentine | MeshFile, Field(discriminator="kind")]
+
+
+GEOMETRY_KINDS = ("bulk_strip", *LATTICE_KINDS, "serpentine", "mesh_file")
+
+
+def is_lattice(kind: str) -> bool:
+    """A foam of ligaments: W_eff on its mirror cell, the crack followed by ruptures."""
+    return kind in LATTICE_KINDS or kind == "serpentine"
+
+
+# ---------------------------------------------------------------------------- mesh
+class MeshSpec(Section):
+    size_band: Positive = 0.5
+    """Element size in the band along the crack path (an upper bound for lattices)."""
+    elements_across: Annotated[float, Field(ge=0.5, le=20)] = 3.0
+    """Lattices: at least this many elements across a wall inside the band."""
+    elements_across_far: Annotated[float, Field(ge=0.5, le=20)] = 1.5
+    """Lattices: at least this many elements across a wall outside the band."""
+    band_half_height: Positive = 3.0
+    """The refined band spans this far on each side of the crack line."""
+    size_far: Positive = 4.0
+    """Element size far from the band."""
+    transition: Positive = 10.0
+    """Distance over which the size grows from size_band to size_far."""
+    cache_dir: Folder = "meshes"
+    """Generated meshes are cached here, keyed by a hash of the geometry and mesh sections
+    (relative to the working directory)."""
+    max_cells: Annotated[int, Field(ge=1)] = 2_000_000
+    """Refuse, before meshing, a case whose mesh would have more cells than this, estimated
+    from the geometry and the sizes (raise it for a machine with the memory)."""
+
+    @model_validator(mode="after")
+    def _sizes_ordered(self) -> MeshSpec:
+        if self.size_far < self.size_band:
+            raise ValueError(
+                f"size_far ({self.size_far}) must not be smaller than size_band ({self.size_band})"
+            )
+        return self

@@ -1,0 +1,288 @@
+"""The case schema: every key, its type, its range and its default, in one place.
+
+A case file is YAML with the sections geometry, mesh, material, loading, solver and
+output. Units are those of the model's scales: lengths in units of the intrinsic length
+r, energies and stresses in units of Wc, time in units of 1/(m Wc), as long as the
+material keeps its defaults ``fracture_energy_density = intrinsic_length = mobility = 1``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from typing import Annotated, Literal
+
+from pydantic import Field, model_validator
+
+from softfoam_app.case.estimate import estimate_cells
+from softfoam_app.case.fields import (
+    CaseName,
+    Fraction,
+    NonNegative,
+    Positive,
+    ResultsFolder,
+    Section,
+)
+from softfoam_app.case.geometry import Geometry, MeshSpec
+from softfoam_app.case.material import Material
+
+
+# ---------------------------------------------------------------------------- loading
+class Loading(Section):
+    """Top edge ramped to each hold stretch, then held; one simulation per level."""
+
+    hold_stretches: Annotated[list[Annotated[float, Field(gt=1)]], Field(min_length=1)] | None = [
+        1.8,
+        1.9,
+        2.0,
+    ]
+    """Stretches of the top edge (whole-strip height), each held in its own simulation."""
+    hold_G: Annotated[list[Annotated[float, Field(gt=0)]], Field(min_length=1)] | None = None
+    """Instead of hold_stretches: hold levels as G = W_eff H in r Wc; each level's stretch
+    is solved from W_eff of the uncracked structure (summary.json records both)."""
+    ramp_time: Positive = 1.0
+    """The top edge reaches the hold stretch linearly over this time."""
+    max_time: Positive = 400.0
+    """Hold each level at most this long (from t = 0)."""
+    stop_before_end: NonNegative = 5.0
+    """Stop a level once the crack tip is this close to the far end."""
+    arrest_time: Positive = 40.0
+    """A crack whose tip advanced less than arrest_distance in this long has arrested."""
+    arrest_distance: Positive = 1.0
+    """See arrest_time."""
+    steady_window: tuple[float, float] = (0.3, 0.85)
+    """Fractions of the path from pre-crack tip to the far end between which v is fitted."""
+    tip_threshold: Fraction = 0.5
+    """The tip is the farthest point of the crack line where phi is below this value."""
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Loading:
+        lo, hi = self.steady_window
+        if not 0 <= lo < hi <= 1:
+            raise ValueError(f"steady_window {list(self.steady_window)} must satisfy 0 <= a < b <= 1")
+        if self.ramp_time >= self.max_time:
+            raise ValueError(f"ramp_time ({self.ramp_time}) must be shorter than max_time")
+        if self.hold_stretches is None and self.hold_G is None:
+            raise ValueError("give the hold levels as hold_stretches or hold_G")
+        if self.hold_stretches and len(set(self.hold_stretches)) != len(self.hold_stretches):
+            raise ValueError(f"hold_stretches {self.hold_stretches} repeats a value")
+        if self.hold_G is not None:
+            if "hold_stretches" in self.model_fields_set and self.hold_stretches is not None:
+                raise ValueError("give either hold_G or hold_stretches, not both "
+                                 "(--set loading.hold_stretches=null removes a file's stretches)")
+            if len(set(self.hold_G)) != len(self.hold_G):
+                raise ValueError(f"hold_G {self.hold_G} repeats a value")
+        return self
+
+
+# ---------------------------------------------------------------------------- solver
+class Solver(Section):
+    elements: Literal["P1P1", "P2P1", "MINI", "P1_compressible"] = "P1P1"
+    """Discretisation of (u, p); phi is always P1. P1P1: linear u and p (not inf-sup
+    stable; see pressure_stabilisation). P2P1: Taylor-Hood. MINI: linear u enriched with
+    a cubic bubble, linear p (stable). P1_compressible: displacement only, p eliminated
+    (W = g Ws0 + g^2 K/2 (det F - 1)^2, the same continuum model), for scenes where
+    incompressibility does not matter (it locks as K/mu grows)."""
+    pressure_stabilisation: Annotated[float, Field(ge=0.0, le=10.0)] = 0.0
+    """Brezzi-Pitkaranta coefficient alpha for P1P1: adds -alpha h^2/(2 mu) |Grad p|^2 to
+    the energy (h the cell diameter; mu the intact shear modulus, mu1 + mu2 for dn_gel);
+    0 = off. Only with elements P1P1."""
+    quadrature_degree: Annotated[int, Field(ge=1, le=30)] | None = None
+    """Quadrature degree of the energy, viscous and measured-energy integrals; null = the
+    degree UFL estimates (exact for the polynomial integrands: 5 for P1P1's Jacobian, 12
+    for P2P1, 19 for MINI, whose cubic bubble makes it slow). The phase kinetics keeps its
+    vertex rule."""
+    strategy: Literal["monolithic", "staggered"] = "monolithic"
+    """monolithic: one bound-constrained Newton solve of (u, p, phi) a step. staggered:
+    alternate minimisation, (u, p) with phi fixed, then phi with (u, p) fixed under the
+    bounds, repeated until phi changes by less than staggered_tolerance."""
+    staggered_tolerance: Positive = 1.0e-6
+    """Staggered: the alternation stops when the largest nodal change of phi is below this."""
+    staggered_max_iterations: Annotated[int, Field(ge=1, le=10000)] = 200
+    """Staggered: alternations allowed a step; a step that needs more is accepted but
+    counted (staggered_unconverged) and reported as a failure."""
+    irreversibility: bool = True
+    """Debug only: false drops the bound phi <= phi_n, so phi may heal; the run then
+    reports every rise of phi as a failure."""
+    checkerboard_bound: Positive = 1.0
+    """Failure detection: largest allowed pressure-oscillation indicator, a number in
+    [0, 4] (0 smooth, 4 a gradient that flips from element to element; see
+    docs/stability.md). Measured on tests/cases/tiny_strip.yaml: about 0.35 with P2P1 and
+    MINI, 1.4 with P1P1 at the default K/mu = 1000, 0.46 with P1P1 stabilised (0.1)."""
+    on_failure: Literal["stop", "warn", "strict"] = "stop"
+    """What a detected failure does; every one is logged and listed under the level's
+    solver.failures. stop: phi rising or staggered alternations exhausted end the level
+    (run_status solver_failed, with the reason), a pressure checkerboard only warns.
+    warn: nothing ends the level. strict: a checkerboard ends it too."""
+    dt_initial: Positive = 0.01
+    """First step of each level."""
+    dt_min: Positive = 1.0e-7
+    """A level stops (status solver_failed, results kept) when steps must shrink below this."""
+    dt_max: Positive = 2.0
+    """Largest step."""
+    damage_increment: Fraction = 0.1
+    """Step control: the largest drop of phi at a node allowed in one step."""
+    error_tolerance: Positive | None = None
+    """Step control: the largest local error estimate of phi allowed in a step, the
+    largest nodal difference between the converged phi and phi_n + dt (phi_n - phi_n-1)/dt_n,
+    which grows like dt^2 phi''. The next step is sized to meet it (it may shrink to a tenth
+    a step), so steps shorten while a ligament's damage accelerates towards its rupture,
+    before Newton fails. null: off (the steps follow target_iterations and damage_increment
+    only). See docs/bench, "Time discretisation and step control"."""
+    time_scheme: Literal["euler", "bdf2"] = "euler"
+    """Time discretisation of the rates (the phase kinetics and the viscous stress): euler,
+    backward Euler (first order); bdf2, the variable-step two-step backward differentiation
+    formula through the last two accepted states (second order; backward Euler for a
+    level's first step). See docs/bench, "Time discretisation and step control"."""
+    predictor: Literal["constant", "linear"] = "linear"
+    """Newton's starting guess for a step: the last accepted state (constant), or that state
+    carried on at the last accepted step's rate, w_n + dt (w_n - w_n-1)/dt_n (linear; the
+    bounds then project it). See docs/bench for what each costs."""
+    target_iterations: Annotated[int, Field(ge=1, le=50)] = 5
+    """Steps grow while Newton needs fewer iterations than this and shrink above it."""
+    max_iterations: Annotated[int, Field(ge=2, le=200)] = 12
+    """Newton iterations before a step counts as failed (and is retried smaller)."""
+    rtol: Positive = 1.0e-9
+    """SNES relative tolerance on the residual norm."""
+    atol: Positive = 1.0e-9
+    """SNES absolute tolerance on the residual norm."""
+    active_set: Literal["reduced", "fixed_pattern"] = "reduced"
+    """How the bound-constrained Newton solves its linear systems. reduced: PETSc's
+    vinewtonrsls, which extracts the matrix of the free dofs, a different size whenever the
+    active set changes, so the direct solver analyses it afresh every iteration.
+    fixed_pattern: the same active-set Newton with the bound dofs eliminated in place (rows
+    and columns zeroed, 1 on the diagonal), so the matrix keeps one sparsity pattern and
+    its symbolic factorisation is reused. See docs/bench for what each costs."""
+    linear_solver: Literal["lu", "lagged_lu"] = "lu"
+    """How each Newton iteration's linear system is solved. lu: a fresh LU factorisation
+    (MUMPS) of the Jacobian every iteration. lagged_lu (needs active_set fixed_pattern):
+    GMRES on the current Jacobian, right-preconditioned by the last LU factorisation, which
+    is kept across Newton iterations and time steps and redone only when GMRES needed more
+    than lagged_lu_iterations iterations or failed. The Newton iterates agree with lu's to
+    lagged_lu_rtol. See docs/bench for what each costs."""
+    lagged_lu_iterations: Annotated[int, Field(ge=1, le=200)] = 8
+    """lagged_lu: refactorise for the next solve when GMRES needed more iterations than
+    this; a solve that fails within 5 times as many is redone on a fresh factorisation."""
+    lagged_lu_rtol: Annotated[float, Field(gt=0.0, lt=1.0)] = 1.0e-10
+    """lagged_lu: GMRES relative tolerance on the true (unpreconditioned) residual."""
+    petsc_options: dict[str, str | int | float | bool] = {}
+    """Extra PETSc options merged over the defaults (prefix-free keys)."""
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Solver:
+        if not self.dt_min <= self.dt_initial <= self.dt_max:
+            raise ValueError(
+                f"need dt_min <= dt_initial <= dt_max, got {self.dt_min}, "
+                f"{self.dt_initial}, {self.dt_max}"
+            )
+        if self.target_iterations >= self.max_iterations:
+            raise ValueError("target_iterations must be smaller than max_iterations")
+        if self.linear_solver == "lagged_lu" and self.active_set != "fixed_pattern":
+            raise ValueError("linear_solver lagged_lu needs active_set fixed_pattern (a kept "
+                             "factorisation must match the matrix size, which the reduced "
+                             "active set changes)")
+        if self.pressure_stabilisation > 0 and self.elements != "P1P1":
+            raise ValueError(f"pressure_stabilisation is for elements P1P1 only, not "
+                             f"{self.elements}")
+        return self
+
+
+# ---------------------------------------------------------------------------- output
+class Output(Section):
+    directory: ResultsFolder = "results/{name}"
+    """Results folder; {name} is replaced by the case name (the file's stem). Relative to
+    the working directory; in a case file it must not lead outside it (use --out)."""
+    field_interval: Positive = 10.0
+    """Write fields every this much simulated time (and at the end of each level)."""
+    fields: bool = True
+    """Write fields.xdmf/.h5 for each level (history.csv and summary.json always)."""
+    checkpoint_interval: Positive = 300.0
+    """Write a restart checkpoint of the running level every this many wall-clock seconds
+    (and at every field write); `softfoam run CASE --resume DIR` continues from it."""
+
+
+class Case(Section):
+    scene: Literal["fracture"] = "fracture"
+    """fracture (this schema: a pre-cracked strip), or one of the scenes without a
+    fracture mesh (uniaxial, magnet_chain, dn_composite), each with its own sections."""
+    name: CaseName = "case"
+    """Names the results folder; defaults to the case file's stem."""
+    geometry: Geometry
+    mesh: MeshSpec
+    material: Material
+    loading: Loading
+    solver: Solver
+    output: Output
+
+    @model_validator(mode="after")
+    def _cross_checks(self) -> Case:
+        if self.material.kind == "dn_gel":
+            self._dn_gel_checks()
+        # An external mesh is not refined by the mesh section: its band does not apply.
+        if (self.geometry.kind != "mesh_file"
+                and self.mesh.band_half_height >= self.geometry.height / 2):
+            raise ValueError(
+                f"mesh.band_half_height ({self.mesh.band_half_height}) must be smaller than "
+                f"half the geometry height ({self.geometry.height / 2})"
+            )
+        cells = estimate_cells(self.geometry, self.mesh)
+        if cells is not None and cells > self.mesh.max_cells:
+            raise ValueError(
+                f"mesh.size_band and mesh.size_far give about {cells:.3g} cells (estimated "
+                f"from the strip's size before meshing), more than mesh.max_cells = "
+                f"{self.mesh.max_cells}; make the sizes larger or the strip smaller, or raise "
+                f"mesh.max_cells if this machine has the memory")
+        return self
+
+    def _dn_gel_checks(self) -> None:
+        """What the DN-gel fracture model (dn_model.py) supports of the solver section."""
+        solver = self.solver
+        if solver.elements not in ("P1P1", "P2P1", "MINI"):
+            raise ValueError(f"solver.elements: the dn_gel model needs a pressure field "
+                             f"(P1P1, P2P1 or MINI), not {solver.elements}")
+        if solver.strategy != "monolithic":
+            raise ValueError("solver.strategy: dn_gel runs monolithic only (its history "
+                             "variable follows accepted monolithic steps)")
+
+    def mesh_key(self) -> str:
+        """A stable hash of what determines the mesh (geometry and mesh sections)."""
+        payload = {
+            "geometry": self.geometry.model_dump(mode="json"),
+            "mesh": self.mesh.model_dump(mode="json", exclude={"cache_dir", "max_cells"}),
+            "degree": 1,
+            # Bump when a generator draws or meshes differently, to retire cached meshes.
+            "generator_version": 2,
+        }
+        text = json.dumps(payload, sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+SECTIONS = ("geometry", "mesh", "material", "loading", "solver", "output")
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+

@@ -1,0 +1,265 @@
+"""The chapter-2 model on a mesh: mixed space (u, p, phi), energy, residual, Jacobian, BCs.
+
+The residual is ufl.derivative of the one total energy Pi = int W dX, plus the two
+non-variational terms written once here:
+  viscous stress   (eta/2) Grad(du/dt) : Grad(v)                     (Eq. 2.9)
+  phase kinetics   (phi - phi_n) / (m dt) psi  (vertex quadrature)    (Eq. 2.8)
+Together with the bound phi <= phi_n (set on the SNES by the integrator) the second makes
+each nodal phi follow dphi/dt = -m <dPi/dphi>_+ implicitly: it never increases.
+
+Discretisations (solver.elements): P1P1, P2P1 (Taylor-Hood) and MINI (P1 + cubic bubble
+for u, P1 p) on the mixed space (u, p, phi); P1_compressible on (u, phi), the pressure
+eliminated (p = -g K (det F - 1), W = g Ws0 + g^2 K/2 (det F - 1)^2). Which sub-space holds
+which field is model.fields ({"u": 0, "p": 1 or None, "phi": 2 or 1}); model.pressure is p
+as a UFL expression in either case. solver.pressure_stabilisation adds a Brezzi-Pitkaranta
+term -alpha h^2/(2 mu) |Grad p|^2 to the energy that is differentiated (P1P1 only); it is
+left out of the reported strain energy.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import basix.ufl
+import numpy as np
+import ufl
+from dolfinx import fem
+from mpi4py import MPI
+
+from softfoam_app.materials.scatter import scatter_factor
+from softfoam_app.models.kernels import JIT_OPTIONS
+
+DEGREES = {"P1P1": (1, 1), "P2P1": (2, 1), "MINI": (1, 1), "P1_compressible": (1, None)}
+MIXED_FIELDS = {"u": 0, "p": 1, "phi": 2}
+DISPLACEMENT_FIELDS = {"u": 0, "p": None, "phi": 1}
+
+
+def displacement_element(cell, elements: str):
+    """The vector element of u: Lagrange of the pair's degree, or P1 + cubic bubble (MINI)."""
+    if elements == "MINI":
+        enriched = basix.ufl.enriched_element([basix.ufl.element("Lagrange", cell, 1),
+                                               basix.ufl.element("Bubble", cell, 3)])
+        return basix.ufl.blocked_element(enriched, shape=(2,))
+    return basix.ufl.element("Lagrange", cell, DEGREES[elements][0], shape=(2,))
+
+
+# Gradients below this fraction of the rms Grad p count as "no gradient": a uniform far
+# field's rounding noise must not read as an oscillation.
+OSCILLATION_FLOOR = 1.0e-2
+
+
+class PressureOscillation:
+    """Checkerboard indicator of a P1 pressure, a number in [0, 4]:
+
+        I = sum_F h_F int_F |[[Grad p]]|^2 / ({|Grad p|^2} + e) ds  /  sum_F h_F |F|
+
+    {.} the mean of the two sides, e = OSCILLATION_FLOOR x the mean of |Grad p|^2 over the
+    domain. A pressure smooth on a length L gives I ~ (h/L)^2; one whose gradient flips
+    from element to element gives up to 4. Each facet counts by its area share, not by
+    its energy, so a few facets at a crack tip (a genuine singularity) weigh little.
+    """
+
+    def __init__(self, msh, p):
+        h = ufl.CellDiameter(msh)
+        h_facet = (h("+") + h("-")) / 2
+        grad2 = ufl.inner(ufl.grad(p), ufl.grad(p))
+        self.floor = fem.Constant(msh, 1.0)
+        jump = ufl.jump(ufl.grad(p))
+        local = ufl.inner(jump, jump) / ((grad2("+") + grad2("-")) / 2 + self.floor)
+        self.comm = msh.comm
+        self.jump = fem.form(h_facet * local * ufl.dS(msh), jit_options=JIT_OPTIONS)
+        self.weight = fem.form(h_facet * ufl.dS(msh), jit_options=JIT_OPTIONS)
+        self.grad2 = fem.form(grad2 * ufl.dx(msh), jit_options=JIT_OPTIONS)
+        self.area = fem.form(fem.Constant(msh, 1.0) * ufl.dx(msh))
+
+    def __call__(self) -> float:
+        def total(form):
+            return self.comm.allreduce(fem.assemble_scalar(form), op=MPI.SUM)
+
+        mean = total(self.grad2) / total(self.area)
+        if not mean > 0:
+            return 0.0 if mean == 0 else float("nan")
+        self.floor.value = OSCILLATION_FLOOR * mean
+        return total(self.jump) / total(self.weight)
+
+
+class StripModel(ABC):
+    """What every phase-field model of the pre-cracked strip shares: the phase-field dof
+    bookkeeping, the boundary conditions of the pure-shear test, the loading, and the
+    measurements that do not depend on the material. A subclass sets case, domain, mesh,
+    W, w, w_old, fields, oscillation and top_displacement, then calls _index_fields() and
+    _boundary_conditions().
+
+    What the runner asks of a model, besides its forms and state, is this small interface
+    (so that no caller branches on the material's name): bulk_fracture_energy,
+    analytic_is_bulk, loading_path, level_extras and add_summary_extras.
+    """
+
+    analytic_is_bulk = True
+    """bulk_fracture_energy is this model's own Gamma_0 on a bulk strip: the runner reports
+    the fitted Gamma_0's error against it."""
+    loading_path = None
+    """None: W_eff of the uncracked strip is its stored energy (closed form or mirror cell).
+    A damaging material sets a function (material, stretches) -> W_eff table instead: the
+    loading work along its path."""
+
+    @staticmethod
+    @abstractmethod
+    def bulk_fracture_energy() -> float:
+        """Gamma of the bulk solid in r Wc at r = Wc = 1 (the 1D profile's closed form)."""
+
+    def level_extras(self, level: dict) -> None:
+        """Add this model's own measurements to a finished level's record (none here)."""
+
+    @classmethod
+    def add_summary_extras(cls, case, summary: dict) -> None:
+        """Add this model's own results to summary.json (none here)."""
+
+    def _state(self, subs: list) -> None:
+        """The mixed space of the sub-elements subs, the state w and w_old, dt, the load."""
+        msh = self.mesh
+        self.W = fem.functionspace(msh, basix.ufl.mixed_element(subs))
+        self.w = fem.Function(self.W, name="state")
+        self.w_old = fem.Function(self.W, name="state_old")
+        # (w_n - w_n-1) / dt_n of the last accepted step: the linear predictor's rate and
+        # BDF2's second point.
+        self.rate = fem.Function(self.W, name="rate")
+        self.dt = fem.Constant(msh, 1.0)
+        # The rate of a step is (bdf_a (w - w_n) - bdf_c dt rate) / dt: backward Euler with
+        # (1, 0), BDF2 on the last two accepted states with a, c of the step ratio.
+        self.bdf_a = fem.Constant(msh, 1.0)
+        self.bdf_c = fem.Constant(msh, 0.0)
+        self.top_displacement = fem.Constant(msh, 0.0)
+
+    def _scatter(self, name: str = "modulus_factor"):
+        """The material's scatter fields (P1): a factor of the moduli, and one of the
+        intrinsic fracture energy sqrt(kappa Wc) (kappa and Wc scaled together, so r stays
+        fixed); the second is kept as self.toughness."""
+        V1 = fem.functionspace(self.mesh, ("Lagrange", 1))
+        sc = self.case.material.scatter
+        modulus = fem.Function(V1, name=name)
+        modulus.interpolate(
+            scatter_factor(sc.seed, sc.correlation_length, sc.modes, sc.relative_std, 0))
+        self.toughness = fem.Function(V1, name="toughness_factor")
+        self.toughness.interpolate(
+            scatter_factor(sc.seed, sc.correlation_length, sc.modes, sc.relative_std, 1))
+        return modulus
+
+    # ------------------------------------------------------------------ dof bookkeeping
+    def _index_fields(self) -> None:
+        V_phi, phi_map = self.W.sub(self.fields["phi"]).collapse()
+        self.phi_dofs = np.asarray(phi_map, dtype=np.int32).reshape(-1)
+        n_owned = self.W.dofmap.index_map.size_local * self.W.dofmap.index_map_bs
+        self.phi_owned = self.phi_dofs[self.phi_dofs < n_owned]
+        coords = V_phi.tabulate_dof_coordinates()
+        owned_mask = self.phi_dofs < n_owned
+        on_line = np.isclose(coords[:, 1], 0.0, atol=1e-8) & owned_mask
+        order = np.argsort(coords[on_line, 0])
+        self.line_dofs = self.phi_dofs[on_line][order]
+        self.line_x = coords[on_line, 0][order]
+
+    def _boundary_conditions(self) -> list[fem.DirichletBC]:
+        msh, tags, markers = self.mesh, self.domain.facet_tags, self.domain.markers
+        fdim = msh.topology.dim - 1
+        V_u = self.W.sub(self.fields["u"])
+        ux, uy = V_u.sub(0), V_u.sub(1)
+
+        def facets(name):
+            return tags.find(markers[name])
+
+        bottom = "symmetry" if self.case.geometry.half_model else "bottom"
+        zero = fem.Constant(msh, 0.0)
+        return [
+            fem.dirichletbc(zero, fem.locate_dofs_topological(uy, fdim, facets(bottom)), uy),
+            fem.dirichletbc(zero, fem.locate_dofs_topological(ux, fdim, facets("right")), ux),
+            fem.dirichletbc(self.top_displacement,
+                            fem.locate_dofs_topological(uy, fdim, facets("top")), uy),
+        ]
+
+    def _complete_residual(self, residual, dx, u, u_old, v, phi, phi_old, psi) -> None:
+        """Add the rate terms every strip model has, the viscous stress (eta/2) Grad(du/dt)
+        and the phase kinetics (phi - phi_n)/(m dt) psi on the vertex rule, to the residual;
+        set residual, its Jacobian and the forms of the measured energies (strain_density
+        and crack_density over dx)."""
+        msh, mat = self.mesh, self.case.material
+        dx_vertex = ufl.dx(msh, metadata={"quadrature_rule": "vertex", "quadrature_degree": 1})
+        eta = fem.Constant(msh, mat.viscosity)
+        mobility = fem.Constant(msh, mat.mobility)
+        rates = ufl.split(self.rate)
+        a, c, dt = self.bdf_a, self.bdf_c, self.dt
+        u_rate = (a * (u - u_old) - c * dt * rates[self.fields["u"]]) / dt
+        phi_rate = (a * (phi - phi_old) - c * dt * rates[self.fields["phi"]]) / dt
+        residual += eta / 2 * ufl.inner(ufl.grad(u_rate), ufl.grad(v)) * dx
+        residual += phi_rate / mobility * psi * dx_vertex
+        self.residual = residual
+        self.jacobian = ufl.derivative(residual, self.w, ufl.TrialFunction(self.W))
+        # Assembled after every accepted step: with the Newton system's kernel flags the
+        # strain energy takes 0.8 ms instead of 3.1 ms on the default honeycomb.
+        self.strain_energy_form = fem.form(self.strain_density * dx, jit_options=JIT_OPTIONS)
+        self.crack_energy_form = fem.form(self.crack_density * dx, jit_options=JIT_OPTIONS)
+
+    def block_jacobian(self, free: str):
+        """The Jacobian of one block only, `free` "mechanics" (u and p) or "phi": the
+        derivative of that block's rows in that block's directions, the other block's test
+        and trial components set to 0 but for a mass matrix on the held block. A staggered
+        half holds the other block, which the reduced-space solve drops, so its free block
+        has the entries of self.jacobian, while the kernel skips the coupling."""
+        if free not in ("mechanics", "phi"):
+            raise ValueError(f"block_jacobian: free must be 'mechanics' or 'phi', not {free!r}")
+        sizes = [int(np.prod(e.reference_value_shape)) for e in self.W.ufl_element().sub_elements]
+        start = sum(sizes[: self.fields["phi"]])
+        phi = range(start, start + sizes[self.fields["phi"]])
+
+        def masked(argument, solved=True):
+            return ufl.as_vector([argument[i] if ((i in phi) == (free == "phi")) == solved
+                                  else 0 for i in range(argument.ufl_shape[0])])
+
+        test, trial = self.residual.arguments()[0], ufl.TrialFunction(self.W)
+        residual = ufl.replace(self.residual, {test: masked(test)})
+        # PETSc's reduced-space VI keeps a held dof whose residual is exactly 0 (intact
+        # phi, for one) in the linear system: a mass term on the held block keeps those
+        # rows regular, and their step is 0 since their residual is.
+        held = ufl.inner(masked(trial, False), masked(test, False)) * ufl.dx(
+            self.mesh, metadata={"quadrature_degree": 2})
+        return ufl.derivative(residual, self.w, masked(trial)) + held
+
+    # ------------------------------------------------------------------ state
+    def set_time(self, t: float, stretch: float) -> None:
+        """Top edge: ramp linearly to the hold stretch over ramp_time, then hold."""
+        load = self.case.loading
+        height = self.case.geometry.height
+        span = height / 2 if self.case.geometry.half_model else height
+        ramp = min(t / load.ramp_time, 1.0)
+        self.top_displacement.value = (stretch - 1.0) * span * ramp
+
+    # ------------------------------------------------------------------ measurements
+    def assemble_scalar(self, form) -> float:
+        return self.mesh.comm.allreduce(fem.assemble_scalar(form), op=MPI.SUM)
+
+    def phi_on_crack_line(self) -> tuple[np.ndarray, np.ndarray]:
+        """(x, phi) at the nodes of the crack line y = 0, gathered and sorted on every rank."""
+        comm = self.mesh.comm
+        x = np.concatenate(comm.allgather(self.line_x))
+        phi = np.concatenate(comm.allgather(self.w.x.array[self.line_dofs]))
+        order = np.argsort(x, kind="stable")
+        return x[order], phi[order]
+
+    def phi_change(self, sign: float) -> float:
+        """The largest sign x (phi - phi_n) at a node over the last step, on every rank."""
+        owned = self.phi_owned
+        change = sign * (self.w.x.array[owned] - self.w_old.x.array[owned])
+        local = float(change.max()) if change.size else 0.0
+        return self.mesh.comm.allreduce(local, op=MPI.MAX)
+
+    def pressure_oscillation(self) -> float | None:
+        """The checkerboard indicator of PressureOscillation (None without a P1 p field)."""
+        return self.oscillation() if self.oscillation is not None else None
+
+    def num_dofs(self) -> int:
+        im = self.W.dofmap.index_map
+        return im.size_global * self.W.dofmap.index_map_bs
+
+    def num_cells(self) -> int:
+        return self.mesh.topology.index_map(self.mesh.topology.dim).size_global
+
+
