@@ -12,6 +12,7 @@ prose with indented examples, not reStructuredText, so each is shown as it is wr
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 MARKER = "<!-- case-reference -->"
 
@@ -26,9 +27,29 @@ def _reference() -> str:
     return text
 
 
+def _optional_entries(app, docname, text):
+    """Toctree lines written `?name` are kept (as `name`) only where that page exists.
+
+    Pages that other people add (a cluster guide, a steady-state scene) then join the
+    site when they land, and the site builds warning-free before they do.
+    """
+    folder = (Path(app.srcdir) / docname).parent
+
+    def keep(match):
+        target = match.group(2)
+        exists = any((folder / (target + suffix)).is_file() for suffix in (".md", ".rst"))
+        return f"{match.group(1)}{target}" if exists else ""
+
+    return re.sub(r"^(\s*)\?(\S+)[ \t]*$", keep, text, flags=re.MULTILINE)
+
+
 def _source_read(app, docname, source):
-    if MARKER in source[0]:
-        source[0] = source[0].replace(MARKER, _reference())
+    text = source[0]
+    if MARKER in text:
+        text = text.replace(MARKER, _reference())
+    if "\n?" in text:
+        text = _optional_entries(app, docname, text)
+    source[0] = text
 
 
 def _docstring(app, what, name, obj, options, lines):
