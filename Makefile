@@ -1,7 +1,8 @@
 # First command: make run. Second: make test. (`make setup` alone builds .venv/.)
+# `make docs` builds the documentation site into docs/_build/html (warnings are errors).
 VENV := .venv/bin
 
-.PHONY: setup run test check
+.PHONY: setup run test check docs docs-deps
 
 setup:
 	./setup.sh
@@ -14,3 +15,14 @@ test: setup
 	$(VENV)/mpiexec -n 2 $(VENV)/python -m mpi4py -m pytest -q -m mpi tests/mpi
 
 check: test
+
+# The docs extra (Sphinx, MyST, sphinx-argparse, furo) is installed on first use, so a
+# fresh clone needs only `make docs`. -E rereads every page: the reference pages are
+# generated from the installed package, which Sphinx's cache does not watch.
+docs-deps: setup
+	@$(VENV)/python -c "import sphinx, myst_parser, sphinxarg, furo" 2>/dev/null \
+		|| $(VENV)/python -m pip install --progress-bar off -q -e ".[docs]"
+
+docs: docs-deps
+	$(VENV)/python -m sphinx -b html -E -W --keep-going -q docs docs/_build/html
+	$(VENV)/python docs/tools/check_links.py docs/_build/html

@@ -24,7 +24,18 @@ def _reference() -> str:
     # The generator writes ### for each schema; under a page title that is one level too deep.
     text = re.sub(r"^#(#+) ", r"\1 ", text, flags=re.MULTILINE)
     text = text.replace(f"`{reference.COMMAND}`", "`softfoam_app.reference.markdown()`")
+    # The docstrings name documentation files by path; make those links of this site.
+    for path, title in _PAGES.items():
+        text = text.replace(path, f"[{title}](../{_PAGE_FILES[path]})")
     return text
+
+
+_PAGES = {"docs/bench": "performance", "docs/stability.md": "stability",
+          "docs/dn_gel/uniaxial.md": "DN gel, uniaxial",
+          "docs/dn_composite/shear_lag.md": "shear lag"}
+_PAGE_FILES = {"docs/bench": "performance.md", "docs/stability.md": "stability.md",
+               "docs/dn_gel/uniaxial.md": "dn_gel/uniaxial.md",
+               "docs/dn_composite/shear_lag.md": "dn_composite/shear_lag.md"}
 
 
 def _optional_entries(app, docname, text):

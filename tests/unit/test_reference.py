@@ -28,9 +28,12 @@ def _keys(model: type[BaseModel], prefix: str = "") -> set[str]:
     return keys
 
 
-def test_readme_block_is_the_generated_reference():
-    block = reference.readme_block(README.read_text())
-    assert block == reference.markdown(), REGENERATE
+def test_docs_generate_the_reference_at_build_time():
+    # The reference is no longer pasted into the README: docs/reference/case_keys.md holds
+    # a marker that docs/_ext/case_reference.py replaces with reference.markdown().
+    page = README.parent / "docs" / "reference" / "case_keys.md"
+    assert "<!-- case-reference -->" in page.read_text()
+    assert reference.START not in README.read_text()
 
 
 def test_every_schema_field_appears():
