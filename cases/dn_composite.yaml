@@ -1,10 +1,6 @@
-# Fabric-mesh / VHB-tape DN composite, the 1D shear-lag model of MODEL.md section 3 (source
-# chapter 3, Eqs. 3.1-3.4, Figs. 3.10-3.11). Per mesh layer: stage I rule of mixtures up to
-# the mesh strength (peak, Eq. 3.2); stage II stick-slip ruptures of the mesh, each adding
-# 2 (alpha L_s/D) f*/(mu H) to the stretch (plateau, Eq. 3.4); stage III the fully fragmented
-# composite in full interlayer slip until the bare tape reaches its strength. The sliding
-# stress tau is not given by the source: it follows from the fit alpha L_s/D with alpha = 1/6
-# (linear shear lag) and D = 50 mm, see docs/dn_composite/shear_lag.md. Runs in seconds.
+# Fabric-mesh / VHB-tape double-network composite, the 1D shear-lag model (chapter 3,
+# Eqs. 3.1-3.4, Figs. 3.10-3.11), for mesh-to-tape ratios 2:3 to 1:5. Cost: seconds.
+# Page: docs/examples/composites.md (model: docs/dn_composite/shear_lag.md).
 scene: dn_composite
 mesh:
   stiffness: 1170.0        # k, N/m (tensile stiffness of one mesh layer, per width)

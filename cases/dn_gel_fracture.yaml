@@ -1,16 +1,8 @@
-# Double-network gel (MODEL.md section 2, Eqs. 5.6-5.10): the pure-shear fracture test of
-# chapter 2 on a pre-cracked strip of DN gel; Gamma_0, the process zone where the 1st
-# network is damaged, and the Budiansky-Hutchinson height for comparison.
-# The material is the uniaxial calibration of cases/dn_gel_uniaxial.yaml: mu1 = 1,
-# mu2 = 0.05, Yeoh C2 = 2, C3 = 0.05, dmg onset calibrated to the 0.75 yield, final at
-# twice the onset, cubic step (Wc/mu1 = 1). G = H int s dl, the loading work of the
-# uncracked strip (plane strain, with damage); the hold levels keep its far field below
-# the dmg onset (stretch 1.25, G = 10.9 here), so that only the crack tip's zone damages
-# (at H = 80 r and G = 6.5-8, far field at 77-93 % of the onset, every level arrested).
-# A small, coarse default (size_band 1 r, a 100 r x 150 r strip): not a converged answer.
-# Gamma_2nd (the same scene without a 1st network) and the toughening factor:
-#   softfoam sweep sweeps/dn_gamma_whys_toughening.yaml
-# See docs/dn_gel/fracture.md for the model, the choices and the measured numbers.
+# Double-network gel (Eqs. 5.6-5.10) in the pure-shear fracture test: half strip
+# H = 100 r, 150 r long, mu2 = 0.05, Wc = mu1; hold levels as G, below the far-field dmg
+# onset (G = 10.9 here). Cost here: about 15 min on one core (6.5k dofs). A small, coarse
+# default (size_band 1 r): not a converged answer; full size: cases/paper/dn_gel_fracture.yaml.
+# Page: docs/examples/dn_gel.md (details: docs/dn_gel/fracture.md).
 name: dn_gel_fracture
 geometry:
   kind: bulk_strip
@@ -34,7 +26,7 @@ material:
   damage_shape: cubic
   fracture_energy_density: 1.0
   viscosity: 0.1           # eta m = 0.1: damps the snap of each cell through dmg's softening
-  pressure_law: degrading  # (5.10) as MODEL.md reads it: incompressible where intact
+  pressure_law: degrading  # (5.10): incompressible where intact (docs/theory/dn_gel.md)
 loading:
   hold_G: [7.0, 7.5, 8.0]  # r Wc; stretches solved from the loading work (summary.json)
   hold_stretches: null
@@ -47,7 +39,6 @@ loading:
 solver:
   target_iterations: 8
   max_iterations: 25
-  predictor: constant      # the DN runs of docs/dn_gel were measured with it; near its
-                           # arrest threshold this crack's path depends on the step sequence
+  predictor: constant      # the documented runs used it; this crack's path depends on the steps
 output:
   field_interval: 20.0

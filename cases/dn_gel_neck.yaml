@@ -1,13 +1,6 @@
-# Double-network gel (MODEL.md section 2): a strip in plane-strain tension nucleates and
-# propagates a neck. The law's homogeneous loading curve falls after its peak (the 1st
-# network breaking) and rises again on the 2nd network; the strip follows the homogeneous
-# curve up to the peak, the 1 % scatter of the moduli picks the section where it
-# localises, and the neck then grows at a plateau stress while its fronts travel along the
-# strip. Compared with the equal-area (work-balance) stress of the same plane-strain
-# loading curve. Material: the fracture case's (mu1 = 1, mu2 = 0.05, Yeoh C2 = 2,
-# C3 = 0.05, dmg onset calibrated to the 0.75 uniaxial yield).
-# Results: summary.json, curve.csv, stress_stretch.png, transformed.png, neck.png (dmg maps).
-# See docs/dn_gel/neck.md.
+# Double-network gel strip in plane-strain tension: it follows the law to its peak, then
+# nucleates and propagates a neck at a plateau stress. Cost here: about 4 min on one core
+# (11k dofs). Page: docs/examples/dn_gel.md (details: docs/dn_gel/neck.md).
 scene: neck
 name: dn_gel_neck
 material:

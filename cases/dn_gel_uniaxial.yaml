@@ -1,11 +1,6 @@
-# Double-network gel in homogeneous incompressible uniaxial tension (MODEL.md section 2,
-# Fig. 5.8): a material point, no mesh; runs in about a second.
-# mu1 = 1 and the 2nd-network modulus mu2 from 0.5 down to 0.0005. The dmg onset of each
-# curve is calibrated (material.damage_onset left out) so that every loading curve yields,
-# i.e. peaks, at the nominal stress 0.75 mu1; the Yeoh constants C2 = 2, C3 = 0.05 then give
-# transformation strains of 14 % (mu2 = 0.5) to 443 % (mu2 = 0.0005), the source's 15-400 %.
-# Results: summary.json (per curve yield, theta_T, theta_T/theta_e, W_hys two ways),
-# stress_stretch.png and damage.png. See docs/dn_gel/uniaxial.md.
+# Double-network gel in homogeneous incompressible uniaxial tension (Fig. 5.8), mu1 = 1
+# and mu2 from 0.5 to 0.0005, each dmg onset calibrated to the 0.75 yield. A material
+# point: about a second. Page: docs/examples/dn_gel.md (details: docs/dn_gel/uniaxial.md).
 scene: uniaxial
 name: dn_gel_uniaxial
 material:

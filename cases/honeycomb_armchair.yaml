@@ -1,11 +1,7 @@
-# Hexagonal honeycomb, armchair orientation (a horizontal crack cuts the inclined walls and
-# meanders): MODEL.md section 1, Figs. 2.3-2.5. l = 4.2 r, 9 % solid, fillets 1 r.
-# The crack line is not a mirror line of this lattice, so the whole strip is modelled.
-# Small domain for a 2-core machine: 10 cells (63 r) long, H = 18.2 r; full size in
-# cases/paper/honeycomb_armchair.yaml.
-#
-# Hold levels from `softfoam effective cases/honeycomb_armchair.yaml --G ...`: G of about
-# 0.6-0.8 r Wc, i.e. 1.05-1.3 times 2/sqrt(3) x the zigzag Gamma_0.
+# Armchair honeycomb (a horizontal crack cuts the inclined walls and meanders): l = 4.2 r,
+# 9 % solid, fillets 1 r; whole strip (the crack line is no mirror line), 10 cells (63 r)
+# long, H = 18.2 r; hold levels G of about 0.6-0.8 r Wc. Cost: not timed as shipped
+# (the Fig. 2.5a armchair points took 15-20 min here). Full size: cases/paper/honeycomb_armchair.yaml. Page: docs/examples/honeycomb.md.
 name: honeycomb_armchair
 geometry:
   kind: honeycomb_armchair
@@ -23,10 +19,7 @@ loading:
   hold_stretches: [3.15, 3.25, 3.4]
   max_time: 150.0
   arrest_time: 60.0
-# Solver: the schema defaults. cases/honeycomb_zigzag.yaml takes rtol 1e-4 and
-# target_iterations 3, measured there and on the bulk strip (1.24-1.50x faster, the same
-# Gamma_0); not measured on this lattice, so not taken here (--set solver.rtol=1e-4
-# --set solver.target_iterations=3 to use them).
+# the schema defaults (the zigzag's faster settings were not measured here)
 solver: {}
 output:
   field_interval: 5.0

@@ -1,10 +1,6 @@
-# Magnet-chain DN composite (MODEL.md section 3, source chapter 4, Eqs. 4.1-4.8, Figs. 4.5-4.6):
-# N unit cells in series, each a pair of dipolar magnets in parallel with a neo-Hookean PDMS
-# spring, s(lambda) = (lambda - 1/2)^-4 + alpha (lambda - lambda^-2) in units of
-# 3 mu0 m^2 / (2 pi A L^4) = 5.4 kPa. Quasi-static loading to max_stretch and unloading under
-# imposed overall stretch: links open one at a time at the contact attraction s = 16 (the
-# sawtooth plateau), and snap shut at the branch troughs on unloading (the hysteresis loop).
-# Runs in about a second; see docs/dn_composite/magnet_chain.md for the numbers.
+# Magnet-chain double-network composite (chapter 4, Eqs. 4.1-4.8): 20 cells in series,
+# loaded and unloaded under imposed stretch (the sawtooth and the hysteresis loop).
+# Cost: seconds. Page: docs/examples/composites.md.
 scene: magnet_chain
 chain:
   cells: 20              # N unit cells in series

@@ -1,10 +1,7 @@
-# Gamma_0 against the hysteresis W_hys of the DN gel (MODEL.md section 2, Fig. 5.13),
-# full version for a cluster: the moduli of sweeps/dn_gamma_whys_small.yaml and the 2nd
-# network alone, at Wc = 1 mu1 (the fracture scene's), on the H = 400 r strip of
-# cases/paper/dn_gel_fracture.yaml (300 r of crack path; the far-field onset G is four
-# times the small strip's: 24.2, 33.2, 39.2, 43.6 and 47.3 r mu1 for these moduli).
-# Not run here. The hold levels are a guess spread below each onset; arrested levels are
-# reported, not fitted. Then: python -m softfoam_app.dn_model results/sweeps/dn_gamma_whys_full
+# Gamma_0 against W_hys of the DN gel (Fig. 5.13), full version for a cluster: the small
+# sweep's moduli and the 2nd network alone at Wc = mu1 on the H = 400 r strip of
+# cases/paper/dn_gel_fracture.yaml. Not run here. Then
+# `python -m softfoam_app.dn_model results/sweeps/dn_gamma_whys_full`. Page: docs/dn_gel/fracture.md.
 base: ../cases/paper/dn_gel_fracture.yaml
 set: {output.fields: false}
 points:

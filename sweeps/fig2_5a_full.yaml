@@ -1,12 +1,7 @@
-# Fig. 2.5a: honeycomb at 9 % solid, ligament length l/r varied, zigzag and armchair
-# (full version, for a cluster).
-# Hold levels as G: 1.1, 1.2 and 1.35 times a first estimate of Gamma_0 from the scaling
-# law, 0.522 r Wc x (l / 4.2 r) (x 2/sqrt(3) for armchair), 0.522 being the default
-# zigzag run. A level below the true Gamma_0 arrests and is reported, not fitted.
-# The armchair strip's cell counts are chosen so that its length and height match the
-# zigzag's within 2 % (its cells are 1.5 l long and sqrt(3)/2 l high).
-# Armchair points refine (and watch for ruptures) a band of 4 r, one cell row: the
-# armchair crack meanders off the crack line.
+# Fig. 2.5a, full version for a cluster: honeycombs at 9 % solid, l/r varied, zigzag and
+# armchair, on strips whose length and height match within 2 %. Hold levels as G: 1.1,
+# 1.2 and 1.35 times 0.522 r Wc x (l / 4.2) (x 2/sqrt(3) for armchair). Not run here.
+# Page: docs/verification/chapter2.md.
 base: ../cases/honeycomb_zigzag.yaml
 set: {geometry.precrack_cells: 4, loading.hold_stretches: null}
 points:

@@ -1,24 +1,10 @@
-# Fig. 2.5a: honeycomb at 9 % solid, ligament length l/r varied, zigzag and armchair
-# (small version, for a 2-core machine: 8 cells by 2 rows like the default case;
-# armchair 9 by 4).
-# Hold levels as G: 1.1, 1.2 and 1.35 times a first estimate of Gamma_0 from the scaling
-# law, 0.522 r Wc x (l / 4.2 r) (x 2/sqrt(3) for armchair), 0.522 being the default
-# zigzag run. A level below the true Gamma_0 arrests and is reported, not fitted.
-# The armchair strip's cell counts are chosen so that its length and height match the
-# zigzag's within 2 % (its cells are 1.5 l long and sqrt(3)/2 l high).
-# Armchair points refine (and watch for ruptures) a band of 4 r, one cell row: the
-# armchair crack meanders off the crack line. The band grows with the cell, 4 r x l / 4.2:
-# 5.1 r at l = 5.4 r and 6.3 r at 6.6 r. With 4 r the ligaments the crack broke between
-# x = 36 and 61 (l = 5.4 r) and between 25 and 84 (6.6 r) lay outside it, and no steady
-# window could be fitted.
-# Armchair at l = 5.4 r: the mirror cell behind W_eff stops converging beyond stretch 3.32,
-# below the stretch of G = 1.047, so its levels are 0.853, 0.93 and 1.0 (0.80 arrested).
+# Fig. 2.5a: honeycombs at 9 % solid, ligament length l/r varied, zigzag and armchair, on
+# the default small strip (armchair 9 x 4 cells, a band of one cell row, grown with l).
+# Hold levels as G: 1.1, 1.2 and 1.35 times the scaling-law estimate 0.522 r Wc x (l / 4.2)
+# (x 2/sqrt(3) for armchair). Cost here: 5-20 min a point on one core.
+# Page: docs/verification/chapter2.md. Full version: sweeps/fig2_5a_full.yaml.
 base: ../cases/honeycomb_zigzag.yaml
-# Solver: this sweep keeps the Newton tolerance, step target and time stepping its
-# documented results were made with (solver.rtol 1e-9, target_iterations 5, backward
-# Euler without the local-error control: cases/honeycomb_zigzag.yaml's before it took
-# 1e-4 and 3, then BDF2 with error_tolerance 5e-3), so that rerunning it reuses and
-# reproduces them.
+# solver as the documented results were made (rtol 1e-9, target 5, backward Euler), so reruns reuse them
 set: {output.fields: false, loading.hold_stretches: null, solver.rtol: 1.0e-9, solver.target_iterations: 5, solver.time_scheme: euler, solver.error_tolerance: null}
 points:
 - geometry.kind: honeycomb_zigzag

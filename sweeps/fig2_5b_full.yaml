@@ -1,5 +1,6 @@
-# Fig. 2.5b: zigzag honeycomb, l = 4.2 r, solid volume fraction varied (full version).
-# Hold levels as G: 1.1, 1.2 and 1.35 times 0.522 r Wc x (volume fraction / 0.09).
+# Fig. 2.5b, full version for a cluster: zigzag honeycomb, l = 4.2 r, volume fraction
+# varied. Hold levels as G: 1.1, 1.2 and 1.35 times 0.522 r Wc x (fraction / 0.09).
+# Not run here. Page: docs/verification/chapter2.md.
 base: ../cases/honeycomb_zigzag.yaml
 set: {geometry.cells_x: 30, geometry.cells_y: 8, geometry.precrack_cells: 4, loading.hold_stretches: null}
 points:

@@ -1,11 +1,8 @@
-# Fig. 2.5b: zigzag honeycomb, l = 4.2 r, solid volume fraction varied (small version).
-# Hold levels as G: 1.1, 1.2 and 1.35 times 0.522 r Wc x (volume fraction / 0.09).
+# Fig. 2.5b: zigzag honeycomb, l = 4.2 r, solid volume fraction 0.06-0.17, on the default
+# small strip. Hold levels as G: 1.1, 1.2 and 1.35 times 0.522 r Wc x (fraction / 0.09).
+# Cost here: about 5-10 min a point on one core. Page: docs/verification/chapter2.md.
 base: ../cases/honeycomb_zigzag.yaml
-# Solver: this sweep keeps the Newton tolerance, step target and time stepping its
-# documented results were made with (solver.rtol 1e-9, target_iterations 5, backward
-# Euler without the local-error control: cases/honeycomb_zigzag.yaml's before it took
-# 1e-4 and 3, then BDF2 with error_tolerance 5e-3), so that rerunning it reuses and
-# reproduces them.
+# solver as the documented results were made (rtol 1e-9, target 5, backward Euler), so reruns reuse them
 set: {geometry.cells_y: 2, output.fields: false, loading.hold_stretches: null, geometry.cells_x: 8, solver.rtol: 1.0e-9, solver.target_iterations: 5, solver.time_scheme: euler, solver.error_tolerance: null}
 points:
 - geometry.volume_fraction: 0.06

@@ -1,9 +1,7 @@
-# Fig. 2.7: the cell geometries at one volume fraction and ligament length (l = 4.2 r),
-# full version: volume fraction 0.09, fillets 1.0 r. Hold levels as G: 1.0, 1.3 and 1.7
-# times a first estimate of Gamma_0, 0.522 r Wc x (volume fraction / 0.09) x a guessed
-# factor per kind (armchair 2/sqrt(3), square 1.5); a level below the true Gamma_0 arrests
-# and is reported, not fitted. The triangle strip needs about 4.7 million cells: a
-# cluster run (mesh.max_cells is raised for it).
+# Fig. 2.7, full version for a cluster: the five cell geometries at 9 % solid, l = 4.2 r,
+# fillets 1 r (the triangle strip needs about 4.7 million cells; mesh.max_cells raised).
+# Hold levels as G: 1.0, 1.3 and 1.7 times a scaling-law estimate per kind. Not run here.
+# Page: docs/verification/chapter2.md.
 base: ../cases/honeycomb_zigzag.yaml
 set: {geometry.volume_fraction: 0.09, geometry.fillet_radius: 1.0, loading.hold_stretches: null,
   output.fields: true, mesh.max_cells: 8000000}

@@ -1,10 +1,6 @@
-# Fig. 2.9: serpentine foam, the serpentine width (volume fraction) varied; full version
-# for a cluster (mpirun -n 64 softfoam sweep sweeps/fig2_9_full.yaml). Not run here.
-# 12 cells by 64 rows (H = 2406 r): G = W_eff H reaches 20-40 r Wc, around the source's
-# Gamma_0 of about 25 at 75 %, at stretches below the folds' damage threshold (W_eff of
-# 0.008-0.015 Wc at stretch 3.25-3.65 on the 75 % foam). Hold levels as G; the stretch of
-# each is solved from the mirror cell's W_eff; arrested levels are reported, not fitted.
-# Pre-crack 2 cells; stop_before_end as in the base (the last crack-line ligament).
+# Fig. 2.9, full version for a cluster (mpirun -n 64 softfoam sweep ...): serpentine foam
+# on 12 x 64-cell strips (H = 2406 r), so that G = W_eff H reaches 20-40 r Wc below the
+# folds' damage threshold. Hold levels as G. Not run here. Page: docs/examples/serpentine.md.
 base: ../cases/serpentine.yaml
 set:
   output.fields: false

@@ -1,14 +1,7 @@
-# Fig. 2.9: serpentine foam, the serpentine width w (the node block side, which sets the
-# volume fraction at a fixed wall thickness t = 1 r and cell 18.8 r) varied; 3 folds a
-# ligament (cases/serpentine.yaml and the README's "Serpentine foam" describe the design).
-# Small version: 7 cells by 8 rows (H = 301 r), no field output, volume fractions 0.30-0.75
-# (w = 7.8-14.35 r). G = W_eff H at each hold stretch (summary.json records it).
-# The stretches differ per point. A probe with 3.0 and 3.5 everywhere found, at 30 %: at
-# 3.0 (G = 6.21 r Wc) the crack ran through the strip at v = 71; at 3.5 (G = 10.1)
-# ligaments broke all over the strip during the ramp. So the lower fractions hold at lower
-# stretches. On the 75 % foam no crack grew at G up to 6.69 (README), so its levels report
-# an initiation bound, not a Gamma_0; a running crack there needs taller strips
-# (sweeps/fig2_9_full.yaml, a cluster's job).
+# Fig. 2.9: serpentine foam, volume fraction 0.30-0.75 (the serpentine width varied), on
+# 7 x 8-cell strips (H = 301 r), no field output; hold stretches per point (at 30 % a
+# crack runs fast once it starts; higher fractions arrest). Cost here: 888 s of runs in all.
+# Page: docs/examples/serpentine.md. Full version: sweeps/fig2_9_full.yaml.
 base: ../cases/serpentine.yaml
 set: {output.fields: false, geometry.cells_y: 8}
 points:

@@ -1,13 +1,8 @@
-# Full-size DN gel fracture strip for a cluster (mpirun -n 64 softfoam run
-# cases/paper/dn_gel_fracture.yaml). Not run on the 2-core development machine.
-# Why: on the default strip (cases/dn_gel_fracture.yaml, H = 100 r, 30 r of crack path)
-# the crack mostly runs 10-14 r and arrests as its process zone grows: a rising R-curve
-# that does not reach steady state (docs/dn_gel/fracture.md). The hold levels must also
-# keep the far field below the dmg onset, G < H W_onset: 10.9 r Wc at H = 100 r for
-# mu2 = 0.05, 43.6 r Wc here. This strip has four times the height and a 300 r crack path
-# (about 30 process-zone heights) with the fitting window in its second half.
-# The hold levels are a guess spread below the onset; arrested levels are reported and not
-# fitted.
+# Full-size version of cases/dn_gel_fracture.yaml for a cluster (mpirun -n 64): four times
+# the height (H = 400 r) and a 300 r crack path, so that the process zone can reach a
+# steady state (on the small strip it keeps growing). Hold levels: a guess below the
+# far-field dmg onset (43.6 r Wc here). Not run on the development machine.
+# Page: docs/examples/dn_gel.md (details: docs/dn_gel/fracture.md).
 name: dn_gel_fracture_paper
 geometry:
   kind: bulk_strip

@@ -1,7 +1,7 @@
-# Full-size honeycomb_zigzag strip for a cluster (mpirun -n 64 softfoam run cases/paper/honeycomb_zigzag.yaml):
-# the same lattice as cases/honeycomb_zigzag.yaml on a strip 40 cells long and 10 rows high above
-# the crack line, pre-crack 5 cells. Hold levels are given as G (loading.hold_G), so
-# that the stretches follow the larger height. Not run on the 2-core development machine.
+# Full-size version of cases/honeycomb_zigzag.yaml for a cluster (mpirun -n 64 softfoam run
+# cases/paper/honeycomb_zigzag.yaml): the same lattice and solver on a strip 40 cells long and 10 rows high, pre-crack 5 cells;
+# hold levels as G (loading.hold_G), so that the stretches follow the height. Not run on
+# the development machine. Page: docs/examples/honeycomb.md.
 name: honeycomb_zigzag_paper
 geometry:
   kind: honeycomb_zigzag
@@ -24,9 +24,6 @@ loading:
   hold_G: [0.535, 0.597, 0.694]          # the G levels of cases/honeycomb_zigzag.yaml
   max_time: 1000.0
   arrest_time: 60.0          # a slow crack here takes 10-20 time units per cell
-# Solver: as cases/honeycomb_zigzag.yaml, which says why (BDF2 with the local-error step
-# control, rtol 1e-4, target_iterations 3: faster there, with fewer rejected steps and a
-# smaller time-stepping error).
 solver:
   time_scheme: bdf2
   error_tolerance: 5.0e-3

@@ -1,7 +1,7 @@
-# Full-size square45 strip for a cluster (mpirun -n 64 softfoam run cases/paper/square45.yaml):
-# the same lattice as cases/square45.yaml on a strip 50 cells long and 22 rows high above
-# the crack line, pre-crack 6 cells. Hold levels are given as G (loading.hold_G), so
-# that the stretches follow the larger height. Not run on the 2-core development machine.
+# Full-size version of cases/square45.yaml for a cluster (mpirun -n 64 softfoam run
+# cases/paper/square45.yaml): the same lattice and solver on a strip 50 cells long and 22 rows high, pre-crack 6 cells;
+# hold levels as G (loading.hold_G), so that the stretches follow the height. Not run on
+# the development machine. Page: docs/examples/honeycomb.md.
 name: square45_paper
 geometry:
   kind: square45

@@ -1,7 +1,7 @@
-# Full-size triangle strip for a cluster (mpirun -n 64 softfoam run cases/paper/triangle.yaml):
-# the same lattice as cases/triangle.yaml on a strip 70 cells long and 18 rows high above
-# the crack line, pre-crack 8 cells. Hold levels are given as G (loading.hold_G), so
-# that the stretches follow the larger height. Not run on the 2-core development machine.
+# Full-size version of cases/triangle.yaml for a cluster (mpirun -n 64 softfoam run
+# cases/paper/triangle.yaml): the same lattice and solver on a strip 70 cells long and 18 rows high, pre-crack 8 cells;
+# hold levels as G (loading.hold_G), so that the stretches follow the height. Not run on
+# the development machine. Page: docs/examples/honeycomb.md.
 name: triangle_paper
 geometry:
   kind: triangle
