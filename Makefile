@@ -2,7 +2,7 @@
 # `make docs` builds the documentation site into docs/_build/html (warnings are errors).
 VENV := .venv/bin
 
-.PHONY: setup run test check docs docs-deps
+.PHONY: setup run test check docs docs-deps reproduce-quick
 
 setup:
 	./setup.sh
@@ -26,3 +26,8 @@ docs-deps: setup
 docs: docs-deps
 	$(VENV)/python -m sphinx -b html -E -W --keep-going -q docs docs/_build/html
 	$(VENV)/python docs/tools/check_links.py docs/_build/html
+
+# Rerun the docs' fast numbers (the 1D scenes and the bulk strip, 2-3 min) and fail
+# where one drifts beyond its stated tolerance.
+reproduce-quick: setup
+	$(VENV)/python docs/tools/reproduce_quick.py
