@@ -37,3 +37,20 @@ def test_the_checker_finds_broken_files_and_fragments(tmp_path):
                     reason="the documentation site has not been built (run `make docs`)")
 def test_every_internal_link_of_the_built_site_resolves():
     assert check_links.broken_links(SITE) == []
+
+
+def test_relative_links_of_the_markdown_sources_exist():
+    # What GitHub renders from the repository (the README points into docs/) must resolve too.
+    import re
+
+    pages = [ROOT / "README.md", ROOT / "CHANGELOG.md"] + [
+        p for p in (ROOT / "docs").rglob("*.md")
+        if "_build" not in p.parts and "results" not in p.parts and "_autosummary" not in p.parts]
+    broken = []
+    for page in pages:
+        for target in re.findall(r"\]\(([^)\s]+)\)", page.read_text()):
+            path = target.split("#")[0]
+            if path and not path.startswith(("http:", "https:", "mailto:")) \
+                    and not (page.parent / path).exists():
+                broken.append(f"{page.relative_to(ROOT)}: {target}")
+    assert not broken, broken
