@@ -27,7 +27,7 @@ HELD_BY = {
     "make docs": (".ci/run", "make docs"),
     "make run": ("Makefile", "softfoam run cases/honeycomb_zigzag.yaml"),
     "run": ("tests/cli/test_end_to_end.py", '"run"'),
-    "mpiexec run": ("tests/mpi/test_serial_vs_parallel.py", "run"),
+    "mpiexec run": ("tests/mpi/test_serial_vs_parallel.py", "def test_lattice_ruptures_match_serial"),
     "report": ("tests/cli/test_end_to_end.py", "def test_report_prints_the_level_table"),
     "plot": ("tests/cli/test_plot.py", "plot"),
     "validate": ("tests/cli/test_shipped_files.py", "load_case"),
