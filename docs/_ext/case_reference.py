@@ -3,7 +3,10 @@
 A page holds the marker line ``<!-- case-reference -->``; when Sphinx reads it, the marker
 is replaced by `softfoam_app.reference.markdown()` (every key of every case schema, from
 the pydantic models), with its headings moved one level up to sit under the page title.
-Nothing generated is committed, so the page cannot go stale.
+Nothing generated is committed, so the page cannot go stale. The marker
+``<!-- cli-parser -->`` becomes a sphinx-argparse directive for the parser behind the
+`softfoam` console script. Both look the code up (the reference module by name, the CLI
+through the entry point), so moving modules inside the package does not break the site.
 
 The same hook makes the plain-text docstrings of the package safe for autodoc: they are
 prose with indented examples, not reStructuredText, so each is shown as it is written.
@@ -15,11 +18,38 @@ import re
 from pathlib import Path
 
 MARKER = "<!-- case-reference -->"
+CLI_MARKER = "<!-- cli-parser -->"
+
+
+def _find_module(name: str):
+    """The package's module called `name`, wherever the package layout puts it."""
+    import importlib
+    import pkgutil
+
+    import softfoam_app
+
+    for info in pkgutil.walk_packages(softfoam_app.__path__, "softfoam_app."):
+        if info.name.rsplit(".", 1)[-1] == name:
+            return importlib.import_module(info.name)
+    raise RuntimeError(f"case_reference: no module named {name!r} in softfoam_app")
+
+
+def _cli_directive() -> str:
+    """An argparse directive for the parser behind the `softfoam` console script."""
+    import importlib
+    from importlib.metadata import entry_points
+
+    (script,) = [e for e in entry_points(group="console_scripts") if e.name == "softfoam"]
+    module_name = script.value.split(":")[0]
+    module = importlib.import_module(module_name)
+    factories = [f for f in ("build_parser", "_parser", "parser", "make_parser") if hasattr(module, f)]
+    if not factories:
+        raise RuntimeError(f"case_reference: {module_name} has no parser factory")
+    return f"```{{argparse}}\n:module: {module_name}\n:func: {factories[0]}\n:prog: softfoam\n```"
 
 
 def _reference() -> str:
-    from softfoam_app import reference
-
+    reference = _find_module("reference")
     text = reference.markdown()
     # The generator writes ### for each schema; under a page title that is one level too deep.
     text = re.sub(r"^#(#+) ", r"\1 ", text, flags=re.MULTILINE)
@@ -58,6 +88,8 @@ def _source_read(app, docname, source):
     text = source[0]
     if MARKER in text:
         text = text.replace(MARKER, _reference())
+    if CLI_MARKER in text:
+        text = text.replace(CLI_MARKER, _cli_directive())
     if "\n?" in text:
         text = _optional_entries(app, docname, text)
     source[0] = text

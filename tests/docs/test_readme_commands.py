@@ -13,9 +13,12 @@ import re
 import shlex
 from pathlib import Path
 
+from importlib.metadata import entry_points
+
 import pytest
 
-from softfoam_app.cli import main
+# The `softfoam` console script's main(argv), wherever the package layout puts it.
+(main,) = [e.load() for e in entry_points(group="console_scripts") if e.name == "softfoam"]
 
 ROOT = Path(__file__).resolve().parents[2]
 PAGES = [ROOT / "README.md", ROOT / "docs" / "getting_started.md"]
