@@ -1,7 +1,8 @@
 # First command: make run. Second: make test. (`make setup` alone builds .venv/.)
+# `make docs` builds the documentation site into docs/_build/html (warnings are errors).
 VENV := .venv/bin
 
-.PHONY: setup run test lint format check
+.PHONY: setup run test lint format check docs docs-deps reproduce-quick
 
 setup:
 	./setup.sh
@@ -23,3 +24,19 @@ format: setup
 	$(VENV)/ruff check --fix .
 
 check: lint test
+
+# The docs extra (Sphinx, MyST, sphinx-argparse, furo) is installed on first use, so a
+# fresh clone needs only `make docs`. -E rereads every page: the reference pages are
+# generated from the installed package, which Sphinx's cache does not watch.
+docs-deps: setup
+	@$(VENV)/python -c "import sphinx, myst_parser, sphinxarg, furo" 2>/dev/null \
+		|| $(VENV)/python -m pip install --progress-bar off -q -e ".[docs]"
+
+docs: docs-deps
+	$(VENV)/python -m sphinx -b html -E -W --keep-going -q docs docs/_build/html
+	$(VENV)/python docs/tools/check_links.py docs/_build/html
+
+# Rerun the docs' fast numbers (the 1D scenes and the bulk strip, 2-3 min) and fail
+# where one drifts beyond its stated tolerance.
+reproduce-quick: setup
+	$(VENV)/python docs/tools/reproduce_quick.py
