@@ -1,6 +1,6 @@
 """Time one assembly of a case's Newton system (and of its strain energy, assembled after
-every step): dolfinx's PETSc assembler against the CSR route of softfoam_app.assembly, and
-the kernels compiled with dolfinx's default flags against softfoam_app.assembly.JIT_OPTIONS.
+every step): dolfinx's PETSc assembler against the CSR route of softfoam_app.solve.assembly, and
+the kernels compiled with dolfinx's default flags against softfoam_app.models.kernels.JIT_OPTIONS.
 
     .venv/bin/python benchmarks/assembly.py cases/honeycomb_zigzag.yaml [--set KEY=VALUE]
     .venv/bin/mpiexec -n 2 .venv/bin/python benchmarks/assembly.py cases/honeycomb_zigzag.yaml

@@ -3,7 +3,7 @@
     .venv/bin/python benchmarks/serpentine_curve.py [--volume-fraction 0.75] [--folds 3]
         [--top 4.0] [--quick]
 
-Nominal stress against stretch of the mirror cell (softfoam_app.curves.stress_stretch),
+Nominal stress against stretch of the mirror cell (softfoam_app.studies.curves.stress_stretch),
 its tangent modulus, and the ratio of its initial modulus to the solid's (the closed-form
 plane-strain uniaxial curve, differenced the same way). The source says the curve starts
 over 100 times softer than the solid and stiffens as the ligaments straighten; both are

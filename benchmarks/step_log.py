@@ -20,7 +20,7 @@ import numpy as np
 
 
 def load(path: Path) -> dict[str, np.ndarray]:
-    """steps.csv's columns as arrays (softfoam_app.io.read_columns reads it)."""
+    """steps.csv's columns as arrays (softfoam_app.io.results.read_columns reads it)."""
     from softfoam_app.io.results import read_columns
 
     return {name: np.asarray(values) for name, values in read_columns(path, {}).items()}

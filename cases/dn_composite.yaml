@@ -1,6 +1,6 @@
 # Fabric-mesh / VHB-tape double-network composite, the 1D shear-lag model (chapter 3,
 # Eqs. 3.1-3.4, Figs. 3.10-3.11), for mesh-to-tape ratios 2:3 to 1:5. Cost: seconds.
-# Page: docs/examples/composites.md (model: docs/dn_composite/shear_lag.md).
+# Page: docs/examples/composites.md (model: docs/scenes/dn_composite.md).
 scene: dn_composite
 mesh:
   stiffness: 1170.0        # k, N/m (tensile stiffness of one mesh layer, per width)

@@ -1,6 +1,6 @@
 # Double-network gel strip in plane-strain tension: it follows the law to its peak, then
 # nucleates and propagates a neck at a plateau stress. Cost here: about 4 min on one core
-# (11k dofs). Page: docs/examples/dn_gel.md (details: docs/dn_gel/neck.md).
+# (11k dofs). Page: docs/examples/dn_gel.md (details: docs/scenes/neck.md).
 scene: neck
 name: dn_gel_neck
 material:

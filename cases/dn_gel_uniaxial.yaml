@@ -1,6 +1,6 @@
 # Double-network gel in homogeneous incompressible uniaxial tension (Fig. 5.8), mu1 = 1
 # and mu2 from 0.5 to 0.0005, each dmg onset calibrated to the 0.75 yield. A material
-# point: about a second. Page: docs/examples/dn_gel.md (details: docs/dn_gel/uniaxial.md).
+# point: about a second. Page: docs/examples/dn_gel.md (details: docs/scenes/uniaxial.md).
 scene: uniaxial
 name: dn_gel_uniaxial
 material:

@@ -1,7 +1,7 @@
 # Gamma_0 against W_hys of the DN gel (Fig. 5.13), full version for a cluster: the small
 # sweep's moduli and the 2nd network alone at Wc = mu1 on the H = 400 r strip of
 # cases/paper/dn_gel_fracture.yaml. Not run here. Then
-# `python -m softfoam_app.dn_model results/sweeps/dn_gamma_whys_full`. Page: docs/dn_gel/fracture.md.
+# `python -m softfoam_app.studies.dn_whys results/sweeps/dn_gamma_whys_full`. Page: docs/dn_gel/fracture.md.
 base: ../cases/paper/dn_gel_fracture.yaml
 set: {output.fields: false}
 points:

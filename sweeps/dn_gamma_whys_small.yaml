@@ -2,7 +2,7 @@
 # 2nd-network moduli and the 2nd network alone (the last point, mu1 = 1e-9: Gamma_2nd) on
 # the default fracture strip, no field output, at Wc = 0.5 mu1 (at Wc = mu1 most levels
 # arrest on this strip). Cost here: 63 min for the eight points. Then
-# `python -m softfoam_app.dn_model results/sweeps/dn_gamma_whys_small`. Page: docs/dn_gel/fracture.md.
+# `python -m softfoam_app.studies.dn_whys results/sweeps/dn_gamma_whys_small`. Page: docs/dn_gel/fracture.md.
 base: ../cases/dn_gel_fracture.yaml
 set: {output.fields: false, material.fracture_energy_density: 0.5}
 points:

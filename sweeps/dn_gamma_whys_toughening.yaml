@@ -1,6 +1,6 @@
 # The toughening factor Gamma_0 / Gamma_2nd of the default DN fracture case: the case as
 # it is, and the same scene without a 1st network (first_network_modulus 1e-9). Cost here:
-# about 30 min (not timed exactly). Then `python -m softfoam_app.dn_model results/sweeps/dn_gamma_whys_toughening`.
+# about 30 min (not timed exactly). Then `python -m softfoam_app.studies.dn_whys results/sweeps/dn_gamma_whys_toughening`.
 # Page: docs/dn_gel/fracture.md.
 base: ../cases/dn_gel_fracture.yaml
 set: {output.fields: false}

@@ -61,11 +61,11 @@ def _reference() -> str:
 
 
 _PAGES = {"docs/bench": "performance", "docs/stability.md": "stability",
-          "docs/dn_gel/uniaxial.md": "DN gel, uniaxial",
-          "docs/dn_composite/shear_lag.md": "shear lag"}
+          "docs/scenes/uniaxial.md": "DN gel, uniaxial",
+          "docs/scenes/dn_composite.md": "shear lag"}
 _PAGE_FILES = {"docs/bench": "performance.md", "docs/stability.md": "stability.md",
-               "docs/dn_gel/uniaxial.md": "dn_gel/uniaxial.md",
-               "docs/dn_composite/shear_lag.md": "dn_composite/shear_lag.md"}
+               "docs/scenes/uniaxial.md": "scenes/uniaxial.md",
+               "docs/scenes/dn_composite.md": "scenes/dn_composite.md"}
 
 
 def _optional_entries(app, docname, text):

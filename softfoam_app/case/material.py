@@ -74,7 +74,7 @@ class DNGel(Section):
     yeoh_c2: float = 2.0
     """C2 of W2nd = mu2/2 [x + C2 x^2 + C3 x^3], x = I1 - 3. Not given in the source: chosen,
     with yeoh_c3, so that at yield 0.75 mu1 the transformation strain spans 14 % (mu2 = 0.5)
-    to 443 % (mu2 = 0.0005), the source's 15 % to 400 % (docs/dn_gel/uniaxial.md)."""
+    to 443 % (mu2 = 0.0005), the source's 15 % to 400 % (docs/scenes/uniaxial.md)."""
     yeoh_c3: NonNegative = 0.05
     """C3 of the Yeoh 2nd network (the stiffening at large stretch); a documented choice."""
     damage_onset: Positive | None = None

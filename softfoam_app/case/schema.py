@@ -235,7 +235,7 @@ class Case(Section):
         return self
 
     def _dn_gel_checks(self) -> None:
-        """What the DN-gel fracture model (dn_model.py) supports of the solver section."""
+        """What the DN-gel fracture model (models/dn_gel.py) supports of the solver section."""
         solver = self.solver
         if solver.elements not in ("P1P1", "P2P1", "MINI"):
             raise ValueError(f"solver.elements: the dn_gel model needs a pressure field "

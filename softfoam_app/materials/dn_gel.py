@@ -16,7 +16,7 @@ unloading follow one potential and the hysteresis exactly zero). The consistent 
 such a residual may include d dmg/d xi on loading (damage_slope).
 
 The functions take invariants (I1, J) or F as numbers, numpy arrays or UFL expressions
-alike: the material point (scenes/dn_uniaxial.py) and the 2D fracture model share them.
+alike: the material point (scenes/uniaxial.py) and the 2D fracture model share them.
 ufl is imported only when a UFL expression is passed, so that config stays light.
 """
 
@@ -209,7 +209,7 @@ def uniaxial_peak(mu1, mu2, C2, C3, onset, final, shape: StepShape = "cubic"):
 def calibrated_onset(mu1, mu2, C2, C3, yield_stress, final_ratio, shape: StepShape = "cubic"):
     """The dmg onset xi_on (with final = final_ratio * xi_on) whose loading curve yields,
     i.e. peaks, at the nominal stress yield_stress: the calibration rule of
-    docs/dn_gel/uniaxial.md. The peak rises monotonically with the onset."""
+    docs/scenes/uniaxial.md. The peak rises monotonically with the onset."""
     from scipy.optimize import brentq
 
     def excess(onset):
@@ -320,7 +320,7 @@ def budiansky_hutchinson_height(material, gamma: float, nu: float = 0.5) -> dict
 # ------------------------------------------------- Gamma against W_hys over a sweep (numpy)
 def hysteresis_energy(material) -> float:
     """W_hys of a load to full 1st-network damage and back: int W1st(xi) (-d dmg), the
-    uniaxial scene's W_hys_damage_integral (docs/dn_gel/uniaxial.md)."""
+    uniaxial scene's W_hys_damage_integral (docs/scenes/uniaxial.md)."""
     from scipy.integrate import quad
 
     onset, final = material.damage_onset_value, material.damage_final_value

@@ -15,7 +15,7 @@ ratio a:b), nominal composite stress s = force / H:
   mesh force is a fixed tent of peak f_max = k(exp(tau l0 / 2k) - 1) < f*. The
   incompressible neo-Hookean tape carries the rest, the bare tape between islands all of it.
   The tape's reference length balance over a period gives Lambda(s) in closed form
-  (docs/dn_composite/shear_lag.md), up to the tape's strength in the gaps.
+  (docs/scenes/dn_composite.md), up to the tape's strength in the gaps.
 Stage II ends where its sawtooth meets the stage-III curve. If s_peak already exceeds the tape
 strength, the bare tape over the first mesh crack breaks: the composite fails at the peak.
 

@@ -14,7 +14,7 @@ with the history xi_n per cell (DG0, raised after each accepted step only), the 
 stress (eta/2) Grad(du/dt), backward Euler in time, Newton (SNES, MUMPS) with adaptive
 steps. The nominal stress is the top edge's reaction force over W.
 
-What it reports against the law alone (dn_model.strip_loading, the same plane-strain
+What it reports against the law alone (materials.dn_gel.strip_loading, the same plane-strain
 uniaxial path): the homogeneous curve up to the peak (the strip follows it until it
 localises), the peak, and the stress at which a neck front propagates steadily. For a
 front that every material point crosses once on the loading path, the work balance per

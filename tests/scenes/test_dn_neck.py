@@ -3,7 +3,7 @@ neck's fronts travel at a plateau stress whose two branch stretches set how fast
 transformed part grows (a consequence of the law alone, not of the 2D solver).
 
 A coarse strip keeps this fast; the committed case (cases/dn_gel_neck.yaml) is the fine
-one (docs/dn_gel/neck.md).
+one (docs/scenes/neck.md).
 """
 
 import json

@@ -1,4 +1,4 @@
-"""The Jacobian assembled through dolfinx's CSR matrix (softfoam_app.assembly) equals
+"""The Jacobian assembled through dolfinx's CSR matrix (softfoam_app.solve.assembly) equals
 dolfinx's own PETSc assembly, and the kernels' compiler flags keep NaN visible.
 
 tests/mpi/test_assembly_parallel.py runs the same checks on 2 ranks."""

@@ -37,7 +37,7 @@ class Sliding(Section):
     """alpha L_s / D, the source's fit of the plateau stresses (Fig. 3.10)."""
     shape_factor: Positive = 1.0 / 6.0
     """alpha in lambda_s = alpha f*/(mu H): 1/6 for a linear force transfer into a tape of
-    small-strain modulus 3 mu (docs/dn_composite/shear_lag.md)."""
+    small-strain modulus 3 mu (docs/scenes/dn_composite.md)."""
     sample_length: Positive = 0.05
     """Gauge length D, m (25 mm x 50 mm samples in the source)."""
     stress: Positive | None = None
