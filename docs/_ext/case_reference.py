@@ -49,7 +49,8 @@ def _cli_directive() -> str:
 
 
 def _reference() -> str:
-    reference = _find_module("reference")
+    from softfoam_app.case import reference
+
     text = reference.markdown()
     # The generator writes ### for each schema; under a page title that is one level too deep.
     text = re.sub(r"^#(#+) ", r"\1 ", text, flags=re.MULTILINE)

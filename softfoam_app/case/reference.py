@@ -1,11 +1,8 @@
 """The case reference: every key of every case schema as Markdown, generated from the schema.
 
-    python -m softfoam_app.case.reference                    # print it
-    python -m softfoam_app.case.reference --write README.md  # rewrite the README's block
-    python -m softfoam_app.case.reference --check README.md  # exit 1 if the block is stale
+    python -m softfoam_app.case.reference    # print it
 
-The README holds the output between the markers below; tests/unit/test_reference.py fails
-when it drifts from the schema (a new key, a changed default or docstring, a new scene).
+The documentation site builds its case-key page from markdown() (docs/_ext/case_reference.py).
 Scenes are listed from softfoam_app.case.scenes.SCENE_NAMES.
 """
 
@@ -15,7 +12,6 @@ import argparse
 import sys
 import types
 import typing
-from pathlib import Path
 
 import annotated_types
 import yaml
@@ -25,9 +21,7 @@ from pydantic.fields import FieldInfo
 from softfoam_app.case.scenes import SCENE_NAMES, case_model
 from softfoam_app.case.schema import Case
 
-START = "<!-- case reference start -->"
-END = "<!-- case reference end -->"
-COMMAND = "python -m softfoam_app.case.reference --write README.md"
+COMMAND = "python -m softfoam_app.case.reference"
 
 _NAMES = {float: "number", int: "integer", bool: "boolean", str: "string",
           type(None): "null"}
@@ -160,47 +154,11 @@ def markdown() -> str:
     return "\n".join(out).rstrip() + "\n"
 
 
-# ---------------------------------------------------------------------------- README
-def readme_block(text: str) -> str:
-    """The text between the markers (CaseError-free: ValueError if they are missing)."""
-    if START not in text or END not in text:
-        raise ValueError(f"no `{START}` ... `{END}` block")
-    return text.split(START, 1)[1].split(END, 1)[0].strip("\n") + "\n"
-
-
-def rewrite(text: str) -> str:
-    before, rest = text.split(START, 1)
-    after = rest.split(END, 1)[1]
-    return f"{before}{START}\n{markdown()}{END}{after}"
-
-
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m softfoam_app.case.reference",
-                                     description="Markdown reference of every case key.")
-    group = parser.add_mutually_exclusive_group()
-    group.add_argument("--write", metavar="README", help="rewrite the block in this file")
-    group.add_argument("--check", metavar="README", help="exit 1 if the block is stale")
-    args = parser.parse_args(argv)
-    path = Path(args.write or args.check or "")
-    if not (args.write or args.check):
-        sys.stdout.write(markdown())
-        return 0
-    text = path.read_text()
-    try:
-        current = readme_block(text)
-    except ValueError as exc:
-        print(f"{path}: {exc}", file=sys.stderr)
-        return 2
-    if args.check:
-        stale = current != markdown()
-        print(f"{path}: case reference {'is stale; run ' + COMMAND if stale else 'up to date'}",
-              file=sys.stderr)
-        return 1 if stale else 0
-    new = rewrite(text)
-    if new != text:
-        path.write_text(new)
-    print(f"{path}: case reference {'rewritten' if new != text else 'unchanged'}",
-          file=sys.stderr)
+    """python -m softfoam_app.case.reference: print the reference (the docs build it too)."""
+    argparse.ArgumentParser(prog="python -m softfoam_app.case.reference",
+                            description="Markdown reference of every case key.").parse_args(argv)
+    sys.stdout.write(markdown())
     return 0
 
 

@@ -11,9 +11,8 @@ from __future__ import annotations
 
 import re
 import shlex
-from pathlib import Path
-
 from importlib.metadata import entry_points
+from pathlib import Path
 
 import pytest
 

@@ -1,4 +1,4 @@
-"""reference.py: the README's case reference is the schema's, and it lists every key."""
+"""case/reference.py: the generated case reference lists every key of every schema."""
 
 from __future__ import annotations
 
@@ -10,9 +10,6 @@ from softfoam_app.case import reference
 from softfoam_app.case.schema import Case
 
 README = Path(__file__).parents[2] / "README.md"
-REGENERATE = ("the README's case reference is stale; regenerate it with\n"
-              f"    .venv/bin/{reference.COMMAND}\n"
-              "(a schema key, default, range or docstring changed, or a scene module landed)")
 
 
 def _keys(model: type[BaseModel], prefix: str = "") -> set[str]:
@@ -33,7 +30,7 @@ def test_docs_generate_the_reference_at_build_time():
     # a marker that docs/_ext/case_reference.py replaces with reference.markdown().
     page = README.parent / "docs" / "reference" / "case_keys.md"
     assert "<!-- case-reference -->" in page.read_text()
-    assert reference.START not in README.read_text()
+    assert "case reference start" not in README.read_text()
 
 
 def test_every_schema_field_appears():
@@ -71,15 +68,6 @@ def test_type_text():
     assert reference.type_text(dict[str, int]) == "mapping of string to integer"
 
 
-def test_write_and_check(tmp_path, capsys):
-    path = tmp_path / "README.md"
-    path.write_text(f"# x\n\n{reference.START}\nold\n{reference.END}\n\ntail\n")
-    assert reference.main(["--check", str(path)]) == 1
-    assert reference.main(["--write", str(path)]) == 0
-    text = path.read_text()
-    assert text.startswith("# x\n\n") and text.endswith(f"{reference.END}\n\ntail\n")
-    assert reference.readme_block(text) == reference.markdown()
-    assert reference.main(["--check", str(path)]) == 0
-    path.write_text("no markers\n")
-    assert reference.main(["--write", str(path)]) == 2
-    assert "no `<!-- case reference start -->`" in capsys.readouterr().err
+def test_main_prints_the_reference(capsys):
+    assert reference.main([]) == 0
+    assert capsys.readouterr().out == reference.markdown()
