@@ -1,7 +1,9 @@
 # First command: make run. Second: make test. (`make setup` alone builds .venv/.)
+# make image: the container image on the plain Debian base (podman or docker, docker/image.sh);
+# make image-test: that image built and tested against a run outside it (docker/image_test.sh).
 VENV := .venv/bin
 
-.PHONY: setup run test check
+.PHONY: setup run test check image image-test
 
 setup:
 	./setup.sh
@@ -14,3 +16,9 @@ test: setup
 	$(VENV)/mpiexec -n 2 $(VENV)/python -m mpi4py -m pytest -q -m mpi tests/mpi
 
 check: test
+
+image:
+	docker/image.sh
+
+image-test: setup
+	docker/image_test.sh
