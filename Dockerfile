@@ -61,9 +61,21 @@ ENV PATH="/opt/venv/bin:$PATH" VIRTUAL_ENV=/opt/venv SOFTFOAM_PIP_TARGET=".[feni
 
 # --- the common steps ----------------------------------------------------------------------
 FROM base-${BASE} AS runtime
-ARG BASE
+ENV PIP_NO_CACHE_DIR=1 PIP_DISABLE_PIP_VERSION_CHECK=1 PYTHONUNBUFFERED=1 \
+    OMP_NUM_THREADS=1
+RUN useradd --create-home --uid 10001 --shell /bin/bash softfoam
+WORKDIR /opt/softfoam
+# The dependencies first (their layer is kept while only the code changes), then the code.
+# (An empty README.md stands in for the real one, which pyproject.toml names as the readme.)
+COPY pyproject.toml ./
+COPY softfoam_app/__init__.py softfoam_app/
+RUN touch README.md && python3 -m pip install "${SOFTFOAM_PIP_TARGET}" \
+    && python3 -m pip uninstall -y softfoam \
+    && rm -rf build softfoam.egg-info /root/.cache
+# (The build arguments come after the dependencies' layer, so that a new commit keeps it.)
 # VERSION must be the package's (softfoam_app.__version__; checked below), REVISION the
 # commit and SOURCE the repository; docker/image.sh passes all three.
+ARG BASE
 ARG VERSION=0.1.0
 ARG REVISION=unknown
 ARG SOURCE=unknown
@@ -73,16 +85,6 @@ LABEL org.opencontainers.image.title="softfoam" \
       org.opencontainers.image.revision="${REVISION}" \
       org.opencontainers.image.source="${SOURCE}" \
       org.opencontainers.image.licenses="MIT"
-ENV PIP_NO_CACHE_DIR=1 PIP_DISABLE_PIP_VERSION_CHECK=1 PYTHONUNBUFFERED=1 \
-    OMP_NUM_THREADS=1
-RUN useradd --create-home --uid 10001 --shell /bin/bash softfoam
-WORKDIR /opt/softfoam
-# The dependencies first (their layer is kept while only the code changes), then the code.
-COPY pyproject.toml README.md ./
-COPY softfoam_app/__init__.py softfoam_app/
-RUN python3 -m pip install "${SOFTFOAM_PIP_TARGET}" \
-    && python3 -m pip uninstall -y softfoam \
-    && rm -rf build softfoam.egg-info /root/.cache
 COPY . .
 RUN python3 -m pip install --no-deps . \
     && rm -rf build softfoam.egg-info /root/.cache \
