@@ -1,8 +1,10 @@
 # First command: make run. Second: make test. (`make setup` alone builds .venv/.)
 # `make docs` builds the documentation site into docs/_build/html (warnings are errors).
+# make image: the container image on the plain Debian base (podman or docker, docker/image.sh);
+# make image-test: that image built and tested against a run outside it (docker/image_test.sh).
 VENV := .venv/bin
 
-.PHONY: setup run test lint format check docs docs-deps reproduce-quick
+.PHONY: setup run test lint format check docs docs-deps reproduce-quick image image-test
 
 setup:
 	./setup.sh
@@ -40,3 +42,9 @@ docs: docs-deps
 # where one drifts beyond its stated tolerance.
 reproduce-quick: setup
 	$(VENV)/python docs/tools/reproduce_quick.py
+
+image:
+	docker/image.sh
+
+image-test: setup
+	docker/image_test.sh
