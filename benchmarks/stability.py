@@ -1,4 +1,4 @@
-"""Stability study (issue 4 item 3): where each method fails on the tiny strip, and how.
+"""Stability study: where each method fails on the tiny strip, and how.
 
     .venv/bin/python benchmarks/stability.py                     # every scenario, ~20 min
     .venv/bin/python benchmarks/stability.py --only eta0 coarse  # some of them

@@ -17,7 +17,7 @@ SUFFIXES = {".md", ".yaml", ".yml", ".json", ".txt", ".csv", ".py", ".toml", ".c
 def _files():
     yield ROOT / "README.md"
     yield ROOT / "CHANGELOG.md"
-    for folder in ("docs", "cases", "sweeps"):
+    for folder in ("docs", "cases", "sweeps", "benchmarks", "softfoam_app"):
         for path in sorted((ROOT / folder).rglob("*")):
             if path.is_file() and "_build" not in path.parts and "_autosummary" not in path.parts:
                 yield path

@@ -1,4 +1,4 @@
-"""Failure detection (issue 4 item 3): each failure the integrator can see is counted,
+"""Failure detection: each failure the integrator can see is counted,
 listed under the level's solver.failures, logged, and (as solver.on_failure says) ends
 the level as solver_failed with the reason instead of a silently wrong Gamma_0.
 
