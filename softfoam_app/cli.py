@@ -3,14 +3,25 @@
 from __future__ import annotations
 
 import argparse
+import os
 import shlex
 import sys
 from pathlib import Path
 
 from softfoam_app import __version__, log
 from softfoam_app.case.defaults import describe_defaults
+from softfoam_app.case.fields import path_problem
 from softfoam_app.case.loading import load_case
-from softfoam_app.errors import CaseError, SoftfoamError
+from softfoam_app.errors import (
+    EXIT_BAD_INPUT,
+    EXIT_ENVIRONMENT,
+    CaseError,
+    MeshError,
+    PathError,
+    SoftfoamError,
+    from_os_error,
+)
+from softfoam_app.geometry import external
 from softfoam_app.io.plots import plot_results
 from softfoam_app.io.restart import Interrupted
 from softfoam_app.measure.report import report
@@ -92,86 +103,141 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the command; every failure is one line on stderr and an exit code (see
+    docs/errors.md): 2 bad input, 3 incomplete run, 4 the environment failed, 128 + N a
+    signal."""
     args = _parser().parse_args(argv)
-
-    log.set_quiet(getattr(args, "quiet", False))
-    log.set_file(getattr(args, "log_file", None))
     try:
-        if args.command == "defaults":
-
-            print(describe_defaults())
-            return 0
-        if args.command == "report":
-
-            print(report(args.folder))
-            return 0
-        if args.command == "plot":
-
-            for path in plot_results(args.folder, out=args.out, times=args.times):
-                log.info(str(path))
-            return 0
-        if args.command == "validate":
-            failed = 0
-            for path in args.cases:
-                try:
-                    load_case(path, args.overrides)
-                    log.info(f"{path}: ok")
-                except SoftfoamError as exc:
-                    log.error(str(exc))
-                    failed += 1
-            return 1 if failed else 0
-        if args.command == "sweep":
-
-            try:
-                result = sweep(args.sweep, args.out, args.overrides, dry_run=args.dry_run,
-                               only=args.points)
-            except (KeyboardInterrupt, Interrupted) as exc:
-                log.error("sweep interrupted; sweep.json keeps every finished point, and the "
-                          "same command goes on from there (the stopped point from its "
-                          "checkpoint)")
-                return exc.exit_code if isinstance(exc, Interrupted) else 130
-            return 0 if args.dry_run or result["status"] == "done" else 3
-        case = load_case(args.case, args.overrides)
-        if case.scene != "fracture" and args.command != "run":
-            raise CaseError(f"{args.case}: scene: `softfoam {args.command}` works on fracture "
-                            f"cases only (this case is scene {case.scene}); use softfoam run")
-        if args.command == "converge":
-
-            for size in args.sizes:  # every size must make a valid case before any run
-                load_case(args.case, [*args.overrides, f"mesh.size_band={size}"])
-            convergence(args.case, args.sizes, args.out, args.overrides)
-            return 0
-        if args.command == "curve":
-            from softfoam_app.studies.curves import write_curve
-
-            print(write_curve(case, args.stretches, args.out))
-            return 0
-        if args.command == "effective":
-            from softfoam_app.measure.effective import effective_table
-
-            print(effective_table(case, args.stretches, args.targets))
-            return 0
-        if case.scene != "fracture":
-
-            summary = run_scene(case, args.out)
-            return 0 if summary["status"] == "done" else 3
-        from softfoam_app.runner import run_case
-
-        if args.resume and args.out and Path(args.out).resolve() != Path(args.resume).resolve():
-            raise CaseError(f"--out {args.out} and --resume {args.resume}: a resumed run "
-                            f"writes into the folder it resumes; give one of them")
-        command = " ".join(["softfoam run", shlex.quote(args.case),
-                            *(f"--set {shlex.quote(o)}" for o in args.overrides)])
-        try:
-            summary = run_case(case, args.out, resume=args.resume, command=command)
-        except Interrupted as stop:
-            return stop.exit_code
-        except KeyboardInterrupt:  # a second Ctrl-C: summary.json is written all the same
-            return 130
-        return 0 if summary["status"] == "done" else 3
+        log.set_quiet(getattr(args, "quiet", False))
+        _check_paths(args)
+        log.set_file(getattr(args, "log_file", None))
+        return _command(args)
     except SoftfoamError as exc:
         log.error(str(exc))
-        return 2
+        return exc.exit_code
+    except OSError as exc:  # a file operation without its own message: name the file
+        where = f"{exc.filename}" if exc.filename else "a file operation"
+        error = from_os_error(exc, f"cannot use {where}")
+        log.error(str(error))
+        return error.exit_code
+    except MemoryError:
+        log.error("out of memory; run a smaller case (mesh.size_band, mesh.max_cells) or on a "
+                  "machine with more memory")
+        return EXIT_ENVIRONMENT
+    except (ValueError, TypeError, RecursionError, ArithmeticError) as exc:
+        if os.environ.get("SOFTFOAM_TRACEBACK"):
+            raise
+        first = str(exc).splitlines()[0] if str(exc) else ""
+        log.error(f"cannot go on ({type(exc).__name__}: {first}); if the input looks right "
+                  f"this is a bug: rerun with SOFTFOAM_TRACEBACK=1 and report the traceback")
+        return 1
+    finally:
+        log.set_file(None)
+
+
+def _check_paths(args) -> None:
+    """The command line's paths, before anything is read or written: no NUL byte, no
+    component longer than the file system allows, a log file that is neither a folder nor
+    one of the input files."""
+    for option in ("out", "resume", "log_file"):
+        value = getattr(args, option, None)
+        if value is None:
+            continue
+        problem = path_problem(value)
+        if problem:
+            raise PathError(f"--{option.replace('_', '-')} {value!r}: {problem}")
+    log_file = getattr(args, "log_file", None)
+    if log_file is None:
+        return
+    path = Path(log_file)
+    if path.is_dir():
+        raise PathError(f"--log-file {log_file}: is a folder; give a file name")
+    inputs = [getattr(args, name, None) for name in ("case", "sweep")]
+    inputs += list(getattr(args, "cases", None) or [])
+    for item in filter(None, inputs):
+        if path.exists() and Path(item).exists() and path.resolve() == Path(item).resolve():
+            raise PathError(f"--log-file {log_file}: is the input file {item}; log lines "
+                            f"would be appended to it; give another file")
+
+
+def _command(args) -> int:
+    if args.command == "defaults":
+
+        print(describe_defaults())
+        return 0
+    if args.command == "report":
+
+        print(report(args.folder))
+        return 0
+    if args.command == "plot":
+
+        for path in plot_results(args.folder, out=args.out, times=args.times):
+            log.info(str(path))
+        return 0
+    if args.command == "validate":
+        failed = 0
+        for path in args.cases:
+            try:
+                case = load_case(path, args.overrides)
+                if getattr(getattr(case, "geometry", None), "kind", None) == "mesh_file":
+                    try:  # its triangles and markers, as the run reads them
+                        external.check(case.geometry)
+                    except MeshError as exc:
+                        raise CaseError(f"{path}: {exc}") from None
+                log.info(f"{path}: ok")
+            except SoftfoamError as exc:
+                log.error(str(exc))
+                failed += 1
+        return EXIT_BAD_INPUT if failed else 0
+    if args.command == "sweep":
+
+        try:
+            result = sweep(args.sweep, args.out, args.overrides, dry_run=args.dry_run,
+                           only=args.points)
+        except (KeyboardInterrupt, Interrupted) as exc:
+            log.error("sweep interrupted; sweep.json keeps every finished point, and the "
+                      "same command goes on from there (the stopped point from its "
+                      "checkpoint)")
+            return exc.exit_code if isinstance(exc, Interrupted) else 130
+        return 0 if args.dry_run or result["status"] == "done" else 3
+    case = load_case(args.case, args.overrides)
+    if case.scene != "fracture" and args.command != "run":
+        raise CaseError(f"{args.case}: scene: `softfoam {args.command}` works on fracture "
+                        f"cases only (this case is scene {case.scene}); use softfoam run")
+    if args.command == "converge":
+
+        for size in args.sizes:  # every size must make a valid case before any run
+            load_case(args.case, [*args.overrides, f"mesh.size_band={size}"])
+        convergence(args.case, args.sizes, args.out, args.overrides)
+        return 0
+    if args.command == "curve":
+        from softfoam_app.studies.curves import write_curve
+
+        print(write_curve(case, args.stretches, args.out))
+        return 0
+    if args.command == "effective":
+        from softfoam_app.measure.effective import effective_table
+
+        print(effective_table(case, args.stretches, args.targets))
+        return 0
+    if case.scene != "fracture":
+
+        summary = run_scene(case, args.out)
+        return 0 if summary["status"] == "done" else 3
+    from softfoam_app.runner import run_case
+
+    if args.resume and args.out and Path(args.out).resolve() != Path(args.resume).resolve():
+        raise CaseError(f"--out {args.out} and --resume {args.resume}: a resumed run "
+                        f"writes into the folder it resumes; give one of them")
+    command = " ".join(["softfoam run", shlex.quote(args.case),
+                        *(f"--set {shlex.quote(o)}" for o in args.overrides)])
+    try:
+        summary = run_case(case, args.out, resume=args.resume, command=command)
+    except Interrupted as stop:
+        return stop.exit_code
+    except KeyboardInterrupt:  # a second Ctrl-C: summary.json is written all the same
+        return 130
+    return 0 if summary["status"] == "done" else 3
 
 
 if __name__ == "__main__":

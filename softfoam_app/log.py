@@ -9,6 +9,8 @@ from pathlib import Path
 
 from mpi4py import MPI
 
+from softfoam_app.errors import PathError, from_os_error
+
 _START = time.perf_counter()
 _QUIET = False
 _FILE = None
@@ -30,10 +32,21 @@ def set_file(path: str | None) -> None:
     if _FILE is not None:
         _FILE.close()
         _FILE = None
-    if path and MPI.COMM_WORLD.rank == 0:
-
-        Path(path).parent.mkdir(parents=True, exist_ok=True)
-        _FILE = open(path, "a", buffering=1)
+    if not path:
+        return
+    comm = MPI.COMM_WORLD
+    error = None
+    if comm.rank == 0:
+        try:
+            Path(path).parent.mkdir(parents=True, exist_ok=True)
+            _FILE = open(path, "a", buffering=1)
+        except OSError as exc:
+            error = from_os_error(exc, f"--log-file {path}: cannot open it")
+        except ValueError as exc:  # a NUL byte
+            error = PathError(f"--log-file {path!r}: {exc}")
+    error = comm.bcast(error, root=0) if comm.size > 1 else error
+    if error is not None:
+        raise error
 
 
 def _emit(line: str, to_terminal: bool = True) -> None:

@@ -20,6 +20,7 @@ from softfoam_app.case.schema import Case
 from softfoam_app.errors import SoftfoamError
 from softfoam_app.geometry.cache import build_domain
 from softfoam_app.io import restart, results
+from softfoam_app.io.checkpoint import readable
 from softfoam_app.io.plots import plot_results
 from softfoam_app.io.progress import Progress
 from softfoam_app.io.restart import StopRequest
@@ -242,8 +243,9 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
     kept, the level it stopped in goes on from its checkpoint, the rest run. command: how
     the user ran this case (for the resume hint of an interrupted run).
     """
-    with collective_gc():
-        return _run_case(case, out, comm, resume, command, progress)
+    folder = Path(resume) if resume else results_dir(case, out)
+    with collective_gc(), results.locked_folder(folder, comm, create=not resume):
+        return _run_case(case, folder, comm, resume, command, progress)
 
 
 @contextmanager
@@ -262,15 +264,19 @@ def collective_gc():
             gc.enable()
 
 
-def _run_case(case: Case, out, comm: MPI.Comm, resume, command: str, progress: bool) -> dict:
+def _run_case(case: Case, folder: Path, comm: MPI.Comm, resume, command: str,
+              progress: bool) -> dict:
     start = time.perf_counter()
-    folder = Path(resume) if resume else results_dir(case, out)
     previous = restart.previous_run(folder, case) if resume else None
     levels = case.loading.hold_G or case.loading.hold_stretches
     if previous and previous.get("status") == "done" and len(previous["levels"]) >= len(levels):
-        log.info(f"{folder}: this run is complete already; nothing to resume")
+        if _figures_missing(folder, previous):  # stopped while drawing them: draw them now
+            log.info(f"{folder}: the run is complete; drawing its missing figures")
+            _draw_figures(folder, previous, comm)
+        else:
+            log.info(f"{folder}: this run is complete already; nothing to resume")
         return previous
-    results.prepare_folder(folder, case.model_dump(mode="json"), comm)
+    results.prepare_folder(folder, case.model_dump(mode="json"), comm, fresh=not resume)
     domain = build_domain(case, comm)
     log.info(f"mesh {domain.mesh_file} ({'generated' if domain.generated else 'cached'}, "
              f"{domain.seconds:.1f} s)")
@@ -329,9 +335,8 @@ def _run_case(case: Case, out, comm: MPI.Comm, resume, command: str, progress: b
                     level_dir.mkdir(parents=True, exist_ok=True)
                 gc.collect()  # every rank at once (see collective_gc)
                 comm.Barrier()
-                control = LevelControl(index, stop, meter,
-                                       resume=bool(resume) and (level_dir / restart.CHECKPOINT)
-                                       .is_file())
+                control = LevelControl(index, stop, meter, resume=bool(resume) and (
+                    _usable_checkpoint(level_dir / restart.CHECKPOINT, index, comm)))
                 if control.resume:
                     summary.setdefault("resumes", []).append({"level": index})
                 t_level = time.perf_counter()
@@ -356,15 +361,30 @@ def _run_case(case: Case, out, comm: MPI.Comm, resume, command: str, progress: b
         hint = resume_hint(command, folder)
         kept = {0: "no level is complete", 1: "level 0 is complete"}.get(
             done, f"levels 0-{done - 1} are complete")
-        if (folder / f"level_{index:02d}" / restart.CHECKPOINT).is_file():
+        checkpointed = (folder / f"level_{index:02d}" / restart.CHECKPOINT).is_file()
+        if checkpointed:
             kept += f"; level {index} has a checkpoint"
+        if isinstance(exc, SoftfoamError) and not exc.resumable:
+            hint = None  # the case or the folder is at fault: going on would fail again
+            how = "fix what the error names, then run again"
+        elif not done and not checkpointed:
+            hint = command  # nothing to go on from: the same command, from the start
+            how = f"nothing to resume; run again: {hint}"
+        else:
+            how = f"To go on: {hint}"
         summary["status"] = "interrupted"
         summary["resume_command"] = hint
-        summary["message"] = (f"stopped during level {index} ({type(exc).__name__}: {exc}); "
-                              f"{kept}. To go on: {hint}")
+        reason = str(exc) if isinstance(exc, SoftfoamError) else f"{type(exc).__name__}: {exc}"
+        summary["message"] = f"stopped during level {index} ({reason}); {kept}. {how}"
         _finish(summary, case, type(model), start, setup_seconds, domain.seconds)
-        results.write_json_atomic(folder / "summary.json", summary, comm)
-        log.error(summary["message"])
+        try:
+            results.write_json_atomic(folder / "summary.json", summary, comm)
+        except SoftfoamError as write_error:  # the disk that stopped the run refuses it too
+            log.warn(f"summary.json not updated: {write_error}")
+        if isinstance(exc, SoftfoamError):
+            exc.args = (summary["message"],)  # the CLI prints it as the run's one line
+        else:
+            log.error(summary["message"])
         raise
     failed = [lv["stretch"] for lv in summary["levels"] if lv["run_status"] == "solver_failed"]
     summary["status"] = "incomplete" if failed else "done"
@@ -380,12 +400,7 @@ def _run_case(case: Case, out, comm: MPI.Comm, resume, command: str, progress: b
     results.write_json_atomic(folder / "summary.json", summary, comm)
     if failed:
         log.error(summary["message"])
-    if comm.rank == 0:  # the default figures, from the folder's files alone
-        try:
-            paths = plot_results(folder)
-            log.info(f"{len(paths)} figures in {paths[0].parent}" if paths else "no figures")
-        except SoftfoamError as exc:  # a finished run is never failed by its figures
-            log.warn(f"figures not drawn: {exc}")
+    _draw_figures(folder, summary, comm)
     if summary.get("gamma_0") is not None:
         against = ("" if summary["gamma_0_error"] is None else
                    f" (error against the bulk analytic {summary['gamma_0_error']:+.1%})")
@@ -397,6 +412,45 @@ def _run_case(case: Case, out, comm: MPI.Comm, resume, command: str, progress: b
     return summary
 
 
+
+
+def _draw_figures(folder: Path, summary: dict, comm: MPI.Comm) -> None:
+    """The default figures, from the folder's files alone; summary.json lists them once
+    drawn, so that a run stopped while drawing them draws them on --resume."""
+    names = None
+    if comm.rank == 0:
+        for tmp in (folder / "figures").glob("*.tmp.png"):  # left by a run killed drawing
+            tmp.unlink(missing_ok=True)
+        try:
+            paths = plot_results(folder)
+            names = [str(p.relative_to(folder)) for p in paths]
+            log.info(f"{len(paths)} figures in {paths[0].parent}" if paths else "no figures")
+        except SoftfoamError as exc:  # a finished run is never failed by its figures
+            log.warn(f"figures not drawn: {exc}")
+    names = comm.bcast(names, root=0)
+    if names is not None:
+        summary["figures"] = names
+        results.write_json_atomic(folder / "summary.json", summary, comm)
+
+
+def _figures_missing(folder: Path, summary: dict) -> bool:
+    names = summary.get("figures")
+    return names is None or not all((folder / name).is_file() for name in names)
+
+
+def _usable_checkpoint(path: Path, index: int, comm: MPI.Comm) -> bool:
+    """Whether level index goes on from path: it exists and reads back. A damaged one (a
+    truncated copy, a disk that filled while it was renamed) is removed, with a warning,
+    and the level runs again from its start."""
+    problem = "missing"
+    if comm.rank == 0 and path.is_file():
+        problem = readable(path)
+        if problem:
+            log.warn(f"{path}: the checkpoint is damaged ({problem}); level {index} runs "
+                     f"again from its start")
+            path.unlink(missing_ok=True)
+    problem = comm.bcast(problem, root=0)
+    return problem is None
 
 
 def _finish(summary: dict, case: Case, model_type: type[StripModel], start: float, setup: float,

@@ -18,7 +18,9 @@ def describe_defaults(model: type[BaseModel] = Case, indent: int = 0) -> str:
     for name, info in model.model_fields.items():
         sub = {"geometry": BulkStrip, "material": Foam}.get(name) if model is Case else None
         sub = sub or info.annotation
-        comment = f"  # {info.description}" if info.description else ""
+        # one line: a description's own line breaks would end the YAML comment
+        text = " ".join(info.description.split()) if info.description else ""
+        comment = f"  # {text}" if text else ""
         if isinstance(sub, type) and issubclass(sub, BaseModel):
             lines.append(f"{pad}{name}:{comment}")
             lines.append(describe_defaults(sub, indent + 1))

@@ -7,9 +7,11 @@ their own sections without importing config.
 from __future__ import annotations
 
 import string
+import typing
 from typing import Annotated
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
+from pydantic_core import PydanticCustomError
 
 Positive = Annotated[float, Field(gt=0)]
 NonNegative = Annotated[float, Field(ge=0)]
@@ -29,10 +31,37 @@ def _plain_name(value: str) -> str:
     return value
 
 
+NAME_MAX = 255
+"""Longest file or folder name (one path component, in bytes) of the usual file systems."""
+
+
+def path_problem(value: str) -> str | None:
+    """Why value cannot be a path on any usual file system (None: it can): a NUL byte, a
+    control character, or a component longer than NAME_MAX bytes."""
+    if "\0" in value:
+        return "a path cannot contain a NUL byte"
+    bad = sorted({c for c in value if not c.isprintable() and c != " "})
+    if bad:
+        return f"a path should not contain the control character(s) {' '.join(map(repr, bad))}"
+    for part in value.split("/"):
+        if len(part.encode("utf-8", "surrogateescape")) > NAME_MAX:
+            return (f"the name {part[:20]}... is {len(part.encode())} bytes long, more than "
+                    f"the {NAME_MAX} a file system allows")
+    return None
+
+
+def _path(value: str) -> str:
+    problem = path_problem(value)
+    if problem:
+        raise ValueError(problem)
+    return value
+
+
 def _results_pattern(value: str) -> str:
     """A results folder pattern: not empty, no placeholder but {name}, no ~ to expand."""
     if not value.strip():
         raise ValueError("the results folder must not be empty")
+    _path(value)
     try:
         fields = [f for _, f, _, _ in string.Formatter().parse(value) if f is not None]
     except ValueError as exc:
@@ -44,6 +73,7 @@ def _results_pattern(value: str) -> str:
 
 
 def _no_tilde(value: str) -> str:
+    _path(value)
     if value.startswith("~"):
         raise ValueError("~ is not expanded here; write the absolute path")
     return value
@@ -65,6 +95,43 @@ class Section(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True, use_attribute_docstrings=True,
                               allow_inf_nan=False)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_boolean_numbers(cls, data):
+        """true/false is not a number: pydantic would read `shear_modulus: true` as 1.0."""
+        if not isinstance(data, dict):
+            return data
+        for key, value in data.items():
+            field = cls.model_fields.get(key) if isinstance(key, str) else None
+            if field is not None and _holds_bool(value) and not _takes_bool(field.annotation):
+                raise PydanticCustomError(
+                    "bool_not_number", "{key}: expected a number, not {got}",
+                    {"key": key, "got": str(_first_bool(value)).lower()})
+        return data
+
+
+def _holds_bool(value) -> bool:
+    return _first_bool(value) is not None
+
+
+def _first_bool(value):
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, (list, tuple)):
+        return next((v for v in value if isinstance(v, bool)), None)
+    return None
+
+
+def _takes_bool(annotation) -> bool:
+    """Whether a field's type admits a boolean anywhere (bool, Literal[True], Any...)."""
+    if annotation is bool or annotation is typing.Any:
+        return True
+    if typing.get_origin(annotation) is typing.Literal:
+        return any(isinstance(a, bool) for a in typing.get_args(annotation))
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return True  # a section validates its own keys
+    return any(_takes_bool(a) for a in typing.get_args(annotation) if not isinstance(a, str))
 
 
 class SceneOutput(Section):

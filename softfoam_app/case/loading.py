@@ -37,6 +37,10 @@ def case_from_dict(data: Any, source: str = "<case>", overrides: list[str] | Non
             problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
             raise CaseError(f"{source}: {key.strip()}: --set value is not valid YAML, {problem} "
                             f"(got {raw!r})") from None
+        except ValueError as exc:
+            shown = raw if len(raw) <= 40 else raw[:30] + "..."
+            raise CaseError(f"{source}: {key.strip()}: --set value refused, "
+                            f"{safe_yaml.number_problem(exc)} (got {shown!r})") from None
     try:
         data = apply_overrides(data, list(overrides or []), source)
     except CaseError as exc:

@@ -22,8 +22,9 @@ from softfoam_app.materials.dn_gel import (
 class Scatter(Section):
     """Spatial scatter of mu and of the intrinsic fracture energy sqrt(kappa Wc)."""
 
-    relative_std: NonNegative = 0.01
-    """Standard deviation of both fields relative to their mean."""
+    relative_std: Annotated[float, Field(ge=0, le=0.25)] = 0.01
+    """Standard deviation of both fields relative to their mean; at most 0.25, so that the
+    factor 1 + relative_std f(x) stays positive (f has unit variance)."""
     correlation_length: Positive = 1.0
     """Correlation length of the Gaussian covariance (in the units of lengths)."""
     seed: Annotated[int, Field(ge=0)] = 1

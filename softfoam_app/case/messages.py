@@ -55,7 +55,10 @@ def _format_error(source: str, err: dict, root: type[BaseModel] | None = None) -
 
     msg = err["msg"].removeprefix("Value error, ")
     kind = err["type"]
-    if kind == "missing" and loc and loc[-1].isdigit():
+    if kind == "bool_not_number":  # raised for the section; name its key
+        loc.append(err["ctx"]["key"])
+        msg = f"expected a number, not {err['ctx']['got']}"
+    elif kind == "missing" and loc and loc[-1].isdigit():
         msg = "missing: too few items"
     elif kind == "missing":
         msg = "required key is missing"

@@ -19,6 +19,9 @@ def _parse_override(item: str) -> tuple[list[str], Any]:
         value = yaml.safe_load(raw)
     except yaml.YAMLError as exc:
         raise CaseError(f"--set {key}: value {raw!r} is not valid YAML ({exc})") from None
+    except ValueError:  # an integer of thousands of digits
+        raise CaseError(f"--set {key}: value refused, a number with thousands of digits "
+                        f"(write large values as 1e6)") from None
     return key.strip().split("."), value
 
 

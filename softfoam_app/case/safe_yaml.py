@@ -141,8 +141,9 @@ def read_text(path: Path, what: str = "case file") -> str:
 
 def loads(text: str, source: str) -> Any:
     """Parse one YAML document within the limits; CaseError "SOURCE: ..." otherwise."""
-    loader = _CaseLoader(text)
+    loader = None
     try:
+        loader = _CaseLoader(text)  # the reader refuses a NUL byte here, already
         node = loader.get_single_node()
         if node is None:
             return None
@@ -164,8 +165,20 @@ def loads(text: str, source: str) -> Any:
         raise CaseError(f"{source}: {kind}{where}: {problem}") from None
     except RecursionError:
         raise CaseError(f"{source}: refused: nested too deeply to read") from None
+    except ValueError as exc:  # an integer of thousands of digits (Python's own limit)
+        raise CaseError(f"{source}: refused: {number_problem(exc)}") from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
+
+
+def number_problem(exc: ValueError) -> str:
+    """What a ValueError of the YAML constructor means, in the case file's terms."""
+    text = str(exc)
+    if "digits" in text:
+        return ("a number with thousands of digits; no key of a case needs one (write "
+                "large values as 1e6)")
+    return f"a value cannot be read ({text.splitlines()[0] if text else 'ValueError'})"
 
 
 def load(path: str | Path, what: str = "case file") -> Any:

@@ -27,11 +27,20 @@ from softfoam_app.case.geometry import Geometry, MeshSpec
 from softfoam_app.case.material import Material
 
 
+MAX_STRETCH = 20.0
+"""Largest hold stretch: far beyond any foam or gel (they break below about 10)."""
+MAX_FIELD_WRITES = 10_000
+"""Most field writes a level may ask for (max_time / field_interval): each is a file write."""
+VI_SNES_TYPES = ("vinewtonrsls", "vinewtonssls")
+"""The SNES types that honour the bounds 0 <= phi <= phi_n (irreversibility)."""
+
+
 # ---------------------------------------------------------------------------- loading
 class Loading(Section):
     """Top edge ramped to each hold stretch, then held; one simulation per level."""
 
-    hold_stretches: Annotated[list[Annotated[float, Field(gt=1)]], Field(min_length=1)] | None = [
+    hold_stretches: Annotated[list[Annotated[float, Field(gt=1, le=MAX_STRETCH)]],
+                              Field(min_length=1)] | None = [
         1.8,
         1.9,
         2.0,
@@ -170,6 +179,7 @@ class Solver(Section):
 
     @model_validator(mode="after")
     def _consistent(self) -> Solver:
+        self._petsc_options_checks()
         if not self.dt_min <= self.dt_initial <= self.dt_max:
             raise ValueError(
                 f"need dt_min <= dt_initial <= dt_max, got {self.dt_min}, "
@@ -185,6 +195,18 @@ class Solver(Section):
             raise ValueError(f"pressure_stabilisation is for elements P1P1 only, not "
                              f"{self.elements}")
         return self
+
+
+    def _petsc_options_checks(self) -> None:
+        for key in self.petsc_options:
+            if not key or key.startswith("-") or not key.replace("_", "").isalnum():
+                raise ValueError(f"{key!r} in petsc_options is not a PETSc option name "
+                                 f"(letters, digits and _, no leading -, e.g. "
+                                 f"snes_linesearch_type)")
+        snes = self.petsc_options.get("snes_type")
+        if snes is not None and snes not in VI_SNES_TYPES:
+            raise ValueError(f"snes_type {snes!r} in petsc_options does not support the bounds "
+                             f"of phi (irreversibility); use one of {', '.join(VI_SNES_TYPES)}")
 
 
 # ---------------------------------------------------------------------------- output
@@ -225,6 +247,14 @@ class Case(Section):
                 f"mesh.band_half_height ({self.mesh.band_half_height}) must be smaller than "
                 f"half the geometry height ({self.geometry.height / 2})"
             )
+        path = self.geometry.length - self.geometry.precrack_length
+        if self.loading.stop_before_end >= path:
+            raise ValueError(
+                f"loading.stop_before_end ({self.loading.stop_before_end}) must be shorter than "
+                f"the crack's path, geometry.length - precrack_length ({path:.6g}): every "
+                f"level would stop at once")
+        if self.output.fields:
+            self._field_interval_checks()
         cells = estimate_cells(self.geometry, self.mesh)
         if cells is not None and cells > self.mesh.max_cells:
             raise ValueError(
@@ -233,6 +263,17 @@ class Case(Section):
                 f"{self.mesh.max_cells}; make the sizes larger or the strip smaller, or raise "
                 f"mesh.max_cells if this machine has the memory")
         return self
+
+    def _field_interval_checks(self) -> None:
+        interval, dt_min = self.output.field_interval, self.solver.dt_min
+        if interval < dt_min:
+            raise ValueError(f"output.field_interval ({interval:g}) is shorter than "
+                             f"solver.dt_min ({dt_min:g}): every step would be cut to it")
+        writes = self.loading.max_time / interval
+        if writes > MAX_FIELD_WRITES:
+            raise ValueError(f"output.field_interval ({interval:g}) asks for {writes:.3g} field "
+                             f"writes in loading.max_time ({self.loading.max_time:g}), more "
+                             f"than {MAX_FIELD_WRITES}; make it longer, or output.fields false")
 
     def _dn_gel_checks(self) -> None:
         """What the DN-gel fracture model (dn_model.py) supports of the solver section."""

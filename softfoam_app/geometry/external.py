@@ -22,7 +22,7 @@ from softfoam_app.errors import MeshError
 from softfoam_app.geometry.bulk_strip import MARKERS
 
 # Bump when the conversion changes, to retire converted meshes in the cache.
-CONVERTER_VERSION = 1
+CONVERTER_VERSION = 2
 # Cell types a triangle mesh may carry besides its triangles; vertices (gmsh's physical
 # points) are dropped.
 FACET_TYPE, IGNORED_TYPES = "line", ("vertex",)
@@ -94,6 +94,7 @@ def read(geometry: MeshFile) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.nda
         keep |= chosen
         tags[chosen] = MARKERS[name]
     lines, tags = lines[keep], tags[keep]
+    _check_triangles(geometry, points, triangles)
     _check_facets(geometry, triangles, lines, tags)
 
     # Keep only the triangles' nodes, numbered from 0 (gmsh and dolfinx need no orphans).
@@ -103,6 +104,38 @@ def read(geometry: MeshFile) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.nda
     lines = np.searchsorted(used, lines)
     points = _check_extent(geometry, points, triangles, lines, tags)
     return points, triangles.astype(np.int64), lines.astype(np.int64), tags
+
+
+def _check_triangles(geometry: MeshFile, points, triangles) -> None:
+    """Every triangle must name three different, existing nodes and have an area: dolfinx
+    builds its topology from them without checking, and a degenerate one crashes it."""
+    source = geometry.path
+    triangles = np.asarray(triangles)
+    if triangles.size and (triangles.min() < 0 or triangles.max() >= len(points)):
+        raise MeshError(f"{source}: a triangle names node {int(triangles.max()) + 1}, but the "
+                        f"file has {len(points)} nodes")
+    repeated = ((triangles[:, 0] == triangles[:, 1]) | (triangles[:, 1] == triangles[:, 2])
+                | (triangles[:, 0] == triangles[:, 2]))
+    if repeated.any():
+        k = int(np.flatnonzero(repeated)[0])
+        raise MeshError(f"{source}: {int(repeated.sum())} degenerate triangle(s), a node "
+                        f"repeated (the first is triangle {k + 1}, nodes "
+                        f"{' '.join(str(int(n) + 1) for n in triangles[k])}); fix the mesh")
+    a, b, c = (points[triangles[:, i]] for i in range(3))
+    area = 0.5 * np.abs((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1])
+                        - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
+    scale = max(float(np.ptp(points[:, 0])), float(np.ptp(points[:, 1])), 1e-300)
+    flat = area <= 1e-12 * scale**2
+    if flat.any():
+        k = int(np.flatnonzero(flat)[0])
+        raise MeshError(f"{source}: {int(flat.sum())} triangle(s) of zero area (the first is "
+                        f"triangle {k + 1}, nodes "
+                        f"{' '.join(str(int(n) + 1) for n in triangles[k])}); fix the mesh")
+
+
+def check(geometry: MeshFile) -> None:
+    """Read and check the mesh file as the run will, without writing anything."""
+    read(geometry)
 
 
 def _check_facets(geometry: MeshFile, triangles, lines, tags) -> None:

@@ -16,12 +16,13 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 from pathlib import Path
 
 import numpy as np
 from mpi4py import MPI
 
-from softfoam_app.errors import SoftfoamError
+from softfoam_app.errors import DamagedResults, EnvironmentFailure, SoftfoamError, from_os_error
 
 # Coordinates are rounded to this before matching (they are computed from the same mesh
 # file either way, so they agree to the last bits; the rounding only guards the last bit).
@@ -73,19 +74,68 @@ def save(path: Path, functions: dict, state: dict, comm: MPI.Comm) -> None:
             values = np.concatenate(all_values)
             order = np.lexsort((keys[:, 2], keys[:, 1], keys[:, 0]))
             gathered[name] = (keys[order], values[order])
+    error = None
     if comm.rank == 0:
-        import h5py
+        try:
+            _write(Path(path), gathered, state)
+        except SoftfoamError as exc:
+            error = exc
+    error = comm.bcast(error, root=0) if comm.size > 1 else error
+    if error is not None:
+        raise error
 
-        path = Path(path)
-        tmp = path.with_name(path.name + ".tmp")
+
+def _write(path: Path, gathered: dict, state: dict) -> None:
+    """Write through path.tmp and rename; a failed write leaves the earlier checkpoint as it
+    was and no temporary file. The free space is checked first: HDF5 can crash outright
+    (not raise) when the disk fills under it."""
+    import h5py
+
+    text = json.dumps(state, default=_jsonable)
+    needed = 2 * (len(text) + sum(k.nbytes + v.nbytes for k, v in gathered.values())) + (1 << 20)
+    tmp = path.with_name(path.name + ".tmp")
+    try:
+        free = shutil.disk_usage(path.parent).free
+        if free < needed:
+            raise EnvironmentFailure(f"cannot write the checkpoint {path}: the disk is full "
+                                     f"({free} bytes free, about {needed} needed); free some "
+                                     f"space, then --resume the run")
         with h5py.File(tmp, "w") as f:
-            f.attrs["state"] = json.dumps(state, default=_jsonable)
+            f.attrs["state"] = text
             for name, (keys, values) in gathered.items():
                 group = f.create_group(f"functions/{name}")
                 group["keys"] = keys
                 group["values"] = values
         os.replace(tmp, path)
-    comm.Barrier()
+    except OSError as exc:
+        _remove(tmp)
+        raise from_os_error(exc, f"cannot write the checkpoint {path}") from None
+    except BaseException:
+        _remove(tmp)
+        raise
+
+
+def _remove(path: Path) -> None:
+    try:
+        path.unlink(missing_ok=True)
+    except OSError:
+        pass
+
+
+def readable(path: Path) -> str | None:
+    """None when path is a checkpoint that reads back (state and every function), else why
+    not (a truncated or garbage file, e.g. a copy cut short)."""
+    import h5py
+
+    try:
+        with h5py.File(path, "r") as f:
+            json.loads(f.attrs["state"])
+            for name in f.get("functions", {}):
+                f[f"functions/{name}/keys"][()]
+                f[f"functions/{name}/values"][()]
+    except (OSError, KeyError, ValueError, TypeError) as exc:
+        return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    return None
 
 
 def read_state(path: Path) -> dict:
@@ -106,6 +156,14 @@ def stored_names(path: Path) -> set[str]:
 def load(path: Path, functions: dict, comm: MPI.Comm, optional: tuple = ()) -> dict:
     """Fill functions from a checkpoint (on any number of ranks); returns its state. Names
     in optional that the file does not hold are left untouched (see stored_names)."""
+    try:
+        return _load(path, functions, comm, optional)
+    except (OSError, KeyError, ValueError) as exc:
+        raise DamagedResults(f"{path}: the checkpoint is damaged ({exc}); remove it, and the "
+                             f"level it belongs to runs again from its start") from None
+
+
+def _load(path: Path, functions: dict, comm: MPI.Comm, optional: tuple) -> dict:
     import h5py
 
     with h5py.File(path, "r") as f:

@@ -26,7 +26,7 @@ import yaml
 from mpi4py import MPI
 
 from softfoam_app import log
-from softfoam_app.errors import CaseError
+from softfoam_app.errors import CaseError, DamagedResults
 from softfoam_app.io import checkpoint
 
 CHECKPOINT = "checkpoint.h5"
@@ -136,7 +136,17 @@ def previous_run(folder: Path, case) -> dict:
     if not resolved.is_file():
         raise CaseError(f"--resume {folder}: no case.resolved.yaml there; not a results "
                         f"folder of softfoam run")
-    before = yaml.safe_load(resolved.read_text())
+    fresh = ("this folder cannot be resumed; run the case again into a new folder (--out) "
+             "or remove this one")
+    try:
+        before = yaml.safe_load(resolved.read_text())
+    except (OSError, ValueError, yaml.YAMLError) as exc:
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise DamagedResults(f"--resume {folder}: case.resolved.yaml is damaged ({problem}); "
+                             f"{fresh}") from None
+    if not isinstance(before, dict) or not isinstance(before.get("loading"), dict):
+        raise DamagedResults(f"--resume {folder}: case.resolved.yaml is damaged (not the "
+                             f"resolved case softfoam run writes); {fresh}")
     now = case.model_dump(mode="json")
     changed = sorted(set(_differences(before, now)) - set(HOLD_KEYS))
     if changed:
@@ -154,8 +164,12 @@ def previous_run(folder: Path, case) -> dict:
         return {"levels": [], "status": "interrupted"}
     try:
         summary = json.loads(path.read_text())
-    except json.JSONDecodeError as exc:
-        raise CaseError(f"--resume {folder}: summary.json is not readable ({exc})") from None
+    except (OSError, ValueError) as exc:
+        raise DamagedResults(f"--resume {folder}: summary.json is damaged ({exc}); "
+                             f"{fresh}") from None
+    if not isinstance(summary, dict) or not isinstance(summary.get("levels", []), list):
+        raise DamagedResults(f"--resume {folder}: summary.json is damaged (not a summary of "
+                             f"softfoam run); {fresh}")
     summary.setdefault("levels", [])
     return summary
 

@@ -7,20 +7,40 @@ Layout of a run's folder:
     level_NN/history.csv     t, tip position, energies at every accepted step
     level_NN/steps.csv       every step tried: t, dt, accepted, converged, Newton
                              iterations, phi drop, local error estimate
+    .softfoam.lock           held (flock) by the run writing the folder: one run at a time
+
+A folder is written by one run at a time (locked_folder), and a fresh run does not write
+into another case's results (prepare_folder). Every OSError on the way is turned into the
+project's one-line error (errors.from_os_error): exit 2 for a path that cannot work, 4 for
+a full disk or a failing file system.
 """
 
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 import platform
+import shutil
+import socket
+import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 import yaml
 from mpi4py import MPI
 
-from softfoam_app import __version__
+from softfoam_app import __version__, log
+from softfoam_app.errors import (
+    FolderInUse,
+    PathError,
+    SoftfoamError,
+    from_os_error,
+)
+
+LOCK = ".softfoam.lock"
+TMP_SUFFIX = ".tmp"
 
 
 def versions() -> dict[str, str]:
@@ -40,12 +60,40 @@ def versions() -> dict[str, str]:
 
 
 def write_json_atomic(path: Path, data: dict, comm: MPI.Comm = MPI.COMM_WORLD) -> None:
-    """Write on rank 0 through a temporary file, so a reader never sees half a file."""
+    """Write on rank 0 through a temporary file, so a reader never sees half a file; a
+    failed write (disk full) leaves the earlier file as it was and no temporary file."""
+    error = None
     if comm.rank == 0:
-        tmp = path.with_suffix(path.suffix + ".tmp")
-        tmp.write_text(json.dumps(data, indent=2, default=_jsonable) + "\n")
+        text = json.dumps(data, indent=2, default=_jsonable) + "\n"
+        try:
+            write_text_atomic(path, text)
+        except SoftfoamError as exc:
+            error = exc
+    error = comm.bcast(error, root=0) if comm.size > 1 else error
+    if error is not None:
+        raise error
+
+
+def write_text_atomic(path: Path, text: str) -> None:
+    """path's new text through path.tmp and os.replace (this rank only); OSError becomes
+    the project's error, and the temporary file is removed."""
+    tmp = path.with_name(path.name + TMP_SUFFIX)
+    try:
+        with open(tmp, "w") as stream:
+            stream.write(text)
+            stream.flush()
+            os.fsync(stream.fileno())
         os.replace(tmp, path)
-    comm.Barrier()
+    except OSError as exc:
+        _remove_quietly(tmp)
+        raise from_os_error(exc, f"cannot write {path}") from None
+
+
+def _remove_quietly(path: Path) -> None:
+    try:
+        path.unlink(missing_ok=True)
+    except OSError:
+        pass
 
 
 def _jsonable(obj):
@@ -58,20 +106,147 @@ def _jsonable(obj):
     raise TypeError(f"cannot write {type(obj).__name__} to JSON")
 
 
-def prepare_folder(path: Path, case_dump: dict, comm: MPI.Comm = MPI.COMM_WORLD) -> None:
+def _collective(comm: MPI.Comm, action):
+    """Run action() on rank 0; every rank raises the project error it raised."""
+    error = None
     if comm.rank == 0:
+        try:
+            action()
+        except SoftfoamError as exc:
+            error = exc
+        except OSError as exc:
+            error = from_os_error(exc, "cannot use the results folder")
+    error = comm.bcast(error, root=0) if comm.size > 1 else error
+    if error is not None:
+        raise error
+
+
+def make_folder(path: Path, what: str = "results folder") -> None:
+    """mkdir -p path, with the reason in one line when it cannot be a folder."""
+    text = str(path)
+    if "\0" in text:
+        raise PathError(f"{what} {text!r}: a path cannot contain a NUL byte")
+    if path.exists() and not path.is_dir():
+        raise PathError(f"{what} {path}: is a file, not a folder; choose another folder")
+    try:
         path.mkdir(parents=True, exist_ok=True)
-        (path / "case.resolved.yaml").write_text(yaml.safe_dump(case_dump, sort_keys=False))
-    comm.Barrier()
+    except OSError as exc:
+        raise from_os_error(exc, f"cannot create the {what} {path}") from None
+    if not os.access(path, os.W_OK | os.X_OK):
+        raise PathError(f"{what} {path}: no permission to write there; choose another folder")
+
+
+@contextmanager
+def locked_folder(path: Path, comm: MPI.Comm = MPI.COMM_WORLD, create: bool = True,
+                  what: str = "results folder"):
+    """Hold the folder's lock (LOCK, an flock on rank 0) for the with-block.
+
+    A second run that names the same folder, from this machine or another one sharing the
+    file system, is refused at once with FolderInUse (exit 2) instead of mixing its files
+    with the first run's. create: make the folder first (a resumed folder must exist).
+    """
+    holder = {}
+
+    def take():
+        if create:
+            make_folder(path, what)
+        elif not path.is_dir():
+            return
+        lock = path / LOCK
+        try:
+            fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o644)
+        except OSError as exc:
+            raise from_os_error(exc, f"cannot create the lock file {lock}") from None
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            who = os.pread(fd, 400, 0).decode("utf-8", "replace").strip() or "unknown"
+            os.close(fd)
+            raise FolderInUse(f"{what} {path}: in use by another softfoam run ({who}); wait "
+                              f"for it to finish, or choose another folder") from None
+        except OSError as exc:  # a file system without locks: go on, say so
+            log.warn(f"{lock}: the file system does not lock files ({exc.strerror}); make "
+                     f"sure no other run writes into {path}")
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"pid {os.getpid()} on {socket.gethostname()}, since "
+                      f"{time.strftime('%Y-%m-%d %H:%M:%S')}\n".encode(), 0)
+        holder["fd"] = fd
+
+    _collective(comm, take)
+    try:
+        yield path
+    finally:
+        fd = holder.get("fd")
+        if fd is not None:
+            os.ftruncate(fd, 0)
+            fcntl.flock(fd, fcntl.LOCK_UN)
+            os.close(fd)
+
+
+# what a run writes into its folder, removed before a fresh run of the same case
+RUN_FILES = ("summary.json", "figures")
+
+
+def prepare_folder(path: Path, case_dump: dict, comm: MPI.Comm = MPI.COMM_WORLD,
+                   fresh: bool = False) -> None:
+    """Make the folder and write case.resolved.yaml there.
+
+    fresh (a run without --resume): a folder holding another case's results is refused
+    (PathError, naming the first keys that differ), and one holding an earlier run of this
+    same case is emptied of that run's files (level folders, summary.json, figures), so
+    that the folder never mixes two runs.
+    """
+
+    def prepare():
+        make_folder(path)
+        resolved = path / "case.resolved.yaml"
+        if fresh and resolved.exists():
+            _refuse_another_case(path, resolved, case_dump)
+            stale = [p for p in path.glob("level_[0-9]*") if p.is_dir()]
+            stale += [path / name for name in RUN_FILES if (path / name).exists()]
+            if stale:
+                log.info(f"{path}: replacing the earlier run of this case there")
+            for item in stale:
+                try:
+                    shutil.rmtree(item) if item.is_dir() else item.unlink()
+                except OSError as exc:
+                    raise from_os_error(exc, f"cannot remove the earlier run's {item}") from None
+        write_text_atomic(resolved, yaml.safe_dump(case_dump, sort_keys=False))
+
+    _collective(comm, prepare)
+
+
+def _refuse_another_case(path: Path, resolved: Path, case_dump: dict) -> None:
+    try:
+        before = yaml.safe_load(resolved.read_text())
+    except (OSError, yaml.YAMLError, ValueError):
+        before = None
+    if before == case_dump:
+        return
+    changed = _differences(before, case_dump) if isinstance(before, dict) else ["(unreadable)"]
+    raise PathError(f"results folder {path}: holds the results of another case (it differs "
+                    f"at {', '.join(sorted(changed)[:5])}); choose another --out, remove that "
+                    f"folder, or go on with its run using its own case and --resume {path}")
+
+
+def _differences(a, b, prefix: str = "") -> list[str]:
+    if isinstance(a, dict) and isinstance(b, dict):
+        return [d for k in set(a) | set(b)
+                for d in _differences(a.get(k), b.get(k), f"{prefix}{k}.")]
+    return [] if a == b else [prefix.rstrip(".") or "(top level)"]
 
 
 def write_history(path: Path, columns: dict[str, list[float]], comm=MPI.COMM_WORLD) -> None:
     if comm.rank == 0:
         names = list(columns)
         data = np.column_stack([np.asarray(columns[n], float) for n in names])
-        tmp = path.with_suffix(".tmp")
-        np.savetxt(tmp, data, delimiter=",", header=",".join(names), comments="")
-        os.replace(tmp, path)
+        tmp = path.with_name(path.name + TMP_SUFFIX)
+        try:
+            np.savetxt(tmp, data, delimiter=",", header=",".join(names), comments="")
+            os.replace(tmp, path)
+        except OSError as exc:
+            _remove_quietly(tmp)
+            raise from_os_error(exc, f"cannot write {path}") from None
 
 
 def read_columns(path: Path, empty: dict[str, list]) -> dict[str, list[float]]:

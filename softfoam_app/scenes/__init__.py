@@ -39,7 +39,12 @@ def run_scene(case, out: str | None = None) -> dict:
 
     comm = MPI.COMM_WORLD
     folder = Path(out) if out else Path(case.output.directory.format(name=case.name))
-    results.prepare_folder(folder, case.model_dump(mode="json"), comm)
+    with results.locked_folder(folder, comm):
+        return _run_scene(case, folder, comm)
+
+
+def _run_scene(case, folder: Path, comm) -> dict:
+    results.prepare_folder(folder, case.model_dump(mode="json"), comm, fresh=True)
     start = time.perf_counter()
     summary: dict = {}
     if comm.rank == 0:  # a material point or a chain: nothing to distribute

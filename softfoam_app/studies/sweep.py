@@ -183,6 +183,7 @@ def _point_values(path: Path, spec: SweepFile) -> tuple[list[str], list[dict[str
             if len({_same(v) for v in values}) != len(values):
                 raise CaseError(f"{path}: vary.{key}: repeats a value (got {values!r})")
         keys = list(spec.vary)
+        _no_overlap(path, "vary", keys)
         return keys, [dict(zip(keys, combo)) for combo in itertools.product(*spec.vary.values())]
     seen: dict[str, int] = {}
     for number, point in enumerate(spec.points, 1):
@@ -192,7 +193,19 @@ def _point_values(path: Path, spec: SweepFile) -> tuple[list[str], list[dict[str
     keys = list(dict.fromkeys(key for point in spec.points for key in point))
     if not keys:
         raise CaseError(f"{path}: points: no point sets a key")
+    for number, point in enumerate(spec.points, 1):
+        _no_overlap(path, f"point {number}", list(point))
     return keys, [dict(point) for point in spec.points]
+
+
+def _no_overlap(path: Path, label: str, keys: list[str]) -> None:
+    """Two keys of one point must not set the same case key (mesh.size_band and mesh:
+    {size_band: ...}): one value would run and the table would show the other."""
+    for i, a in enumerate(keys):
+        for b in keys[i + 1:]:
+            if _overlap(a, b):
+                raise CaseError(f"{path}: {label}: {a} and {b} both set "
+                                f"{a if len(a) > len(b) else b}; give it once")
 
 
 def _check_keys(path: Path, spec: SweepFile, keys: list[str], overrides: list[str]) -> str:
