@@ -54,7 +54,7 @@ class EnvironmentFailure(SoftfoamError):
 
 
 # errno values that say the environment failed, not the path the user gave
-_ENVIRONMENT_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EIO, errno.EROFS, errno.ENOMEM,
+_ENVIRONMENT_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EIO, errno.ENOMEM,
                        errno.EMFILE, errno.ENFILE, errno.ESTALE, errno.EFBIG}
 
 

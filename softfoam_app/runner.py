@@ -86,7 +86,8 @@ def run_level(model: StripModel, integrator: TimeIntegrator, stretch: float, fol
         control.resumed_from = {"t": t, "wall_seconds": state["wall_seconds"]}
     prior_wall = control.resumed_from["wall_seconds"] if control.resumed_from else 0.0
     started = time.perf_counter()
-    writer = (results.FieldWriter(folder / "fields.xdmf", model, append=control.resume)
+    writer = (results.FieldWriter(folder / "fields.xdmf", model, append=control.resume,
+                                  resume_time=t if control.resume else None)
               if case.output.fields else None)
 
     def record(t: float) -> float:
@@ -405,8 +406,8 @@ def _run_case(case: Case, folder: Path, comm: MPI.Comm, resume, command: str,
         against = ("" if summary["gamma_0_error"] is None else
                    f" (error against the bulk analytic {summary['gamma_0_error']:+.1%})")
         stderr = summary["gamma_0_stderr"]
-        log.info(f"Gamma_0 = {summary['gamma_0']:.4f}" + (f" +- {stderr:.4f}" if stderr else "") + " "
-                 f"r Wc{against}; results in {folder}")
+        spread = f" +- {stderr:.4f}" if stderr else ""
+        log.info(f"Gamma_0 = {summary['gamma_0']:.4f}{spread} r Wc{against}; results in {folder}")
     else:
         log.info(f"no Gamma_0: {summary['fit']['status']}; results in {folder}")
     return summary

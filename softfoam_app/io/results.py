@@ -24,6 +24,7 @@ import platform
 import shutil
 import socket
 import time
+import xml.etree.ElementTree as ET
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -33,6 +34,7 @@ from mpi4py import MPI
 
 from softfoam_app import __version__, log
 from softfoam_app.errors import (
+    EnvironmentFailure,
     FolderInUse,
     PathError,
     SoftfoamError,
@@ -259,6 +261,61 @@ def read_columns(path: Path, empty: dict[str, list]) -> dict[str, list[float]]:
     return {name: data[:, k].tolist() for k, name in enumerate(names)}
 
 
+def _check_space(folder: Path, needed: int) -> None:
+    """Refuse a write the disk has no room for: HDF5 can crash (not raise) when the disk
+    fills under it."""
+    try:
+        free = shutil.disk_usage(folder).free
+    except OSError:
+        return
+    if free < needed + (1 << 20):
+        raise EnvironmentFailure(f"cannot write fields into {folder}: the disk is full ({free} "
+                                 f"bytes free); free some space, then --resume the run")
+
+
+XDMF_NS = {"xi": "https://www.w3.org/2001/XInclude"}
+
+
+def xdmf_times(path: Path) -> list[float]:
+    """The times of the first time series of an XDMF file, in the order listed."""
+    root = ET.parse(path).getroot()
+    series = next(root.iter("Domain")).findall("Grid[@GridType='Collection']")
+    return [float(g.find("Time").get("Value")) for g in series[0].findall("Grid")] if series \
+        else []
+
+
+def trim_series(path: Path, t: float) -> float | None:
+    """Drop from an XDMF series (and its .h5) every time after t: a run killed after writing
+    fields but before its checkpoint writes them again when resumed, and must not list a
+    time twice. Returns t when the series holds it (written already), else None."""
+    import h5py
+
+    for prefix, uri in XDMF_NS.items():
+        ET.register_namespace(prefix, uri)
+    tree = ET.parse(path)
+    dropped, held = [], False
+    for series in tree.getroot().iter("Grid"):
+        if series.get("GridType") != "Collection":
+            continue
+        for grid in list(series.findall("Grid")):
+            value = float(grid.find("Time").get("Value"))
+            if value > t + 1e-12 * max(1.0, abs(t)):
+                dropped += [item.text.split(":", 1)[1] for item in grid.iter("DataItem")
+                            if item.text and ":" in item.text]
+                series.remove(grid)
+            elif abs(value - t) <= 1e-12 * max(1.0, abs(t)):
+                held = True
+    if dropped:
+        h5 = path.with_suffix(".h5")
+        with h5py.File(h5, "a") as f:
+            for name in dropped:
+                if name in f:
+                    del f[name]
+        text = ET.tostring(tree.getroot(), encoding="unicode", xml_declaration=True)
+        write_text_atomic(path, text + "\n")
+    return t if held else None
+
+
 class FieldWriter:
     """XDMF time series of u, p, phi and W/Wc, interpolated to P1 for output only.
 
@@ -267,22 +324,29 @@ class FieldWriter:
     the time being written). append: go on with the series of an earlier, stopped run.
     """
 
-    def __init__(self, path: Path, model, append: bool = False):
+    def __init__(self, path: Path, model, append: bool = False,
+                 resume_time: float | None = None):
         from dolfinx import fem
 
         msh = model.mesh
         self.model = model
         self.path = str(path)
+        self.last_time = None
         if not append or not Path(path).is_file():
             with self._open("w") as file:
                 file.write_mesh(msh)
+        elif resume_time is not None:  # times written after the checkpoint are written again
+            kept = None
+            if msh.comm.rank == 0:
+                kept = trim_series(Path(path), resume_time)
+            kept = msh.comm.bcast(kept, root=0)
+            self.last_time = kept
         V1 = fem.functionspace(msh, ("Lagrange", 1))
         V1v = fem.functionspace(msh, ("Lagrange", 1, (2,)))
         self.u = fem.Function(V1v, name="u")
         self.p = fem.Function(V1, name="p")
         self.phi = fem.Function(V1, name="phi")
         self.energy = fem.Function(V1, name="W_over_Wc")
-        self.last_time = None
         self._pressure = fem.Expression(model.pressure, V1.element.interpolation_points)
         # W/Wc is cellwise (it depends on Grad u): nodal values by a lumped L2 projection,
         # int W v dx / int v dx, a sum over the cells around each node, so that they do
@@ -300,6 +364,8 @@ class FieldWriter:
     def write(self, t: float) -> None:
         if t == self.last_time:  # the end of a level can fall on an output time
             return
+        if self.model.mesh.comm.rank == 0:
+            _check_space(Path(self.path).parent, 4 * 8 * 3 * self.u.x.array.size)
         self.last_time = t
         w = self.model.w
         fields = self.model.fields  # P1_compressible has no p field: p from u and phi

@@ -25,9 +25,9 @@ import copy
 import csv
 import difflib
 import hashlib
+import io
 import itertools
 import json
-import os
 import re
 import time
 from dataclasses import dataclass, field
@@ -362,17 +362,16 @@ def _csv_value(value: Any) -> Any:
 
 def write_tables(result: dict, out: Path, comm: MPI.Comm = MPI.COMM_WORLD) -> None:
     """sweep.json (atomic) and sweep.csv, one row per point, on rank 0."""
-    if comm.rank == 0:
-        tmp = out / "sweep.csv.tmp"
-        with tmp.open("w", newline="") as handle:
-            writer = csv.writer(handle)
-            writer.writerow(["point", *result["varied"], *CSV_TAIL])
-            for row in result["points"]:
-                writer.writerow([row["point"], *(_csv_value(row["values"][k])
-                                                 for k in result["varied"]),
-                                 *(_csv_value(row[k]) for k in CSV_TAIL)])
-        os.replace(tmp, out / "sweep.csv")
     results.write_json_atomic(out / "sweep.json", result, comm)
+    if comm.rank == 0:
+        handle = io.StringIO(newline="")
+        writer = csv.writer(handle)
+        writer.writerow(["point", *result["varied"], *CSV_TAIL])
+        for row in result["points"]:
+            writer.writerow([row["point"], *(_csv_value(row["values"][k])
+                                             for k in result["varied"]),
+                             *(_csv_value(row[k]) for k in CSV_TAIL)])
+        results.write_text_atomic(out / "sweep.csv", handle.getvalue())
 
 
 def _caused_by_interrupt(exc: BaseException | None) -> bool:
@@ -415,8 +414,14 @@ def sweep(path: str | Path, out: str | None = None, overrides: list[str] | None 
         if comm.rank == 0:
             print(format_table(result, dry_run=True))
         return result
+    with results.locked_folder(plan.out, comm, what="sweep folder"):
+        return _run_points(plan, result, previous, only, comm)
+
+
+def _run_points(plan: Sweep, result: dict, previous: list, only, comm: MPI.Comm) -> dict:
+    """Run the points of a checked sweep into its (locked) folder."""
     if comm.rank == 0:
-        (plan.out / "points").mkdir(parents=True, exist_ok=True)
+        results.make_folder(plan.out / "points", "sweep folder")
     comm.Barrier()
     write_tables(result, plan.out, comm)
     from softfoam_app.runner import run_case
