@@ -82,7 +82,10 @@ def run_level(model: StripModel, integrator: TimeIntegrator, stretch: float, fol
         state = restart.load_level(folder, model, integrator, tracker)
         t, next_output, hold_start = state["t"], state["next_output"], state["hold_start"]
         history = state["history"]
-        integrator.attempts = results.read_columns(folder / "steps.csv", integrator.attempts)
+        attempts = results.read_columns(folder / "steps.csv", integrator.attempts)
+        if state.get("attempts") is not None:  # rows written after the checkpoint: again
+            attempts = {k: v[:state["attempts"]] for k, v in attempts.items()}
+        integrator.attempts = attempts
         control.resumed_from = {"t": t, "wall_seconds": state["wall_seconds"]}
     prior_wall = control.resumed_from["wall_seconds"] if control.resumed_from else 0.0
     started = time.perf_counter()
@@ -103,12 +106,15 @@ def run_level(model: StripModel, integrator: TimeIntegrator, stretch: float, fol
         return tip
 
     def save() -> None:
+        # The tables first, then the checkpoint: a run killed between the two resumes from
+        # the earlier checkpoint and cuts steps.csv back to the rows that one counted.
+        results.write_history(folder / "history.csv", history, comm)
+        results.write_history(folder / "steps.csv", integrator.attempts, comm)
         restart.save_level(folder, model, integrator, tracker, {
             "level": control.index, "stretch": stretch, "t": t, "next_output": next_output,
             "hold_start": hold_start, "history": history,
+            "attempts": len(next(iter(integrator.attempts.values()), [])),
             "wall_seconds": prior_wall + time.perf_counter() - started})
-        results.write_history(folder / "history.csv", history, comm)
-        results.write_history(folder / "steps.csv", integrator.attempts, comm)
 
     if not control.resume:
         record(0.0)

@@ -173,6 +173,10 @@ def locked_folder(path: Path, comm: MPI.Comm = MPI.COMM_WORLD, create: bool = Tr
         os.pwrite(fd, f"pid {os.getpid()} on {socket.gethostname()}, since "
                       f"{time.strftime('%Y-%m-%d %H:%M:%S')}\n".encode(), 0)
         holder["fd"] = fd
+        # Ours alone now: temporary files there are a killed run's, never to be renamed.
+        for pattern in ("*.tmp", "level_[0-9]*/*.tmp", "points/*/*.tmp", "figures/*.tmp.png"):
+            for tmp in path.glob(pattern):
+                _remove_quietly(tmp)
 
     _collective(comm, take)
     try:
