@@ -23,12 +23,19 @@ import numpy as np
 import pytest
 import yaml
 
-from softfoam_app.io.results import xdmf_times
-
 CASE = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
 # One fast level with a field write (and so a checkpoint) every simulated time unit.
 SETS = ["loading.hold_stretches=[2.6]", "output.field_interval=1.0"]
 SEED = 20261221
+
+
+def xdmf_times(path: Path) -> list[float]:
+    """The times of the first series of an XDMF file, in the order listed."""
+    import xml.etree.ElementTree as ET
+
+    series = next(g for g in ET.parse(path).getroot().iter("Grid")
+                  if g.get("GridType") == "Collection")
+    return [float(g.find("Time").get("Value")) for g in series.findall("Grid")]
 
 
 def _command(meshes: Path, *extra: str) -> list[str]:
@@ -108,6 +115,23 @@ def test_kill_9_at_random_moments_then_resume(reference):
                            text=True, timeout=300)
     assert final.returncode == 0, (kills, final.stderr)
     assert "Traceback" not in final.stderr
+    _assert_like_reference(out, ref)
+
+
+def test_figures_lost_to_a_kill_are_drawn_on_resume(reference):
+    """A run killed while drawing its figures has status done in summary.json, but does
+    not list them there: --resume draws them."""
+    tmp, ref, _ = reference
+    out = tmp / "figures_lost"
+    shutil.copytree(ref, out)
+    summary = json.loads((out / "summary.json").read_text())
+    names = summary.pop("figures")
+    (out / "summary.json").write_text(json.dumps(summary))
+    (out / names[-1]).unlink()
+    (out / "figures" / "half.tmp.png").write_bytes(b"\x89PNG")  # the one being drawn
+    proc = subprocess.run(_command(tmp / "meshes", "--resume", str(out)), capture_output=True,
+                          text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
     _assert_like_reference(out, ref)
 
 
