@@ -47,6 +47,14 @@ def case_from_dict(data: Any, source: str = "<case>", overrides: list[str] | Non
         text = str(exc)
         raise CaseError(text if text.startswith(f"{source}: ") else f"{source}: {text}") from None
     missing = [s for s in SECTIONS if s not in data]
+    foreign = [k for k in data if k not in Case.model_fields]
+    kindless = isinstance(data.get("geometry"), dict) and "kind" not in data["geometry"]
+    if missing and (foreign or kindless) and "scene" not in data:  # a scene without scene:
+        strange = ", ".join(map(str, foreign[:3])) or "geometry without kind"
+        raise CaseError(f"{source}: scene: not given, so the file is read as a fracture case, "
+                        f"which has no {strange} and needs "
+                        f"{', '.join(missing)}; a scene's file names it, scene: one of "
+                        f"{', '.join(SCENE_NAMES)}")
     if missing:
         raise CaseError("\n".join(
             f"{source}: {s}: required section is missing (write `{s}: {{}}` to take every "

@@ -26,7 +26,6 @@ from softfoam_app.case.fields import (
 from softfoam_app.case.geometry import Geometry, MeshSpec
 from softfoam_app.case.material import Material
 
-
 MAX_STRETCH = 20.0
 """Largest hold stretch: far beyond any foam or gel (they break below about 10)."""
 MAX_FIELD_WRITES = 10_000
@@ -68,7 +67,8 @@ class Loading(Section):
     def _consistent(self) -> Loading:
         lo, hi = self.steady_window
         if not 0 <= lo < hi <= 1:
-            raise ValueError(f"steady_window {list(self.steady_window)} must satisfy 0 <= a < b <= 1")
+            raise ValueError(f"steady_window {list(self.steady_window)} must satisfy "
+                             f"0 <= a < b <= 1")
         if self.ramp_time >= self.max_time:
             raise ValueError(f"ramp_time ({self.ramp_time}) must be shorter than max_time")
         if self.hold_stretches is None and self.hold_G is None:

@@ -92,7 +92,8 @@ def _write(path: Path, gathered: dict, state: dict) -> None:
     import h5py
 
     text = json.dumps(state, default=_jsonable)
-    needed = 2 * (len(text) + sum(k.nbytes + v.nbytes for k, v in gathered.values())) + (1 << 20)
+    payload = len(text) + sum(k.nbytes + v.nbytes for k, v in gathered.values())
+    needed = int(1.2 * payload) + (1 << 16)  # the file with HDF5's overhead, and a margin
     tmp = path.with_name(path.name + ".tmp")
     try:
         free = shutil.disk_usage(path.parent).free

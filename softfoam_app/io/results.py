@@ -272,7 +272,7 @@ def _check_space(folder: Path, needed: int) -> None:
         free = shutil.disk_usage(folder).free
     except OSError:
         return
-    if free < needed + (1 << 20):
+    if free < needed + (1 << 16):
         raise EnvironmentFailure(f"cannot write fields into {folder}: the disk is full ({free} "
                                  f"bytes free); free some space, then --resume the run")
 

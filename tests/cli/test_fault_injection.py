@@ -156,9 +156,10 @@ def test_disk_full_during_a_level_then_resume(reference):
     if why:
         pytest.skip(f"no small file system to fill: {why}")
     try:
-        # Leave about 1.3 MB: the first checkpoints fit, the level's fields then fill it.
+        # Leave 250 kB: the first checkpoint fits, the level's fields and checkpoints (two at
+        # once while one replaces the other) then fill the disk.
         free = shutil.disk_usage(disk).free
-        (disk / "filler").write_bytes(b"\0" * (free - 1_300_000))
+        (disk / "filler").write_bytes(b"\0" * (free - 250_000))
         out = disk / "run"
         full = subprocess.run(_command(tmp / "meshes", "--out", str(out)), capture_output=True,
                               text=True, timeout=300)
