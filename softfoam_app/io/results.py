@@ -243,16 +243,20 @@ def _differences(a, b, prefix: str = "") -> list[str]:
 
 
 def write_history(path: Path, columns: dict[str, list[float]], comm=MPI.COMM_WORLD) -> None:
-    if comm.rank == 0:
-        names = list(columns)
-        data = np.column_stack([np.asarray(columns[n], float) for n in names])
-        tmp = path.with_name(path.name + TMP_SUFFIX)
-        try:
-            np.savetxt(tmp, data, delimiter=",", header=",".join(names), comments="")
-            os.replace(tmp, path)
-        except OSError as exc:
-            _remove_quietly(tmp)
-            raise from_os_error(exc, f"cannot write {path}") from None
+    """Write the columns as CSV on rank 0; every rank raises the error of a failed write."""
+    _collective(comm, lambda: _write_columns(path, columns))
+
+
+def _write_columns(path: Path, columns: dict[str, list[float]]) -> None:
+    names = list(columns)
+    data = np.column_stack([np.asarray(columns[n], float) for n in names])
+    tmp = path.with_name(path.name + TMP_SUFFIX)
+    try:
+        np.savetxt(tmp, data, delimiter=",", header=",".join(names), comments="")
+        os.replace(tmp, path)
+    except OSError as exc:
+        _remove_quietly(tmp)
+        raise from_os_error(exc, f"cannot write {path}") from None
 
 
 def read_columns(path: Path, empty: dict[str, list]) -> dict[str, list[float]]:
@@ -368,8 +372,8 @@ class FieldWriter:
     def write(self, t: float) -> None:
         if t == self.last_time:  # the end of a level can fall on an output time
             return
-        if self.model.mesh.comm.rank == 0:
-            _check_space(Path(self.path).parent, 4 * 8 * 3 * self.u.x.array.size)
+        _collective(self.model.mesh.comm, lambda: _check_space(
+            Path(self.path).parent, 4 * 8 * 3 * self.u.x.array.size))
         self.last_time = t
         w = self.model.w
         fields = self.model.fields  # P1_compressible has no p field: p from u and phi

@@ -42,7 +42,7 @@ from softfoam_app.case.loading import case_from_dict
 from softfoam_app.case.paths import check_paths, resolve_relative_paths
 from softfoam_app.case.safe_yaml import load
 from softfoam_app.case.schema import Case
-from softfoam_app.errors import CaseError, SoftfoamError
+from softfoam_app.errors import CaseError, EnvironmentFailure, SoftfoamError
 from softfoam_app.io import results
 from softfoam_app.io.restart import Interrupted, only_levels_added
 
@@ -453,6 +453,8 @@ def _run_points(plan: Sweep, result: dict, previous: list, only, comm: MPI.Comm)
                     summary = run_case(point.case, str(point.folder), comm,
                                        resume=str(point.folder) if state == "resume" else None,
                                        command=f"softfoam sweep {plan.file}")
+                except EnvironmentFailure:
+                    raise  # a full disk fails every point after this one too: stop here
                 except SoftfoamError as exc:
                     log.error(f"{label}: failed: {exc}")
                     row.update(status="failed", message=str(exc),

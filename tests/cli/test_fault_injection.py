@@ -66,6 +66,16 @@ def _wait_for(path: Path, proc: subprocess.Popen) -> float:
     return time.monotonic()
 
 
+def _wait_for_lock(out: Path, proc: subprocess.Popen) -> None:
+    """Until proc holds the results folder's lock (it writes its pid into the lock file)."""
+    deadline = time.monotonic() + 120
+    lock = out / ".softfoam.lock"
+    while not (lock.exists() and f"pid {proc.pid} " in lock.read_text()):
+        assert proc.poll() is None, proc.stderr.read() if proc.stderr else proc.returncode
+        assert time.monotonic() < deadline, "the run did not take its folder"
+        time.sleep(0.02)
+
+
 def _assert_like_reference(out: Path, ref: Path) -> None:
     summary = json.loads((out / "summary.json").read_text())
     expected = json.loads((ref / "summary.json").read_text())
@@ -104,13 +114,14 @@ def test_kill_9_at_random_moments_then_resume(reference):
         extra = ["--out", str(out)] if attempt == 0 else ["--resume", str(out)]
         proc = subprocess.Popen(_command(tmp / "meshes", *extra), stderr=subprocess.PIPE,
                                 text=True)
-        _wait_for(out / "level_00", proc)
+        _wait_for_lock(out, proc)  # this process has the folder: it is past its imports
         delay = rng.uniform(0.1, 0.9) * seconds
         time.sleep(delay)
         if proc.poll() is None:
             proc.send_signal(signal.SIGKILL)
         proc.communicate(timeout=300)
         kills.append((round(delay, 2), proc.returncode))
+    assert any(code == -signal.SIGKILL for _, code in kills), kills
     final = subprocess.run(_command(tmp / "meshes", "--resume", str(out)), capture_output=True,
                            text=True, timeout=300)
     assert final.returncode == 0, (kills, final.stderr)
