@@ -124,7 +124,13 @@ def main(argv: list[str] | None = None) -> int:
         log.error("out of memory; run a smaller case (mesh.size_band, mesh.max_cells) or on a "
                   "machine with more memory")
         return EXIT_ENVIRONMENT
-    except (ValueError, TypeError, RecursionError, ArithmeticError) as exc:
+    except AssertionError:
+        raise  # a test's trap, or a check of softfoam's own: its traceback is wanted
+    except Exception as exc:
+        if _by_interrupt(exc):  # a second Ctrl-C or SIGTERM inside a PETSc callback
+            log.error("stopped at once by a second signal, without a checkpoint; "
+                      "summary.json says how to go on")
+            return 130
         if os.environ.get("SOFTFOAM_TRACEBACK"):
             raise
         first = str(exc).splitlines()[0] if str(exc) else ""
@@ -133,6 +139,17 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     finally:
         log.set_file(None)
+
+
+def _by_interrupt(exc: BaseException | None) -> bool:
+    """Whether exc was caused by a KeyboardInterrupt (PETSc wraps one raised in a callback)."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return False
 
 
 def _check_paths(args) -> None:

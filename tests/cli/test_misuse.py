@@ -96,6 +96,29 @@ def test_an_os_error_of_a_run_is_one_line_and_exit_4(work, capsys, monkeypatch):
     assert "x.h5: No space left on device" in _one_error(text)
 
 
+def test_an_unexpected_error_is_one_line_and_a_second_signal_exits_130(work, capsys,
+                                                                        monkeypatch):
+    import softfoam_app.runner as runner
+
+    def bug(*args, **kwargs):
+        raise RuntimeError("boom\nsecond line")
+
+    monkeypatch.setattr(runner, "run_case", bug)
+    code, text = _run(["run", TINY_STRIP, *_tiny(work)], capsys)
+    assert code == 1 and "RuntimeError: boom" in _one_error(text)
+    assert "SOFTFOAM_TRACEBACK=1" in text
+
+    def second_signal(*args, **kwargs):  # as PETSc reports a Ctrl-C inside its callback
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as exc:
+            raise RuntimeError("error code 101") from exc
+
+    monkeypatch.setattr(runner, "run_case", second_signal)
+    code, text = _run(["run", TINY_STRIP, *_tiny(work)], capsys)
+    assert code == 130 and "second signal" in _one_error(text)
+
+
 # ---------------------------------------------------------------------------- item 1
 def _strip_mesh(folder: Path) -> Path:
     """The tiny strip meshed by the project's generator, as a .vtu (meshio)."""
