@@ -36,7 +36,7 @@ from dolfinx.fem import petsc as fem_petsc
 from mpi4py import MPI
 
 from softfoam_app.case.geometry import is_lattice
-from softfoam_app.case.schema import Case
+from softfoam_app.case.schema import MAX_STRETCH, Case
 from softfoam_app.errors import CaseError, SolverError
 from softfoam_app.geometry import lattice_layout, serpentine_layout
 from softfoam_app.geometry.cache import build_domain
@@ -393,6 +393,11 @@ def hold_levels(case: Case, comm: MPI.Comm = MPI.COMM_WORLD) -> tuple[list[float
     if None in stretches:
         raise CaseError(f"loading.hold_G: G = W_eff H of this structure reaches only "
                         f"{reach:.4g} r Wc at stretch {top:g} (asked for {max(targets)})")
+    too_far = [g for g, s in zip(targets, stretches) if s > MAX_STRETCH]
+    if too_far:
+        raise CaseError(f"loading.hold_G: G = {too_far[0]:g} r Wc needs a stretch above "
+                        f"{MAX_STRETCH:g}, beyond any foam or gel (hold stretches are at most "
+                        f"that)")
     return stretches, {"hold_G": list(targets), "stretches": stretches}
 
 

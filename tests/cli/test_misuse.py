@@ -446,3 +446,37 @@ def test_defaults_print_a_valid_case():
     data["geometry"]["kind"] = data["geometry"].get("kind") or "bulk_strip"
     case = case_from_dict(data)
     assert case.loading.hold_stretches == [1.8, 1.9, 2.0]
+
+
+def test_hold_G_beyond_any_stretch(work, capsys):
+    code, text = _run(["effective", TINY_STRIP, "--set", "loading.hold_G=[1000]",
+                       "--set", "loading.hold_stretches=null"], capsys)
+    assert code == 2 and "loading.hold_G: G = 1000 r Wc needs a stretch above 20" in text
+
+
+# ---------------------------------------------------------------------------- items 3, 4
+def test_a_run_stopped_before_any_checkpoint_is_not_told_to_resume(work, capsys, monkeypatch):
+    """A failure before a level kept anything: the message gives the command again, not a
+    --resume of a checkpoint that does not exist; a failure of the case itself gives none."""
+    import softfoam_app.runner as runner
+
+    def full(*args, **kwargs):
+        raise errors.EnvironmentFailure("cannot write fields.h5: No space left on device")
+
+    monkeypatch.setattr(runner, "run_level", full)
+    out = work / "out"
+    code, text = _run(["run", TINY_STRIP, "--out", out, *_tiny(work, "output.fields=false")],
+                      capsys)
+    line = _one_error(text)
+    assert code == 4 and "No space left on device" in line and "nothing to resume" in line
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "interrupted" and "--resume" not in summary["resume_command"]
+
+    def damaged(*args, **kwargs):
+        raise errors.DamagedResults("checkpoint.h5: the checkpoint is damaged")
+
+    monkeypatch.setattr(runner, "run_level", damaged)
+    code, text = _run(["run", TINY_STRIP, "--resume", out,
+                       *_tiny(work, "output.fields=false")], capsys)
+    assert code == 2 and "--resume" not in _one_error(text).split("stopped during")[1]
+    assert json.loads((out / "summary.json").read_text())["resume_command"] is None
