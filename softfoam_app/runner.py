@@ -422,8 +422,9 @@ def _run_case(case: Case, folder: Path, comm: MPI.Comm, resume, command: str,
 
 
 def _draw_figures(folder: Path, summary: dict, comm: MPI.Comm) -> None:
-    """The default figures, from the folder's files alone; summary.json lists them once
-    drawn, so that a run stopped while drawing them draws them on --resume."""
+    """The default figures, from the folder's files alone; summary.json lists them under
+    figures_drawn once drawn, so that a run stopped while drawing them draws them on
+    --resume."""
     names = None
     if comm.rank == 0:
         for tmp in (folder / "figures").glob("*.tmp.png"):  # left by a run killed drawing
@@ -436,12 +437,12 @@ def _draw_figures(folder: Path, summary: dict, comm: MPI.Comm) -> None:
             log.warn(f"figures not drawn: {exc}")
     names = comm.bcast(names, root=0)
     if names is not None:
-        summary["figures"] = names
+        summary["figures_drawn"] = names
         results.write_json_atomic(folder / "summary.json", summary, comm)
 
 
 def _figures_missing(folder: Path, summary: dict) -> bool:
-    names = summary.get("figures")
+    names = summary.get("figures_drawn")
     return names is None or not all((folder / name).is_file() for name in names)
 
 

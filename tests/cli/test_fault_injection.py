@@ -98,8 +98,8 @@ def _assert_like_reference(out: Path, ref: Path) -> None:
         assert all(np.isfinite(f["Function/phi"][k][()]).all() for k in f["Function/phi"])
         assert len(f["Function/phi"]) == len(times)
     yaml.safe_load((out / "case.resolved.yaml").read_text())
-    assert summary["figures"] == expected["figures"]
-    for name in summary["figures"]:
+    assert summary["figures_drawn"] == expected["figures_drawn"]
+    for name in summary["figures_drawn"]:
         assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     leftovers = [p.name for p in out.rglob("*") if ".tmp" in p.name or p.name == "checkpoint.h5"]
     assert not leftovers
@@ -136,7 +136,7 @@ def test_figures_lost_to_a_kill_are_drawn_on_resume(reference):
     out = tmp / "figures_lost"
     shutil.copytree(ref, out)
     summary = json.loads((out / "summary.json").read_text())
-    names = summary.pop("figures")
+    names = summary.pop("figures_drawn")
     (out / "summary.json").write_text(json.dumps(summary))
     (out / names[-1]).unlink()
     (out / "figures" / "half.tmp.png").write_bytes(b"\x89PNG")  # the one being drawn
