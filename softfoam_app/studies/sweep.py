@@ -25,9 +25,9 @@ import copy
 import csv
 import difflib
 import hashlib
+import io
 import itertools
 import json
-import os
 import re
 import time
 from dataclasses import dataclass, field
@@ -42,7 +42,7 @@ from softfoam_app.case.loading import case_from_dict
 from softfoam_app.case.paths import check_paths, resolve_relative_paths
 from softfoam_app.case.safe_yaml import load
 from softfoam_app.case.schema import Case
-from softfoam_app.errors import CaseError, SoftfoamError
+from softfoam_app.errors import CaseError, EnvironmentFailure, SoftfoamError
 from softfoam_app.io import results
 from softfoam_app.io.restart import Interrupted, only_levels_added
 
@@ -183,6 +183,7 @@ def _point_values(path: Path, spec: SweepFile) -> tuple[list[str], list[dict[str
             if len({_same(v) for v in values}) != len(values):
                 raise CaseError(f"{path}: vary.{key}: repeats a value (got {values!r})")
         keys = list(spec.vary)
+        _no_overlap(path, "vary", keys)
         return keys, [dict(zip(keys, combo)) for combo in itertools.product(*spec.vary.values())]
     seen: dict[str, int] = {}
     for number, point in enumerate(spec.points, 1):
@@ -192,7 +193,19 @@ def _point_values(path: Path, spec: SweepFile) -> tuple[list[str], list[dict[str
     keys = list(dict.fromkeys(key for point in spec.points for key in point))
     if not keys:
         raise CaseError(f"{path}: points: no point sets a key")
+    for number, point in enumerate(spec.points, 1):
+        _no_overlap(path, f"point {number}", list(point))
     return keys, [dict(point) for point in spec.points]
+
+
+def _no_overlap(path: Path, label: str, keys: list[str]) -> None:
+    """Two keys of one point must not set the same case key (mesh.size_band and mesh:
+    {size_band: ...}): one value would run and the table would show the other."""
+    for i, a in enumerate(keys):
+        for b in keys[i + 1:]:
+            if _overlap(a, b):
+                raise CaseError(f"{path}: {label}: {a} and {b} both set "
+                                f"{a if len(a) > len(b) else b}; give it once")
 
 
 def _check_keys(path: Path, spec: SweepFile, keys: list[str], overrides: list[str]) -> str:
@@ -349,17 +362,16 @@ def _csv_value(value: Any) -> Any:
 
 def write_tables(result: dict, out: Path, comm: MPI.Comm = MPI.COMM_WORLD) -> None:
     """sweep.json (atomic) and sweep.csv, one row per point, on rank 0."""
-    if comm.rank == 0:
-        tmp = out / "sweep.csv.tmp"
-        with tmp.open("w", newline="") as handle:
-            writer = csv.writer(handle)
-            writer.writerow(["point", *result["varied"], *CSV_TAIL])
-            for row in result["points"]:
-                writer.writerow([row["point"], *(_csv_value(row["values"][k])
-                                                 for k in result["varied"]),
-                                 *(_csv_value(row[k]) for k in CSV_TAIL)])
-        os.replace(tmp, out / "sweep.csv")
     results.write_json_atomic(out / "sweep.json", result, comm)
+    if comm.rank == 0:
+        handle = io.StringIO(newline="")
+        writer = csv.writer(handle)
+        writer.writerow(["point", *result["varied"], *CSV_TAIL])
+        for row in result["points"]:
+            writer.writerow([row["point"], *(_csv_value(row["values"][k])
+                                             for k in result["varied"]),
+                             *(_csv_value(row[k]) for k in CSV_TAIL)])
+        results.write_text_atomic(out / "sweep.csv", handle.getvalue())
 
 
 def _caused_by_interrupt(exc: BaseException | None) -> bool:
@@ -402,8 +414,14 @@ def sweep(path: str | Path, out: str | None = None, overrides: list[str] | None 
         if comm.rank == 0:
             print(format_table(result, dry_run=True))
         return result
+    with results.locked_folder(plan.out, comm, what="sweep folder"):
+        return _run_points(plan, result, previous, only, comm)
+
+
+def _run_points(plan: Sweep, result: dict, previous: list, only, comm: MPI.Comm) -> dict:
+    """Run the points of a checked sweep into its (locked) folder."""
     if comm.rank == 0:
-        (plan.out / "points").mkdir(parents=True, exist_ok=True)
+        results.make_folder(plan.out / "points", "sweep folder")
     comm.Barrier()
     write_tables(result, plan.out, comm)
     from softfoam_app.runner import run_case
@@ -435,6 +453,8 @@ def sweep(path: str | Path, out: str | None = None, overrides: list[str] | None 
                     summary = run_case(point.case, str(point.folder), comm,
                                        resume=str(point.folder) if state == "resume" else None,
                                        command=f"softfoam sweep {plan.file}")
+                except EnvironmentFailure:
+                    raise  # a full disk fails every point after this one too: stop here
                 except SoftfoamError as exc:
                     log.error(f"{label}: failed: {exc}")
                     row.update(status="failed", message=str(exc),
