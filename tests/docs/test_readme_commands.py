@@ -34,7 +34,7 @@ HELD_BY = {
     "plot": ("tests/cli/test_plot.py", "plot"),
     "validate": ("tests/cli/test_shipped_files.py", "load_case"),
     "sweep": ("tests/cli/test_sweep.py", "dry"),
-    "docker": ("tests/cli/test_docker_commands.py", "def test_every_run_command_and_the_entry_point"),
+    "docker": (".ci/run", "make image-test"),  # builds the image and runs a case in it
 }
 
 
