@@ -24,6 +24,7 @@ from softfoam_app.io.checkpoint import readable
 from softfoam_app.io.plots import plot_results
 from softfoam_app.io.progress import Progress
 from softfoam_app.io.restart import StopRequest
+from softfoam_app.io.results import results_dir
 from softfoam_app.measure import crack
 from softfoam_app.measure.crack import front_events
 from softfoam_app.measure.effective import effective_energies_at, hold_levels
@@ -31,10 +32,7 @@ from softfoam_app.measure.ruptures import RuptureTracker
 from softfoam_app.measure.solid_fraction import lattice_report
 from softfoam_app.models import StripModel, make_model
 from softfoam_app.solve.integrator import StepTooSmall, TimeIntegrator
-
-
-def results_dir(case: Case, out: str | None) -> Path:
-    return Path(out) if out else Path(case.output.directory.format(name=case.name))
+from softfoam_app.steady import run_steady
 
 
 @dataclass
@@ -252,6 +250,8 @@ def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
     """
     folder = Path(resume) if resume else results_dir(case, out)
     with collective_gc(), results.locked_folder(folder, comm, create=not resume):
+        if case.steady is not None:  # the crack solved in its own frame (steady.py)
+            return run_steady(case, folder, comm)
         return _run_case(case, folder, comm, resume, command, progress)
 
 

@@ -25,6 +25,8 @@ from softfoam_app.case.fields import (
 )
 from softfoam_app.case.geometry import Geometry, MeshSpec
 from softfoam_app.case.material import Material
+from softfoam_app.case.steady import Steady
+from softfoam_app.case.steady import check_case as check_steady_case
 
 MAX_STRETCH = 20.0
 """Largest hold stretch: far beyond any foam or gel (they break below about 10)."""
@@ -235,11 +237,16 @@ class Case(Section):
     loading: Loading
     solver: Solver
     output: Output
+    steady: Steady | None = None
+    """A steady-state scene (softfoam_app/steady): the crack solved in its own frame at
+    given speeds or G; the loading levels are then not run. null: time stepping."""
 
     @model_validator(mode="after")
     def _cross_checks(self) -> Case:
         if self.material.kind == "dn_gel":
             self._dn_gel_checks()
+        if self.steady is not None:
+            check_steady_case(self)
         # An external mesh is not refined by the mesh section: its band does not apply.
         if (self.geometry.kind != "mesh_file"
                 and self.mesh.band_half_height >= self.geometry.height / 2):

@@ -400,3 +400,8 @@ class FieldWriter:
 
     def close(self) -> None:
         """Nothing is held open between writes."""
+
+
+def results_dir(case, out: str | None) -> Path:
+    """The results folder of a case: --out, else output.directory with {name} filled in."""
+    return Path(out) if out else Path(case.output.directory.format(name=case.name))

@@ -47,3 +47,8 @@ def bulk_fracture_energy(Wc: float, kappa: float, degradation=foam.degradation,
     return 2 * math.sqrt(2 * kappa * Wc) * float(np.trapezoid(integrand, phi))
 
 
+def stretch_for_energy(target: float, mu: float, K: float) -> float:
+    """The stretch at which the uniaxial energy density equals target."""
+    from scipy.optimize import brentq
+
+    return brentq(lambda s: uniaxial_state(s, mu, K)["energy_density"] - target, 1.0, 50.0)

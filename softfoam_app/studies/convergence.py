@@ -20,6 +20,7 @@ from softfoam_app import log
 from softfoam_app.case.loading import load_case
 from softfoam_app.case.schema import Case
 from softfoam_app.io import restart, results
+from softfoam_app.io.results import results_dir
 from softfoam_app.measure import crack
 
 
@@ -36,7 +37,7 @@ def finished_run(folder: Path, case: Case) -> dict | None:
 
 def convergence(case_file: str, sizes: list[float], out: str | None,
                 overrides: list[str], comm: MPI.Comm = MPI.COMM_WORLD) -> dict:
-    from softfoam_app.runner import results_dir, run_case
+    from softfoam_app.runner import run_case
 
     base = load_case(case_file, overrides)
     folder = Path(out) if out else results_dir(base, None).with_name(base.name + "_convergence")

@@ -56,8 +56,8 @@ def test_the_fenicsx_base_is_the_fenicsx_version_of_the_wheel():
     wheel = re.search(r"dolfinx-solver-real==(\d+\.\d+\.\d+)", pyproject).group(1)
     assert arg_default("FENICSX_IMAGE") == f"ghcr.io/fenics/dolfinx/dolfinx:v{wheel}"
     assert stages()["base-fenicsx"][0] == ("FROM", "${FENICSX_IMAGE} AS base-fenicsx")
-    import dolfinx_solver  # noqa: F401
     import dolfinx
+    import dolfinx_solver  # noqa: F401
 
     assert dolfinx.__version__.startswith(wheel)
 

@@ -27,7 +27,7 @@ LAYERS = [
     ("measure", ["softfoam_app.measure"]),
     ("io", ["softfoam_app.io"]),
     ("scenes", ["softfoam_app.scenes"]),
-    ("runner", ["softfoam_app.runner"]),
+    ("runner", ["softfoam_app.runner", "softfoam_app.steady"]),
     ("studies", ["softfoam_app.studies"]),
     ("cli", ["softfoam_app.cli", "softfoam_app.__main__"]),
 ]
