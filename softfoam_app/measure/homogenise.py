@@ -24,8 +24,9 @@ Fit errors per path (only "uniaxial" today): the largest relative error of W ove
 error range (default: every fitted stretch > 1 beyond the last one where W_eff <= 0, as the
 prestress can make it just above 1), the largest relative error of the
 nominal stress there, and the largest absolute error of the lateral stretch. A fit whose
-W error exceeds the tolerance, whose path is lost (no lateral equilibrium) or whose stress
-falls with the stretch is refused with a FitError that says what to change.
+W error exceeds the tolerance, that is laterally unstable at the cell's states
+(d2W/dlx2 <= 0), whose own path is lost (no lateral equilibrium) or whose stress falls
+with the stretch is refused with a FitError that says what to change.
 """
 
 from __future__ import annotations
@@ -208,6 +209,18 @@ def fit_continuum(
         if np.isfinite(after) and (not np.isfinite(before) or after < before):
             coefficients, refined = law(result.x), True
 
+    # The cell's states must be lateral minima of the law, not maxima or saddles: the fit
+    # matches W, the stress and a zero lateral stress there, but not the sign of the
+    # lateral stiffness d2W/dlx2.
+    unstable = continuum.partials(lx, s, coefficients)["W_lxlx"] <= 0
+    if np.any(unstable):
+        raise FitError(
+            f"the fitted continuum is laterally unstable (d2W/dlx2 <= 0) at "
+            f"{int(unstable.sum())} of the cell's {len(s)} states (stretches "
+            f"{s[unstable].min():.4g}-{s[unstable].max():.4g}): this law cannot hold this "
+            f"structure's lateral contraction there; fit another degree (now {len(terms)} "
+            f"terms) or a narrower stretch range"
+        )
     model = continuum.uniaxial_path(s, coefficients)
     lost = ~np.isfinite(model["lateral_stretch"])
     if np.any(lost):

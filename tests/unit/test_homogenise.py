@@ -6,7 +6,9 @@
 - Fitted to the tiny honeycomb's mirror cell up to stretch 2 (degree 4), the law's own
   uniaxial path, followed by continuation from stretch 1, holds W_eff within 0.5 % over
   stretches 1.2-2 (checked here against the cell's numbers, not the fit's own report).
-- A fit that misses (degree 2 to stretch 3.6) is refused with what to change.
+- A fit that misses (degree 4 to stretch 2.6: a few per cent), and one whose law is
+  laterally unstable at the cell's states (degree 4 to stretch 1.6), are refused with what
+  to change.
 """
 
 from __future__ import annotations
@@ -110,8 +112,16 @@ def test_tiny_honeycomb_within_half_a_percent(honeycomb_cell):
 
 
 def test_a_fit_that_misses_is_refused(honeycomb_cell):
-    with pytest.raises(FitError, match="raise the degree|lower degree|another degree"):
-        fit_continuum(up_to(honeycomb_cell, 3.6), degree=2, error_range=(1.2, 3.6))
+    # Degree 4 to stretch 2.6: a stable law whose own path misses W_eff by a few per cent.
+    with pytest.raises(FitError, match=r"misses W_eff by [0-9.]+ %.*raise the degree"):
+        fit_continuum(up_to(honeycomb_cell, 2.6), degree=4, error_range=(1.2, 2.6))
+
+
+def test_a_laterally_unstable_fit_is_refused(honeycomb_cell):
+    # Degree 4 on the tiny honeycomb up to 1.6 matches W and the stress, but the cell's
+    # states are not lateral minima of the law (d2W/dlx2 <= 0 at most of them).
+    with pytest.raises(FitError, match="laterally unstable"):
+        fit_continuum(up_to(honeycomb_cell, 1.6), degree=4, error_range=(1.2, 1.6))
 
 
 def test_curve_without_the_undeformed_state_is_refused():
