@@ -98,6 +98,28 @@ def strip_height(kind: str, l: float, rows: int) -> float:
     return 2 * row * (rows - offset)
 
 
+def band_height(kind: str, l: float, rows: int) -> float:
+    """y of the top edge of a band of `rows` resolved cell rows above the crack line.
+
+    The reduced strip (docs/theory/reduced_strip.md) resolves the lattice up to this line
+    and puts its homogenised continuum above it: it is the top edge of a strip of that many
+    rows, so a horizontal mirror line of the lattice, which the walls cross at right angles.
+    """
+    return strip_height(kind, l, rows) / 2
+
+
+def resolved_rows_problem(resolved_rows: int, cells_y: int) -> str | None:
+    """Why a band of resolved_rows rows does not fit a strip of cells_y rows, or None."""
+    if resolved_rows < 1:
+        return (f"geometry.resolved_rows: {resolved_rows} rows resolve no lattice along the "
+                f"crack line; give 1 to geometry.cells_y ({cells_y})")
+    if resolved_rows > cells_y:
+        return (f"geometry.resolved_rows ({resolved_rows}) is more than geometry.cells_y "
+                f"({cells_y}): the resolved band would be taller than the strip; give at "
+                f"most {cells_y} (which resolves the whole strip) or raise geometry.cells_y")
+    return None
+
+
 def mirror_cell(kind: str, l: float) -> tuple[float, float, float, float]:
     """(x0, y0, width, height) of the smallest mirror-symmetric rectangle of the lattice."""
     d = l / math.sqrt(2)

@@ -1,0 +1,65 @@
+"""The band of the reduced strip (geometry.lattice_layout.band_height, resolved_rows_problem).
+
+- The band's top edge is a horizontal mirror line of every lattice: the pores of a window
+  around it, reflected about it, are the same pores (centres and orientations).
+- A band of 0 rows, or of more rows than the strip has, is refused with the key and what
+  to change; 1 to cells_y rows are accepted.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from softfoam_app.geometry import lattice_layout
+from softfoam_app.geometry.lattice_layout import (
+    _pore_centres,
+    band_height,
+    resolved_rows_problem,
+)
+
+L = 4.2
+
+
+def pore_set(pores, y0, y1, flip_about=None):
+    out = set()
+    for p in pores:
+        if not y0 <= p.y <= y1:
+            continue
+        y, angle = p.y, p.angle
+        if flip_about is not None:
+            y, angle = 2 * flip_about - y, -angle
+        period = 2 * math.pi / p.sides
+        out.add((round(p.x, 6), round(y, 6), round(angle % period, 6) % round(period, 6)))
+    return out
+
+
+@pytest.mark.parametrize(
+    "kind", ["honeycomb_zigzag", "honeycomb_armchair", "square", "square45", "triangle"]
+)
+@pytest.mark.parametrize("rows", [1, 2, 3])
+def test_band_edge_is_a_mirror_line(kind, rows):
+    y = band_height(kind, L, rows)
+    assert 0 < y < band_height(kind, L, rows + 1)
+    half = 1.93 * L  # no pore centre on the window edges
+    pores = _pore_centres(kind, L, 0.0, 6 * L, y - 2 * half, y + 2 * half)
+    original = pore_set(pores, y - half, y + half)
+    assert original
+    assert pore_set(pores, y - half, y + half, flip_about=y) == original
+
+
+@pytest.mark.parametrize("kind", ["honeycomb_armchair", "triangle"])
+def test_a_line_off_the_mirror_lines_is_not_one(kind):
+    # The check above can fail: a quarter row off the band edge is no mirror line.
+    y = band_height(kind, L, 2) + lattice_layout.cell_size(kind, L)[1] / 4
+    half = 1.93 * L  # no pore centre on the window edges
+    pores = _pore_centres(kind, L, 0.0, 6 * L, y - 2 * half, y + 2 * half)
+    assert pore_set(pores, y - half, y + half, flip_about=y) != pore_set(pores, y - half, y + half)
+
+
+def test_band_rows_refused_with_the_key():
+    assert "geometry.resolved_rows: 0 rows" in resolved_rows_problem(0, 4)
+    message = resolved_rows_problem(5, 4)
+    assert "geometry.resolved_rows (5)" in message and "at most 4" in message
+    assert all(resolved_rows_problem(k, 4) is None for k in range(1, 5))
