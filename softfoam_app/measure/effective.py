@@ -263,9 +263,29 @@ class Balancer:
         self.history = [(1.0, c, self.cell.w.x.array.copy())]
 
 
+def lateral_stiffness(cell: MirrorCell, stretch: float, c: float, delta: float) -> float:
+    """d2W_eff/dlx2 of the balanced state (stretch, c) in cell.w, by central differences.
+
+    The net horizontal force is R = dE/dc with E = a b W_eff and lx = (a + c)/a, so
+    d2W_eff/dlx2 = (a/b) dR/dc. The cell's state and right-edge displacement are restored.
+    """
+    state = cell.w.x.array.copy()
+    reactions = []
+    for dc in (delta, -delta):
+        cell.w.x.array[:] = state
+        if not cell.solve(stretch, c + dc):
+            raise SolverError(f"W_eff: lateral stiffness at stretch {stretch:.6g}: no "
+                              f"converged solution at c {'+-'[dc < 0]} {delta:.3g}")
+        reactions.append(cell.reaction("right"))
+    cell.w.x.array[:] = state
+    cell.right_displacement.value = c
+    return (reactions[0] - reactions[1]) / (2 * delta) * cell.width / cell.height
+
+
 def effective_energy_curve(mesh, facet_tags, markers: dict[str, int], material,
                            stretches, cell_size: tuple[float, float], elements: str = "P1P1",
-                           max_step: float = 0.25, petsc_options: dict | None = None) -> dict:
+                           max_step: float = 0.25, petsc_options: dict | None = None,
+                           with_lateral_stiffness: bool = False) -> dict:
     """W_eff, nominal stress and lateral stretch of a mirror cell at the given stretches.
 
     mesh, facet_tags: the cell [0, a] x [0, b] with its pores cut out, on any communicator;
@@ -276,7 +296,10 @@ def effective_energy_curve(mesh, facet_tags, markers: dict[str, int], material,
     Returns lists, sorted by stretch (duplicates dropped), the same on every rank:
     stretch, W_eff (strain energy / (a b)), nominal_stress (s_yy = dW_eff/dstretch,
     top reaction / a), lateral_stretch ((a + c)/a) and horizontal_reaction (the
-    remaining net force on the right edge), and the solver statistics.
+    remaining net force on the right edge), and the solver statistics; with
+    with_lateral_stiffness also lateral_stiffness (d2W_eff/dlx2 at the balanced state, by
+    central differences in c of 1e-4 a: the data that tell a fitted continuum's lateral
+    minima from its maxima, measure.homogenise).
     """
     targets = sorted({float(s) for s in stretches})
     if not targets:
@@ -291,12 +314,17 @@ def effective_energy_curve(mesh, facet_tags, markers: dict[str, int], material,
     balancer.start()
     keys = ("stretch", "W_eff", "nominal_stress", "lateral_stretch", "horizontal_reaction")
     out = {key: [] for key in keys}
+    if with_lateral_stiffness:
+        out["lateral_stiffness"] = []
     for target in targets:
         balancer.advance_to(target)
         stretch, c, _ = balancer.history[-1]
         for key, value in zip(keys, (stretch, cell.energy_density(), cell.nominal_stress(),
                                      (cell.width + c) / cell.width, cell.reaction("right"))):
             out[key].append(float(value))
+        if with_lateral_stiffness:
+            out["lateral_stiffness"].append(
+                float(lateral_stiffness(cell, stretch, c, 1e-4 * cell.width)))
     out["statistics"] = {"solves": cell.solves, "newton_iterations": cell.newton_iterations,
                          "secant_iterations": balancer.secant_iterations,
                          "halved_steps": balancer.halved_steps,

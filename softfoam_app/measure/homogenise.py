@@ -106,7 +106,7 @@ def _curve_arrays(curve: dict):
 def _design(lx, ly, terms):
     """Columns of W, dW/dly, dW/dlx at the given states, one per term (linear in k)."""
     cols = [continuum.partials(lx, ly, {term: 1.0}) for term in terms]
-    return tuple(np.column_stack([q[key] for q in cols]) for key in ("W", "W_ly", "W_lx"))
+    return tuple(np.column_stack([q[key] for q in cols]) for key in ("W", "W_ly", "W_lx", "W_lxlx"))
 
 
 def path_errors(coefficients, curve: dict, error_range=None) -> dict[str, float]:
@@ -117,7 +117,7 @@ def path_errors(coefficients, curve: dict, error_range=None) -> dict[str, float]
     lo, hi = error_range or (np.nextafter(1.0, 2.0), np.inf)
     inside = (s >= lo) & (s <= hi)
     with np.errstate(invalid="ignore", divide="ignore"):
-        return {
+        errors = {
             "W_eff": float(np.max(np.abs(model["W"][inside] - W[inside]) / np.abs(W[inside]))),
             "nominal_stress": float(
                 np.max(
@@ -126,6 +126,12 @@ def path_errors(coefficients, curve: dict, error_range=None) -> dict[str, float]
             ),
             "lateral_stretch": float(np.max(np.abs(model["lateral_stretch"][inside] - lx[inside]))),
         }
+    if "lateral_stiffness" in curve:
+        k = np.asarray(curve["lateral_stiffness"], dtype=float)[inside]
+        own = continuum.partials(model["lateral_stretch"][inside], s[inside], coefficients)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            errors["lateral_stiffness"] = float(np.max(np.abs(own["W_lxlx"] - k) / np.abs(k)))
+    return errors
 
 
 def fit_continuum(
@@ -173,11 +179,17 @@ def fit_continuum(
     w_scale = np.maximum(np.abs(W), 1e-2 * np.max(np.abs(W)))
     s_scale = np.maximum(np.abs(sigma), 1e-2 * np.max(np.abs(sigma)))
 
-    AW, Asy, Asx = _design(lx, s, terms)
-    A = np.vstack(
-        [AW / w_scale[:, None], Asy / s_scale[:, None], LATERAL_WEIGHT * Asx / s_scale[:, None]]
-    )
-    rhs = np.concatenate([W / w_scale, sigma / s_scale, np.zeros_like(s)])
+    AW, Asy, Asx, Axx = _design(lx, s, terms)
+    rows = [AW / w_scale[:, None], Asy / s_scale[:, None], LATERAL_WEIGHT * Asx / s_scale[:, None]]
+    rhs = [W / w_scale, sigma / s_scale, np.zeros_like(s)]
+    stiffness = curve.get("lateral_stiffness")
+    if stiffness is not None:
+        # The cell's measured d2W/dlx2: it fixes the sign of the lateral stiffness.
+        stiffness = np.asarray(stiffness, dtype=float)
+        k_scale = np.maximum(np.abs(stiffness), 1e-2 * np.max(np.abs(stiffness)))
+        rows.append(Axx / k_scale[:, None])
+        rhs.append(stiffness / k_scale)
+    A, rhs = np.vstack(rows), np.concatenate(rhs)
     col = np.linalg.norm(A, axis=0)
     col[col == 0] = 1.0
     x0 = np.linalg.lstsq(A / col, rhs, rcond=None)[0] / col

@@ -1,6 +1,9 @@
 """The homogenised continuum of the reduced strip (materials.continuum, measure.homogenise).
 
 - The law's derivatives are those of its energy (finite differences).
+- The mirror cell's lateral stiffness (measure.effective.lateral_stiffness) of a full
+  rectangle is the bulk solid's mu + K stretch^2, and a fit given it still recovers the
+  solid.
 - Fitted to the bulk solid's closed-form uniaxial curve the fit recovers the solid's own
   coefficients (mu/2 (a + a b + 2 b) + K/2 b^2) and every other term vanishes.
 - Fitted to the tiny honeycomb's mirror cell up to stretch 2 (degree 4), the law's own
@@ -128,3 +131,46 @@ def test_curve_without_the_undeformed_state_is_refused():
     curve = closed_form_curve([1.1, 1.5, 2.0, 2.5])
     with pytest.raises(ValueError, match="stretch 1"):
         fit_continuum(curve)
+
+
+def test_lateral_stiffness_of_a_rectangle_is_the_closed_form():
+    from dolfinx import mesh as dmesh
+    from mpi4py import MPI
+
+    from softfoam_app.case.material import Foam
+    from softfoam_app.measure.effective import effective_energy_curve
+
+    width, height = 2.0, 3.0
+    msh = dmesh.create_rectangle(
+        MPI.COMM_WORLD, [[0.0, 0.0], [width, height]], [2, 3], dmesh.CellType.triangle
+    )
+    where = {
+        "left": lambda x: np.isclose(x[0], 0.0),
+        "right": lambda x: np.isclose(x[0], width),
+        "bottom": lambda x: np.isclose(x[1], 0.0),
+        "top": lambda x: np.isclose(x[1], height),
+    }
+    markers = {name: k + 1 for k, name in enumerate(where)}
+    found = [(dmesh.locate_entities_boundary(msh, 1, f), markers[k]) for k, f in where.items()]
+    facets = np.concatenate([f for f, _ in found])
+    values = np.concatenate([np.full(f.size, v, dtype=np.int32) for f, v in found])
+    order = np.argsort(facets)
+    tags = dmesh.meshtags(msh, 1, facets[order], values[order])
+    material = Foam()
+    mu, k = material.shear_modulus, material.bulk_modulus
+    stretches = [1.0, 1.5, 2.0]
+    result = effective_energy_curve(
+        msh, tags, markers, material, stretches, (width, height), with_lateral_stiffness=True
+    )
+    expected = [mu + k * s**2 for s in stretches]
+    np.testing.assert_allclose(result["lateral_stiffness"], expected, rtol=1e-6)
+
+
+def test_fit_with_the_lateral_stiffness_recovers_the_bulk_solid():
+    s = np.linspace(1.0, 3.0, 21)
+    curve = closed_form_curve(s)
+    curve["lateral_stiffness"] = list(MU + K * s**2)
+    fit = fit_continuum(curve, degree=2)
+    assert fit.coefficients[(1, 0)] == pytest.approx(MU / 2, rel=1e-9)
+    assert fit.coefficients[(0, 2)] == pytest.approx(K / 2, rel=1e-9)
+    assert fit.errors["uniaxial"]["lateral_stiffness"] < 1e-10
