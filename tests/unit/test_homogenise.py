@@ -1,6 +1,7 @@
 """The homogenised continuum of the reduced strip (materials.continuum, measure.homogenise).
 
-- The law's derivatives are those of its energy (finite differences).
+- The law's derivatives are those of its energy (finite differences), and its UFL density
+  is the same energy (assembled over a unit square at a homogeneous F).
 - The mirror cell's lateral stiffness (measure.effective.lateral_stiffness) of a full
   rectangle is the bulk solid's mu + K stretch^2, and a fit given it still recovers the
   solid.
@@ -174,3 +175,18 @@ def test_fit_with_the_lateral_stiffness_recovers_the_bulk_solid():
     assert fit.coefficients[(1, 0)] == pytest.approx(MU / 2, rel=1e-9)
     assert fit.coefficients[(0, 2)] == pytest.approx(K / 2, rel=1e-9)
     assert fit.errors["uniaxial"]["lateral_stiffness"] < 1e-10
+
+
+def test_ufl_density_is_the_numpy_energy():
+    import ufl
+    from dolfinx import fem
+    from dolfinx import mesh as dmesh
+    from mpi4py import MPI
+
+    coefficients = {(1, 0): 0.1, (0, 1): 0.2, (1, 1): 0.1, (0, 2): 100.0, (2, 1): -0.3}
+    lx, ly = 0.8, 1.7
+    msh = dmesh.create_unit_square(MPI.COMM_WORLD, 2, 2)
+    F2 = ufl.as_matrix([[lx, 0.0], [0.0, ly]])
+    area = fem.assemble_scalar(fem.form(continuum.density(F2, coefficients) * ufl.dx(msh)))
+    total = MPI.COMM_WORLD.allreduce(area, op=MPI.SUM)
+    assert total == pytest.approx(float(continuum.partials(lx, ly, coefficients)["W"]), rel=1e-12)
