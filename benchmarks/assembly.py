@@ -90,15 +90,27 @@ def main(argv=None) -> int:
         A_csr = fem_petsc.create_matrix(jacobian)
         csr = CsrJacobian(jacobian, model.bcs, model.w, A_csr)
         # (what is assembled, how, the call); each quantity's first row is its baseline
-        variants = (("strain energy", "strain energy (a scalar, every step)",
-                     lambda: model.assemble_scalar(energy)),
-                    ("residual", "residual", assemble_residual),
-                    ("Jacobian", "Jacobian, PETSc assembler", assemble_petsc),
-                    ("Jacobian", "Jacobian, CSR route", lambda: csr(None, x, A_csr, A_csr)))
+        variants = (
+            (
+                "strain energy",
+                "strain energy (a scalar, every step)",
+                lambda: model.assemble_scalar(energy),
+            ),
+            ("residual", "residual", assemble_residual),
+            ("Jacobian", "Jacobian, PETSc assembler", assemble_petsc),
+            ("Jacobian", "Jacobian, CSR route", lambda: csr(None, x, A_csr, A_csr)),
+        )
         for quantity, name, call in variants:
             median, best = timed(call, args.repeat, comm)
-            rows.append({"quantity": quantity, "assembly": name, "flags": flags_name,
-                         "median_ms": 1e3 * median, "min_ms": 1e3 * best})
+            rows.append(
+                {
+                    "quantity": quantity,
+                    "assembly": name,
+                    "flags": flags_name,
+                    "median_ms": 1e3 * median,
+                    "min_ms": 1e3 * best,
+                }
+            )
         matrices[flags_name] = (A_petsc, A_csr)
 
     reference = matrices["default flags"][0]
@@ -114,22 +126,39 @@ def main(argv=None) -> int:
         base.setdefault(r["quantity"], r["median_ms"])
         r["ratio_to_default"] = base[r["quantity"]] / r["median_ms"]
     if comm.rank == 0:
-        print(f"{args.case}: {model.num_dofs()} dofs, {model.num_cells()} cells, "
-              f"{comm.size} rank(s), {args.repeat} repeats")
+        print(
+            f"{args.case}: {model.num_dofs()} dofs, {model.num_cells()} cells, "
+            f"{comm.size} rank(s), {args.repeat} repeats"
+        )
         print("| assembly | flags | median ms | min ms | speed-up on dolfinx's default |")
         print("|---|---|---|---|---|")
         for r in rows:
-            print(f"| {r['assembly']} | {r['flags']} | {r['median_ms']:.2f} | "
-                  f"{r['min_ms']:.2f} | {r['ratio_to_default']:.2f}x |")
-        print("Jacobian against the PETSc assembler with default flags, relative to its norm: "
-              + ", ".join(f"{k} {v:.1e}" for k, v in differences.items()))
+            print(
+                f"| {r['assembly']} | {r['flags']} | {r['median_ms']:.2f} | "
+                f"{r['min_ms']:.2f} | {r['ratio_to_default']:.2f}x |"
+            )
+        print(
+            "Jacobian against the PETSc assembler with default flags, relative to its norm: "
+            + ", ".join(f"{k} {v:.1e}" for k, v in differences.items())
+        )
         if args.out:
             Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-            Path(args.out).write_text(json.dumps({
-                "case": args.case, "overrides": args.overrides, "ranks": comm.size,
-                "dofs": model.num_dofs(), "cells": model.num_cells(), "repeat": args.repeat,
-                "jit_options": JIT_OPTIONS, "rows": rows,
-                "relative_difference": differences}, indent=1))
+            Path(args.out).write_text(
+                json.dumps(
+                    {
+                        "case": args.case,
+                        "overrides": args.overrides,
+                        "ranks": comm.size,
+                        "dofs": model.num_dofs(),
+                        "cells": model.num_cells(),
+                        "repeat": args.repeat,
+                        "jit_options": JIT_OPTIONS,
+                        "rows": rows,
+                        "relative_difference": differences,
+                    },
+                    indent=1,
+                )
+            )
     return 0
 
 

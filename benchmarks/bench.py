@@ -61,9 +61,20 @@ QUICK = {
 FULL_BULK_SET: list[str] = []
 FULL_HONEYCOMB_SET = ["loading.hold_stretches=[3.1,3.2,3.3,3.4]"]
 FULL = {  # MINI and staggered came into the application after the --quick set was fixed
-    "bulk": [("P1P1", 0.5), ("P1P1", 0.35355), ("P1P1", 0.25), ("P1P1", 0.17678),
-             ("P1P1", 0.125), ("P2P1", 0.5), ("P2P1", 0.35355), ("P2P1", 0.25),
-             ("MINI", 0.5), ("MINI", 0.35355), ("MINI", 0.25), ("P1P1", 0.5, "staggered")],
+    "bulk": [
+        ("P1P1", 0.5),
+        ("P1P1", 0.35355),
+        ("P1P1", 0.25),
+        ("P1P1", 0.17678),
+        ("P1P1", 0.125),
+        ("P2P1", 0.5),
+        ("P2P1", 0.35355),
+        ("P2P1", 0.25),
+        ("MINI", 0.5),
+        ("MINI", 0.35355),
+        ("MINI", 0.25),
+        ("P1P1", 0.5, "staggered"),
+    ],
     "honeycomb": [("P1P1", 2.0), ("P1P1", 3.0), ("P1P1", 4.0)],
 }
 
@@ -82,6 +93,7 @@ PHASES = {
 
 # ------------------------------------------------------------------ configurations and runs
 
+
 def configurations(quick: bool) -> list[dict]:
     """Every run: name, scene, case file, elements, strategy, resolution, --set overrides.
 
@@ -93,28 +105,61 @@ def configurations(quick: bool) -> list[dict]:
     configs = []
     for elements, size, *rest in plan["bulk"]:
         strategy = rest[0] if rest else "monolithic"
-        configs.append({
-            "name": f"bulk_{elements}{_tag(strategy)}_h{size:g}", "scene": "bulk",
-            "case": BULK_CASE, "elements": elements, "strategy": strategy,
-            "resolution": size, "resolution_key": "mesh.size_band",
-            "overrides": [*bulk_set, f"mesh.size_band={size}", f"solver.elements={elements}",
-                          *_elements_set(elements), *_strategy_set(strategy), *COMMON_SET]})
+        configs.append(
+            {
+                "name": f"bulk_{elements}{_tag(strategy)}_h{size:g}",
+                "scene": "bulk",
+                "case": BULK_CASE,
+                "elements": elements,
+                "strategy": strategy,
+                "resolution": size,
+                "resolution_key": "mesh.size_band",
+                "overrides": [
+                    *bulk_set,
+                    f"mesh.size_band={size}",
+                    f"solver.elements={elements}",
+                    *_elements_set(elements),
+                    *_strategy_set(strategy),
+                    *COMMON_SET,
+                ],
+            }
+        )
     for elements, across, *rest in plan["honeycomb"]:
         strategy = rest[0] if rest else "monolithic"
         # Finer resolution: more elements across a wall, the far field kept at half of it.
-        configs.append({
-            "name": f"honeycomb_{elements}{_tag(strategy)}_n{across:g}", "scene": "honeycomb",
-            "case": HONEYCOMB_CASE, "elements": elements, "strategy": strategy,
-            "resolution": 1.0 / across, "resolution_key": "1 / mesh.elements_across",
-            "overrides": [*honeycomb_set, f"mesh.elements_across={across}",
-                          f"mesh.elements_across_far={across / 2:g}",
-                          f"solver.elements={elements}", *_elements_set(elements),
-                          *_strategy_set(strategy), *COMMON_SET]})
+        configs.append(
+            {
+                "name": f"honeycomb_{elements}{_tag(strategy)}_n{across:g}",
+                "scene": "honeycomb",
+                "case": HONEYCOMB_CASE,
+                "elements": elements,
+                "strategy": strategy,
+                "resolution": 1.0 / across,
+                "resolution_key": "1 / mesh.elements_across",
+                "overrides": [
+                    *honeycomb_set,
+                    f"mesh.elements_across={across}",
+                    f"mesh.elements_across_far={across / 2:g}",
+                    f"solver.elements={elements}",
+                    *_elements_set(elements),
+                    *_strategy_set(strategy),
+                    *COMMON_SET,
+                ],
+            }
+        )
     if not quick:  # the shipped default honeycomb, as it is: the 2-rank speed-up target
-        configs.append({
-            "name": "honeycomb_default", "scene": "honeycomb_default", "case": DEFAULT_CASE,
-            "elements": "P1P1", "strategy": "monolithic", "resolution": 1.0 / 3,
-            "resolution_key": "1 / mesh.elements_across", "overrides": [*COMMON_SET]})
+        configs.append(
+            {
+                "name": "honeycomb_default",
+                "scene": "honeycomb_default",
+                "case": DEFAULT_CASE,
+                "elements": "P1P1",
+                "strategy": "monolithic",
+                "resolution": 1.0 / 3,
+                "resolution_key": "1 / mesh.elements_across",
+                "overrides": [*COMMON_SET],
+            }
+        )
     return configs
 
 
@@ -134,8 +179,16 @@ def _strategy_set(strategy: str) -> list[str]:
 
 
 def command(config: dict, folder: Path, ranks: int) -> list[str]:
-    softfoam = [sys.executable, "-m", "softfoam_app.cli", "run", config["case"],
-                "--out", str(folder), "--quiet"]
+    softfoam = [
+        sys.executable,
+        "-m",
+        "softfoam_app.cli",
+        "run",
+        config["case"],
+        "--out",
+        str(folder),
+        "--quiet",
+    ]
     for item in config["overrides"]:
         softfoam += ["--set", item]
     if ranks > 1:
@@ -156,23 +209,30 @@ def run_one(config: dict, folder: Path, ranks: int) -> dict:
     folder.mkdir(parents=True, exist_ok=True)
     cmd = command(config, folder, ranks)
     env = dict(os.environ)
-    env["PETSC_OPTIONS"] = (env.get("PETSC_OPTIONS", "") +
-                            f" -log_view :{folder.resolve() / 'log_view.txt'}").strip()
+    env["PETSC_OPTIONS"] = (
+        env.get("PETSC_OPTIONS", "") + f" -log_view :{folder.resolve() / 'log_view.txt'}"
+    ).strip()
     start = time.perf_counter()
     with open(folder / "stdout.txt", "w") as out:
         child = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=out, stderr=subprocess.STDOUT)
         _, status, usage = os.wait4(child.pid, 0)
     wall = time.perf_counter() - start
     child.returncode = os.waitstatus_to_exitcode(status)
-    info = {"command": cmd, "returncode": child.returncode, "wall_seconds": wall,
-            "peak_memory_mb": usage.ru_maxrss / 1024.0,  # Linux: kilobytes
-            "ranks": ranks, "date": time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime()),
-            "source": source_state()}  # others may commit between runs of one benchmark
+    info = {
+        "command": cmd,
+        "returncode": child.returncode,
+        "wall_seconds": wall,
+        "peak_memory_mb": usage.ru_maxrss / 1024.0,  # Linux: kilobytes
+        "ranks": ranks,
+        "date": time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime()),
+        "source": source_state(),
+    }  # others may commit between runs of one benchmark
     (folder / "run.json").write_text(json.dumps(info, indent=1))
     return info
 
 
 # ------------------------------------------------------------------ reading a run back
+
 
 def parse_log_view(text: str) -> dict:
     """Seconds and counts of the PETSc events in a -log_view text (max over ranks)."""
@@ -188,8 +248,10 @@ def parse_log_view(text: str) -> dict:
 def phase_times(events: dict) -> dict:
     if not events:
         return {}
-    out = {phase: sum(events.get(e, {}).get("seconds", 0.0) for e in names)
-           for phase, names in PHASES.items()}
+    out = {
+        phase: sum(events.get(e, {}).get("seconds", 0.0) for e in names)
+        for phase, names in PHASES.items()
+    }
     out["snes_total"] = events.get("SNESSolve", {}).get("seconds")
     counts = [events[e]["count"] for e in ("MatLUFactorNum", "MatLUFactor") if e in events]
     out["lu_factorisations"] = sum(counts) if counts else None
@@ -201,8 +263,7 @@ def lu_cost(timing: dict) -> float | None:
     """The direct solver's whole time, factorisations and triangular solves, in units of
     one factorisation's mean time: what a kept (lagged) factorisation must beat, where the
     count of factorisations alone would flatter it."""
-    lu, factor_s, solve_s = (timing.get(k) for k in
-                             ("lu_factorisations", "factorisation", "solve"))
+    lu, factor_s, solve_s = (timing.get(k) for k in ("lu_factorisations", "factorisation", "solve"))
     if not lu or not factor_s or solve_s is None:
         return None
     return (factor_s + solve_s) * lu / factor_s
@@ -216,48 +277,68 @@ def record(config: dict, folder: Path) -> dict:
     timing = phase_times(parse_log_view(log.read_text())) if log.exists() else {}
     levels = summary["levels"]
     solver = [lv["solver"] for lv in levels]
-    total = {key: sum(s[key] for s in solver) for key in
-             ("accepted_steps", "rejected_steps", "newton_iterations", "linear_iterations")}
+    total = {
+        key: sum(s[key] for s in solver)
+        for key in ("accepted_steps", "rejected_steps", "newton_iterations", "linear_iterations")
+    }
     case = summary["case"]
     precrack = case["geometry"].get("precrack_length")
     if precrack is None:  # a lattice: its pre-crack length is derived, not a case key
         precrack = summary.get("lattice", {}).get("precrack_length")
-    advance = (sum(max(lv["final_tip"] - precrack, 0.0) for lv in levels)
-               if precrack is not None else None)
-    element = (case["mesh"]["size_band"] if config["scene"] == "bulk"
-               else summary.get("lattice", {}).get("element_size_band"))
+    advance = (
+        sum(max(lv["final_tip"] - precrack, 0.0) for lv in levels) if precrack is not None else None
+    )
+    element = (
+        case["mesh"]["size_band"]
+        if config["scene"] == "bulk"
+        else summary.get("lattice", {}).get("element_size_band")
+    )
     lu = timing.get("lu_factorisations")
     fit = summary.get("fit", {})
     lu_equivalents = lu_cost(timing)
     return {
-        "name": config["name"], "scene": config["scene"], "case": config["case"],
-        "elements": config["elements"], "strategy": config.get("strategy", "monolithic"),
+        "name": config["name"],
+        "scene": config["scene"],
+        "case": config["case"],
+        "elements": config["elements"],
+        "strategy": config.get("strategy", "monolithic"),
         "resolution": config["resolution"],
-        "resolution_key": config["resolution_key"], "overrides": config["overrides"],
-        "folder": str(folder), "status": summary["status"], "returncode": run["returncode"],
-        "ranks": summary["ranks"], "dofs": summary["mesh"]["dofs"],
-        "cells": summary["mesh"]["cells"], "levels": len(levels),
-        "levels_fitted": len(fit.get("levels_used", [])), "fit_status": fit.get("status"),
+        "resolution_key": config["resolution_key"],
+        "overrides": config["overrides"],
+        "folder": str(folder),
+        "status": summary["status"],
+        "returncode": run["returncode"],
+        "ranks": summary["ranks"],
+        "dofs": summary["mesh"]["dofs"],
+        "cells": summary["mesh"]["cells"],
+        "levels": len(levels),
+        "levels_fitted": len(fit.get("levels_used", [])),
+        "fit_status": fit.get("status"),
         **total,
         "newton_per_step": total["newton_iterations"] / max(total["accepted_steps"], 1),
-        "rejected_fraction": total["rejected_steps"] / max(
-            total["accepted_steps"] + total["rejected_steps"], 1),
+        "rejected_fraction": total["rejected_steps"]
+        / max(total["accepted_steps"] + total["rejected_steps"], 1),
         "wall_seconds": run["wall_seconds"],
         "app_seconds": summary["wall_seconds"],
         "app_total_seconds": summary["wall_seconds"].get("total"),
         "peak_memory_mb": run["peak_memory_mb"],
         "assembly_seconds": timing.get("assembly"),
         "factorisation_seconds": timing.get("factorisation"),
-        "solve_seconds": timing.get("solve"), "snes_seconds": timing.get("snes_total"),
-        "lu_factorisations": lu, "lu_symbolic": timing.get("lu_symbolic"),
-        "crack_advance": advance, "element_size": element,
-        "lu_per_element_advance": (lu * element / advance
-                                   if lu and element and advance else None),
-        "lu_cost_per_element_advance": (lu_equivalents * element / advance
-                                        if lu_equivalents and element and advance else None),
-        "steps_per_element_advance": (total["accepted_steps"] * element / advance
-                                      if element and advance else None),
-        "gamma_0": summary.get("gamma_0"), "gamma_0_stderr": summary.get("gamma_0_stderr"),
+        "solve_seconds": timing.get("solve"),
+        "snes_seconds": timing.get("snes_total"),
+        "lu_factorisations": lu,
+        "lu_symbolic": timing.get("lu_symbolic"),
+        "crack_advance": advance,
+        "element_size": element,
+        "lu_per_element_advance": (lu * element / advance if lu and element and advance else None),
+        "lu_cost_per_element_advance": (
+            lu_equivalents * element / advance if lu_equivalents and element and advance else None
+        ),
+        "steps_per_element_advance": (
+            total["accepted_steps"] * element / advance if element and advance else None
+        ),
+        "gamma_0": summary.get("gamma_0"),
+        "gamma_0_stderr": summary.get("gamma_0_stderr"),
         "band_energy_0": fit.get("band_energy_0"),
         "band_energy_0_stderr": fit.get("band_energy_0_stderr"),
         "gamma_bulk_analytic": summary.get("gamma_bulk_analytic", GAMMA_BULK),
@@ -265,6 +346,7 @@ def record(config: dict, folder: Path) -> dict:
 
 
 # ------------------------------------------------------------------ errors, ratios, front
+
 
 def add_errors(rows: list[dict]) -> None:
     """Gamma_0 error: bulk against the analytic value, honeycomb against its finest run."""
@@ -286,14 +368,22 @@ def add_errors(rows: list[dict]) -> None:
             row["gamma_0_error"] = row["gamma_0"] / ref["gamma_0"] - 1
         # The band energy's v -> 0 intercept (bulk only): the same limit without G's scatter.
         band = row.get("band_energy_0")
-        row["band_energy_0_error"] = (band / row["gamma_bulk_analytic"] - 1
-                                      if band is not None and row["scene"] == "bulk" else None)
+        row["band_energy_0_error"] = (
+            band / row["gamma_bulk_analytic"] - 1
+            if band is not None and row["scene"] == "bulk"
+            else None
+        )
 
 
 def baseline(rows: list[dict], scene: str) -> dict | None:
     """P1P1 (monolithic) at the coarsest resolution of a scene."""
-    candidates = [r for r in rows if r["scene"] == scene and r["elements"] == "P1P1"
-                  and r.get("strategy", "monolithic") == "monolithic"]
+    candidates = [
+        r
+        for r in rows
+        if r["scene"] == scene
+        and r["elements"] == "P1P1"
+        and r.get("strategy", "monolithic") == "monolithic"
+    ]
     return max(candidates, key=lambda r: r["resolution"]) if candidates else None
 
 
@@ -304,8 +394,9 @@ def add_ratios(rows: list[dict]) -> None:
         for key in ("wall_seconds", "dofs", "peak_memory_mb"):
             row[f"{key}_ratio"] = _ratio(row[key], base[key] if base else None)
         err, base_err = row["gamma_0_error"], base["gamma_0_error"] if base else None
-        row["error_ratio"] = _ratio(abs(err) if err is not None else None,
-                                    abs(base_err) if base_err is not None else None)
+        row["error_ratio"] = _ratio(
+            abs(err) if err is not None else None, abs(base_err) if base_err is not None else None
+        )
 
 
 def _ratio(value, base):
@@ -322,8 +413,11 @@ def pareto_front(points: list[tuple[float, float]]) -> list[int]:
     front = []
     for i in ok:
         ci, ei = points[i]
-        dominated = any(points[j][0] <= ci and points[j][1] <= ei
-                        and (points[j][0] < ci or points[j][1] < ei) for j in ok if j != i)
+        dominated = any(
+            points[j][0] <= ci and points[j][1] <= ei and (points[j][0] < ci or points[j][1] < ei)
+            for j in ok
+            if j != i
+        )
         if not dominated:
             front.append(i)
     return sorted(front, key=lambda i: points[i])
@@ -350,26 +444,41 @@ def analyse(rows: list[dict]) -> list[dict]:
 # ------------------------------------------------------------------ table and chart
 
 COLUMNS = [  # header, key, format
-    ("run", "name", "s"), ("dofs", "dofs", "d"), ("cells", "cells", "d"),
-    ("steps", "accepted_steps", "d"), ("rej", "rejected_steps", "d"),
-    ("newton", "newton_iterations", "d"), ("N/step", "newton_per_step", ".2f"),
-    ("linear", "linear_iterations", "d"), ("wall s", "wall_seconds", ".1f"),
-    ("x wall", "wall_seconds_ratio", ".2f"), ("app s", "app_total_seconds", ".1f"), ("asm s", "assembly_seconds", ".1f"),
-    ("LU s", "factorisation_seconds", ".1f"), ("solve s", "solve_seconds", ".1f"),
-    ("LUs", "lu_factorisations", "d"), ("LU/h adv", "lu_per_element_advance", ".1f"),
+    ("run", "name", "s"),
+    ("dofs", "dofs", "d"),
+    ("cells", "cells", "d"),
+    ("steps", "accepted_steps", "d"),
+    ("rej", "rejected_steps", "d"),
+    ("newton", "newton_iterations", "d"),
+    ("N/step", "newton_per_step", ".2f"),
+    ("linear", "linear_iterations", "d"),
+    ("wall s", "wall_seconds", ".1f"),
+    ("x wall", "wall_seconds_ratio", ".2f"),
+    ("app s", "app_total_seconds", ".1f"),
+    ("asm s", "assembly_seconds", ".1f"),
+    ("LU s", "factorisation_seconds", ".1f"),
+    ("solve s", "solve_seconds", ".1f"),
+    ("LUs", "lu_factorisations", "d"),
+    ("LU/h adv", "lu_per_element_advance", ".1f"),
     ("LU cost/h adv", "lu_cost_per_element_advance", ".1f"),
     ("steps/h adv", "steps_per_element_advance", ".2f"),
-    ("MB", "peak_memory_mb", ".0f"), ("fit", "levels_fitted", "d"),
-    ("Gamma_0", "gamma_0", ".4f"), ("+-", "gamma_0_stderr", ".4f"),
-    ("error", "gamma_0_error", "+.1%"), ("x |err|", "error_ratio", ".2f"),
-    ("band_0", "band_energy_0", ".4f"), ("band err", "band_energy_0_error", "+.1%"),
+    ("MB", "peak_memory_mb", ".0f"),
+    ("fit", "levels_fitted", "d"),
+    ("Gamma_0", "gamma_0", ".4f"),
+    ("+-", "gamma_0_stderr", ".4f"),
+    ("error", "gamma_0_error", "+.1%"),
+    ("x |err|", "error_ratio", ".2f"),
+    ("band_0", "band_energy_0", ".4f"),
+    ("band err", "band_energy_0_error", "+.1%"),
 ]
 
 
 def format_table(rows: list[dict]) -> str:
     """A markdown table, one row per run; * marks the Pareto front of its scene."""
-    lines = ["| " + " | ".join(h for h, _, _ in COLUMNS) + " | front |",
-             "|" + "---|" * (len(COLUMNS) + 1)]
+    lines = [
+        "| " + " | ".join(h for h, _, _ in COLUMNS) + " | front |",
+        "|" + "---|" * (len(COLUMNS) + 1),
+    ]
     for row in rows:
         cells = []
         for _, key, fmt in COLUMNS:
@@ -386,27 +495,62 @@ def chart(rows: list[dict], path: Path) -> None:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(7.5, 5.0))
-    groups = sorted({(r["scene"], r["elements"], r.get("strategy", "monolithic"))
-                     for r in rows if r["gamma_0_error"]})
+    groups = sorted(
+        {
+            (r["scene"], r["elements"], r.get("strategy", "monolithic"))
+            for r in rows
+            if r["gamma_0_error"]
+        }
+    )
     markers = "os^vDP*X"
     for index, (scene, elements, strategy) in enumerate(groups):
-        group = [r for r in rows if (r["scene"], r["elements"], r.get("strategy", "monolithic"))
-                 == (scene, elements, strategy) and r["gamma_0_error"]]
-        ax.loglog([r["wall_seconds"] for r in group], [abs(r["gamma_0_error"]) for r in group],
-                  markers[index % len(markers)], color=f"C{index % 10}", ms=7,
-                  label=f"{scene} {elements}" + _tag(strategy).replace("_", " "))
+        group = [
+            r
+            for r in rows
+            if (r["scene"], r["elements"], r.get("strategy", "monolithic"))
+            == (scene, elements, strategy)
+            and r["gamma_0_error"]
+        ]
+        ax.loglog(
+            [r["wall_seconds"] for r in group],
+            [abs(r["gamma_0_error"]) for r in group],
+            markers[index % len(markers)],
+            color=f"C{index % 10}",
+            ms=7,
+            label=f"{scene} {elements}" + _tag(strategy).replace("_", " "),
+        )
         for r in group:
-            ax.annotate(f"{r['resolution']:.3g}", (r["wall_seconds"], abs(r["gamma_0_error"])),
-                        textcoords="offset points", xytext=(5, 4), fontsize=7)
+            ax.annotate(
+                f"{r['resolution']:.3g}",
+                (r["wall_seconds"], abs(r["gamma_0_error"])),
+                textcoords="offset points",
+                xytext=(5, 4),
+                fontsize=7,
+            )
     for scene, colour in (("bulk", "k"), ("honeycomb", "0.45")):
-        front = sorted((r for r in rows if r["scene"] == scene and r["pareto"]),
-                       key=lambda r: r["wall_seconds"])
+        front = sorted(
+            (r for r in rows if r["scene"] == scene and r["pareto"]),
+            key=lambda r: r["wall_seconds"],
+        )
         if front:
-            ax.loglog([r["wall_seconds"] for r in front],
-                      [abs(r["gamma_0_error"]) for r in front], "o", mfc="none", mec=colour,
-                      ms=13, label=f"on the front ({scene})")
-            ax.step([r["wall_seconds"] for r in front], [abs(r["gamma_0_error"]) for r in front],
-                    where="post", color=colour, ls="--", lw=1, label=f"Pareto front ({scene})")
+            ax.loglog(
+                [r["wall_seconds"] for r in front],
+                [abs(r["gamma_0_error"]) for r in front],
+                "o",
+                mfc="none",
+                mec=colour,
+                ms=13,
+                label=f"on the front ({scene})",
+            )
+            ax.step(
+                [r["wall_seconds"] for r in front],
+                [abs(r["gamma_0_error"]) for r in front],
+                where="post",
+                color=colour,
+                ls="--",
+                lw=1,
+                label=f"Pareto front ({scene})",
+            )
     ax.set_xlabel("wall time of the run [s]")
     ax.set_ylabel("|Gamma_0 error| (bulk: vs 2.0268 r Wc; honeycomb: vs finest run)")
     ax.set_title("Speed against accuracy (labels: size_band, or 1/elements_across)")
@@ -419,17 +563,23 @@ def chart(rows: list[dict], path: Path) -> None:
 
 # ------------------------------------------------------------------ main
 
+
 def source_state() -> dict:
     """The commit the runs used and whether softfoam_app/ had uncommitted changes."""
+
     def git(*args):
         try:
-            return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True,
-                                  timeout=30).stdout.strip()
+            return subprocess.run(
+                ["git", *args], cwd=ROOT, capture_output=True, text=True, timeout=30
+            ).stdout.strip()
         except (OSError, subprocess.SubprocessError):
             return None
+
     changed = git("status", "--porcelain", "--", "softfoam_app")
-    return {"commit": git("rev-parse", "HEAD"),
-            "softfoam_app_changed": changed.splitlines() if changed else []}
+    return {
+        "commit": git("rev-parse", "HEAD"),
+        "softfoam_app_changed": changed.splitlines() if changed else [],
+    }
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -438,14 +588,27 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", help="output folder (default results/bench[_quick])")
     parser.add_argument("--ranks", type=int, default=1, help="MPI ranks of every run")
     parser.add_argument("--only", nargs="+", help="run only these configuration names")
-    parser.add_argument("--bulk-set", action="append", default=[], metavar="KEY=VALUE",
-                        help="one more --set for every bulk strip run (after the set's own)")
-    parser.add_argument("--set", dest="all_set", action="append", default=[],
-                        metavar="KEY=VALUE",
-                        help="one more --set for every run, of every scene (after the rest)")
+    parser.add_argument(
+        "--bulk-set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="one more --set for every bulk strip run (after the set's own)",
+    )
+    parser.add_argument(
+        "--set",
+        dest="all_set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="one more --set for every run, of every scene (after the rest)",
+    )
     args = parser.parse_args(argv)
-    out = Path(args.out) if args.out else ROOT / "results" / (
-        "bench_quick" if args.quick else "bench")
+    out = (
+        Path(args.out)
+        if args.out
+        else ROOT / "results" / ("bench_quick" if args.quick else "bench")
+    )
     out.mkdir(parents=True, exist_ok=True)
     configs = configurations(args.quick)
     for config in configs:
@@ -462,8 +625,11 @@ def main(argv: list[str] | None = None) -> int:
         else:
             print(f"{config['name']}: running", flush=True)
             info = run_one(config, folder, args.ranks)
-            print(f"  {info['wall_seconds']:.1f} s, {info['peak_memory_mb']:.0f} MB, "
-                  f"exit {info['returncode']}", flush=True)
+            print(
+                f"  {info['wall_seconds']:.1f} s, {info['peak_memory_mb']:.0f} MB, "
+                f"exit {info['returncode']}",
+                flush=True,
+            )
             if not (folder / "summary.json").exists():
                 print(f"  no summary.json: see {folder / 'stdout.txt'}", flush=True)
                 continue
@@ -471,19 +637,26 @@ def main(argv: list[str] | None = None) -> int:
     analyse(rows)
     table = format_table(rows)
     elapsed = time.perf_counter() - started
-    result = {"quick": args.quick, "ranks": args.ranks, "bulk_set": args.bulk_set,
-              "set": args.all_set,
-              "seconds_this_invocation": elapsed,
-              "sum_of_run_wall_seconds": sum(r["wall_seconds"] for r in rows),
-              "gamma_bulk_analytic": GAMMA_BULK,
-              "host": {"cpus": os.cpu_count(), "platform": sys.platform},
-              "source": source_state(), "rows": rows}
+    result = {
+        "quick": args.quick,
+        "ranks": args.ranks,
+        "bulk_set": args.bulk_set,
+        "set": args.all_set,
+        "seconds_this_invocation": elapsed,
+        "sum_of_run_wall_seconds": sum(r["wall_seconds"] for r in rows),
+        "gamma_bulk_analytic": GAMMA_BULK,
+        "host": {"cpus": os.cpu_count(), "platform": sys.platform},
+        "source": source_state(),
+        "rows": rows,
+    }
     (out / "bench.json").write_text(json.dumps(result, indent=1))
     (out / "table.md").write_text(table + "\n")
     chart(rows, out / "bench.png")
     print(table)
-    print(f"{elapsed:.0f} s in this invocation (reused runs cost nothing); bench.json, "
-          f"table.md and bench.png in {out}")
+    print(
+        f"{elapsed:.0f} s in this invocation (reused runs cost nothing); bench.json, "
+        f"table.md and bench.png in {out}"
+    )
     return 0
 
 

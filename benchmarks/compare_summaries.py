@@ -58,8 +58,9 @@ def main(argv=None) -> int:
     parser.add_argument("after")
     parser.add_argument("--rtol", type=float, default=1e-9)
     args = parser.parse_args(argv)
-    summaries = [json.loads((Path(d) / "summary.json").read_text())
-                 for d in (args.before, args.after)]
+    summaries = [
+        json.loads((Path(d) / "summary.json").read_text()) for d in (args.before, args.after)
+    ]
     out: list[str] = []
     count = compare(*summaries, "", args.rtol, out)
     for line in out:

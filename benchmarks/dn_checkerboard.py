@@ -32,10 +32,16 @@ def main() -> int:
     rows = []
     with tempfile.TemporaryDirectory() as cache:
         for elements, alpha in CONFIGS:
-            case = load_case(CASE, [f"mesh.cache_dir={cache}", "output.fields=false",
-                                    f"solver.elements={elements}",
-                                    f"solver.pressure_stabilisation={alpha}",
-                                    "solver.on_failure=warn"])
+            case = load_case(
+                CASE,
+                [
+                    f"mesh.cache_dir={cache}",
+                    "output.fields=false",
+                    f"solver.elements={elements}",
+                    f"solver.pressure_stabilisation={alpha}",
+                    "solver.on_failure=warn",
+                ],
+            )
             model = DNGelModel(build_domain(case), case)
             model.initial_state()
             integrator = TimeIntegrator(model, prefix=f"cb_{elements}_{alpha:g}_".replace(".", ""))
@@ -43,11 +49,20 @@ def main() -> int:
             while t < T_END - 1e-12:
                 t, _ = integrator.advance(t, STRETCH, T_END)
                 worst = max(worst, model.pressure_oscillation())
-            rows.append({"elements": elements, "pressure_stabilisation": alpha,
-                         "max_indicator": worst, "accepted_steps": integrator.stats.accepted,
-                         "seconds": time.perf_counter() - start})
-            print(f"{elements:5s} stabilisation {alpha:3.1f}: largest indicator {worst:.3f} "
-                  f"({integrator.stats.accepted} steps, {rows[-1]['seconds']:.1f} s)", flush=True)
+            rows.append(
+                {
+                    "elements": elements,
+                    "pressure_stabilisation": alpha,
+                    "max_indicator": worst,
+                    "accepted_steps": integrator.stats.accepted,
+                    "seconds": time.perf_counter() - start,
+                }
+            )
+            print(
+                f"{elements:5s} stabilisation {alpha:3.1f}: largest indicator {worst:.3f} "
+                f"({integrator.stats.accepted} steps, {rows[-1]['seconds']:.1f} s)",
+                flush=True,
+            )
     if "--json" in sys.argv:
         print(json.dumps(rows, indent=1))
     return 0

@@ -5,7 +5,7 @@ prints a markdown table of Gamma_0 and its change against the default, and write
 the level data to docs/honeycomb_zigzag/checks.json. A variant whose folder already holds a
 finished run of the same resolved case is not rerun.
 
-    .venv/bin/python benchmarks/honeycomb_checks.py            # everything (about 1.5 h here at the euler settings)
+    .venv/bin/python benchmarks/honeycomb_checks.py  # everything (about 1.5 h here, euler)
     .venv/bin/python benchmarks/honeycomb_checks.py --only default eta_half
 """
 
@@ -27,37 +27,94 @@ VARIANTS = {
     "default": ("the default case", [], 1),
     "np2": ("the same on 2 MPI ranks", [], 2),
     "eta_half": ("viscosity halved", ["--set", "material.viscosity=5e-5"], 1),
-    "finer": ("1.5x finer mesh (4.5 and 2.25 elements across a wall)",
-              ["--set", "mesh.elements_across=4.5", "--set", "mesh.elements_across_far=2.25"], 1),
-    "far_fine": ("the far field as fine as the band (3 elements across everywhere)",
-                 ["--set", "mesh.elements_across_far=3.0"], 1),
-    "double": ("strip twice as long and high (16 x 4 cells), same G levels",
-               ["--set", "geometry.cells_x=16", "--set", "geometry.cells_y=4",
-                "--set", "geometry.precrack_cells=4", "--set", "loading.hold_stretches=null",
-                "--set", G_LEVELS], 1),
-    "double_high": ("the doubled strip at higher G (its cracks did not start at the default G)",
-                    ["--set", "geometry.cells_x=16", "--set", "geometry.cells_y=4",
-                     "--set", "geometry.precrack_cells=4", "--set", "loading.hold_stretches=null",
-                     "--set", "loading.hold_G=[0.77, 0.85]"], 1),
+    "finer": (
+        "1.5x finer mesh (4.5 and 2.25 elements across a wall)",
+        ["--set", "mesh.elements_across=4.5", "--set", "mesh.elements_across_far=2.25"],
+        1,
+    ),
+    "far_fine": (
+        "the far field as fine as the band (3 elements across everywhere)",
+        ["--set", "mesh.elements_across_far=3.0"],
+        1,
+    ),
+    "double": (
+        "strip twice as long and high (16 x 4 cells), same G levels",
+        [
+            "--set",
+            "geometry.cells_x=16",
+            "--set",
+            "geometry.cells_y=4",
+            "--set",
+            "geometry.precrack_cells=4",
+            "--set",
+            "loading.hold_stretches=null",
+            "--set",
+            G_LEVELS,
+        ],
+        1,
+    ),
+    "double_high": (
+        "the doubled strip at higher G (its cracks did not start at the default G)",
+        [
+            "--set",
+            "geometry.cells_x=16",
+            "--set",
+            "geometry.cells_y=4",
+            "--set",
+            "geometry.precrack_cells=4",
+            "--set",
+            "loading.hold_stretches=null",
+            "--set",
+            "loading.hold_G=[0.77, 0.85]",
+        ],
+        1,
+    ),
     # Which of the two dimensions makes the doubled strip tougher: each doubled alone, at
     # the default's G levels and one more (the doubled strip's lowest two did not start).
-    "long": ("strip twice as long only (16 x 2 cells, pre-crack 4 cells)",
-             ["--set", "geometry.cells_x=16", "--set", "geometry.precrack_cells=4",
-              "--set", "loading.hold_stretches=null", "--set", G_LEVELS_PLUS], 1),
-    "high": ("strip twice as high only (8 x 4 cells)",
-             ["--set", "geometry.cells_y=4", "--set", "loading.hold_stretches=null",
-              "--set", G_LEVELS_PLUS], 1),
-    "source_mesh": ("the source's discretisation: P1, elements of 0.5 r (under 1 across a wall)",
-                    ["--set", "mesh.elements_across=0.5", "--set", "mesh.elements_across_far=0.5"],
-                    1),
+    "long": (
+        "strip twice as long only (16 x 2 cells, pre-crack 4 cells)",
+        [
+            "--set",
+            "geometry.cells_x=16",
+            "--set",
+            "geometry.precrack_cells=4",
+            "--set",
+            "loading.hold_stretches=null",
+            "--set",
+            G_LEVELS_PLUS,
+        ],
+        1,
+    ),
+    "high": (
+        "strip twice as high only (8 x 4 cells)",
+        [
+            "--set",
+            "geometry.cells_y=4",
+            "--set",
+            "loading.hold_stretches=null",
+            "--set",
+            G_LEVELS_PLUS,
+        ],
+        1,
+    ),
+    "source_mesh": (
+        "the source's discretisation: P1, elements of 0.5 r (under 1 across a wall)",
+        ["--set", "mesh.elements_across=0.5", "--set", "mesh.elements_across_far=0.5"],
+        1,
+    ),
 }
 
 
 def command(name: str) -> list[str]:
     _, extra, ranks = VARIANTS[name]
-    base = [str(ROOT / ".venv/bin/softfoam"), "run", CASE, "--out",
-            f"results/honeycomb_zigzag_{name}" if name != "default" else "results/honeycomb_zigzag",
-            *extra]
+    base = [
+        str(ROOT / ".venv/bin/softfoam"),
+        "run",
+        CASE,
+        "--out",
+        f"results/honeycomb_zigzag_{name}" if name != "default" else "results/honeycomb_zigzag",
+        *extra,
+    ]
     return ([str(ROOT / ".venv/bin/mpiexec"), "-n", str(ranks)] if ranks > 1 else []) + base
 
 
@@ -92,9 +149,14 @@ def merged_fit(names) -> dict | None:
     fit = fracture_energy_fit(levels)
     if fit.get("gamma_0") is None:
         return None
-    return {"gamma_0": fit["gamma_0"], "gamma_0_stderr": fit.get("gamma_0_stderr"),
-            "slope": fit.get("slope"), "levels_used": fit.get("levels_used"), "dofs": dofs,
-            "v": [lv["v"] for lv in levels if lv.get("status") == "steady"]}
+    return {
+        "gamma_0": fit["gamma_0"],
+        "gamma_0_stderr": fit.get("gamma_0_stderr"),
+        "slope": fit.get("slope"),
+        "levels_used": fit.get("levels_used"),
+        "dofs": dofs,
+        "v": [lv["v"] for lv in levels if lv.get("status") == "steady"],
+    }
 
 
 def main() -> int:
@@ -116,26 +178,41 @@ def main() -> int:
         s = json.loads(path.read_text())
         g0, err = s.get("gamma_0"), s.get("gamma_0_stderr")
         levels = [(lv["stretch"], lv["G"], lv.get("v"), lv["status"]) for lv in s["levels"]]
-        data[name] = {"what": VARIANTS[name][0], "command": " ".join(command(name)),
-                      "gamma_0": g0, "gamma_0_stderr": err, "dofs": s["mesh"]["dofs"],
-                      "ranks": s["ranks"], "wall_seconds": s["wall_seconds"]["total"],
-                      "levels": levels, "status": s["status"]}
+        data[name] = {
+            "what": VARIANTS[name][0],
+            "command": " ".join(command(name)),
+            "gamma_0": g0,
+            "gamma_0_stderr": err,
+            "dofs": s["mesh"]["dofs"],
+            "ranks": s["ranks"],
+            "wall_seconds": s["wall_seconds"]["total"],
+            "levels": levels,
+            "status": s["status"],
+        }
         change = f"{g0 / base - 1:+.2%}" if g0 and name != "default" else ""
         vs = ", ".join(f"{v:.2f}" for _, _, v, _ in levels if v is not None)
-        rows.append(f"| {name} | {VARIANTS[name][0]} | {s['mesh']['dofs']} | {s['ranks']} | "
-                    f"{g0:.4f} +- {err or 0:.4f} | {change} | {vs} | "
-                    f"{s['wall_seconds']['total']:.0f} |" if g0 else
-                    f"| {name} | {VARIANTS[name][0]} | {s['mesh']['dofs']} | {s['ranks']} | "
-                    f"- | | {vs} | {s['wall_seconds']['total']:.0f} |")
+        rows.append(
+            f"| {name} | {VARIANTS[name][0]} | {s['mesh']['dofs']} | {s['ranks']} | "
+            f"{g0:.4f} +- {err or 0:.4f} | {change} | {vs} | "
+            f"{s['wall_seconds']['total']:.0f} |"
+            if g0
+            else f"| {name} | {VARIANTS[name][0]} | {s['mesh']['dofs']} | {s['ranks']} | "
+            f"- | | {vs} | {s['wall_seconds']['total']:.0f} |"
+        )
     merged = merged_fit(("double", "double_high"))
     if merged:
         data["double_all_levels"] = merged
         g0, err = merged["gamma_0"], merged["gamma_0_stderr"]
-        rows.append(f"| double + double_high | the doubled strip, fit over all its steady levels "
-                    f"| {merged['dofs']} | 1 | {g0:.4f} +- {err or 0:.4f} | {g0 / base - 1:+.2%} "
-                    f"| {', '.join(f'{v:.2f}' for v in merged['v'])} | |")
-    table = ["| run | what | dofs | ranks | Gamma_0 (r Wc) | change | v at the levels | wall s |",
-             "|---|---|---|---|---|---|---|---|", *rows]
+        rows.append(
+            f"| double + double_high | the doubled strip, fit over all its steady levels "
+            f"| {merged['dofs']} | 1 | {g0:.4f} +- {err or 0:.4f} | {g0 / base - 1:+.2%} "
+            f"| {', '.join(f'{v:.2f}' for v in merged['v'])} | |"
+        )
+    table = [
+        "| run | what | dofs | ranks | Gamma_0 (r Wc) | change | v at the levels | wall s |",
+        "|---|---|---|---|---|---|---|---|",
+        *rows,
+    ]
     print("\n".join(table))
     out = ROOT / "docs" / "honeycomb_zigzag"
     out.mkdir(parents=True, exist_ok=True)

@@ -51,23 +51,37 @@ def main() -> None:
     p.add_argument("--sizes", type=float, nargs=3, default=[0.25, 0.1767767, 0.125])
     p.add_argument("--speeds", type=float, nargs="+", default=[1.0, 0.3, 0.1, 0.03, 0.01])
     p.add_argument("--out", default="docs/results/steady_state/2026-12-21_9cbc2dd/gamma0.json")
-    p.add_argument("--set", dest="overrides", action="append", default=[],
-                   metavar="KEY=VALUE", help="override a case key (as softfoam run --set)")
+    p.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a case key (as softfoam run --set)",
+    )
     args = p.parse_args()
     comm = MPI.COMM_WORLD
     t0 = time.perf_counter()
     runs = []
     for h in args.sizes:
-        case = load_case(args.case, [*args.overrides, f"mesh.size_band={h}",
-                                     f"steady.speeds={json.dumps(args.speeds)}"])
+        case = load_case(
+            args.case,
+            [*args.overrides, f"mesh.size_band={h}", f"steady.speeds={json.dumps(args.speeds)}"],
+        )
         t = time.perf_counter()
         result = solve_points(case, comm)
         pts = sorted(result["points"], key=lambda q: q["v"])
-        runs.append({"size_band": h, "dofs": result["model"].base.num_dofs(),
-                     "seconds": time.perf_counter() - t,
-                     "v": [q["v"] for q in pts], "G": [q["G"] for q in pts],
-                     "G_balance": [q["G_balance"] for q in pts],
-                     "newton_iterations": [q["newton_iterations"] for q in pts]})
+        runs.append(
+            {
+                "size_band": h,
+                "dofs": result["model"].base.num_dofs(),
+                "seconds": time.perf_counter() - t,
+                "v": [q["v"] for q in pts],
+                "G": [q["G"] for q in pts],
+                "G_balance": [q["G_balance"] for q in pts],
+                "newton_iterations": [q["newton_iterations"] for q in pts],
+            }
+        )
     speeds = runs[0]["v"]
     limit, orders, limit2 = [], [], []
     for k, _ in enumerate(speeds):
@@ -81,18 +95,29 @@ def main() -> None:
     gamma2 = to_zero_speed(speeds, limit2)
     distance = abs(to_zero_speed(speeds, finest) - gamma)
     result = {
-        "case": args.case, "overrides": args.overrides, "ranks": comm.size, "sizes": args.sizes, "speeds": speeds,
-        "runs": runs, "limit_G": limit, "observed_orders": orders, "limit_G_order_2": limit2,
-        "gamma_0": gamma, "gamma_0_error": gamma / GAMMA_BULK - 1,
+        "case": args.case,
+        "overrides": args.overrides,
+        "ranks": comm.size,
+        "sizes": args.sizes,
+        "speeds": speeds,
+        "runs": runs,
+        "limit_G": limit,
+        "observed_orders": orders,
+        "limit_G_order_2": limit2,
+        "gamma_0": gamma,
+        "gamma_0_error": gamma / GAMMA_BULK - 1,
         "gamma_0_order_2": gamma2,
         "error_estimate_order_spread": abs(gamma - gamma2),
         "error_estimate_distance": distance,
-        "analytic": GAMMA_BULK, "seconds": time.perf_counter() - t0,
+        "analytic": GAMMA_BULK,
+        "seconds": time.perf_counter() - t0,
     }
-    log.info(f"Gamma_0 = {gamma:.4f} ({result['gamma_0_error']:+.2%} against {GAMMA_BULK}); "
-             f"order-2 limit {gamma2:.4f}; finest-size distance {distance:.4f}; "
-             f"orders {', '.join(f'{q:.2f}' for q in orders if q)}; "
-             f"{result['seconds']:.0f} s on {comm.size} rank(s)")
+    log.info(
+        f"Gamma_0 = {gamma:.4f} ({result['gamma_0_error']:+.2%} against {GAMMA_BULK}); "
+        f"order-2 limit {gamma2:.4f}; finest-size distance {distance:.4f}; "
+        f"orders {', '.join(f'{q:.2f}' for q in orders if q)}; "
+        f"{result['seconds']:.0f} s on {comm.size} rank(s)"
+    )
     if comm.rank == 0:
         out = Path(args.out)
         out.parent.mkdir(parents=True, exist_ok=True)

@@ -36,8 +36,9 @@ def before_failures(steps: dict[str, np.ndarray], before: int) -> list[dict]:
             continue
         if not steps["converged"][k] and len(run) >= before:
             ks = run[-before:]
-            out.append({key: steps[key][ks] for key in ("error_estimate", "phi_drop",
-                                                        "newton", "dt")})
+            out.append(
+                {key: steps[key][ks] for key in ("error_estimate", "phi_drop", "newton", "dt")}
+            )
         run = []
     return out
 
@@ -50,9 +51,11 @@ def summarise(folder: Path, before: int) -> list[str]:
         failed = int((steps["converged"] == 0).sum())
         dropped = int(((steps["converged"] == 1) & (steps["accepted"] == 0)).sum())
         tried = len(steps["t"])
-        line = (f"{path.parent.name}: {tried} steps tried, {accepted} accepted, "
-                f"{failed} Newton failures, {dropped} phi-drop rejections "
-                f"({100 * (tried - accepted) / max(tried, 1):.1f} % rejected)")
+        line = (
+            f"{path.parent.name}: {tried} steps tried, {accepted} accepted, "
+            f"{failed} Newton failures, {dropped} phi-drop rejections "
+            f"({100 * (tried - accepted) / max(tried, 1):.1f} % rejected)"
+        )
         runs = before_failures(steps, before)
         if runs:
             errors = np.array([r["error_estimate"] for r in runs])
@@ -61,11 +64,15 @@ def summarise(folder: Path, before: int) -> list[str]:
             line += f"; the {before} accepted steps before {len(runs)} of the failures:"
             if np.isfinite(errors).all():
                 growth = errors[:, 1:] / errors[:, :-1]
-                line += (f" error estimate {np.median(errors[:, 0]):.2g} -> "
-                         f"{np.median(errors[:, -1]):.2g} (median), growing "
-                         f"{np.median(growth):.2f}x a step;")
-            line += (f" phi drop {np.median(drops[:, -1]):.3g} (median of the last),"
-                     f" Newton {newton.mean(axis=0).round(2).tolist()} (mean)")
+                line += (
+                    f" error estimate {np.median(errors[:, 0]):.2g} -> "
+                    f"{np.median(errors[:, -1]):.2g} (median), growing "
+                    f"{np.median(growth):.2f}x a step;"
+                )
+            line += (
+                f" phi drop {np.median(drops[:, -1]):.3g} (median of the last),"
+                f" Newton {newton.mean(axis=0).round(2).tolist()} (mean)"
+            )
         lines.append(line)
     return lines
 
@@ -73,8 +80,12 @@ def summarise(folder: Path, before: int) -> list[str]:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("folder", type=Path, help="a run's results folder")
-    parser.add_argument("--before", type=int, default=3,
-                        help="accepted steps to look at before each failure (default 3)")
+    parser.add_argument(
+        "--before",
+        type=int,
+        default=3,
+        help="accepted steps to look at before each failure (default 3)",
+    )
     args = parser.parse_args(argv)
     lines = summarise(args.folder, args.before)
     if not lines:

@@ -51,8 +51,7 @@ def tangent_moduli(case, stretches: list[float]) -> list[float]:
     points = sorted({round(s + k * STEP, 9) for s in stretches for k in (-1, 1)})
     curve = effective_energies_at(case, points)
     sigma = dict(zip((round(s, 9) for s in curve["stretch"]), curve["nominal_stress"]))
-    return [(sigma[round(s + STEP, 9)] - sigma[round(s - STEP, 9)]) / (2 * STEP)
-            for s in stretches]
+    return [(sigma[round(s + STEP, 9)] - sigma[round(s - STEP, 9)]) / (2 * STEP) for s in stretches]
 
 
 def per_length(folder: Path, level: dict, sides: int) -> tuple[float | None, float | None]:
@@ -83,11 +82,26 @@ def measure(folder: Path) -> dict:
     rows = []
     for lv, e in zip(used, moduli):
         released, crack = per_length(folder, lv, sides)
-        rows.append({"stretch": lv["stretch"], "G": lv["G"], "G_released": released,
-                     "crack_energy": crack, "v": lv["v"], "tangent_modulus": e,
-                     "length": gamma / e, "height_over_length": height * e / gamma})
-    return {"folder": str(folder), "name": case.name, "height": height, "gamma_0": gamma,
-            "gamma_0_stderr": summary.get("gamma_0_stderr"), "levels": rows}
+        rows.append(
+            {
+                "stretch": lv["stretch"],
+                "G": lv["G"],
+                "G_released": released,
+                "crack_energy": crack,
+                "v": lv["v"],
+                "tangent_modulus": e,
+                "length": gamma / e,
+                "height_over_length": height * e / gamma,
+            }
+        )
+    return {
+        "folder": str(folder),
+        "name": case.name,
+        "height": height,
+        "gamma_0": gamma,
+        "gamma_0_stderr": summary.get("gamma_0_stderr"),
+        "levels": rows,
+    }
 
 
 def _markdown(header: list[str], runs: list[dict], head, row) -> str:
@@ -104,25 +118,44 @@ def _markdown(header: list[str], runs: list[dict], head, row) -> str:
 
 def table(runs: list[dict]) -> str:
     def row(lv):
-        released, crack = ("-" if lv[key] is None else f"{lv[key]:.4f}"
-                           for key in ("G_released", "crack_energy"))
-        return (f"{lv['stretch']:.4f} | {lv['G']:.4f} | {released} | {crack} | "
-                f"{lv['v']:.3f} | {lv['tangent_modulus']:.5f} | {lv['length']:.1f} | "
-                f"{lv['height_over_length']:.2f}")
+        released, crack = (
+            "-" if lv[key] is None else f"{lv[key]:.4f}" for key in ("G_released", "crack_energy")
+        )
+        return (
+            f"{lv['stretch']:.4f} | {lv['G']:.4f} | {released} | {crack} | "
+            f"{lv['v']:.3f} | {lv['tangent_modulus']:.5f} | {lv['length']:.1f} | "
+            f"{lv['height_over_length']:.2f}"
+        )
 
-    return _markdown(["run", "H (r)", "Gamma_0 (r Wc)", "stretch", "G", "G_released",
-                      "crack energy", "v", "E_t (Wc)", "Gamma_0/E_t (r)", "H / (Gamma_0/E_t)"],
-                     runs, lambda r: f"{r['folder']} | {r['height']:.1f} | {r['gamma_0']:.4f}",
-                     row)
+    return _markdown(
+        [
+            "run",
+            "H (r)",
+            "Gamma_0 (r Wc)",
+            "stretch",
+            "G",
+            "G_released",
+            "crack energy",
+            "v",
+            "E_t (Wc)",
+            "Gamma_0/E_t (r)",
+            "H / (Gamma_0/E_t)",
+        ],
+        runs,
+        lambda r: f"{r['folder']} | {r['height']:.1f} | {r['gamma_0']:.4f}",
+        row,
+    )
 
 
-def segments(level: dict, history: dict | None, start: float, end: float,
-             bins: int) -> list[dict]:
+def segments(level: dict, history: dict | None, start: float, end: float, bins: int) -> list[dict]:
     """[{x0, x1, v}] along the path: between consecutive front ruptures, or over bins."""
     if "ruptures" in level:
         front = [e for e in front_events(level["ruptures"]) if e["x"] > start]
-        return [{"x0": a["x"], "x1": b["x"], "v": (b["x"] - a["x"]) / (b["t"] - a["t"])}
-                for a, b in zip(front, front[1:]) if b["t"] > a["t"]]
+        return [
+            {"x0": a["x"], "x1": b["x"], "v": (b["x"] - a["x"]) / (b["t"] - a["t"])}
+            for a, b in zip(front, front[1:])
+            if b["t"] > a["t"]
+        ]
     if not history:
         return []
     t, tip = np.asarray(history["t"], float), np.asarray(history["tip"], float)
@@ -149,35 +182,64 @@ def profile(folder: Path, bins: int) -> dict:
             continue
         fit = level["velocity_fit"]
         history = results.read_columns(folder / level["folder"] / "history.csv", {})
-        levels.append({"stretch": level["stretch"], "G": level["G"], "v": level["v"],
-                       "window": fit["window"], "speed_change": fit.get("speed_change"),
-                       "segments": segments(level, history, start, end, bins)})
-    size = (f"{geometry['cells_x']} x {geometry['cells_y']} cells" if "cells_x" in geometry
-            else f"{geometry['length']:g} x {geometry['height']:g} r")
+        levels.append(
+            {
+                "stretch": level["stretch"],
+                "G": level["G"],
+                "v": level["v"],
+                "window": fit["window"],
+                "speed_change": fit.get("speed_change"),
+                "segments": segments(level, history, start, end, bins),
+            }
+        )
+    size = (
+        f"{geometry['cells_x']} x {geometry['cells_y']} cells"
+        if "cells_x" in geometry
+        else f"{geometry['length']:g} x {geometry['height']:g} r"
+    )
     return {"folder": str(folder), "size": size, "levels": levels}
 
 
 def profile_table(runs: list[dict]) -> str:
     def row(lv):
         lo, hi = lv["window"]
-        path = ", ".join(f"{0.5 * (s['x0'] + s['x1']):.0f}: {s['v']:.2f}"
-                         + ("*" if s["x0"] >= lo - 1e-9 and s["x1"] <= hi + 1e-9 else "")
-                         for s in lv["segments"])
+        path = ", ".join(
+            f"{0.5 * (s['x0'] + s['x1']):.0f}: {s['v']:.2f}"
+            + ("*" if s["x0"] >= lo - 1e-9 and s["x1"] <= hi + 1e-9 else "")
+            for s in lv["segments"]
+        )
         change = "-" if lv["speed_change"] is None else f"{lv['speed_change']:.3f}"
         return f"{lv['G']:.3f} | {lv['v']:.3f} | {change} | {path}"
 
-    return _markdown(["run", "strip", "G", "v (fit)", "far/near",
-                      "speed along the path: x (r): v (* in the steady window)"],
-                     runs, lambda r: f"{r['folder']} | {r['size']}", row)
+    return _markdown(
+        [
+            "run",
+            "strip",
+            "G",
+            "v (fit)",
+            "far/near",
+            "speed along the path: x (r): v (* in the steady window)",
+        ],
+        runs,
+        lambda r: f"{r['folder']} | {r['size']}",
+        row,
+    )
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("folders", nargs="+", type=Path)
-    parser.add_argument("--out", type=Path, default=None,
-                        help=f"default {OUT.name}, or {PROFILE_OUT.name} with --profile")
-    parser.add_argument("--profile", action="store_true",
-                        help="the crack speed along the path instead (no fit needed)")
+    parser.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        help=f"default {OUT.name}, or {PROFILE_OUT.name} with --profile",
+    )
+    parser.add_argument(
+        "--profile",
+        action="store_true",
+        help="the crack speed along the path instead (no fit needed)",
+    )
     parser.add_argument("--bins", type=int, default=8, help="--profile: parts of a solid's path")
     args = parser.parse_args(argv)
     if args.profile:

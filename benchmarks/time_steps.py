@@ -57,10 +57,12 @@ def add_errors(rows: list[dict]) -> None:
     against its first (the shipped euler)."""
     reference, first = rows[-1], rows[0]
     for row in rows:
-        row["gamma_0_error"] = (row["gamma_0"] / reference["gamma_0"] - 1
-                                if row["gamma_0"] and reference["gamma_0"] else None)
-        errors = [abs(v / v_ref - 1) for v, v_ref in zip(row["v"], reference["v"])
-                  if v and v_ref]
+        row["gamma_0_error"] = (
+            row["gamma_0"] / reference["gamma_0"] - 1
+            if row["gamma_0"] and reference["gamma_0"]
+            else None
+        )
+        errors = [abs(v / v_ref - 1) for v, v_ref in zip(row["v"], reference["v"]) if v and v_ref]
         row["v_error_max"] = max(errors) if errors else None
         row["wall_ratio"] = row["wall_seconds"] / first["wall_seconds"]
 
@@ -70,9 +72,11 @@ def _percent(x):
 
 
 def format_table(rows: list[dict]) -> str:
-    lines = ["| scene | step control | steps | rejected | Newton | N/step | steps/h adv | "
-             "LU/h adv | wall s | wall / euler | Gamma_0 | its error | largest v error |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| scene | step control | steps | rejected | Newton | N/step | steps/h adv | "
+        "LU/h adv | wall s | wall / euler | Gamma_0 | its error | largest v error |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
         attempts = r["accepted_steps"] + r["rejected_steps"]
         lines.append(
@@ -83,7 +87,8 @@ def format_table(rows: list[dict]) -> str:
             f"{r['lu_per_element_advance'] or float('nan'):.1f} | "
             f"{r['wall_seconds']:.1f} | {r['wall_ratio']:.2f} | {r['gamma_0']:.4f} | "
             f"{_percent(r['gamma_0_error'])} | "
-            f"{'-' if r['v_error_max'] is None else f'{100 * r['v_error_max']:.1f} %'} |")
+            f"{'-' if r['v_error_max'] is None else f'{100 * r["v_error_max"]:.1f} %'} |"
+        )
     return "\n".join(lines)
 
 
@@ -106,16 +111,22 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{scene}, {variant}: reusing {folder}", flush=True)
             else:
                 info = bench.run_one(config, folder, ranks=1)
-                print(f"{scene}, {variant}: {info['wall_seconds']:.1f} s, exit "
-                      f"{info['returncode']}", flush=True)
+                print(
+                    f"{scene}, {variant}: {info['wall_seconds']:.1f} s, exit {info['returncode']}",
+                    flush=True,
+                )
             row = bench.record(config, folder)
             row.update(scene_name=scene, variant=variant, v=speeds(folder))
             scene_rows.append(row)
         add_errors(scene_rows)
         rows += scene_rows
     table = format_table(rows)
-    result = {"seconds_this_invocation": time.perf_counter() - started,
-              "newton": NEWTON, "source": bench.source_state(), "rows": rows}
+    result = {
+        "seconds_this_invocation": time.perf_counter() - started,
+        "newton": NEWTON,
+        "source": bench.source_state(),
+        "rows": rows,
+    }
     out.mkdir(parents=True, exist_ok=True)
     (out / "time_steps.json").write_text(json.dumps(result, indent=1))
     (out / "time_steps.md").write_text(table + "\n")

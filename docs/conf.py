@@ -32,8 +32,14 @@ extensions = [
 
 source_suffix = {".md": "markdown", ".rst": "restructuredtext"}
 root_doc = "index"
-exclude_patterns = ["_build", "results/**/*.md", "**/README.md",
-                    "honeycomb_zigzag/**", "chapter2/**", "bench/**"]
+exclude_patterns = [
+    "_build",
+    "results/**/*.md",
+    "**/README.md",
+    "honeycomb_zigzag/**",
+    "chapter2/**",
+    "bench/**",
+]
 # Markdown under docs/results describes raw outputs; the pages that use them cite them.
 # benchmarks/honeycomb_checks.py and chapter2_claims.py still write their tables into
 # docs/honeycomb_zigzag/ and docs/chapter2/: move what they write into

@@ -32,73 +32,125 @@ from softfoam_app.studies.sweep import sweep
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
-        prog="softfoam", description="Finite-strain phase-field fracture of soft foams.")
+        prog="softfoam", description="Finite-strain phase-field fracture of soft foams."
+    )
     parser.add_argument("--version", action="version", version=f"softfoam {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run a case file")
     run.add_argument("case", help="case file (YAML)")
     run.add_argument("--out", help="results folder (default: output.directory of the case)")
-    run.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                     help="override a case key, e.g. --set loading.hold_stretches=[1.9,2.0]")
-    run.add_argument("--resume", metavar="DIR",
-                     help="go on with the stopped run in results folder DIR (same case and "
-                          "--set options, or hold levels appended to its list): finished "
-                          "levels are kept, the level it stopped in continues from its "
-                          "checkpoint, the rest run")
-    run.add_argument("--quiet", action="store_true",
-                     help="print warnings and errors only (no progress line)")
-    run.add_argument("--log-file", metavar="FILE",
-                     help="also append every message and a progress line every 30 s to FILE")
+    run.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a case key, e.g. --set loading.hold_stretches=[1.9,2.0]",
+    )
+    run.add_argument(
+        "--resume",
+        metavar="DIR",
+        help="go on with the stopped run in results folder DIR (same case and "
+        "--set options, or hold levels appended to its list): finished "
+        "levels are kept, the level it stopped in continues from its "
+        "checkpoint, the rest run",
+    )
+    run.add_argument(
+        "--quiet", action="store_true", help="print warnings and errors only (no progress line)"
+    )
+    run.add_argument(
+        "--log-file",
+        metavar="FILE",
+        help="also append every message and a progress line every 30 s to FILE",
+    )
     converge = sub.add_parser(
-        "converge", help="rerun a case at several crack-band sizes and extrapolate Gamma_0")
+        "converge", help="rerun a case at several crack-band sizes and extrapolate Gamma_0"
+    )
     converge.add_argument("case")
-    converge.add_argument("--sizes", type=float, nargs="+", default=[0.5, 0.25, 0.125],
-                          help="mesh.size_band values (three, constant ratio, to extrapolate)")
+    converge.add_argument(
+        "--sizes",
+        type=float,
+        nargs="+",
+        default=[0.5, 0.25, 0.125],
+        help="mesh.size_band values (three, constant ratio, to extrapolate)",
+    )
     converge.add_argument("--out", help="study folder (default: results/NAME_convergence)")
-    converge.add_argument("--set", dest="overrides", action="append", default=[],
-                          metavar="KEY=VALUE")
+    converge.add_argument(
+        "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE"
+    )
     converge.add_argument("--quiet", action="store_true")
     sweep = sub.add_parser("sweep", help="run a base case at every point of a sweep file")
     sweep.add_argument("sweep", help="sweep file (YAML: base, set, vary or points, x, group, out)")
     sweep.add_argument("--out", help="sweep folder (default: out of the sweep file)")
-    sweep.add_argument("--set", dest="overrides", action="append", default=[],
-                       metavar="KEY=VALUE", help="override a case key at every point")
-    sweep.add_argument("--dry-run", action="store_true",
-                       help="check every point and print the table of points, run nothing")
-    sweep.add_argument("--points", type=int, nargs="+", metavar="N",
-                       help="run only these points (numbers as --dry-run lists them); "
-                            "finished ones are reused, the rest left pending")
+    sweep.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a case key at every point",
+    )
+    sweep.add_argument(
+        "--dry-run",
+        action="store_true",
+        help="check every point and print the table of points, run nothing",
+    )
+    sweep.add_argument(
+        "--points",
+        type=int,
+        nargs="+",
+        metavar="N",
+        help="run only these points (numbers as --dry-run lists them); "
+        "finished ones are reused, the rest left pending",
+    )
     sweep.add_argument("--quiet", action="store_true")
     eff = sub.add_parser(
-        "effective", help="W_eff and G = W_eff H of a case's uncracked structure against stretch")
+        "effective", help="W_eff and G = W_eff H of a case's uncracked structure against stretch"
+    )
     eff.add_argument("case")
-    eff.add_argument("--stretches", type=float, nargs="+",
-                     help="stretches to tabulate (default: the case's hold stretches)")
-    eff.add_argument("--G", dest="targets", type=float, nargs="+", metavar="G",
-                     help="also print the stretch at which G = W_eff H takes each value")
-    eff.add_argument("--set", dest="overrides", action="append", default=[],
-                     metavar="KEY=VALUE")
+    eff.add_argument(
+        "--stretches",
+        type=float,
+        nargs="+",
+        help="stretches to tabulate (default: the case's hold stretches)",
+    )
+    eff.add_argument(
+        "--G",
+        dest="targets",
+        type=float,
+        nargs="+",
+        metavar="G",
+        help="also print the stretch at which G = W_eff H takes each value",
+    )
+    eff.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
     curve = sub.add_parser(
-        "curve", help="nominal stress against stretch of a case's uncracked structure")
+        "curve", help="nominal stress against stretch of a case's uncracked structure"
+    )
     curve.add_argument("case")
-    curve.add_argument("--stretches", type=float, nargs="+",
-                       help="stretches (default: 1.05 to 4 in steps of 0.05)")
-    curve.add_argument("--out", help="folder for curve.json and curve.png "
-                                     "(default: results/NAME_curve)")
-    curve.add_argument("--set", dest="overrides", action="append", default=[],
-                       metavar="KEY=VALUE")
+    curve.add_argument(
+        "--stretches", type=float, nargs="+", help="stretches (default: 1.05 to 4 in steps of 0.05)"
+    )
+    curve.add_argument(
+        "--out", help="folder for curve.json and curve.png (default: results/NAME_curve)"
+    )
+    curve.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
     sub.add_parser("defaults", help="print every case key with its default and meaning")
     plot = sub.add_parser("plot", help="PNG figures of a results folder (from its files alone)")
     plot.add_argument("folder", help="results folder of softfoam run")
     plot.add_argument("--out", help="folder for the PNGs (default: FOLDER/figures)")
-    plot.add_argument("--times", type=float, nargs="+",
-                      help="simulated times of the field snapshots (default: three, spread)")
+    plot.add_argument(
+        "--times",
+        type=float,
+        nargs="+",
+        help="simulated times of the field snapshots (default: three, spread)",
+    )
     rep = sub.add_parser("report", help="print the level table and fit of a results folder")
     rep.add_argument("folder")
     validate = sub.add_parser("validate", help="check case files without running them")
     validate.add_argument("cases", nargs="+")
-    validate.add_argument("--set", dest="overrides", action="append", default=[],
-                          metavar="KEY=VALUE")
+    validate.add_argument(
+        "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE"
+    )
     return parser
 
 
@@ -121,21 +173,27 @@ def main(argv: list[str] | None = None) -> int:
         log.error(str(error))
         return error.exit_code
     except MemoryError:
-        log.error("out of memory; run a smaller case (mesh.size_band, mesh.max_cells) or on a "
-                  "machine with more memory")
+        log.error(
+            "out of memory; run a smaller case (mesh.size_band, mesh.max_cells) or on a "
+            "machine with more memory"
+        )
         return EXIT_ENVIRONMENT
     except AssertionError:
         raise  # a test's trap, or a check of softfoam's own: its traceback is wanted
     except Exception as exc:
         if _by_interrupt(exc):  # a second Ctrl-C or SIGTERM inside a PETSc callback
-            log.error("stopped at once by a second signal, without a checkpoint; "
-                      "summary.json says how to go on")
+            log.error(
+                "stopped at once by a second signal, without a checkpoint; "
+                "summary.json says how to go on"
+            )
             return 130
         if os.environ.get("SOFTFOAM_TRACEBACK"):
             raise
         first = str(exc).splitlines()[0] if str(exc) else ""
-        log.error(f"cannot go on ({type(exc).__name__}: {first}); if the input looks right "
-                  f"this is a bug: rerun with SOFTFOAM_TRACEBACK=1 and report the traceback")
+        log.error(
+            f"cannot go on ({type(exc).__name__}: {first}); if the input looks right "
+            f"this is a bug: rerun with SOFTFOAM_TRACEBACK=1 and report the traceback"
+        )
         return 1
     finally:
         log.set_file(None)
@@ -173,21 +231,20 @@ def _check_paths(args) -> None:
     inputs += list(getattr(args, "cases", None) or [])
     for item in filter(None, inputs):
         if path.exists() and Path(item).exists() and path.resolve() == Path(item).resolve():
-            raise PathError(f"--log-file {log_file}: is the input file {item}; log lines "
-                            f"would be appended to it; give another file")
+            raise PathError(
+                f"--log-file {log_file}: is the input file {item}; log lines "
+                f"would be appended to it; give another file"
+            )
 
 
 def _command(args) -> int:
     if args.command == "defaults":
-
         print(describe_defaults())
         return 0
     if args.command == "report":
-
         print(report(args.folder))
         return 0
     if args.command == "plot":
-
         for path in plot_results(args.folder, out=args.out, times=args.times):
             log.info(str(path))
         return 0
@@ -207,22 +264,25 @@ def _command(args) -> int:
                 failed += 1
         return EXIT_BAD_INPUT if failed else 0
     if args.command == "sweep":
-
         try:
-            result = sweep(args.sweep, args.out, args.overrides, dry_run=args.dry_run,
-                           only=args.points)
+            result = sweep(
+                args.sweep, args.out, args.overrides, dry_run=args.dry_run, only=args.points
+            )
         except (KeyboardInterrupt, Interrupted) as exc:
-            log.error("sweep interrupted; sweep.json keeps every finished point, and the "
-                      "same command goes on from there (the stopped point from its "
-                      "checkpoint)")
+            log.error(
+                "sweep interrupted; sweep.json keeps every finished point, and the "
+                "same command goes on from there (the stopped point from its "
+                "checkpoint)"
+            )
             return exc.exit_code if isinstance(exc, Interrupted) else 130
         return 0 if args.dry_run or result["status"] == "done" else 3
     case = load_case(args.case, args.overrides)
     if case.scene != "fracture" and args.command != "run":
-        raise CaseError(f"{args.case}: scene: `softfoam {args.command}` works on fracture "
-                        f"cases only (this case is scene {case.scene}); use softfoam run")
+        raise CaseError(
+            f"{args.case}: scene: `softfoam {args.command}` works on fracture "
+            f"cases only (this case is scene {case.scene}); use softfoam run"
+        )
     if args.command == "converge":
-
         for size in args.sizes:  # every size must make a valid case before any run
             load_case(args.case, [*args.overrides, f"mesh.size_band={size}"])
         convergence(args.case, args.sizes, args.out, args.overrides)
@@ -238,16 +298,22 @@ def _command(args) -> int:
         print(effective_table(case, args.stretches, args.targets))
         return 0
     if case.scene != "fracture":
-
         summary = run_scene(case, args.out)
         return 0 if summary["status"] == "done" else 3
     from softfoam_app.runner import run_case
 
     if args.resume and args.out and Path(args.out).resolve() != Path(args.resume).resolve():
-        raise CaseError(f"--out {args.out} and --resume {args.resume}: a resumed run "
-                        f"writes into the folder it resumes; give one of them")
-    command = " ".join(["softfoam run", shlex.quote(args.case),
-                        *(f"--set {shlex.quote(o)}" for o in args.overrides)])
+        raise CaseError(
+            f"--out {args.out} and --resume {args.resume}: a resumed run "
+            f"writes into the folder it resumes; give one of them"
+        )
+    command = " ".join(
+        [
+            "softfoam run",
+            shlex.quote(args.case),
+            *(f"--set {shlex.quote(o)}" for o in args.overrides),
+        ]
+    )
     try:
         summary = run_case(case, args.out, resume=args.resume, command=command)
     except Interrupted as stop:

@@ -54,8 +54,16 @@ class EnvironmentFailure(SoftfoamError):
 
 
 # errno values that say the environment failed, not the path the user gave
-_ENVIRONMENT_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EIO, errno.ENOMEM,
-                       errno.EMFILE, errno.ENFILE, errno.ESTALE, errno.EFBIG}
+_ENVIRONMENT_ERRNOS = {
+    errno.ENOSPC,
+    errno.EDQUOT,
+    errno.EIO,
+    errno.ENOMEM,
+    errno.EMFILE,
+    errno.ENFILE,
+    errno.ESTALE,
+    errno.EFBIG,
+}
 
 
 def from_os_error(exc: OSError, what: str) -> SoftfoamError:
@@ -67,7 +75,9 @@ def from_os_error(exc: OSError, what: str) -> SoftfoamError:
     """
     reason = exc.strerror or str(exc) or type(exc).__name__
     if exc.errno in _ENVIRONMENT_ERRNOS:
-        hint = {errno.ENOSPC: "; free some space, then --resume the run",
-                errno.EDQUOT: "; free some space, then --resume the run"}.get(exc.errno, "")
+        hint = {
+            errno.ENOSPC: "; free some space, then --resume the run",
+            errno.EDQUOT: "; free some space, then --resume the run",
+        }.get(exc.errno, "")
         return EnvironmentFailure(f"{what}: {reason}{hint}")
     return PathError(f"{what}: {reason}")

@@ -86,7 +86,7 @@ def live(message: str) -> None:
     """Redraw the one progress line of a terminal (rank 0; nothing with --quiet)."""
     global _LIVE
     if MPI.COMM_WORLD.rank == 0 and not _QUIET:
-        sys.stderr.write("\r\033[K" + message[:_width()])
+        sys.stderr.write("\r\033[K" + message[: _width()])
         sys.stderr.flush()
         _LIVE = True
 

@@ -54,9 +54,15 @@ def resume_hint(command: str, folder) -> str:
     return f"{command} --resume {folder}"
 
 
-def run_level(model: StripModel, integrator: TimeIntegrator, stretch: float, folder: Path,
-              w_eff: float, tracker: RuptureTracker | None = None,
-              control: LevelControl | None = None) -> dict:
+def run_level(
+    model: StripModel,
+    integrator: TimeIntegrator,
+    stretch: float,
+    folder: Path,
+    w_eff: float,
+    tracker: RuptureTracker | None = None,
+    control: LevelControl | None = None,
+) -> dict:
     """Ramp to stretch, hold, track the tip until it nears the far end or arrests.
 
     Writes a checkpoint at every field write and every output.checkpoint_interval wall
@@ -82,14 +88,21 @@ def run_level(model: StripModel, integrator: TimeIntegrator, stretch: float, fol
         history = state["history"]
         attempts = results.read_columns(folder / "steps.csv", integrator.attempts)
         if state.get("attempts") is not None:  # rows written after the checkpoint: again
-            attempts = {k: v[:state["attempts"]] for k, v in attempts.items()}
+            attempts = {k: v[: state["attempts"]] for k, v in attempts.items()}
         integrator.attempts = attempts
         control.resumed_from = {"t": t, "wall_seconds": state["wall_seconds"]}
     prior_wall = control.resumed_from["wall_seconds"] if control.resumed_from else 0.0
     started = time.perf_counter()
-    writer = (results.FieldWriter(folder / "fields.xdmf", model, append=control.resume,
-                                  resume_time=t if control.resume else None)
-              if case.output.fields else None)
+    writer = (
+        results.FieldWriter(
+            folder / "fields.xdmf",
+            model,
+            append=control.resume,
+            resume_time=t if control.resume else None,
+        )
+        if case.output.fields
+        else None
+    )
 
     def record(t: float) -> float:
         if tracker:
@@ -108,11 +121,22 @@ def run_level(model: StripModel, integrator: TimeIntegrator, stretch: float, fol
         # the earlier checkpoint and cuts steps.csv back to the rows that one counted.
         results.write_history(folder / "history.csv", history, comm)
         results.write_history(folder / "steps.csv", integrator.attempts, comm)
-        restart.save_level(folder, model, integrator, tracker, {
-            "level": control.index, "stretch": stretch, "t": t, "next_output": next_output,
-            "hold_start": hold_start, "history": history,
-            "attempts": len(next(iter(integrator.attempts.values()), [])),
-            "wall_seconds": prior_wall + time.perf_counter() - started})
+        restart.save_level(
+            folder,
+            model,
+            integrator,
+            tracker,
+            {
+                "level": control.index,
+                "stretch": stretch,
+                "t": t,
+                "next_output": next_output,
+                "hold_start": hold_start,
+                "history": history,
+                "attempts": len(next(iter(integrator.attempts.values()), [])),
+                "wall_seconds": prior_wall + time.perf_counter() - started,
+            },
+        )
 
     if not control.resume:
         record(0.0)
@@ -120,8 +144,14 @@ def run_level(model: StripModel, integrator: TimeIntegrator, stretch: float, fol
             writer.write(0.0)
             next_output = case.output.field_interval
     if control.progress:
-        control.progress.start_level(control.index, stretch, geo.precrack_length, end,
-                                     load.max_time, integrator.stats.newton_iterations)
+        control.progress.start_level(
+            control.index,
+            stretch,
+            geo.precrack_length,
+            end,
+            load.max_time,
+            integrator.stats.newton_iterations,
+        )
     last_checkpoint = time.perf_counter()
     while t < load.max_time - 1e-12:
         t_stop = min(load.max_time, next_output if writer else load.max_time)
@@ -148,16 +178,23 @@ def run_level(model: StripModel, integrator: TimeIntegrator, stretch: float, fol
         if hold_start is None and t >= load.ramp_time:
             hold_start = len(history["t"]) - 1
         if hold_start is not None and crack.arrested(
-                history["t"][hold_start:], history["tip"][hold_start:],
-                load.arrest_time, load.arrest_distance):
+            history["t"][hold_start:],
+            history["tip"][hold_start:],
+            load.arrest_time,
+            load.arrest_distance,
+        ):
             status = arrest_status(case, tracker, tip)
             break
         if control.progress:
-            control.progress.step(t, dt, integrator.stats.newton_iterations, tip,
-                                  len(tracker.events) if tracker else None)
+            control.progress.step(
+                t,
+                dt,
+                integrator.stats.newton_iterations,
+                tip,
+                len(tracker.events) if tracker else None,
+            )
         due = time.perf_counter() - last_checkpoint >= case.output.checkpoint_interval
-        signum, due = restart.agree(comm, control.stop.signum if control.stop else 0,
-                                    due or wrote)
+        signum, due = restart.agree(comm, control.stop.signum if control.stop else 0, due or wrote)
         if due or signum:
             start = time.perf_counter()
             save()
@@ -185,18 +222,29 @@ def arrest_status(case: Case, tracker: RuptureTracker | None, tip: float) -> str
     crossed the whole steady window first (on a lattice: broke every watched ligament up
     to its end) and stopped beyond it, near the far end, where v is not measured."""
     geo = case.geometry
-    end = crack.steady_window(geo.precrack_length, geo.length,
-                                case.loading.steady_window)[1]
+    end = crack.steady_window(geo.precrack_length, geo.length, case.loading.steady_window)[1]
     crossed = not tracker.unbroken_before(end) if tracker else tip >= end
     return "arrested_past_window" if crossed else "arrested"
 
 
-def summarise_level(case: Case, stretch: float, w_eff: float, history: dict, status: str,
-                    message, events: list[dict] | None = None) -> dict:
+def summarise_level(
+    case: Case,
+    stretch: float,
+    w_eff: float,
+    history: dict,
+    status: str,
+    message,
+    events: list[dict] | None = None,
+) -> dict:
     geo, load = case.geometry, case.loading
-    level = {"stretch": stretch, "W_eff": w_eff, "G": w_eff * geo.height,
-             "end_time": history["t"][-1], "final_tip": history["tip"][-1],
-             "run_status": status}
+    level = {
+        "stretch": stretch,
+        "W_eff": w_eff,
+        "G": w_eff * geo.height,
+        "end_time": history["t"][-1],
+        "final_tip": history["tip"][-1],
+        "run_status": status,
+    }
     if message:
         level["message"] = message
     window = crack.steady_window(geo.precrack_length, geo.length, load.steady_window)
@@ -206,13 +254,16 @@ def summarise_level(case: Case, stretch: float, w_eff: float, history: dict, sta
         level["status"] = "arrested"
         return level
     if status == "arrested_past_window":
-        level["message"] = (f"the crack arrested at x = {level['final_tip']:.6g}, beyond the "
-                            f"steady window [{window[0]:.6g}, {window[1]:.6g}], which it "
-                            "crossed; v is fitted there")
+        level["message"] = (
+            f"the crack arrested at x = {level['final_tip']:.6g}, beyond the "
+            f"steady window [{window[0]:.6g}, {window[1]:.6g}], which it "
+            "crossed; v is fitted there"
+        )
     if events is not None:  # a lattice: v from the ruptures that advanced the crack
         front = front_events(events)
-        vel = crack.crack_velocity([e["t"] for e in front], [e["x"] for e in front],
-                                     window, min_points=3)
+        vel = crack.crack_velocity(
+            [e["t"] for e in front], [e["x"] for e in front], window, min_points=3
+        )
     else:
         vel = crack.crack_velocity(history["t"], history["tip"], window)
     level["velocity_fit"] = vel
@@ -239,9 +290,14 @@ def summarise_level(case: Case, stretch: float, w_eff: float, history: dict, sta
     return level
 
 
-def run_case(case: Case, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD,
-             resume: str | None = None, command: str = "softfoam run CASE",
-             progress: bool = True) -> dict:
+def run_case(
+    case: Case,
+    out: str | None = None,
+    comm: MPI.Comm = MPI.COMM_WORLD,
+    resume: str | None = None,
+    command: str = "softfoam run CASE",
+    progress: bool = True,
+) -> dict:
     """Run every hold level of case into its results folder; summary.json after each.
 
     resume: a results folder of an earlier run of this same case; its finished levels are
@@ -271,8 +327,9 @@ def collective_gc():
             gc.enable()
 
 
-def _run_case(case: Case, folder: Path, comm: MPI.Comm, resume, command: str,
-              progress: bool) -> dict:
+def _run_case(
+    case: Case, folder: Path, comm: MPI.Comm, resume, command: str, progress: bool
+) -> dict:
     start = time.perf_counter()
     previous = restart.previous_run(folder, case) if resume else None
     levels = case.loading.hold_G or case.loading.hold_stretches
@@ -285,19 +342,24 @@ def _run_case(case: Case, folder: Path, comm: MPI.Comm, resume, command: str,
         return previous
     results.prepare_folder(folder, case.model_dump(mode="json"), comm, fresh=not resume)
     domain = build_domain(case, comm)
-    log.info(f"mesh {domain.mesh_file} ({'generated' if domain.generated else 'cached'}, "
-             f"{domain.seconds:.1f} s)")
+    log.info(
+        f"mesh {domain.mesh_file} ({'generated' if domain.generated else 'cached'}, "
+        f"{domain.seconds:.1f} s)"
+    )
     t0 = time.perf_counter()
     stretches, from_G = hold_levels(case, comm)
     if previous:
         restart.check_levels(folder, previous, stretches)
         if len(previous["levels"]) and len(stretches) > len(previous["levels"]):
-            log.info(f"keeping the {len(previous['levels'])} finished level(s) of {folder}; "
-                     f"running the {len(stretches) - len(previous['levels'])} added")
+            log.info(
+                f"keeping the {len(previous['levels'])} finished level(s) of {folder}; "
+                f"running the {len(stretches) - len(previous['levels'])} added"
+            )
     effective = effective_energies_at(case, stretches, comm)
     w_eff = dict(zip(effective["stretch"], effective["W_eff"]))
-    log.info(f"W_eff ({effective['method']}): " + ", ".join(
-        f"{s:g}: {w:.4g}" for s, w in w_eff.items()))
+    log.info(
+        f"W_eff ({effective['method']}): " + ", ".join(f"{s:g}: {w:.4g}" for s, w in w_eff.items())
+    )
     model = make_model(domain, case)
     tracker = None
     if is_lattice(case.geometry.kind):
@@ -310,10 +372,14 @@ def _run_case(case: Case, folder: Path, comm: MPI.Comm, resume, command: str,
         "versions": results.versions(),
         "case": case.model_dump(mode="json"),
         "ranks": comm.size,
-        "mesh": {"file": str(domain.mesh_file), "cells": model.num_cells(),
-                 "dofs": model.num_dofs()},
+        "mesh": {
+            "file": str(domain.mesh_file),
+            "cells": model.num_cells(),
+            "dofs": model.num_dofs(),
+        },
         "units": "lengths in r, energies in Wc, time in 1/(m Wc); Gamma in r Wc",
-        "gamma_bulk_analytic": type(model).bulk_fracture_energy() * mat.intrinsic_length
+        "gamma_bulk_analytic": type(model).bulk_fracture_energy()
+        * mat.intrinsic_length
         * mat.fracture_energy_density,
         "effective_energy": effective,
         "levels": [],
@@ -326,8 +392,10 @@ def _run_case(case: Case, folder: Path, comm: MPI.Comm, resume, command: str,
     log.info(f"{model.num_cells()} cells, {model.num_dofs()} dofs on {comm.size} rank(s)")
     if from_G:
         summary["hold_levels_from_G"] = from_G
-        log.info("hold stretches for G = " + ", ".join(
-            f"{g:g}: {x:.4f}" for g, x in zip(from_G["hold_G"], stretches)))
+        log.info(
+            "hold stretches for G = "
+            + ", ".join(f"{g:g}: {x:.4f}" for g, x in zip(from_G["hold_G"], stretches))
+        )
     finished = previous["levels"] if previous else []
     meter = Progress(len(stretches)) if progress and not log.quiet() else None
     index = 0
@@ -342,18 +410,27 @@ def _run_case(case: Case, folder: Path, comm: MPI.Comm, resume, command: str,
                     level_dir.mkdir(parents=True, exist_ok=True)
                 gc.collect()  # every rank at once (see collective_gc)
                 comm.Barrier()
-                control = LevelControl(index, stop, meter, resume=bool(resume) and (
-                    _usable_checkpoint(level_dir / restart.CHECKPOINT, index, comm)))
+                control = LevelControl(
+                    index,
+                    stop,
+                    meter,
+                    resume=bool(resume)
+                    and (_usable_checkpoint(level_dir / restart.CHECKPOINT, index, comm)),
+                )
                 if control.resume:
                     summary.setdefault("resumes", []).append({"level": index})
                 t_level = time.perf_counter()
-                level = run_level(model, integrator, stretch, level_dir, w_eff[stretch],
-                                  tracker, control)
+                level = run_level(
+                    model, integrator, stretch, level_dir, w_eff[stretch], tracker, control
+                )
                 if control.resume:
                     summary["resumes"][-1]["t"] = level["resumed_from"]["t"]
                 level["solver"] = integrator.stats.as_dict()
-                level["wall_seconds"] = (time.perf_counter() - t_level
-                                         + level.get("resumed_from", {}).get("wall_seconds", 0))
+                level["wall_seconds"] = (
+                    time.perf_counter()
+                    - t_level
+                    + level.get("resumed_from", {}).get("wall_seconds", 0)
+                )
                 level["folder"] = level_dir.name
                 summary["levels"].append(level)
                 if meter:
@@ -367,7 +444,8 @@ def _run_case(case: Case, folder: Path, comm: MPI.Comm, resume, command: str,
         done = len(summary["levels"])
         hint = resume_hint(command, folder)
         kept = {0: "no level is complete", 1: "level 0 is complete"}.get(
-            done, f"levels 0-{done - 1} are complete")
+            done, f"levels 0-{done - 1} are complete"
+        )
         checkpointed = (folder / f"level_{index:02d}" / restart.CHECKPOINT).is_file()
         if checkpointed:
             kept += f"; level {index} has a checkpoint"
@@ -396,29 +474,34 @@ def _run_case(case: Case, folder: Path, comm: MPI.Comm, resume, command: str,
     failed = [lv["stretch"] for lv in summary["levels"] if lv["run_status"] == "solver_failed"]
     summary["status"] = "incomplete" if failed else "done"
     if failed:
-        reasons = "; ".join(f"stretch {lv['stretch']:g}: {lv.get('message', 'solver failed')}"
-                            for lv in summary["levels"] if lv["run_status"] == "solver_failed")
+        reasons = "; ".join(
+            f"stretch {lv['stretch']:g}: {lv.get('message', 'solver failed')}"
+            for lv in summary["levels"]
+            if lv["run_status"] == "solver_failed"
+        )
         summary["message"] = (
             f"the solver could not finish {len(failed)} level(s) ({reasons}); their results so "
             f"far are kept and not fitted. Rerun them with "
             f"{_rerun_option(failed, stretches, from_G)} and other solver settings (see "
-            f"docs/stability.md).")
+            f"docs/stability.md)."
+        )
     _finish(summary, case, type(model), start, setup_seconds, domain.seconds)
     results.write_json_atomic(folder / "summary.json", summary, comm)
     if failed:
         log.error(summary["message"])
     _draw_figures(folder, summary, comm)
     if summary.get("gamma_0") is not None:
-        against = ("" if summary["gamma_0_error"] is None else
-                   f" (error against the bulk analytic {summary['gamma_0_error']:+.1%})")
+        against = (
+            ""
+            if summary["gamma_0_error"] is None
+            else f" (error against the bulk analytic {summary['gamma_0_error']:+.1%})"
+        )
         stderr = summary["gamma_0_stderr"]
         spread = f" +- {stderr:.4f}" if stderr else ""
         log.info(f"Gamma_0 = {summary['gamma_0']:.4f}{spread} r Wc{against}; results in {folder}")
     else:
         log.info(f"no Gamma_0: {summary['fit']['status']}; results in {folder}")
     return summary
-
-
 
 
 def _draw_figures(folder: Path, summary: dict, comm: MPI.Comm) -> None:
@@ -454,15 +537,23 @@ def _usable_checkpoint(path: Path, index: int, comm: MPI.Comm) -> bool:
     if comm.rank == 0 and path.is_file():
         problem = readable(path)
         if problem:
-            log.warn(f"{path}: the checkpoint is damaged ({problem}); level {index} runs "
-                     f"again from its start")
+            log.warn(
+                f"{path}: the checkpoint is damaged ({problem}); level {index} runs "
+                f"again from its start"
+            )
             path.unlink(missing_ok=True)
     problem = comm.bcast(problem, root=0)
     return problem is None
 
 
-def _finish(summary: dict, case: Case, model_type: type[StripModel], start: float, setup: float,
-            meshing: float) -> None:
+def _finish(
+    summary: dict,
+    case: Case,
+    model_type: type[StripModel],
+    start: float,
+    setup: float,
+    meshing: float,
+) -> None:
     fit = crack.fracture_energy_fit(summary["levels"])
     summary["fit"] = fit
     summary["gamma_0"] = fit.get("gamma_0")
@@ -500,5 +591,7 @@ def _describe(level: dict) -> str:
     if "band_energy" in level:
         text += f", band energy {level['band_energy']:.4f}"
     s = level["solver"]
-    return text + (f" ({s['accepted_steps']} steps, {s['rejected_steps']} rejected, "
-                   f"{level['wall_seconds']:.0f} s)")
+    return text + (
+        f" ({s['accepted_steps']} steps, {s['rejected_steps']} rejected, "
+        f"{level['wall_seconds']:.0f} s)"
+    )

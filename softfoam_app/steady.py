@@ -27,8 +27,10 @@ from softfoam_app.solve.steady import BorderedNewton, NoSteadyState, guess_stret
 
 def _G(case, stretch: float) -> float:
     mat = case.material
-    return uniaxial_state(stretch, mat.shear_modulus, mat.bulk_modulus)["energy_density"] \
+    return (
+        uniaxial_state(stretch, mat.shear_modulus, mat.bulk_modulus)["energy_density"]
         * case.geometry.height
+    )
 
 
 def solve_points(case, comm: MPI.Comm = MPI.COMM_WORLD, domain=None, on_point=None) -> dict:
@@ -49,8 +51,9 @@ def solve_points(case, comm: MPI.Comm = MPI.COMM_WORLD, domain=None, on_point=No
         if speed_mode:
             model.v.value = value
         else:
-            stretch = stretch_for_energy(value / case.geometry.height, mat.shear_modulus,
-                                         mat.bulk_modulus)
+            stretch = stretch_for_energy(
+                value / case.geometry.height, mat.shear_modulus, mat.bulk_modulus
+            )
             newton.stretch = stretch
             model.set_stretch(stretch)
         how, info = "continuation", {}
@@ -80,29 +83,47 @@ def solve_points(case, comm: MPI.Comm = MPI.COMM_WORLD, domain=None, on_point=No
         if not ok:
             what = f"v = {value:g}" if speed_mode else f"G = {value:g} r Wc"
             slowest = min(history, key=lambda h: h[0]) if history else None
-            hint = ("" if speed_mode else
-                    " (the speed-given start did not converge)" if slowest is None else
-                    f": below the arrest threshold (the slowest steady crack reached has "
-                    f"G = {slowest[0]:.4f} r Wc at v = {slowest[1]:.3g} r m Wc)")
-            raise NoSteadyState(f"steady: no steady crack found at {what}{hint}; "
-                                f"{newton.stats['newton_iterations'] - before['newton_iterations']}"
-                                f" Newton iterations ({how})")
+            hint = (
+                ""
+                if speed_mode
+                else " (the speed-given start did not converge)"
+                if slowest is None
+                else f": below the arrest threshold (the slowest steady crack reached has "
+                f"G = {slowest[0]:.4f} r Wc at v = {slowest[1]:.3g} r m Wc)"
+            )
+            raise NoSteadyState(
+                f"steady: no steady crack found at {what}{hint}; "
+                f"{newton.stats['newton_iterations'] - before['newton_iterations']}"
+                f" Newton iterations ({how})"
+            )
         v = float(model.v.value)
         stretch = newton.stretch
-        point = {"v": v, "stretch": stretch, "G": _G(case, stretch), "start": how,
-                 **{k: newton.stats[k] - before[k] for k in newton.stats},
-                 **{k: val for k, val in info.items() if k != "newton_iterations"},
-                 "wall_seconds": time.perf_counter() - t_point}
+        point = {
+            "v": v,
+            "stretch": stretch,
+            "G": _G(case, stretch),
+            "start": how,
+            **{k: newton.stats[k] - before[k] for k in newton.stats},
+            **{k: val for k, val in info.items() if k != "newton_iterations"},
+            "wall_seconds": time.perf_counter() - t_point,
+        }
         point.update(model.measure())
         points.append(point)
         history.append((value, newton.get_parameter(), model.w.x.array.copy()))
-        log.info(f"steady {index + 1}/{len(values)}: v = {v:.4g}, G = {point['G']:.5f} "
-                 f"(balance {point['G_balance']:.5f}), stretch {stretch:.5f}, "
-                 f"{point['newton_iterations']} Newton, {how}, {point['wall_seconds']:.1f} s")
+        log.info(
+            f"steady {index + 1}/{len(values)}: v = {v:.4g}, G = {point['G']:.5f} "
+            f"(balance {point['G_balance']:.5f}), stretch {stretch:.5f}, "
+            f"{point['newton_iterations']} Newton, {how}, {point['wall_seconds']:.1f} s"
+        )
         if on_point:
             on_point(points)
-    return {"points": points, "setup_seconds": setup, "model": model, "domain": domain,
-            "totals": dict(newton.stats)}
+    return {
+        "points": points,
+        "setup_seconds": setup,
+        "model": model,
+        "domain": domain,
+        "totals": dict(newton.stats),
+    }
 
 
 def _set_value(newton, model, case, value: float, speed_mode: bool) -> None:
@@ -111,8 +132,9 @@ def _set_value(newton, model, case, value: float, speed_mode: bool) -> None:
     if speed_mode:
         model.v.value = value
         return
-    newton.stretch = stretch_for_energy(value / case.geometry.height, mat.shear_modulus,
-                                        mat.bulk_modulus)
+    newton.stretch = stretch_for_energy(
+        value / case.geometry.height, mat.shear_modulus, mat.bulk_modulus
+    )
     model.set_stretch(newton.stretch)
 
 
@@ -180,8 +202,7 @@ def run_steady(case, folder: Path, comm: MPI.Comm = MPI.COMM_WORLD) -> dict:
     t0 = time.perf_counter()
     results.prepare_folder(folder, case.model_dump(mode="json"), comm, fresh=True)
     mat = case.material
-    gamma = bulk_fracture_energy(mat.fracture_energy_density, mat.kappa) \
-        * mat.intrinsic_length
+    gamma = bulk_fracture_energy(mat.fracture_energy_density, mat.kappa) * mat.intrinsic_length
     summary = {
         "softfoam_summary_version": 1,
         "scene": "steady",
@@ -207,22 +228,31 @@ def run_steady(case, folder: Path, comm: MPI.Comm = MPI.COMM_WORLD) -> dict:
         results.write_json_atomic(folder / "summary.json", summary, comm)
         raise
     model, points = result["model"], result["points"]
-    summary.update({
-        "status": "done",
-        "mesh": {"file": str(result["domain"].mesh_file), "cells": model.base.num_cells(),
-                 "dofs": model.base.num_dofs()},
-        "tip_x": model.tip_x,
-        "points": points,
-        "G": [p["G"] for p in points],
-        "v": [p["v"] for p in points],
-        "continuation": {**result["totals"], "points": len(points),
-                         "transient_starts": sum(p["start"] != "continuation" for p in points)},
-        "seconds": {"setup": result["setup_seconds"], "total": time.perf_counter() - t0},
-    })
+    summary.update(
+        {
+            "status": "done",
+            "mesh": {
+                "file": str(result["domain"].mesh_file),
+                "cells": model.base.num_cells(),
+                "dofs": model.base.num_dofs(),
+            },
+            "tip_x": model.tip_x,
+            "points": points,
+            "G": [p["G"] for p in points],
+            "v": [p["v"] for p in points],
+            "continuation": {
+                **result["totals"],
+                "points": len(points),
+                "transient_starts": sum(p["start"] != "continuation" for p in points),
+            },
+            "seconds": {"setup": result["setup_seconds"], "total": time.perf_counter() - t0},
+        }
+    )
     summary["fit"] = linear_fit(points)
     results.write_json_atomic(folder / "summary.json", summary, comm)
-    log.info(f"steady: {len(points)} points in {summary['seconds']['total']:.1f} s; "
-             f"results in {folder}")
+    log.info(
+        f"steady: {len(points)} points in {summary['seconds']['total']:.1f} s; results in {folder}"
+    )
     return summary
 
 

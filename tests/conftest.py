@@ -30,16 +30,23 @@ STEPS = 6
 def tiny_strip(cache_dir, solver=None, *, material=None, loading=None, output=None):
     """The tiny bulk strip as a Case: held at STRETCH after a 0.1 ramp, no field output.
     solver, material, loading and output replace those sections (a dict each)."""
-    return case_from_dict({
-        "geometry": {"kind": "bulk_strip", "height": 4, "length": 8, "precrack_length": 2},
-        "mesh": {"size_band": 1, "size_far": 2, "band_half_height": 1,
-                 "cache_dir": str(cache_dir)},
-        "material": dict(material or {}),
-        "loading": {"hold_stretches": [STRETCH], "ramp_time": 0.1} if loading is None
-        else dict(loading),
-        "solver": dict(solver or {}),
-        "output": {"fields": False} if output is None else dict(output),
-    })
+    return case_from_dict(
+        {
+            "geometry": {"kind": "bulk_strip", "height": 4, "length": 8, "precrack_length": 2},
+            "mesh": {
+                "size_band": 1,
+                "size_far": 2,
+                "band_half_height": 1,
+                "cache_dir": str(cache_dir),
+            },
+            "material": dict(material or {}),
+            "loading": {"hold_stretches": [STRETCH], "ramp_time": 0.1}
+            if loading is None
+            else dict(loading),
+            "solver": dict(solver or {}),
+            "output": {"fields": False} if output is None else dict(output),
+        }
+    )
 
 
 def tiny_honeycomb(cache_dir, overrides=()):
@@ -84,8 +91,13 @@ def mesh_area(gmsh) -> float:
     for _, _, nodes in zip(*gmsh.model.mesh.getElements(2)):
         tri = np.array([index[int(n)] for n in nodes]).reshape(-1, 3)
         a, b, c = xyz[tri[:, 0]], xyz[tri[:, 1]], xyz[tri[:, 2]]
-        total += 0.5 * np.abs((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1])
-                              - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])).sum()
+        total += (
+            0.5
+            * np.abs(
+                (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1])
+                - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+            ).sum()
+        )
     return total
 
 
@@ -103,8 +115,10 @@ def deformed_model(comm, tmp_path):
     model = FoamModel(build_domain(case, comm), case)
     model.initial_state()
     model.set_time(0.0, 1.3)
-    for name, values in (("u", lambda x: np.stack([0.02 * x[0] * x[1], 0.05 * x[1] ** 2])),
-                         ("phi", lambda x: 1.0 - 0.3 * np.exp(-(x[0] ** 2 + x[1] ** 2) / 4))):
+    for name, values in (
+        ("u", lambda x: np.stack([0.02 * x[0] * x[1], 0.05 * x[1] ** 2])),
+        ("phi", lambda x: 1.0 - 0.3 * np.exp(-(x[0] ** 2 + x[1] ** 2) / 4)),
+    ):
         sub = model.W.sub(model.fields[name])
         space, dofs = sub.collapse()
         f = fem.Function(space)

@@ -42,7 +42,9 @@ def _cli_directive() -> str:
     (script,) = [e for e in entry_points(group="console_scripts") if e.name == "softfoam"]
     module_name = script.value.split(":")[0]
     module = importlib.import_module(module_name)
-    factories = [f for f in ("build_parser", "_parser", "parser", "make_parser") if hasattr(module, f)]
+    factories = [
+        f for f in ("build_parser", "_parser", "parser", "make_parser") if hasattr(module, f)
+    ]
     if not factories:
         raise RuntimeError(f"case_reference: {module_name} has no parser factory")
     return f"```{{argparse}}\n:module: {module_name}\n:func: {factories[0]}\n:prog: softfoam\n```"
@@ -61,12 +63,18 @@ def _reference() -> str:
     return text
 
 
-_PAGES = {"docs/bench": "performance", "docs/stability.md": "stability",
-          "docs/scenes/uniaxial.md": "DN gel, uniaxial",
-          "docs/scenes/dn_composite.md": "shear lag"}
-_PAGE_FILES = {"docs/bench": "performance.md", "docs/stability.md": "stability.md",
-               "docs/scenes/uniaxial.md": "scenes/uniaxial.md",
-               "docs/scenes/dn_composite.md": "scenes/dn_composite.md"}
+_PAGES = {
+    "docs/bench": "performance",
+    "docs/stability.md": "stability",
+    "docs/scenes/uniaxial.md": "DN gel, uniaxial",
+    "docs/scenes/dn_composite.md": "shear lag",
+}
+_PAGE_FILES = {
+    "docs/bench": "performance.md",
+    "docs/stability.md": "stability.md",
+    "docs/scenes/uniaxial.md": "scenes/uniaxial.md",
+    "docs/scenes/dn_composite.md": "scenes/dn_composite.md",
+}
 
 
 def _optional_entries(app, docname, text):

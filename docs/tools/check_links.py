@@ -29,8 +29,9 @@ class _Page(HTMLParser):
                 continue
             if key in ("id", "name"):
                 self.ids.add(value)
-            elif key in ("href", "src") and not (tag == "link" and key == "href"
-                                                 and value.startswith("http")):
+            elif key in ("href", "src") and not (
+                tag == "link" and key == "href" and value.startswith("http")
+            ):
                 self.links.append(value)
 
 
@@ -79,7 +80,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"check_links: broken link in {line}", file=sys.stderr)
     pages = sum(1 for _ in site.rglob("*.html"))
     if problems:
-        print(f"check_links: {len(problems)} broken internal link(s) in {pages} pages", file=sys.stderr)
+        print(
+            f"check_links: {len(problems)} broken internal link(s) in {pages} pages",
+            file=sys.stderr,
+        )
         return 1
     print(f"check_links: every internal link of {pages} pages resolves")
     return 0

@@ -26,18 +26,32 @@ SCALING = DOCS / "results" / "scaling" / "2026-12-17_9a16b1a"
 
 
 def time_steps() -> None:
-    rows = [r for r in json.loads(TIME_STEPS.read_text())["rows"] if "reference" not in r["variant"]]
+    rows = [
+        r for r in json.loads(TIME_STEPS.read_text())["rows"] if "reference" not in r["variant"]
+    ]
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.6), constrained_layout=True)
-    for ax, scene, title in ((axes[0], "honeycomb_P1P1_n3", "small honeycomb"),
-                             (axes[1], "bulk_P1P1_h0.5", "bulk strip, h = 0.5 r")):
+    for ax, scene, title in (
+        (axes[0], "honeycomb_P1P1_n3", "small honeycomb"),
+        (axes[1], "bulk_P1P1_h0.5", "bulk strip, h = 0.5 r"),
+    ):
         for scheme, marker in (("euler", "s"), ("bdf2", "o")):
             pts = [r for r in rows if r["name"] == scene and r["variant"].split(",")[0] == scheme]
-            ax.plot([100 * r["v_error_max"] for r in pts], [r["wall_seconds"] for r in pts],
-                    marker, ls="none", label=scheme)
+            ax.plot(
+                [100 * r["v_error_max"] for r in pts],
+                [r["wall_seconds"] for r in pts],
+                marker,
+                ls="none",
+                label=scheme,
+            )
             for r in pts:
                 tol = r["variant"].partition(", ")[2] or "no error control"
-                ax.annotate(tol, (100 * r["v_error_max"], r["wall_seconds"]), fontsize=7,
-                            xytext=(3, 3), textcoords="offset points")
+                ax.annotate(
+                    tol,
+                    (100 * r["v_error_max"], r["wall_seconds"]),
+                    fontsize=7,
+                    xytext=(3, 3),
+                    textcoords="offset points",
+                )
         ax.set_xscale("log")
         ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
         ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
@@ -49,10 +63,16 @@ def time_steps() -> None:
 
 
 def ranks() -> None:
-    runs = [("1 rank", "honeycomb_default_r1"), ("2 ranks", "honeycomb_default_r2"),
-            ("2 ranks,\nfixed_pattern", "honeycomb_default_r2_fixed_pattern")]
-    parts = [("assembly_seconds", "assembly"), ("factorisation_seconds", "LU factorisation"),
-             ("solve_seconds", "triangular solves")]
+    runs = [
+        ("1 rank", "honeycomb_default_r1"),
+        ("2 ranks", "honeycomb_default_r2"),
+        ("2 ranks,\nfixed_pattern", "honeycomb_default_r2_fixed_pattern"),
+    ]
+    parts = [
+        ("assembly_seconds", "assembly"),
+        ("factorisation_seconds", "LU factorisation"),
+        ("solve_seconds", "triangular solves"),
+    ]
     rows = [json.loads((SCALING / f"{name}.json").read_text())["rows"][0] for _, name in runs]
     fig, ax = plt.subplots(figsize=(6, 3.6), constrained_layout=True)
     bottom = [0.0] * len(rows)

@@ -1,5 +1,4 @@
-"""`softfoam defaults`: every key of a fracture case with its default, as commented YAML.
-"""
+"""`softfoam defaults`: every key of a fracture case with its default, as commented YAML."""
 
 from __future__ import annotations
 

@@ -1,5 +1,4 @@
-"""The cell count a geometry and mesh section will give, estimated before any meshing.
-"""
+"""The cell count a geometry and mesh section will give, estimated before any meshing."""
 
 from __future__ import annotations
 
@@ -9,8 +8,9 @@ from softfoam_app.geometry.lattice_layout import solve_thickness
 ESTIMATE_CAP = 10**18
 
 
-def _triangles(length: float, extent: float, band: float, transition: float,
-               h_band: float, h_far: float) -> float:
+def _triangles(
+    length: float, extent: float, band: float, transition: float, h_band: float, h_far: float
+) -> float:
     """Triangles of a strip side of this extent from the crack line: band, ramp, far field.
 
     A triangle of size h covers about sqrt(3)/4 h^2 (equilateral); in the ramp h grows
@@ -41,16 +41,29 @@ def estimate_cells(geometry, mesh: MeshSpec) -> int | None:
     if geometry.kind == "serpentine":
         thickness, solid = geometry.ligament_thickness, geometry.volume_fraction
     elif is_lattice(geometry.kind):
-
-        thickness, _, solid = solve_thickness(geometry.kind, geometry.ligament_length,
-                                              geometry.volume_fraction, geometry.fillet_radius)
+        thickness, _, solid = solve_thickness(
+            geometry.kind,
+            geometry.ligament_length,
+            geometry.volume_fraction,
+            geometry.fillet_radius,
+        )
     if is_lattice(geometry.kind):
         h_band = min(h_band, thickness / mesh.elements_across)
         h_far = max(h_band, min(h_far, thickness / mesh.elements_across_far))
     sides = 1 if geometry.half_model else 2
     try:
-        total = solid * sides * _triangles(geometry.length, geometry.height / 2,
-                                           mesh.band_half_height, mesh.transition, h_band, h_far)
+        total = (
+            solid
+            * sides
+            * _triangles(
+                geometry.length,
+                geometry.height / 2,
+                mesh.band_half_height,
+                mesh.transition,
+                h_band,
+                h_far,
+            )
+        )
     except (ZeroDivisionError, OverflowError):  # sizes too small for floating point
         return ESTIMATE_CAP
     return round(total) if total < ESTIMATE_CAP else ESTIMATE_CAP

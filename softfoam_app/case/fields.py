@@ -45,8 +45,10 @@ def path_problem(value: str) -> str | None:
         return f"a path should not contain the control character(s) {' '.join(map(repr, bad))}"
     for part in value.split("/"):
         if len(part.encode("utf-8", "surrogateescape")) > NAME_MAX:
-            return (f"the name {part[:20]}... is {len(part.encode())} bytes long, more than "
-                    f"the {NAME_MAX} a file system allows")
+            return (
+                f"the name {part[:20]}... is {len(part.encode())} bytes long, more than "
+                f"the {NAME_MAX} a file system allows"
+            )
     return None
 
 
@@ -93,8 +95,9 @@ class Section(BaseModel):
     Floats must be finite: .nan and .inf are refused everywhere.
     """
 
-    model_config = ConfigDict(extra="forbid", frozen=True, use_attribute_docstrings=True,
-                              allow_inf_nan=False)
+    model_config = ConfigDict(
+        extra="forbid", frozen=True, use_attribute_docstrings=True, allow_inf_nan=False
+    )
 
     @model_validator(mode="before")
     @classmethod
@@ -106,8 +109,10 @@ class Section(BaseModel):
             field = cls.model_fields.get(key) if isinstance(key, str) else None
             if field is not None and _holds_bool(value) and not _takes_bool(field.annotation):
                 raise PydanticCustomError(
-                    "bool_not_number", "{key}: expected a number, not {got}",
-                    {"key": key, "got": str(_first_bool(value)).lower()})
+                    "bool_not_number",
+                    "{key}: expected a number, not {got}",
+                    {"key": key, "got": str(_first_bool(value)).lower()},
+                )
         return data
 
 

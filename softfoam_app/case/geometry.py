@@ -1,5 +1,4 @@
-"""The geometry and mesh sections of a fracture case: strips, lattices, meshes from files.
-"""
+"""The geometry and mesh sections of a fracture case: strips, lattices, meshes from files."""
 
 from __future__ import annotations
 
@@ -76,13 +75,16 @@ class Lattice(Section):
     @model_validator(mode="after")
     def _consistent(self) -> Lattice:
         if self.precrack_cells >= self.cells_x:
-            raise ValueError(f"precrack_cells ({self.precrack_cells}) must be smaller than "
-                             f"cells_x ({self.cells_x})")
+            raise ValueError(
+                f"precrack_cells ({self.precrack_cells}) must be smaller than "
+                f"cells_x ({self.cells_x})"
+            )
         if self.half_model and self.kind not in SYMMETRIC_CRACK_LINE:
             raise ValueError(
                 f"half_model: the crack line of {self.kind} is not a mirror line of the "
                 f"lattice; set half_model: false (a half model is exact only for "
-                f"{', '.join(SYMMETRIC_CRACK_LINE)})")
+                f"{', '.join(SYMMETRIC_CRACK_LINE)})"
+            )
         return self
 
     @property
@@ -141,15 +143,23 @@ class Serpentine(Section):
     def _consistent(self) -> Serpentine:
 
         if self.folds % 2 == 0:
-            raise ValueError(f"folds ({self.folds}) must be odd: the middle fold of each "
-                             f"ligament lies on its mirror line, the crack line")
+            raise ValueError(
+                f"folds ({self.folds}) must be odd: the middle fold of each "
+                f"ligament lies on its mirror line, the crack line"
+            )
         if self.precrack_cells >= self.cells_x:
-            raise ValueError(f"precrack_cells ({self.precrack_cells}) must be smaller than "
-                             f"cells_x ({self.cells_x})")
-        width = solve_width(self.cell_size, self.ligament_thickness, self.folds,
-                            self.volume_fraction, self.fillet_radius)
-        check_fillet(self.cell_size, self.ligament_thickness, self.folds, width,
-                     self.fillet_radius)
+            raise ValueError(
+                f"precrack_cells ({self.precrack_cells}) must be smaller than "
+                f"cells_x ({self.cells_x})"
+            )
+        width = solve_width(
+            self.cell_size,
+            self.ligament_thickness,
+            self.folds,
+            self.volume_fraction,
+            self.fillet_radius,
+        )
+        check_fillet(self.cell_size, self.ligament_thickness, self.folds, width, self.fillet_radius)
         return self
 
     @property
@@ -210,15 +220,23 @@ class MeshFile(Section):
         if path.exists() and not path.is_file():
             raise ValueError("is not a regular file (a device, pipe or socket)")
         if not path.is_file():
-            raise ValueError("no such mesh file"
-                             + ("" if path.is_absolute() else
-                                " (in a case file, a relative path is relative to its folder)"))
+            raise ValueError(
+                "no such mesh file"
+                + (
+                    ""
+                    if path.is_absolute()
+                    else " (in a case file, a relative path is relative to its folder)"
+                )
+            )
         suffixes = [s.lower() for s in path.suffixes]
-        known = any("".join(suffixes[i:]) in meshio.extension_to_filetypes
-                    for i in range(len(suffixes)))
+        known = any(
+            "".join(suffixes[i:]) in meshio.extension_to_filetypes for i in range(len(suffixes))
+        )
         if not known:
-            raise ValueError(f"meshio reads no format with the extension of {path.name!r} "
-                             f"(known: {', '.join(sorted(meshio.extension_to_filetypes))})")
+            raise ValueError(
+                f"meshio reads no format with the extension of {path.name!r} "
+                f"(known: {', '.join(sorted(meshio.extension_to_filetypes))})"
+            )
         _sniff_mesh_file(path, suffixes[-1])
         return os.path.abspath(path)
 
@@ -227,37 +245,51 @@ class MeshFile(Section):
     def _known_names(cls, value: dict[str, int]) -> dict[str, int]:
         unknown = sorted(set(value) - set(MARKER_NAMES))
         if unknown:
-            raise ValueError(f"unknown marker name(s) {', '.join(map(repr, unknown))} "
-                             f"(allowed: {', '.join(MARKER_NAMES)})")
+            raise ValueError(
+                f"unknown marker name(s) {', '.join(map(repr, unknown))} "
+                f"(allowed: {', '.join(MARKER_NAMES)})"
+            )
         for tag in sorted(set(value.values())):
             names = [name for name, t in value.items() if t == tag]
             if len(names) > 1:
-                raise ValueError(f"tag {tag} is given to {' and '.join(names)}; each "
-                                 f"boundary needs its own tag")
+                raise ValueError(
+                    f"tag {tag} is given to {' and '.join(names)}; each boundary needs its own tag"
+                )
         return value
 
     @model_validator(mode="after")
     def _consistent(self) -> MeshFile:
         if not self.solid:
-            raise ValueError("only solid strips for now: W_eff of an arbitrary porous mesh "
-                             "is not available (no closed form, no mirror cell); use a "
-                             "lattice kind (got false)")
+            raise ValueError(
+                "only solid strips for now: W_eff of an arbitrary porous mesh "
+                "is not available (no closed form, no mirror cell); use a "
+                "lattice kind (got false)"
+            )
         required = ["top", "right", "precrack", "symmetry" if self.half_model else "bottom"]
         missing = [name for name in required if name not in self.markers]
         if missing:
             model = "a half model" if self.half_model else "a full model (half_model: false)"
-            raise ValueError(f"missing {', '.join(missing)} in markers ({model} needs "
-                             f"{', '.join(required)})")
+            raise ValueError(
+                f"missing {', '.join(missing)} in markers ({model} needs {', '.join(required)})"
+            )
         if self.precrack_length >= self.length:
-            raise ValueError(f"precrack_length ({self.precrack_length}) must be shorter than "
-                             f"length ({self.length})")
+            raise ValueError(
+                f"precrack_length ({self.precrack_length}) must be shorter than "
+                f"length ({self.length})"
+            )
         return self
 
 
 # How the files of common formats begin; a file that does not is refused before meshing.
-_MESH_SIGNATURES = {".msh": (b"$MeshFormat",), ".vtk": (b"# vtk DataFile",),
-                    ".vtu": (b"<",), ".xdmf": (b"<",), ".xml": (b"<",),
-                    ".med": (b"\x89HDF\r\n\x1a\n",), ".h5": (b"\x89HDF\r\n\x1a\n",)}
+_MESH_SIGNATURES = {
+    ".msh": (b"$MeshFormat",),
+    ".vtk": (b"# vtk DataFile",),
+    ".vtu": (b"<",),
+    ".xdmf": (b"<",),
+    ".xml": (b"<",),
+    ".med": (b"\x89HDF\r\n\x1a\n",),
+    ".h5": (b"\x89HDF\r\n\x1a\n",),
+}
 
 
 def _sniff_mesh_file(path: Path, suffix: str) -> None:
@@ -272,8 +304,10 @@ def _sniff_mesh_file(path: Path, suffix: str) -> None:
     signatures = _MESH_SIGNATURES.get(suffix)
     start = head.removeprefix(b"\xef\xbb\xbf").lstrip()
     if signatures and not any(start.startswith(sig) for sig in signatures):
-        raise ValueError(f"{path.name} does not look like a {suffix} file (it starts with "
-                         f"{head[:16]!r}, not {signatures[0]!r})")
+        raise ValueError(
+            f"{path.name} does not look like a {suffix} file (it starts with "
+            f"{head[:16]!r}, not {signatures[0]!r})"
+        )
 
 
 Geometry = Annotated[BulkStrip | Lattice | Serpentine | MeshFile, Field(discriminator="kind")]

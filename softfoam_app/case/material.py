@@ -1,5 +1,4 @@
-"""The material sections: the chapter-2 foam, the chapter-5 DN gel and their scatter.
-"""
+"""The material sections: the chapter-2 foam, the chapter-5 DN gel and their scatter."""
 
 from __future__ import annotations
 
@@ -58,8 +57,6 @@ class Foam(Section):
     @property
     def kappa(self) -> float:
         return self.fracture_energy_density * self.intrinsic_length**2
-
-
 
 
 # ------------------------------------------------------------------------------ section
@@ -132,8 +129,13 @@ class DNGel(Section):
         """The onset in use: damage_onset, or the one calibrated from yield_stress."""
         if self.damage_onset is not None:
             return self.damage_onset
-        return calibrated_onset(self.first_network_modulus, *self.yeoh, self.yield_stress,
-                                self.damage_final_ratio, self.damage_shape)
+        return calibrated_onset(
+            self.first_network_modulus,
+            *self.yeoh,
+            self.yield_stress,
+            self.damage_final_ratio,
+            self.damage_shape,
+        )
 
     @property
     def damage_final_value(self) -> float:
@@ -149,8 +151,7 @@ class DNGel(Section):
         return self.damage(_max(xi_previous, I1 - 3))
 
     def damage_slope(self, xi):
-        return damage_slope(xi, self.damage_onset_value, self.damage_final_value,
-                            self.damage_shape)
+        return damage_slope(xi, self.damage_onset_value, self.damage_final_value, self.damage_shape)
 
     def pressure(self, J, p, phi):
         """The pressure term of the chosen pressure_law."""
@@ -166,8 +167,9 @@ def _material_kind(value: Any) -> str:
     return getattr(value, "kind", "foam")
 
 
-Material = Annotated[Annotated[Foam, Tag("foam")] | Annotated[DNGel, Tag("dn_gel")],
-                     Discriminator(_material_kind)]
+Material = Annotated[
+    Annotated[Foam, Tag("foam")] | Annotated[DNGel, Tag("dn_gel")], Discriminator(_material_kind)
+]
 
 
 MATERIAL_KINDS = ("foam", "dn_gel")

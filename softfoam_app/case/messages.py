@@ -1,5 +1,4 @@
-"""Validation errors as one line each: the file, the key path, what was expected.
-"""
+"""Validation errors as one line each: the file, the key path, what was expected."""
 
 from __future__ import annotations
 
@@ -32,8 +31,10 @@ def _format_error(source: str, err: dict, root: type[BaseModel] | None = None) -
     loc = [str(p) for p in err["loc"] if not str(p).startswith("function-after")]
     # Drop the discriminator tag pydantic inserts into the path of tagged unions.
     tag = None
-    if len(loc) >= 2 and ((loc[0] == "geometry" and loc[1] in GEOMETRY_KINDS)
-                          or (loc[0] == "material" and loc[1] in MATERIAL_KINDS)):
+    if len(loc) >= 2 and (
+        (loc[0] == "geometry" and loc[1] in GEOMETRY_KINDS)
+        or (loc[0] == "material" and loc[1] in MATERIAL_KINDS)
+    ):
         tag, loc = loc[1], [loc[0]] + loc[2:]
 
     def model_at(path: list[str]) -> type[BaseModel] | None:
@@ -46,8 +47,12 @@ def _format_error(source: str, err: dict, root: type[BaseModel] | None = None) -
             ann = field.annotation
             subs = _models_in(ann)
             if len(subs) > 1 and tag is not None:  # a tagged union: pick the kind written
-                subs = [t for t in subs if t.model_fields.get("kind")
-                        and tag in typing.get_args(t.model_fields["kind"].annotation)] or subs
+                subs = [
+                    t
+                    for t in subs
+                    if t.model_fields.get("kind")
+                    and tag in typing.get_args(t.model_fields["kind"].annotation)
+                ] or subs
             if not subs:
                 return None
             cls = subs[0]
@@ -73,12 +78,16 @@ def _format_error(source: str, err: dict, root: type[BaseModel] | None = None) -
             msg += f" (allowed: {', '.join(allowed)})"
     elif kind == "union_tag_invalid" and loc == ["geometry"]:
         loc.append("kind")
-        msg = (f"unknown geometry kind, expected one of {', '.join(GEOMETRY_KINDS)} "
-               f"(got {err['ctx']['tag']!r})")
+        msg = (
+            f"unknown geometry kind, expected one of {', '.join(GEOMETRY_KINDS)} "
+            f"(got {err['ctx']['tag']!r})"
+        )
     elif kind == "union_tag_invalid" and loc == ["material"]:
         loc.append("kind")
-        msg = (f"unknown material kind, expected one of {', '.join(MATERIAL_KINDS)} "
-               f"(got {err['ctx']['tag']!r})")
+        msg = (
+            f"unknown material kind, expected one of {', '.join(MATERIAL_KINDS)} "
+            f"(got {err['ctx']['tag']!r})"
+        )
     elif kind == "value_error" and isinstance(err.get("input"), dict):
         # A cross-field check of a whole section: name the key it is about, preferring
         # one the file sets itself, e.g. solver.dt_min for "need dt_min <= dt_initial".
@@ -120,9 +129,14 @@ def _collapse_unions(errors: list[dict]) -> list[dict]:
         if loc and loc[-1] in _SCALAR_MEMBERS:
             if loc[:-1] not in seen:
                 seen.add(loc[:-1])
-                out.append({**err, "loc": loc[:-1], "type": "union",
-                            "msg": "Input should be a string, an integer, a finite number or "
-                                   "a boolean"})
+                out.append(
+                    {
+                        **err,
+                        "loc": loc[:-1],
+                        "type": "union",
+                        "msg": "Input should be a string, an integer, a finite number or a boolean",
+                    }
+                )
             continue
         out.append(err)
     return out
@@ -134,6 +148,8 @@ def _arithmetic(source: str, exc: Exception) -> str:
     Seen with values far outside the model's units, e.g. ligament_length 1e300 (overflow)
     or a dn_gel yeoh_c2 of 1e300 (its calibration's root finder does not converge).
     """
-    return (f"{source}: (top level): the case's numbers are too large or too small to compute "
-            f"with ({type(exc).__name__}: {exc}); check the lengths, sizes and moduli for "
-            f"values far outside the model's units")
+    return (
+        f"{source}: (top level): the case's numbers are too large or too small to compute "
+        f"with ({type(exc).__name__}: {exc}); check the lengths, sizes and moduli for "
+        f"values far outside the model's units"
+    )

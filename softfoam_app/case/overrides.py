@@ -1,5 +1,4 @@
-"""--set KEY=VALUE overrides of a case's data.
-"""
+"""--set KEY=VALUE overrides of a case's data."""
 
 from __future__ import annotations
 
@@ -20,8 +19,10 @@ def _parse_override(item: str) -> tuple[list[str], Any]:
     except yaml.YAMLError as exc:
         raise CaseError(f"--set {key}: value {raw!r} is not valid YAML ({exc})") from None
     except ValueError:  # an integer of thousands of digits
-        raise CaseError(f"--set {key}: value refused, a number with thousands of digits "
-                        f"(write large values as 1e6)") from None
+        raise CaseError(
+            f"--set {key}: value refused, a number with thousands of digits "
+            f"(write large values as 1e6)"
+        ) from None
     return key.strip().split("."), value
 
 

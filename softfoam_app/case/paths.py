@@ -1,5 +1,4 @@
-"""The path policy of a case file: relative paths stay inside the working directory.
-"""
+"""The path policy of a case file: relative paths stay inside the working directory."""
 
 from __future__ import annotations
 
@@ -38,22 +37,33 @@ def check_paths(data: dict, case_file: Path, cwd: Path | None = None) -> None:
             folder = pattern  # the schema says what is wrong with the pattern
         if not Path(folder).is_absolute() and not _inside(folder, cwd):
             where = "" if folder == pattern else f" (with name {name!r}: {folder!r})"
-            raise CaseError(f"{source}: output.directory: {pattern!r}{where} leads outside "
-                            f"the working directory {cwd}; {fix}")
+            raise CaseError(
+                f"{source}: output.directory: {pattern!r}{where} leads outside "
+                f"the working directory {cwd}; {fix}"
+            )
     if isinstance(mesh, dict) and isinstance(mesh.get("cache_dir"), str):
         cache = mesh["cache_dir"]
         if not Path(cache).is_absolute() and not _inside(cache, cwd):
-            raise CaseError(f"{source}: mesh.cache_dir: {cache!r} leads outside the working "
-                            f"directory {cwd}; {fix}")
-    if (isinstance(geometry, dict) and geometry.get("kind") == "mesh_file"
-            and isinstance(geometry.get("path"), str)):
+            raise CaseError(
+                f"{source}: mesh.cache_dir: {cache!r} leads outside the working "
+                f"directory {cwd}; {fix}"
+            )
+    if (
+        isinstance(geometry, dict)
+        and geometry.get("kind") == "mesh_file"
+        and isinstance(geometry.get("path"), str)
+    ):
         mesh_path = geometry["path"]
-        if (not Path(mesh_path).expanduser().is_absolute()
-                and not _inside(mesh_path, case_file.parent)
-                and not _inside(os.path.join(case_file.parent, mesh_path), cwd)):
-            raise CaseError(f"{source}: geometry.path: {mesh_path!r} leads outside the case "
-                            f"file's folder and the working directory; move the mesh file "
-                            f"there, or write its absolute path")
+        if (
+            not Path(mesh_path).expanduser().is_absolute()
+            and not _inside(mesh_path, case_file.parent)
+            and not _inside(os.path.join(case_file.parent, mesh_path), cwd)
+        ):
+            raise CaseError(
+                f"{source}: geometry.path: {mesh_path!r} leads outside the case "
+                f"file's folder and the working directory; move the mesh file "
+                f"there, or write its absolute path"
+            )
 
 
 def resolve_relative_paths(data: dict, folder: Path) -> dict:
@@ -63,8 +73,11 @@ def resolve_relative_paths(data: dict, folder: Path) -> dict:
     relative to the working directory, as on any command line.
     """
     geometry = data.get("geometry")
-    if (isinstance(geometry, dict) and geometry.get("kind") == "mesh_file"
-            and isinstance(geometry.get("path"), str)
-            and not Path(geometry["path"]).expanduser().is_absolute()):
+    if (
+        isinstance(geometry, dict)
+        and geometry.get("kind") == "mesh_file"
+        and isinstance(geometry.get("path"), str)
+        and not Path(geometry["path"]).expanduser().is_absolute()
+    ):
         geometry["path"] = str(folder / geometry["path"])
     return data

@@ -23,8 +23,7 @@ from softfoam_app.case.schema import Case
 
 COMMAND = "python -m softfoam_app.case.reference"
 
-_NAMES = {float: "number", int: "integer", bool: "boolean", str: "string",
-          type(None): "null"}
+_NAMES = {float: "number", int: "integer", bool: "boolean", str: "string", type(None): "null"}
 
 
 # ---------------------------------------------------------------------------- types
@@ -120,8 +119,10 @@ def _section(model: type[BaseModel], prefix: str, title: str, level: int) -> lis
                 subsections += _section(sub, f"{key}.", heading, level + 1)
             continue
         ranges = ", ".join(_constraints(info.metadata))
-        rows.append(f"| `{key}` | {_cell(type_text(info.annotation))} | {_cell(_default(info))} "
-                    f"| {_cell(ranges)} | {_cell(info.description or '')} |")
+        rows.append(
+            f"| `{key}` | {_cell(type_text(info.annotation))} | {_cell(_default(info))} "
+            f"| {_cell(ranges)} | {_cell(info.description or '')} |"
+        )
     out = [f"{'#' * level} {title}", ""]
     intro = _intro(model)
     if intro:
@@ -141,10 +142,13 @@ def schemas() -> list[tuple[str, str, type[BaseModel]]]:
 
 def markdown() -> str:
     """The case reference (without the README markers)."""
-    out = [f"Generated from the schema by `{COMMAND}`; `softfoam defaults` prints the "
-           f"fracture keys as commented YAML. A range applies to the key, or, written after "
-           f"its type, to each item of a list. A section written empty (`solver: {{}}`) "
-           f"takes every default.", ""]
+    out = [
+        f"Generated from the schema by `{COMMAND}`; `softfoam defaults` prints the "
+        f"fracture keys as commented YAML. A range applies to the key, or, written after "
+        f"its type, to each item of a list. A section written empty (`solver: {{}}`) "
+        f"takes every default.",
+        "",
+    ]
     for scene, module, model in schemas():
         if scene == "fracture":
             title = "Fracture cases (`scene: fracture`, the default)"
@@ -156,8 +160,10 @@ def markdown() -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """python -m softfoam_app.case.reference: print the reference (the docs build it too)."""
-    argparse.ArgumentParser(prog="python -m softfoam_app.case.reference",
-                            description="Markdown reference of every case key.").parse_args(argv)
+    argparse.ArgumentParser(
+        prog="python -m softfoam_app.case.reference",
+        description="Markdown reference of every case key.",
+    ).parse_args(argv)
     sys.stdout.write(markdown())
     return 0
 

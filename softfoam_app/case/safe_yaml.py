@@ -56,13 +56,18 @@ class _CaseLoader(yaml.SafeLoader):
             self._aliases += 1
             if self._aliases > MAX_ALIASES:
                 event = self.peek_event()
-                raise _Refused(f"more than {MAX_ALIASES} aliases (*name); a case file needs "
-                               f"few, and many can expand to an enormous document", _at(event))
+                raise _Refused(
+                    f"more than {MAX_ALIASES} aliases (*name); a case file needs "
+                    f"few, and many can expand to an enormous document",
+                    _at(event),
+                )
         self._depth += 1
         try:
             if self._depth > MAX_DEPTH:
-                raise _Refused(f"lists and mappings nested deeper than {MAX_DEPTH} levels",
-                               _at(self.peek_event()))
+                raise _Refused(
+                    f"lists and mappings nested deeper than {MAX_DEPTH} levels",
+                    _at(self.peek_event()),
+                )
             return super().compose_node(parent, index)
         finally:
             self._depth -= 1
@@ -82,8 +87,11 @@ class _CaseLoader(yaml.SafeLoader):
                 if first is None:
                     seen[key] = line
                 else:
-                    raise _Refused(f"duplicate key {key!r} (first at line {first}, again at "
-                                   f"line {line}); YAML would keep only the last", key_node)
+                    raise _Refused(
+                        f"duplicate key {key!r} (first at line {first}, again at "
+                        f"line {line}); YAML would keep only the last",
+                        key_node,
+                    )
         return super().construct_mapping(node, deep=deep)
 
 
@@ -112,8 +120,11 @@ def _expanded_size(root: Node) -> int:
             total = 1
         sizes[id(node)] = total
         if total > MAX_NODES:
-            raise _Refused(f"the document expands to more than {MAX_NODES} nodes once its "
-                           f"aliases are expanded (an alias bomb?)", node)
+            raise _Refused(
+                f"the document expands to more than {MAX_NODES} nodes once its "
+                f"aliases are expanded (an alias bomb?)",
+                node,
+            )
         return total
 
     return size(root)
@@ -129,14 +140,18 @@ def read_text(path: Path, what: str = "case file") -> str:
     except OSError as exc:
         raise CaseError(f"{path}: cannot read the {what} ({exc.strerror})") from None
     if len(data) > MAX_BYTES:
-        raise CaseError(f"{path}: the {what} is larger than {MAX_BYTES // 1024} KiB; a case "
-                        f"file is a few kilobytes of YAML (is this the right file?)")
+        raise CaseError(
+            f"{path}: the {what} is larger than {MAX_BYTES // 1024} KiB; a case "
+            f"file is a few kilobytes of YAML (is this the right file?)"
+        )
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = data[: exc.start].count(b"\n") + 1
-        raise CaseError(f"{path}: the {what} is not UTF-8 text (byte {exc.start + 1}, line "
-                        f"{line}); is this the right file?") from None
+        raise CaseError(
+            f"{path}: the {what} is not UTF-8 text (byte {exc.start + 1}, line "
+            f"{line}); is this the right file?"
+        ) from None
 
 
 def loads(text: str, source: str) -> Any:
@@ -176,8 +191,10 @@ def number_problem(exc: ValueError) -> str:
     """What a ValueError of the YAML constructor means, in the case file's terms."""
     text = str(exc)
     if "digits" in text:
-        return ("a number with thousands of digits; no key of a case needs one (write "
-                "large values as 1e6)")
+        return (
+            "a number with thousands of digits; no key of a case needs one (write "
+            "large values as 1e6)"
+        )
     return f"a value cannot be read ({text.splitlines()[0] if text else 'ValueError'})"
 
 

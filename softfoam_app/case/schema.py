@@ -40,8 +40,9 @@ VI_SNES_TYPES = ("vinewtonrsls", "vinewtonssls")
 class Loading(Section):
     """Top edge ramped to each hold stretch, then held; one simulation per level."""
 
-    hold_stretches: Annotated[list[Annotated[float, Field(gt=1, le=MAX_STRETCH)]],
-                              Field(min_length=1)] | None = [
+    hold_stretches: (
+        Annotated[list[Annotated[float, Field(gt=1, le=MAX_STRETCH)]], Field(min_length=1)] | None
+    ) = [
         1.8,
         1.9,
         2.0,
@@ -69,8 +70,9 @@ class Loading(Section):
     def _consistent(self) -> Loading:
         lo, hi = self.steady_window
         if not 0 <= lo < hi <= 1:
-            raise ValueError(f"steady_window {list(self.steady_window)} must satisfy "
-                             f"0 <= a < b <= 1")
+            raise ValueError(
+                f"steady_window {list(self.steady_window)} must satisfy 0 <= a < b <= 1"
+            )
         if self.ramp_time >= self.max_time:
             raise ValueError(f"ramp_time ({self.ramp_time}) must be shorter than max_time")
         if self.hold_stretches is None and self.hold_G is None:
@@ -79,8 +81,10 @@ class Loading(Section):
             raise ValueError(f"hold_stretches {self.hold_stretches} repeats a value")
         if self.hold_G is not None:
             if "hold_stretches" in self.model_fields_set and self.hold_stretches is not None:
-                raise ValueError("give either hold_G or hold_stretches, not both "
-                                 "(--set loading.hold_stretches=null removes a file's stretches)")
+                raise ValueError(
+                    "give either hold_G or hold_stretches, not both "
+                    "(--set loading.hold_stretches=null removes a file's stretches)"
+                )
             if len(set(self.hold_G)) != len(self.hold_G):
                 raise ValueError(f"hold_G {self.hold_G} repeats a value")
         return self
@@ -190,25 +194,31 @@ class Solver(Section):
         if self.target_iterations >= self.max_iterations:
             raise ValueError("target_iterations must be smaller than max_iterations")
         if self.linear_solver == "lagged_lu" and self.active_set != "fixed_pattern":
-            raise ValueError("linear_solver lagged_lu needs active_set fixed_pattern (a kept "
-                             "factorisation must match the matrix size, which the reduced "
-                             "active set changes)")
+            raise ValueError(
+                "linear_solver lagged_lu needs active_set fixed_pattern (a kept "
+                "factorisation must match the matrix size, which the reduced "
+                "active set changes)"
+            )
         if self.pressure_stabilisation > 0 and self.elements != "P1P1":
-            raise ValueError(f"pressure_stabilisation is for elements P1P1 only, not "
-                             f"{self.elements}")
+            raise ValueError(
+                f"pressure_stabilisation is for elements P1P1 only, not {self.elements}"
+            )
         return self
-
 
     def _petsc_options_checks(self) -> None:
         for key in self.petsc_options:
             if not key or key.startswith("-") or not key.replace("_", "").isalnum():
-                raise ValueError(f"{key!r} in petsc_options is not a PETSc option name "
-                                 f"(letters, digits and _, no leading -, e.g. "
-                                 f"snes_linesearch_type)")
+                raise ValueError(
+                    f"{key!r} in petsc_options is not a PETSc option name "
+                    f"(letters, digits and _, no leading -, e.g. "
+                    f"snes_linesearch_type)"
+                )
         snes = self.petsc_options.get("snes_type")
         if snes is not None and snes not in VI_SNES_TYPES:
-            raise ValueError(f"snes_type {snes!r} in petsc_options does not support the bounds "
-                             f"of phi (irreversibility); use one of {', '.join(VI_SNES_TYPES)}")
+            raise ValueError(
+                f"snes_type {snes!r} in petsc_options does not support the bounds "
+                f"of phi (irreversibility); use one of {', '.join(VI_SNES_TYPES)}"
+            )
 
 
 # ---------------------------------------------------------------------------- output
@@ -248,8 +258,10 @@ class Case(Section):
         if self.steady is not None:
             check_steady_case(self)
         # An external mesh is not refined by the mesh section: its band does not apply.
-        if (self.geometry.kind != "mesh_file"
-                and self.mesh.band_half_height >= self.geometry.height / 2):
+        if (
+            self.geometry.kind != "mesh_file"
+            and self.mesh.band_half_height >= self.geometry.height / 2
+        ):
             raise ValueError(
                 f"mesh.band_half_height ({self.mesh.band_half_height}) must be smaller than "
                 f"half the geometry height ({self.geometry.height / 2})"
@@ -259,7 +271,8 @@ class Case(Section):
             raise ValueError(
                 f"loading.stop_before_end ({self.loading.stop_before_end}) must be shorter than "
                 f"the crack's path, geometry.length - precrack_length ({path:.6g}): every "
-                f"level would stop at once")
+                f"level would stop at once"
+            )
         if self.output.fields:
             self._field_interval_checks()
         cells = estimate_cells(self.geometry, self.mesh)
@@ -268,29 +281,38 @@ class Case(Section):
                 f"mesh.size_band and mesh.size_far give about {cells:.3g} cells (estimated "
                 f"from the strip's size before meshing), more than mesh.max_cells = "
                 f"{self.mesh.max_cells}; make the sizes larger or the strip smaller, or raise "
-                f"mesh.max_cells if this machine has the memory")
+                f"mesh.max_cells if this machine has the memory"
+            )
         return self
 
     def _field_interval_checks(self) -> None:
         interval, dt_min = self.output.field_interval, self.solver.dt_min
         if interval < dt_min:
-            raise ValueError(f"output.field_interval ({interval:g}) is shorter than "
-                             f"solver.dt_min ({dt_min:g}): every step would be cut to it")
+            raise ValueError(
+                f"output.field_interval ({interval:g}) is shorter than "
+                f"solver.dt_min ({dt_min:g}): every step would be cut to it"
+            )
         writes = self.loading.max_time / interval
         if writes > MAX_FIELD_WRITES:
-            raise ValueError(f"output.field_interval ({interval:g}) asks for {writes:.3g} field "
-                             f"writes in loading.max_time ({self.loading.max_time:g}), more "
-                             f"than {MAX_FIELD_WRITES}; make it longer, or output.fields false")
+            raise ValueError(
+                f"output.field_interval ({interval:g}) asks for {writes:.3g} field "
+                f"writes in loading.max_time ({self.loading.max_time:g}), more "
+                f"than {MAX_FIELD_WRITES}; make it longer, or output.fields false"
+            )
 
     def _dn_gel_checks(self) -> None:
         """What the DN-gel fracture model (models/dn_gel.py) supports of the solver section."""
         solver = self.solver
         if solver.elements not in ("P1P1", "P2P1", "MINI"):
-            raise ValueError(f"solver.elements: the dn_gel model needs a pressure field "
-                             f"(P1P1, P2P1 or MINI), not {solver.elements}")
+            raise ValueError(
+                f"solver.elements: the dn_gel model needs a pressure field "
+                f"(P1P1, P2P1 or MINI), not {solver.elements}"
+            )
         if solver.strategy != "monolithic":
-            raise ValueError("solver.strategy: dn_gel runs monolithic only (its history "
-                             "variable follows accepted monolithic steps)")
+            raise ValueError(
+                "solver.strategy: dn_gel runs monolithic only (its history "
+                "variable follows accepted monolithic steps)"
+            )
 
     def mesh_key(self) -> str:
         """A stable hash of what determines the mesh (geometry and mesh sections)."""
@@ -306,31 +328,3 @@ class Case(Section):
 
 
 SECTIONS = ("geometry", "mesh", "material", "loading", "solver", "output")
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-

@@ -99,16 +99,20 @@ def check_case(case) -> None:
             f"a {geometry.kind} strip has no steady state in the tip's frame (its "
             f"structure is not uniform along the crack, which advances ligament by "
             f"ligament); steady states need geometry.kind bulk_strip, time stepping (no "
-            f"steady section) runs this geometry")
+            f"steady section) runs this geometry"
+        )
     if material.kind != "foam":
-        raise ValueError(f"material kind {material.kind} is not supported by the steady "
-                         f"section (foam only)")
+        raise ValueError(
+            f"material kind {material.kind} is not supported by the steady section (foam only)"
+        )
     if material.scatter.relative_std != 0:
         raise ValueError(
             f"material.scatter.relative_std must be 0 with a steady section (got "
             f"{material.scatter.relative_std}): scattered properties are carried with the "
-            f"material through the tip's frame, so no state is steady")
+            f"material through the tip's frame, so no state is steady"
+        )
     tip = case.steady.tip_position
     if tip is not None and not 0 < tip < geometry.length:
-        raise ValueError(f"steady.tip_position ({tip}) must lie inside the strip "
-                         f"(0, {geometry.length})")
+        raise ValueError(
+            f"steady.tip_position ({tip}) must lie inside the strip (0, {geometry.length})"
+        )

@@ -20,8 +20,12 @@ from softfoam_app.case.schema import Case
 from softfoam_app.errors import MeshError
 from softfoam_app.geometry import bulk_strip, external, lattice, serpentine
 
-GENERATORS = {"bulk_strip": bulk_strip, **{kind: lattice for kind in LATTICE_KINDS},
-              "serpentine": serpentine, "mesh_file": external}
+GENERATORS = {
+    "bulk_strip": bulk_strip,
+    **{kind: lattice for kind in LATTICE_KINDS},
+    "serpentine": serpentine,
+    "mesh_file": external,
+}
 
 
 @dataclass
@@ -73,8 +77,9 @@ def _read(path: Path, comm: MPI.Comm):
         from dolfinx import mesh
 
         partitioner = mesh.create_cell_partitioner(mesh.GhostMode.shared_facet, 2)
-        return dolfinx_gmsh.model_to_mesh(gmsh.model if comm.rank == 0 else None, comm, 0,
-                                          gdim=2, partitioner=partitioner)
+        return dolfinx_gmsh.model_to_mesh(
+            gmsh.model if comm.rank == 0 else None, comm, 0, gdim=2, partitioner=partitioner
+        )
     finally:
         if comm.rank == 0:
             gmsh.finalize()
@@ -124,5 +129,4 @@ def build_domain(case: Case, comm: MPI.Comm = MPI.COMM_WORLD, part: str = "strip
         raise MeshError(error)
     data = _read(path, comm)
     markers = GENERATORS[case.geometry.kind].MARKERS
-    return Domain(data.mesh, data.facet_tags, markers, path, generated,
-                  time.perf_counter() - start)
+    return Domain(data.mesh, data.facet_tags, markers, path, generated, time.perf_counter() - start)

@@ -108,8 +108,6 @@ def _size_field(gmsh, h_in: float, h_out: float, band: float, transition: float,
     gmsh.option.setNumber("Mesh.Algorithm", 6)
 
 
-
-
 def generate(gmsh, geometry: Lattice, mesh: MeshSpec) -> None:
     """Draw and mesh the lattice strip in the current gmsh model (rank 0 only)."""
     lay = layout(geometry)
@@ -137,8 +135,7 @@ def mesh_strip(gmsh, surfaces, lay, geometry, mesh: MeshSpec, tol: float) -> Non
                 xm = (bx0 + bx1) / 2
                 if any(gmsh.model.isInside(2, s, [xm, 0.0, 0.0]) for s in surfaces):
                     embedded.append(tag)
-    groups = _classify(gmsh, surfaces, 0.0, lay.bottom, L, lay.top, a,
-                       geometry.half_model, tol)
+    groups = _classify(gmsh, surfaces, 0.0, lay.bottom, L, lay.top, a, geometry.half_model, tol)
     groups["precrack"] += embedded
     gmsh.model.addPhysicalGroup(2, surfaces, 1, name="solid")
     for name, tags in groups.items():
@@ -149,8 +146,9 @@ def mesh_strip(gmsh, surfaces, lay, geometry, mesh: MeshSpec, tol: float) -> Non
     gmsh.model.mesh.generate(2)
 
 
-def generate_cell(gmsh, geometry: Lattice, mesh: MeshSpec, rows: int = 1,
-                  columns: int = 1) -> tuple[float, float]:
+def generate_cell(
+    gmsh, geometry: Lattice, mesh: MeshSpec, rows: int = 1, columns: int = 1
+) -> tuple[float, float]:
     """Mesh rows x columns mirror cells of the uncracked lattice (for W_eff).
 
     Markers: left, right, bottom, top. Returns the rectangle's (width, height).
@@ -173,5 +171,3 @@ def generate_cell(gmsh, geometry: Lattice, mesh: MeshSpec, rows: int = 1,
     gmsh.option.setNumber("Mesh.Algorithm", 6)
     gmsh.model.mesh.generate(2)
     return columns * a, rows * b
-
-

@@ -13,6 +13,7 @@ from softfoam_app.log import warn
 
 SQ3 = math.sqrt(3.0)
 
+
 @dataclass(frozen=True)
 class Segment:
     """A straight piece of a ligament whose cross-sections are watched.
@@ -111,12 +112,16 @@ def band_height(kind: str, l: float, rows: int) -> float:
 def resolved_rows_problem(resolved_rows: int, cells_y: int) -> str | None:
     """Why a band of resolved_rows rows does not fit a strip of cells_y rows, or None."""
     if resolved_rows < 1:
-        return (f"geometry.resolved_rows: {resolved_rows} rows resolve no lattice along the "
-                f"crack line; give 1 to geometry.cells_y ({cells_y})")
+        return (
+            f"geometry.resolved_rows: {resolved_rows} rows resolve no lattice along the "
+            f"crack line; give 1 to geometry.cells_y ({cells_y})"
+        )
     if resolved_rows > cells_y:
-        return (f"geometry.resolved_rows ({resolved_rows}) is more than geometry.cells_y "
-                f"({cells_y}): the resolved band would be taller than the strip; give at "
-                f"most {cells_y} (which resolves the whole strip) or raise geometry.cells_y")
+        return (
+            f"geometry.resolved_rows ({resolved_rows}) is more than geometry.cells_y "
+            f"({cells_y}): the resolved band would be taller than the strip; give at "
+            f"most {cells_y} (which resolves the whole strip) or raise geometry.cells_y"
+        )
     return None
 
 
@@ -224,9 +229,13 @@ def _ligaments(pores, l: float) -> list[Ligament]:
     for pore in pores:
         n = pore.sides
         reach = l / (2 * math.sin(math.pi / n))
-        corners = [(pore.x + reach * math.cos(pore.angle + 2 * math.pi * k / n),
-                    pore.y + reach * math.sin(pore.angle + 2 * math.pi * k / n))
-                   for k in range(n)]
+        corners = [
+            (
+                pore.x + reach * math.cos(pore.angle + 2 * math.pi * k / n),
+                pore.y + reach * math.sin(pore.angle + 2 * math.pi * k / n),
+            )
+            for k in range(n)
+        ]
         for k in range(n):
             a, b = corners[k], corners[(k + 1) % n]
             key = (round((a[0] + b[0]) / 2 / l * 1e6), round((a[1] + b[1]) / 2 / l * 1e6))
@@ -238,12 +247,15 @@ def _ligaments(pores, l: float) -> list[Ligament]:
 def layout(geometry, window=None, warn_fillet: bool = True) -> Layout:
     """Pores and ligaments of the strip (or of window = (x0, y0, x1, y1))."""
     l = geometry.ligament_length
-    t, fillet, fraction = solve_thickness(geometry.kind, l, geometry.volume_fraction,
-                                          geometry.fillet_radius)
+    t, fillet, fraction = solve_thickness(
+        geometry.kind, l, geometry.volume_fraction, geometry.fillet_radius
+    )
     if fillet < geometry.fillet_radius and warn_fillet:
-        warn(f"geometry.fillet_radius {geometry.fillet_radius} does not fit the pores of "
-             f"{geometry.kind} at l = {l}, volume fraction {geometry.volume_fraction}: "
-             f"using {fillet:.4g}")
+        warn(
+            f"geometry.fillet_radius {geometry.fillet_radius} does not fit the pores of "
+            f"{geometry.kind} at l = {l}, volume fraction {geometry.volume_fraction}: "
+            f"using {fillet:.4g}"
+        )
     top = geometry.height / 2
     bottom = 0.0 if geometry.half_model else -top
     if window is None:
@@ -253,10 +265,20 @@ def layout(geometry, window=None, warn_fillet: bool = True) -> Layout:
     sides = TILES[geometry.kind][0]
     apothem = l / (2 * math.tan(math.pi / sides)) - t / 2
     return Layout(
-        kind=geometry.kind, ligament_length=l, thickness=t, fillet_radius=fillet,
-        sides=sides, pore_area=pore_area(sides, apothem, fillet), volume_fraction=fraction,
-        length=x1 - x0, bottom=y0, top=y1, precrack_length=geometry.precrack_length,
-        pores=tuple(pores), ligaments=tuple(_ligaments(pores, l)))
+        kind=geometry.kind,
+        ligament_length=l,
+        thickness=t,
+        fillet_radius=fillet,
+        sides=sides,
+        pore_area=pore_area(sides, apothem, fillet),
+        volume_fraction=fraction,
+        length=x1 - x0,
+        bottom=y0,
+        top=y1,
+        precrack_length=geometry.precrack_length,
+        pores=tuple(pores),
+        ligaments=tuple(_ligaments(pores, l)),
+    )
 
 
 def element_sizes(lay: Layout, mesh) -> tuple[float, float]:
@@ -275,4 +297,3 @@ def rupture_segments(geometry, mesh):
     trim = (lay.thickness / 2 + lay.fillet_radius) * math.tan(math.pi / lay.sides)
     segments = [Segment(g.start, g.end, lay.thickness, trim, g.midpoint) for g in lay.ligaments]
     return segments, h_in
-

@@ -103,8 +103,9 @@ class _Drawer:
         return occ.addPlaneSurface([occ.addCurveLoop(curves)])
 
 
-def _ligament_tools(draw: _Drawer, lay: SerpentineLayout, X: float, Y: float,
-                    vertical: bool, middle: int) -> list[int]:
+def _ligament_tools(
+    draw: _Drawer, lay: SerpentineLayout, X: float, Y: float, vertical: bool, middle: int
+) -> list[int]:
     """Slits and fold outsides of the ligament centred at (X, Y)."""
 
     def at(q, s):  # lateral q, axial s -> global
@@ -126,24 +127,46 @@ def _ligament_tools(draw: _Drawer, lay: SerpentineLayout, X: float, Y: float,
     for k, (s, side) in enumerate(folds):
         c = (side * off, s)
         # The slit: from the open band edge to the rounded end at the fold.
-        tools.append(draw.surface(path([
-            (-side * edge, s - g / 2, None), (side * off, s - g / 2, c),
-            (side * (off + g / 2), s, c), (side * off, s + g / 2, None),
-            (-side * edge, s + g / 2, None)])))
+        tools.append(
+            draw.surface(
+                path(
+                    [
+                        (-side * edge, s - g / 2, None),
+                        (side * off, s - g / 2, c),
+                        (side * (off + g / 2), s, c),
+                        (side * off, s + g / 2, None),
+                        (-side * edge, s + g / 2, None),
+                    ]
+                )
+            )
+        )
         # The fold's outside, rounded about the same centre (end folds: run side only;
         # a single fold has none). Corners T (fold meets run edge), K (beyond the band
         # edge), A (apex on the band edge).
         lower, upper = k > 0, k < len(folds) - 1
         apex = (side * w / 2, s, c)
         if lower and upper:
-            items = [(side * off, s - rho, None), (side * edge, s - rho, None),
-                     (side * edge, s + rho, None), (side * off, s + rho, c), apex]
+            items = [
+                (side * off, s - rho, None),
+                (side * edge, s - rho, None),
+                (side * edge, s + rho, None),
+                (side * off, s + rho, c),
+                apex,
+            ]
         elif upper:
-            items = [(side * w / 2, s, None), (side * edge, s, None),
-                     (side * edge, s + rho, None), (side * off, s + rho, c)]
+            items = [
+                (side * w / 2, s, None),
+                (side * edge, s, None),
+                (side * edge, s + rho, None),
+                (side * off, s + rho, c),
+            ]
         elif lower:
-            items = [(side * off, s - rho, None), (side * edge, s - rho, None),
-                     (side * edge, s, None), apex]
+            items = [
+                (side * off, s - rho, None),
+                (side * edge, s - rho, None),
+                (side * edge, s, None),
+                apex,
+            ]
         else:
             continue
         tools.append(draw.surface(path(items)))
@@ -173,8 +196,6 @@ def _pore(draw: _Drawer, lay: SerpentineLayout, px: float, py: float) -> int:
         else:
             items += [(cx, cy - dy * r, centre), (cx - dx * r, cy, None)]
     return draw.surface(items)
-
-
 
 
 def _corner_rounding(draw: _Drawer, lay: SerpentineLayout, i: int, j: int) -> int | None:
@@ -254,7 +275,3 @@ def generate_cell(gmsh, geometry: Serpentine, mesh: MeshSpec) -> tuple[float, fl
     gmsh.option.setNumber("Mesh.Algorithm", 6)
     gmsh.model.mesh.generate(2)
     return width, height
-
-
-
-

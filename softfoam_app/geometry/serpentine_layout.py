@@ -1,5 +1,4 @@
-"""Serpentine layout maths: widths, slits, folds, solid fraction. No meshing, no schema.
-"""
+"""Serpentine layout maths: widths, slits, folds, solid fraction. No meshing, no schema."""
 
 from __future__ import annotations
 
@@ -53,8 +52,7 @@ def width_range(a: float, t: float, folds: int) -> tuple[float, float]:
     w_max = a - (folds - 1) * t - folds * MIN_GAP * t
     # fold offset w/2 - t - gap/2 >= MIN_FOLD_OFFSET t, gap linear in w:
     # w/2 + w/(2N) >= (1 + MIN_FOLD_OFFSET) t + (a - (N - 1) t)/(2N)
-    w_min = ((1 + MIN_FOLD_OFFSET) * t + (a - (folds - 1) * t) / (2 * folds)) / (
-        0.5 + 0.5 / folds)
+    w_min = ((1 + MIN_FOLD_OFFSET) * t + (a - (folds - 1) * t) / (2 * folds)) / (0.5 + 0.5 / folds)
     return w_min, w_max
 
 
@@ -78,19 +76,22 @@ def solve_width(a: float, t: float, folds: int, target: float, fillet: float) ->
         raise ValueError(
             f"volume_fraction: no serpentine with folds = {folds} fits cell_size {a} with "
             f"ligament_thickness {t} (slits narrower than {MIN_GAP} t); use fewer folds or a "
-            f"larger cell_size")
+            f"larger cell_size"
+        )
     lo, hi = (volume_fraction(a, t, folds, w, fillet) for w in (w_min, w_max))
     if not lo <= target <= hi:
         raise ValueError(
             f"volume_fraction {target} is out of reach for folds = {folds}: the serpentine "
             f"width w would leave [{w_min:.4g}, {w_max:.4g}] r (slits at least {MIN_GAP} t "
             f"wide, slit ends at least {MIN_FOLD_OFFSET} t past the axis), which gives "
-            f"volume fractions {lo:.4f} to {hi:.4f}; change volume_fraction or folds")
+            f"volume fractions {lo:.4f} to {hi:.4f}; change volume_fraction or folds"
+        )
     a_lo, a_hi = w_min, w_max
     for _ in range(100):
         mid = (a_lo + a_hi) / 2
-        a_lo, a_hi = (mid, a_hi) if volume_fraction(a, t, folds, mid, fillet) < target else (
-            a_lo, mid)
+        a_lo, a_hi = (
+            (mid, a_hi) if volume_fraction(a, t, folds, mid, fillet) < target else (a_lo, mid)
+        )
     return (a_lo + a_hi) / 2
 
 
@@ -98,8 +99,10 @@ def check_fillet(a: float, t: float, folds: int, w: float, fillet: float) -> Non
     """The convex corner's fillet must fit on the block faces beside the slits."""
     limit = min(w / 4, a - w)
     if fillet > limit:
-        raise ValueError(f"fillet_radius {fillet} does not fit the node blocks of side "
-                         f"{w:.4g} r (at most {limit:.4g} r)")
+        raise ValueError(
+            f"fillet_radius {fillet} does not fit the node blocks of side "
+            f"{w:.4g} r (at most {limit:.4g} r)"
+        )
 
 
 def layout(geometry, window=None) -> SerpentineLayout:
@@ -113,10 +116,22 @@ def layout(geometry, window=None) -> SerpentineLayout:
         window = (0.0, bottom, geometry.length, top)
     x0, y0, x1, y1 = window
     return SerpentineLayout(
-        cell_size=a, thickness=t, folds=n, width=w, span=span, gap=gap, pitch=gap + t,
-        fold_offset=offset, fillet_radius=geometry.fillet_radius, corner_radius=gap / 2,
+        cell_size=a,
+        thickness=t,
+        folds=n,
+        width=w,
+        span=span,
+        gap=gap,
+        pitch=gap + t,
+        fold_offset=offset,
+        fillet_radius=geometry.fillet_radius,
+        corner_radius=gap / 2,
         volume_fraction=volume_fraction(a, t, n, w, geometry.fillet_radius),
-        length=x1 - x0, bottom=y0, top=y1, precrack_length=geometry.precrack_length)
+        length=x1 - x0,
+        bottom=y0,
+        top=y1,
+        precrack_length=geometry.precrack_length,
+    )
 
 
 def mirror_cell(geometry) -> tuple[float, float, float, float]:
@@ -129,16 +144,25 @@ def report(geometry, mesh, meshed_area: float) -> dict:
     lay = layout(geometry)
     h_in, h_out = element_sizes(lay, mesh)
     strip = geometry.length * (lay.top - lay.bottom)
-    return {"serpentine_width": lay.width, "gap": lay.gap, "pitch": lay.pitch,
-            "folds": lay.folds, "fold_offset": lay.fold_offset,
-            "wall_thickness": lay.thickness, "fillet_radius": lay.fillet_radius,
-            "corner_radius": lay.corner_radius,
-            "volume_fraction_target": geometry.volume_fraction,
-            "volume_fraction_lattice": lay.volume_fraction,
-            "volume_fraction_meshed": meshed_area / strip, "meshed_area": meshed_area,
-            "length": geometry.length, "height": geometry.height,
-            "precrack_length": geometry.precrack_length,
-            "element_size_band": h_in, "element_size_far": h_out}
+    return {
+        "serpentine_width": lay.width,
+        "gap": lay.gap,
+        "pitch": lay.pitch,
+        "folds": lay.folds,
+        "fold_offset": lay.fold_offset,
+        "wall_thickness": lay.thickness,
+        "fillet_radius": lay.fillet_radius,
+        "corner_radius": lay.corner_radius,
+        "volume_fraction_target": geometry.volume_fraction,
+        "volume_fraction_lattice": lay.volume_fraction,
+        "volume_fraction_meshed": meshed_area / strip,
+        "meshed_area": meshed_area,
+        "length": geometry.length,
+        "height": geometry.height,
+        "precrack_length": geometry.precrack_length,
+        "element_size_band": h_in,
+        "element_size_far": h_out,
+    }
 
 
 # ---------------------------------------------------------------------------- orientation
@@ -194,7 +218,9 @@ def rupture_segments(geometry, mesh):
             first = -CHORDS_PER_QUARTER if k > 0 else 0
             last = CHORDS_PER_QUARTER if k < len(folds) - 1 else 0
             for m in range(first, last):
-                ends = [(X + side * (off + radius * math.cos(th)), s + radius * math.sin(th))
-                        for th in (m * step, (m + 1) * step)]
+                ends = [
+                    (X + side * (off + radius * math.cos(th)), s + radius * math.sin(th))
+                    for th in (m * step, (m + 1) * step)
+                ]
                 segments.append(Segment(ends[0], ends[1], t + 2 * sagitta, 0.0, position))
     return segments, h_in

@@ -98,9 +98,11 @@ def _write(path: Path, gathered: dict, state: dict) -> None:
     try:
         free = shutil.disk_usage(path.parent).free
         if free < needed:
-            raise EnvironmentFailure(f"cannot write the checkpoint {path}: the disk is full "
-                                     f"({free} bytes free, about {needed} needed); free some "
-                                     f"space, then --resume the run")
+            raise EnvironmentFailure(
+                f"cannot write the checkpoint {path}: the disk is full "
+                f"({free} bytes free, about {needed} needed); free some "
+                f"space, then --resume the run"
+            )
         with h5py.File(tmp, "w") as f:
             f.attrs["state"] = text
             for name, (keys, values) in gathered.items():
@@ -160,8 +162,10 @@ def load(path: Path, functions: dict, comm: MPI.Comm, optional: tuple = ()) -> d
     try:
         return _load(path, functions, comm, optional)
     except (OSError, KeyError, ValueError) as exc:
-        raise DamagedResults(f"{path}: the checkpoint is damaged ({exc}); remove it, and the "
-                             f"level it belongs to runs again from its start") from None
+        raise DamagedResults(
+            f"{path}: the checkpoint is damaged ({exc}); remove it, and the "
+            f"level it belongs to runs again from its start"
+        ) from None
 
 
 def _load(path: Path, functions: dict, comm: MPI.Comm, optional: tuple) -> dict:
@@ -173,11 +177,15 @@ def _load(path: Path, functions: dict, comm: MPI.Comm, optional: tuple) -> dict:
         absent = [name for name in functions if name not in held]
         required = [name for name in absent if name not in optional]
         if required:
-
-            raise SoftfoamError(f"{path}: checkpoint holds no {', '.join(required)} (written "
-                                f"by another model or version); cannot resume from it")
-        stored = {name: (f[f"functions/{name}/keys"][()], f[f"functions/{name}/values"][()])
-                  for name in functions if name in held}
+            raise SoftfoamError(
+                f"{path}: checkpoint holds no {', '.join(required)} (written "
+                f"by another model or version); cannot resume from it"
+            )
+        stored = {
+            name: (f[f"functions/{name}/keys"][()], f[f"functions/{name}/values"][()])
+            for name in functions
+            if name in held
+        }
     for name, function in functions.items():
         if name not in stored:
             continue
@@ -192,9 +200,10 @@ def _load(path: Path, functions: dict, comm: MPI.Comm, optional: tuple) -> dict:
         # Every stored dof must be someone's: the same set of dofs, not just a subset.
         ok = comm.allreduce(ok, op=MPI.LAND) and comm.allreduce(len(mine)) == len(keys)
         if not ok:
-
-            raise SoftfoamError(f"{path}: checkpoint of {name!r} does not match this mesh "
-                                f"and discretisation (was the case changed?)")
+            raise SoftfoamError(
+                f"{path}: checkpoint of {name!r} does not match this mesh "
+                f"and discretisation (was the case changed?)"
+            )
         function.x.array[local] = values[rows]
         function.x.scatter_forward()
     return state

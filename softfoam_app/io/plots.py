@@ -48,11 +48,14 @@ def plot_results(folder, out=None, times=None, levels=None) -> list[Path]:
     if summary.get("scene", "fracture") != "fracture":
         return scene_figures(summary, folder / "summary.json", out)
     try:
-        paths = [plot_G_v(summary, out / "G_v.png"),
-                 plot_crack_tip(summary, folder, out / "crack_tip.png")]
+        paths = [
+            plot_G_v(summary, out / "G_v.png"),
+            plot_crack_tip(summary, folder, out / "crack_tip.png"),
+        ]
     except (KeyError, TypeError, ValueError) as exc:  # a hand-edited or foreign summary
-        raise SoftfoamError(f"{folder / 'summary.json'}: unexpected content "
-                            f"({type(exc).__name__}: {exc})") from None
+        raise SoftfoamError(
+            f"{folder / 'summary.json'}: unexpected content ({type(exc).__name__}: {exc})"
+        ) from None
     return paths + plot_fields(summary, folder, out, times, levels)
 
 
@@ -60,8 +63,9 @@ def read_summary(path: Path) -> dict:
     try:
         summary = json.loads(path.read_text())
     except FileNotFoundError:
-        raise SoftfoamError(f"{path}: missing; is {path.parent} the folder of a softfoam "
-                            "run?") from None
+        raise SoftfoamError(
+            f"{path}: missing; is {path.parent} the folder of a softfoam run?"
+        ) from None
     except OSError as exc:
         raise SoftfoamError(f"{path}: cannot read ({exc.strerror})") from None
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
@@ -71,9 +75,12 @@ def read_summary(path: Path) -> dict:
     if summary.get("scene", "fracture") == "fracture":
         levels = summary.get("levels")
         if not isinstance(levels, list) or not all(
-                isinstance(lv, dict) and {"stretch", "G", "status"} <= set(lv) for lv in levels):
-            raise SoftfoamError(f"{path}: levels: missing or without stretch, G and status; "
-                                "not the summary of a softfoam run")
+            isinstance(lv, dict) and {"stretch", "G", "status"} <= set(lv) for lv in levels
+        ):
+            raise SoftfoamError(
+                f"{path}: levels: missing or without stretch, G and status; "
+                "not the summary of a softfoam run"
+            )
         if not levels:
             raise SoftfoamError(f"{path}: no finished level yet, nothing to plot")
     return summary
@@ -85,14 +92,19 @@ def scene_figures(summary: dict, path: Path, out: Path) -> list[Path]:
         raise SoftfoamError(f"{path}: figures: none stored for scene {summary['scene']}")
     written = []
     for index, figure in enumerate(figures):
-        if not (isinstance(figure, dict) and isinstance(figure.get("file"), str)
-                and isinstance(figure.get("series"), list)):
+        if not (
+            isinstance(figure, dict)
+            and isinstance(figure.get("file"), str)
+            and isinstance(figure.get("series"), list)
+        ):
             raise SoftfoamError(f"{path}: figures[{index}]: needs a file name and a series list")
         try:
             written.append(draw(figure, out))
         except (KeyError, TypeError, ValueError) as exc:
-            raise SoftfoamError(f"{path}: figures[{index}] ({figure['file']}): cannot be "
-                                f"drawn ({type(exc).__name__}: {exc})") from None
+            raise SoftfoamError(
+                f"{path}: figures[{index}] ({figure['file']}): cannot be "
+                f"drawn ({type(exc).__name__}: {exc})"
+            ) from None
     return written
 
 
@@ -130,44 +142,89 @@ def plot_G_v(summary: dict, path: Path) -> Path:
     others = [lv for lv in steady if lv["stretch"] not in used]
     arrested = [lv for lv in levels if lv["status"] == "arrested"]
     unshown = [lv for lv in levels if "v" not in lv and lv["status"] != "arrested"]
-    for group, style, label in ((fitted, dict(fmt="o", color="C0"), "steady (fitted)"),
-                                (others, dict(fmt="s", color="C1", mfc="none"), "not fitted")):
+    for group, style, label in (
+        (fitted, dict(fmt="o", color="C0"), "steady (fitted)"),
+        (others, dict(fmt="s", color="C1", mfc="none"), "not fitted"),
+    ):
         if group:
-            ax.errorbar([lv["v"] for lv in group], [lv["G"] for lv in group],
-                        xerr=[lv.get("velocity_fit", {}).get("v_stderr") or 0 for lv in group],
-                        capsize=3, label=label, **style)
+            ax.errorbar(
+                [lv["v"] for lv in group],
+                [lv["G"] for lv in group],
+                xerr=[lv.get("velocity_fit", {}).get("v_stderr") or 0 for lv in group],
+                capsize=3,
+                label=label,
+                **style,
+            )
     if arrested:
-        ax.plot([0] * len(arrested), [lv["G"] for lv in arrested], "v", color="C3", mfc="none",
-                ms=8, label="arrested (v = 0, not fitted)")
+        ax.plot(
+            [0] * len(arrested),
+            [lv["G"] for lv in arrested],
+            "v",
+            color="C3",
+            mfc="none",
+            ms=8,
+            label="arrested (v = 0, not fitted)",
+        )
     v_max = max([lv["v"] for lv in steady], default=1.0)
     if summary.get("gamma_0") is not None:
         gamma_0, slope = summary["gamma_0"], summary["slope"]
         v = np.array([0.0, 1.05 * v_max])
-        ax.plot(v, gamma_0 + slope * v, "--", color="C0", lw=1,
-                label=f"G = Gamma_0 + {slope:.4g} v")
+        ax.plot(
+            v, gamma_0 + slope * v, "--", color="C0", lw=1, label=f"G = Gamma_0 + {slope:.4g} v"
+        )
         stderr = summary.get("gamma_0_stderr")
-        ax.errorbar([0], [gamma_0], yerr=[stderr or 0], fmt="*", ms=12, color="k", capsize=3,
-                    label=f"Gamma_0 = {gamma_0:.4f}" + (f" +- {stderr:.4f}" if stderr else ""))
+        ax.errorbar(
+            [0],
+            [gamma_0],
+            yerr=[stderr or 0],
+            fmt="*",
+            ms=12,
+            color="k",
+            capsize=3,
+            label=f"Gamma_0 = {gamma_0:.4f}" + (f" +- {stderr:.4f}" if stderr else ""),
+        )
     else:
-        ax.text(0.02, 0.97, f"no Gamma_0: {fit.get('status', 'no fit')}", transform=ax.transAxes,
-                va="top", fontsize="small")
+        ax.text(
+            0.02,
+            0.97,
+            f"no Gamma_0: {fit.get('status', 'no fit')}",
+            transform=ax.transAxes,
+            va="top",
+            fontsize="small",
+        )
     if "lattice" not in summary and summary.get("gamma_bulk_analytic"):
-        ax.axhline(summary["gamma_bulk_analytic"], color="0.4", ls=":", lw=1,
-                   label=f"bulk analytic {summary['gamma_bulk_analytic']:.4f}")
+        ax.axhline(
+            summary["gamma_bulk_analytic"],
+            color="0.4",
+            ls=":",
+            lw=1,
+            label=f"bulk analytic {summary['gamma_bulk_analytic']:.4f}",
+        )
     if unshown:
-        ax.text(0.98, 0.03, "no v: " + ", ".join(f"stretch {lv['stretch']:g} ({lv['status']})"
-                                                 for lv in unshown),
-                transform=ax.transAxes, ha="right", fontsize="x-small")
+        ax.text(
+            0.98,
+            0.03,
+            "no v: " + ", ".join(f"stretch {lv['stretch']:g} ({lv['status']})" for lv in unshown),
+            transform=ax.transAxes,
+            ha="right",
+            fontsize="x-small",
+        )
     for lv in steady + arrested:
-        ax.annotate(f"{lv['stretch']:g}", (lv.get("v", 0.0), lv["G"]), fontsize="x-small",
-                    xytext=(4, -10), textcoords="offset points")
+        ax.annotate(
+            f"{lv['stretch']:g}",
+            (lv.get("v", 0.0), lv["G"]),
+            fontsize="x-small",
+            xytext=(4, -10),
+            textcoords="offset points",
+        )
     ax.set_xlim(left=-0.05 * v_max)
     ax.set_xlabel("crack velocity v [r m Wc]")
     ax.set_ylabel("G = W_eff H [r Wc]")
     ax.set_title(f"{_name(summary)}: G against v (labels: hold stretch)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize="small", loc="upper left" if summary.get("gamma_0") is not None else
-              "lower right")
+    ax.legend(
+        fontsize="small", loc="upper left" if summary.get("gamma_0") is not None else "lower right"
+    )
     fig.tight_layout()
     return _save(fig, path)
 
@@ -191,8 +248,9 @@ def read_history(path: Path) -> dict[str, np.ndarray]:
     except (ValueError, UnicodeDecodeError) as exc:
         raise SoftfoamError(f"{path}: corrupt or truncated ({exc})") from None
     if "t" not in names or "tip" not in names or data.shape[1] != len(names):
-        raise SoftfoamError(f"{path}: header {','.join(names)!r} does not match the data "
-                            "(t, tip, ... expected)")
+        raise SoftfoamError(
+            f"{path}: header {','.join(names)!r} does not match the data (t, tip, ... expected)"
+        )
     return {name: data[:, i] for i, name in enumerate(names)}
 
 
@@ -213,24 +271,39 @@ def plot_crack_tip(summary: dict, folder: Path, path: Path) -> Path:
     levels = summary["levels"]
     columns = min(3, len(levels))
     rows = -(-len(levels) // columns)
-    fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.4 * rows), sharey=True,
-                             squeeze=False)
+    fig, axes = plt.subplots(
+        rows, columns, figsize=(4.2 * columns, 3.4 * rows), sharey=True, squeeze=False
+    )
     for ax, level in zip(axes.flat, levels):
         history = read_history(folder / level.get("folder", "") / "history.csv")
-        ax.plot(history["t"], history["tip"], "-", color="0.5" if "ruptures" in level else "C0",
-                lw=1, label="tip" + (" (tracker)" if "ruptures" in level else ""))
+        ax.plot(
+            history["t"],
+            history["tip"],
+            "-",
+            color="0.5" if "ruptures" in level else "C0",
+            lw=1,
+            label="tip" + (" (tracker)" if "ruptures" in level else ""),
+        )
         if "ruptures" in level:
             events = level["ruptures"]
             precrack = [e for e in events if e.get("precracked")]
             front = [e for e in front_events(events) if not e.get("precracked")]
             behind = [e for e in events if e not in front and e not in precrack]
-            for group, style, label in ((front, "o", "rupture (advanced the crack)"),
-                                        (behind, "x", "rupture (behind the front)"),
-                                        (precrack, "s", "precracked ligament")):
+            for group, style, label in (
+                (front, "o", "rupture (advanced the crack)"),
+                (behind, "x", "rupture (behind the front)"),
+                (precrack, "s", "precracked ligament"),
+            ):
                 if group:
-                    ax.plot([e["t"] for e in group], [e["x"] for e in group], style, ms=5,
-                            color="0.5" if group is precrack else "C0",
-                            mfc="C0" if style == "o" else "none", label=label)
+                    ax.plot(
+                        [e["t"] for e in group],
+                        [e["x"] for e in group],
+                        style,
+                        ms=5,
+                        color="0.5" if group is precrack else "C0",
+                        mfc="C0" if style == "o" else "none",
+                        label=label,
+                    )
         window = _steady_window(summary, level)
         if window:
             ax.axhspan(*window, color="C2", alpha=0.12, label="steady window")
@@ -240,16 +313,22 @@ def plot_crack_tip(summary: dict, folder: Path, path: Path) -> Path:
             # The least-squares line passes through the centroid of the fitted points.
             x0 = np.mean(vel["tip_used"]) - vel["v"] * t.mean()
             t_line = np.array([t.min(), t.max()])
-            ax.plot(t_line, x0 + vel["v"] * t_line, "--", color="C3", lw=1.5,
-                    label=f"v = {vel['v']:.4g}" + (f" +- {vel['v_stderr']:.2g}"
-                                                   if vel.get("v_stderr") else ""))
+            ax.plot(
+                t_line,
+                x0 + vel["v"] * t_line,
+                "--",
+                color="C3",
+                lw=1.5,
+                label=f"v = {vel['v']:.4g}"
+                + (f" +- {vel['v_stderr']:.2g}" if vel.get("v_stderr") else ""),
+            )
         ax.set_title(f"stretch {level['stretch']:g}: {level['status']}", fontsize="medium")
         ax.set_xlabel("t [1/(m Wc)]")
         ax.grid(alpha=0.3)
         ax.legend(fontsize="x-small", loc="upper left")
     for ax in axes[:, 0]:
         ax.set_ylabel("crack tip x [r]")
-    for ax in list(axes.flat)[len(levels):]:
+    for ax in list(axes.flat)[len(levels) :]:
         ax.set_visible(False)
     fig.suptitle(f"{_name(summary)}: crack advance (undeformed x)")
     fig.tight_layout()
@@ -274,8 +353,9 @@ class FieldSeries:
         if topology is None or mesh.find("Geometry/DataItem") is None:
             raise SoftfoamError(f"{xdmf}: no mesh grid (Topology and Geometry)")
         if topology.get("TopologyType") != "Triangle":
-            raise SoftfoamError(f"{xdmf}: cells are {topology.get('TopologyType')}; only "
-                                "triangle meshes are drawn")
+            raise SoftfoamError(
+                f"{xdmf}: cells are {topology.get('TopologyType')}; only triangle meshes are drawn"
+            )
         self.topology = topology.find("DataItem").text.strip()
         self.geometry = mesh.find("Geometry/DataItem").text.strip()
         self.series: dict[str, list[tuple[float, str]]] = {}
@@ -284,8 +364,9 @@ class FieldSeries:
             for step in grid.iterfind("Grid"):
                 time, item = step.find("Time"), step.find("Attribute/DataItem")
                 if time is None or item is None:
-                    raise SoftfoamError(f"{xdmf}: grid {grid.get('Name')}: a step without "
-                                        "Time or data")
+                    raise SoftfoamError(
+                        f"{xdmf}: grid {grid.get('Name')}: a step without Time or data"
+                    )
                 steps.append((float(time.get("Value")), item.text.strip()))
             # A resumed run may add a collection, or write a time again: the last one wins.
             merged = self.series.get(grid.get("Name"), []) + steps
@@ -308,16 +389,23 @@ class FieldSeries:
         except FileNotFoundError:
             raise SoftfoamError(f"{path}: missing (named by {self.xdmf.name})") from None
         except KeyError:
-            raise SoftfoamError(f"{path}: no dataset {dataset} (named by {self.xdmf.name}); "
-                                "the file is truncated or from another run") from None
+            raise SoftfoamError(
+                f"{path}: no dataset {dataset} (named by {self.xdmf.name}); "
+                "the file is truncated or from another run"
+            ) from None
         except OSError as exc:
-            raise SoftfoamError(f"{path}: not a readable HDF5 file, corrupt or truncated "
-                                f"({exc})") from None
+            raise SoftfoamError(
+                f"{path}: not a readable HDF5 file, corrupt or truncated ({exc})"
+            ) from None
 
     def mesh(self) -> tuple[np.ndarray, np.ndarray]:
         points, cells = self._read(self.geometry)[:, :2], self._read(self.topology)
-        if cells.ndim != 2 or cells.shape[1] != 3 or cells.size and (
-                cells.min() < 0 or cells.max() >= len(points)):
+        if (
+            cells.ndim != 2
+            or cells.shape[1] != 3
+            or cells.size
+            and (cells.min() < 0 or cells.max() >= len(points))
+        ):
             raise SoftfoamError(f"{self.xdmf}: topology does not index the geometry")
         return points, cells.astype(np.int64)
 
@@ -347,8 +435,9 @@ def field_levels(summary: dict, folder: Path, times, levels) -> list[tuple[dict,
         name = f"level_{index:02d}"
         match = [item for item in written if item[0].get("folder") == name]
         if not match:
-            raise SoftfoamError(f"{folder / name}: no fields.xdmf (no such level, or "
-                                "output.fields was false)")
+            raise SoftfoamError(
+                f"{folder / name}: no fields.xdmf (no such level, or output.fields was false)"
+            )
         chosen += match
     return chosen
 
@@ -358,8 +447,11 @@ def _snapshot_times(stored: np.ndarray, times) -> dict[float, float]:
     if times is None:  # three, spread over the level
         times = [stored[-1] / 3, 2 * stored[-1] / 3, stored[-1]]
     spacing = np.diff(stored).max() if stored.size > 1 else 0.0
-    return {t: float(stored[np.abs(stored - t).argmin()]) for t in times
-            if stored[0] - spacing / 2 <= t <= stored[-1] + spacing / 2}
+    return {
+        t: float(stored[np.abs(stored - t).argmin()])
+        for t in times
+        if stored[0] - spacing / 2 <= t <= stored[-1] + spacing / 2
+    }
 
 
 def plot_fields(summary: dict, folder: Path, out: Path, times=None, levels=None) -> list[Path]:
@@ -370,8 +462,9 @@ def plot_fields(summary: dict, folder: Path, out: Path, times=None, levels=None)
     picks = [_snapshot_times(s.times, times) for s in series]
     unmatched = set(times or []).difference(*picks)
     if unmatched:  # before anything is drawn
-        ranges = "; ".join(f"{s.xdmf.parent.name}: {s.times[0]:g} to {s.times[-1]:g}"
-                           for s in series)
+        ranges = "; ".join(
+            f"{s.xdmf.parent.name}: {s.times[0]:g} to {s.times[-1]:g}" for s in series
+        )
         missing = ", ".join(f"{t:g}" for t in sorted(unmatched))
         raise SoftfoamError(f"{folder}: no fields at t = {missing} (stored: {ranges})")
     paths = []
@@ -395,8 +488,9 @@ def _draw_snapshot(summary, level, series, points, cells, t, out) -> Path:
     energy = series.at("W_over_Wc", t)[:, 0]
     u = series.at("u", t)[:, :2]
     if not (len(phi) == len(energy) == len(u) == len(points)):
-        raise SoftfoamError(f"{series.xdmf}: fields at t = {t:g} do not match the mesh's "
-                            f"{len(points)} nodes")
+        raise SoftfoamError(
+            f"{series.xdmf}: fields at t = {t:g} do not match the mesh's {len(points)} nodes"
+        )
     mirrored = (case.get("geometry") or {}).get("half_model") and points[:, 1].min() > -1e-9
     if mirrored:  # draw the whole strip
         flip = np.array([1.0, -1.0])
@@ -410,27 +504,45 @@ def _draw_snapshot(summary, level, series, points, cells, t, out) -> Path:
     # threshold filter (the undeformed panels keep every cell).
     deformed.set_mask(phi[cells].mean(axis=1) < threshold)
     widths = [np.ptp(points[:, 0]), np.ptp(moved[:, 0])]
-    y_range = (min(points[:, 1].min(), moved[:, 1].min()),
-               max(points[:, 1].max(), moved[:, 1].max()))
+    y_range = (
+        min(points[:, 1].min(), moved[:, 1].min()),
+        max(points[:, 1].max(), moved[:, 1].max()),
+    )
     # One length scale for all four panels, so the stretch is seen as it is.
     panel_height = 9.0 * np.ptp(y_range) / sum(widths)
-    fig, axes = plt.subplots(2, 2, figsize=(10, 1.0 + 2 * (panel_height + 0.5)), squeeze=False,
-                             layout="constrained", gridspec_kw={"width_ratios": widths})
+    fig, axes = plt.subplots(
+        2,
+        2,
+        figsize=(10, 1.0 + 2 * (panel_height + 0.5)),
+        squeeze=False,
+        layout="constrained",
+        gridspec_kw={"width_ratios": widths},
+    )
     w_max = max(1.0, float(np.percentile(energy, 99.5)))
     for row, (values, label, cmap, top) in enumerate(
-            ((phi, "phi", "inferno", 1.0), (energy, "W/Wc", "viridis", w_max))):
+        ((phi, "phi", "inferno", 1.0), (energy, "W/Wc", "viridis", w_max))
+    ):
         for col, tri in enumerate((undeformed, deformed)):
             ax = axes[row, col]
-            image = ax.tripcolor(tri, values, shading="gouraud", cmap=cmap, vmin=0.0, vmax=top,
-                                 rasterized=True)
+            image = ax.tripcolor(
+                tri, values, shading="gouraud", cmap=cmap, vmin=0.0, vmax=top, rasterized=True
+            )
             ax.set_aspect("equal")
             ax.set_ylim(*y_range)
-            ax.set_title(f"{label}, " + ("undeformed X" if col == 0 else
-                                        f"deformed x = X + u (phi < {threshold:g} hidden)"),
-                         fontsize="medium")
+            ax.set_title(
+                f"{label}, "
+                + (
+                    "undeformed X"
+                    if col == 0
+                    else f"deformed x = X + u (phi < {threshold:g} hidden)"
+                ),
+                fontsize="medium",
+            )
             ax.tick_params(labelsize="small")
         fig.colorbar(image, ax=axes[row, :].tolist(), shrink=0.9, label=label)
-    fig.suptitle(f"{_name(summary)}, {level.get('folder')} (stretch {level['stretch']:g}, "
-                 f"{level['status']}): t = {t:.4g}" + (", mirrored at y = 0" if mirrored else ""))
+    fig.suptitle(
+        f"{_name(summary)}, {level.get('folder')} (stretch {level['stretch']:g}, "
+        f"{level['status']}): t = {t:.4g}" + (", mirrored at y = 0" if mirrored else "")
+    )
     # Smooth colour fields compress poorly: a lower resolution keeps a PNG near 150 kB.
     return _save(fig, out / f"fields_{level.get('folder')}_t{t:.4g}.png", dpi=90)

@@ -70,8 +70,10 @@ class StopRequest:
         if self.signum:  # asked twice: stop now, without waiting for the step
             raise KeyboardInterrupt
         self.signum = signum
-        log.warn(f"{signal.Signals(signum).name} received: stopping after this step with a "
-                 f"checkpoint (send it again to stop at once, without one)")
+        log.warn(
+            f"{signal.Signals(signum).name} received: stopping after this step with a "
+            f"checkpoint (send it again to stop at once, without one)"
+        )
 
 
 def agree(comm: MPI.Comm, signum: int, due: bool) -> tuple[int, bool]:
@@ -83,10 +85,14 @@ def agree(comm: MPI.Comm, signum: int, due: bool) -> tuple[int, bool]:
 
 def save_level(folder: Path, model, integrator, tracker, state: dict) -> None:
     """Write the level's checkpoint: model.w and the state of the run around it."""
-    state = {**state,
-             "dt": integrator.dt, "dt_cap": integrator.dt_cap, "dt_last": integrator.dt_last,
-             "statistics": dataclasses.asdict(integrator.stats),
-             "scatter_seed": model.case.material.scatter.seed}
+    state = {
+        **state,
+        "dt": integrator.dt,
+        "dt_cap": integrator.dt_cap,
+        "dt_last": integrator.dt_last,
+        "statistics": dataclasses.asdict(integrator.stats),
+        "scatter_seed": model.case.material.scatter.seed,
+    }
     if tracker is not None:
         state["ruptured"] = tracker.ruptured.tolist()
         state["events"] = tracker.events
@@ -98,16 +104,21 @@ def load_level(folder: Path, model, integrator, tracker) -> dict:
     from softfoam_app.solve.integrator import Statistics
 
     path = folder / CHECKPOINT
-    state = checkpoint.load(path, _functions(model, integrator), model.mesh.comm,
-                            optional=("rate",))
+    state = checkpoint.load(
+        path, _functions(model, integrator), model.mesh.comm, optional=("rate",)
+    )
     if "rate" not in checkpoint.stored_names(path):  # written before the linear predictor
         integrator.rate.x.array[:] = 0.0
-        log.info(f"{path}: no predictor rate in this checkpoint (an earlier version wrote "
-                 f"it); the first step resumed starts from the constant guess")
+        log.info(
+            f"{path}: no predictor rate in this checkpoint (an earlier version wrote "
+            f"it); the first step resumed starts from the constant guess"
+        )
     if state["scatter_seed"] != model.case.material.scatter.seed:
-        raise CaseError(f"{path}: written with material.scatter.seed = "
-                        f"{state['scatter_seed']}, the case has "
-                        f"{model.case.material.scatter.seed}")
+        raise CaseError(
+            f"{path}: written with material.scatter.seed = "
+            f"{state['scatter_seed']}, the case has "
+            f"{model.case.material.scatter.seed}"
+        )
     model.w_old.x.array[:] = model.w.x.array
     integrator.dt, integrator.dt_cap = state["dt"], state["dt_cap"]
     # None (the first step's backward Euler, no error estimate) in an earlier checkpoint
@@ -134,42 +145,54 @@ def previous_run(folder: Path, case) -> dict:
 
     resolved = folder / "case.resolved.yaml"
     if not resolved.is_file():
-        raise CaseError(f"--resume {folder}: no case.resolved.yaml there; not a results "
-                        f"folder of softfoam run")
-    fresh = ("this folder cannot be resumed; run the case again into a new folder (--out) "
-             "or remove this one")
+        raise CaseError(
+            f"--resume {folder}: no case.resolved.yaml there; not a results folder of softfoam run"
+        )
+    fresh = (
+        "this folder cannot be resumed; run the case again into a new folder (--out) "
+        "or remove this one"
+    )
     try:
         before = yaml.safe_load(resolved.read_text())
     except (OSError, ValueError, yaml.YAMLError) as exc:
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise DamagedResults(f"--resume {folder}: case.resolved.yaml is damaged ({problem}); "
-                             f"{fresh}") from None
+        raise DamagedResults(
+            f"--resume {folder}: case.resolved.yaml is damaged ({problem}); {fresh}"
+        ) from None
     if not isinstance(before, dict) or not isinstance(before.get("loading"), dict):
-        raise DamagedResults(f"--resume {folder}: case.resolved.yaml is damaged (not the "
-                             f"resolved case softfoam run writes); {fresh}")
+        raise DamagedResults(
+            f"--resume {folder}: case.resolved.yaml is damaged (not the "
+            f"resolved case softfoam run writes); {fresh}"
+        )
     now = case.model_dump(mode="json")
     changed = sorted(set(_differences(before, now)) - set(HOLD_KEYS))
     if changed:
-        raise CaseError(f"--resume {folder}: the case differs from the one that run used, at "
-                        f"{', '.join(changed[:8])}; resume with the same case file and --set "
-                        f"options (only hold levels may be added: {', '.join(HOLD_KEYS)}; "
-                        f"compare {resolved})")
+        raise CaseError(
+            f"--resume {folder}: the case differs from the one that run used, at "
+            f"{', '.join(changed[:8])}; resume with the same case file and --set "
+            f"options (only hold levels may be added: {', '.join(HOLD_KEYS)}; "
+            f"compare {resolved})"
+        )
     if before != now and not _appended(before, now):
         key = _hold_key(before)
-        raise CaseError(f"--resume {folder}: loading.{key} {now['loading'].get(key)} does not "
-                        f"begin with the run's {before['loading'][key]}; new hold levels can "
-                        f"only be appended to the list")
+        raise CaseError(
+            f"--resume {folder}: loading.{key} {now['loading'].get(key)} does not "
+            f"begin with the run's {before['loading'][key]}; new hold levels can "
+            f"only be appended to the list"
+        )
     path = folder / "summary.json"
     if not path.is_file():  # stopped before the first level finished
         return {"levels": [], "status": "interrupted"}
     try:
         summary = json.loads(path.read_text())
     except (OSError, ValueError) as exc:
-        raise DamagedResults(f"--resume {folder}: summary.json is damaged ({exc}); "
-                             f"{fresh}") from None
+        raise DamagedResults(
+            f"--resume {folder}: summary.json is damaged ({exc}); {fresh}"
+        ) from None
     if not isinstance(summary, dict) or not isinstance(summary.get("levels", []), list):
-        raise DamagedResults(f"--resume {folder}: summary.json is damaged (not a summary of "
-                             f"softfoam run); {fresh}")
+        raise DamagedResults(
+            f"--resume {folder}: summary.json is damaged (not a summary of softfoam run); {fresh}"
+        )
     summary.setdefault("levels", [])
     return summary
 
@@ -178,10 +201,12 @@ def check_levels(folder: Path, previous: dict, stretches: list[float]) -> None:
     """The finished levels must be the first hold levels of the case resumed: levels may be
     appended to a run (each is its own simulation from the undeformed state), not changed."""
     done = [level["stretch"] for level in previous["levels"]]
-    if done != list(stretches[:len(done)]):
-        raise CaseError(f"--resume {folder}: its finished levels {done} are not the first "
-                        f"hold levels of this case {list(stretches)}; new hold levels can "
-                        f"only be appended to the list")
+    if done != list(stretches[: len(done)]):
+        raise CaseError(
+            f"--resume {folder}: its finished levels {done} are not the first "
+            f"hold levels of this case {list(stretches)}; new hold levels can "
+            f"only be appended to the list"
+        )
 
 
 def only_levels_added(folder: Path, case) -> dict | None:
@@ -195,8 +220,11 @@ def only_levels_added(folder: Path, case) -> dict | None:
     except CaseError:
         return None
     before = previous.get("case")
-    added = (before is not None and before != case.model_dump(mode="json")
-             and len(previous["levels"]) == len(before["loading"][_hold_key(before)]))
+    added = (
+        before is not None
+        and before != case.model_dump(mode="json")
+        and len(previous["levels"]) == len(before["loading"][_hold_key(before)])
+    )
     return previous if added else None
 
 
@@ -208,7 +236,7 @@ def _appended(before: dict, now: dict) -> bool:
     """now's hold levels are before's with more after them (and nothing else differs)."""
     key = _hold_key(before)
     old, new = list(before["loading"][key]), list(now["loading"].get(key) or [])
-    return len(new) > len(old) and new[:len(old)] == old
+    return len(new) > len(old) and new[: len(old)] == old
 
 
 def _differences(a, b, prefix: str = "") -> list[str]:

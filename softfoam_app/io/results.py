@@ -139,8 +139,9 @@ def make_folder(path: Path, what: str = "results folder") -> None:
 
 
 @contextmanager
-def locked_folder(path: Path, comm: MPI.Comm = MPI.COMM_WORLD, create: bool = True,
-                  what: str = "results folder"):
+def locked_folder(
+    path: Path, comm: MPI.Comm = MPI.COMM_WORLD, create: bool = True, what: str = "results folder"
+):
     """Hold the folder's lock (LOCK, an flock on rank 0) for the with-block.
 
     A second run that names the same folder, from this machine or another one sharing the
@@ -164,14 +165,22 @@ def locked_folder(path: Path, comm: MPI.Comm = MPI.COMM_WORLD, create: bool = Tr
         except BlockingIOError:
             who = os.pread(fd, 400, 0).decode("utf-8", "replace").strip() or "unknown"
             os.close(fd)
-            raise FolderInUse(f"{what} {path}: in use by another softfoam run ({who}); wait "
-                              f"for it to finish, or choose another folder") from None
+            raise FolderInUse(
+                f"{what} {path}: in use by another softfoam run ({who}); wait "
+                f"for it to finish, or choose another folder"
+            ) from None
         except OSError as exc:  # a file system without locks: go on, say so
-            log.warn(f"{lock}: the file system does not lock files ({exc.strerror}); make "
-                     f"sure no other run writes into {path}")
+            log.warn(
+                f"{lock}: the file system does not lock files ({exc.strerror}); make "
+                f"sure no other run writes into {path}"
+            )
         os.ftruncate(fd, 0)
-        os.pwrite(fd, f"pid {os.getpid()} on {socket.gethostname()}, since "
-                      f"{time.strftime('%Y-%m-%d %H:%M:%S')}\n".encode(), 0)
+        os.pwrite(
+            fd,
+            f"pid {os.getpid()} on {socket.gethostname()}, since "
+            f"{time.strftime('%Y-%m-%d %H:%M:%S')}\n".encode(),
+            0,
+        )
         holder["fd"] = fd
         # Ours alone now: temporary files there are a killed run's, never to be renamed.
         for pattern in ("*.tmp", "level_[0-9]*/*.tmp", "points/*/*.tmp", "figures/*.tmp.png"):
@@ -193,8 +202,9 @@ def locked_folder(path: Path, comm: MPI.Comm = MPI.COMM_WORLD, create: bool = Tr
 RUN_FILES = ("summary.json", "figures")
 
 
-def prepare_folder(path: Path, case_dump: dict, comm: MPI.Comm = MPI.COMM_WORLD,
-                   fresh: bool = False) -> None:
+def prepare_folder(
+    path: Path, case_dump: dict, comm: MPI.Comm = MPI.COMM_WORLD, fresh: bool = False
+) -> None:
     """Make the folder and write case.resolved.yaml there.
 
     fresh (a run without --resume): a folder holding another case's results is refused
@@ -230,15 +240,18 @@ def _refuse_another_case(path: Path, resolved: Path, case_dump: dict) -> None:
     if before == case_dump:
         return
     changed = _differences(before, case_dump) if isinstance(before, dict) else ["(unreadable)"]
-    raise PathError(f"results folder {path}: holds the results of another case (it differs "
-                    f"at {', '.join(sorted(changed)[:5])}); choose another --out, remove that "
-                    f"folder, or go on with its run using its own case and --resume {path}")
+    raise PathError(
+        f"results folder {path}: holds the results of another case (it differs "
+        f"at {', '.join(sorted(changed)[:5])}); choose another --out, remove that "
+        f"folder, or go on with its run using its own case and --resume {path}"
+    )
 
 
 def _differences(a, b, prefix: str = "") -> list[str]:
     if isinstance(a, dict) and isinstance(b, dict):
-        return [d for k in set(a) | set(b)
-                for d in _differences(a.get(k), b.get(k), f"{prefix}{k}.")]
+        return [
+            d for k in set(a) | set(b) for d in _differences(a.get(k), b.get(k), f"{prefix}{k}.")
+        ]
     return [] if a == b else [prefix.rstrip(".") or "(top level)"]
 
 
@@ -277,8 +290,10 @@ def _check_space(folder: Path, needed: int) -> None:
     except OSError:
         return
     if free < needed + (1 << 16):
-        raise EnvironmentFailure(f"cannot write fields into {folder}: the disk is full ({free} "
-                                 f"bytes free); free some space, then --resume the run")
+        raise EnvironmentFailure(
+            f"cannot write fields into {folder}: the disk is full ({free} "
+            f"bytes free); free some space, then --resume the run"
+        )
 
 
 XDMF_NS = {"xi": "https://www.w3.org/2001/XInclude"}
@@ -288,8 +303,7 @@ def xdmf_times(path: Path) -> list[float]:
     """The times of the first time series of an XDMF file, in the order listed."""
     root = ET.parse(path).getroot()
     series = next(root.iter("Domain")).findall("Grid[@GridType='Collection']")
-    return [float(g.find("Time").get("Value")) for g in series[0].findall("Grid")] if series \
-        else []
+    return [float(g.find("Time").get("Value")) for g in series[0].findall("Grid")] if series else []
 
 
 def trim_series(path: Path, t: float) -> float | None:
@@ -308,8 +322,11 @@ def trim_series(path: Path, t: float) -> float | None:
         for grid in list(series.findall("Grid")):
             value = float(grid.find("Time").get("Value"))
             if value > t + 1e-12 * max(1.0, abs(t)):
-                dropped += [item.text.split(":", 1)[1] for item in grid.iter("DataItem")
-                            if item.text and ":" in item.text]
+                dropped += [
+                    item.text.split(":", 1)[1]
+                    for item in grid.iter("DataItem")
+                    if item.text and ":" in item.text
+                ]
                 series.remove(grid)
             elif abs(value - t) <= 1e-12 * max(1.0, abs(t)):
                 held = True
@@ -332,8 +349,7 @@ class FieldWriter:
     the time being written). append: go on with the series of an earlier, stopped run.
     """
 
-    def __init__(self, path: Path, model, append: bool = False,
-                 resume_time: float | None = None):
+    def __init__(self, path: Path, model, append: bool = False, resume_time: float | None = None):
         from dolfinx import fem
 
         msh = model.mesh
@@ -372,8 +388,10 @@ class FieldWriter:
     def write(self, t: float) -> None:
         if t == self.last_time:  # the end of a level can fall on an output time
             return
-        _collective(self.model.mesh.comm, lambda: _check_space(
-            Path(self.path).parent, 4 * 8 * 3 * self.u.x.array.size))
+        _collective(
+            self.model.mesh.comm,
+            lambda: _check_space(Path(self.path).parent, 4 * 8 * 3 * self.u.x.array.size),
+        )
         self.last_time = t
         w = self.model.w
         fields = self.model.fields  # P1_compressible has no p field: p from u and phi

@@ -23,8 +23,13 @@ def uniaxial_state(stretch: float, mu: float, K: float) -> dict[str, float]:
     p = -K * (J - 1)
     energy = mu / 2 * (lx**2 + ly**2 - 2) + K / 2 * (J - 1) ** 2
     nominal_stress = mu * ly - p * lx
-    return {"lateral_stretch": lx, "pressure": p, "nominal_stress": nominal_stress,
-            "energy_density": energy, "jacobian": J}
+    return {
+        "lateral_stretch": lx,
+        "pressure": p,
+        "nominal_stress": nominal_stress,
+        "energy_density": energy,
+        "jacobian": J,
+    }
 
 
 def reference_jacobian(mu: float, K: float) -> float:
@@ -34,8 +39,9 @@ def reference_jacobian(mu: float, K: float) -> float:
     return l * l
 
 
-def bulk_fracture_energy(Wc: float, kappa: float, degradation=foam.degradation,
-                         n: int = 20001) -> float:
+def bulk_fracture_energy(
+    Wc: float, kappa: float, degradation=foam.degradation, n: int = 20001
+) -> float:
     """Gamma_bulk = 2 sqrt(2 kappa Wc) int_0^1 sqrt(1 - g) dphi (the 1D profile).
 
     g is the model's degradation function; the integral over the whole of [0, 1] does not

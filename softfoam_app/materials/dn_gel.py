@@ -117,7 +117,8 @@ def second_network_slope(I1, mu2, C2, C3):
 def elastic_energy(I1, d, mu1, mu2, C2, C3, phi=0.0):
     """d W1st + g(phi) W2nd, with d a given (frozen) damage value (5.8, 5.9)."""
     return d * first_network_energy(I1, mu1) + degradation(phi) * second_network_energy(
-        I1, mu2, C2, C3)
+        I1, mu2, C2, C3
+    )
 
 
 def nominal_stress(F, d, mu1, mu2, C2, C3, phi=0.0):
@@ -197,11 +198,13 @@ def uniaxial_peak(mu1, mu2, C2, C3, onset, final, shape: StepShape = "cubic"):
     i = max(int(falls[0]), 1)
 
     def minus(s):
-        return -uniaxial_stress(s, damage(uniaxial_invariant(s) - 3, onset, final, shape),
-                                mu1, mu2, C2, C3)
+        return -uniaxial_stress(
+            s, damage(uniaxial_invariant(s) - 3, onset, final, shape), mu1, mu2, C2, C3
+        )
 
-    best = minimize_scalar(minus, bounds=(stretch[i - 1], stretch[i + 1]), method="bounded",
-                           options={"xatol": 1e-12})
+    best = minimize_scalar(
+        minus, bounds=(stretch[i - 1], stretch[i + 1]), method="bounded", options={"xatol": 1e-12}
+    )
     return float(-best.fun), float(best.x)
 
 
@@ -226,18 +229,21 @@ def calibrated_onset(mu1, mu2, C2, C3, yield_stress, final_ratio, shape: StepSha
         if abs(excess(onset)) > 1e-9 * yield_stress:  # a jump (the peak appears), not a root
             onset = None
     if onset is None:
-        raise ValueError(f"no dmg onset makes the uniaxial loading curve peak at "
-                         f"yield_stress = {yield_stress:g} with second_network_modulus = "
-                         f"{mu2:g} (first_network_modulus = {mu1:g}, yeoh_c2 = {C2:g}, "
-                         f"yeoh_c3 = {C3:g}, damage_final_ratio = {final_ratio:g})")
+        raise ValueError(
+            f"no dmg onset makes the uniaxial loading curve peak at "
+            f"yield_stress = {yield_stress:g} with second_network_modulus = "
+            f"{mu2:g} (first_network_modulus = {mu1:g}, yeoh_c2 = {C2:g}, "
+            f"yeoh_c3 = {C3:g}, damage_final_ratio = {final_ratio:g})"
+        )
     return onset
 
 
 def _intact_stretch(mu1, mu2, C2, C3, stress):
     from scipy.optimize import brentq
 
-    return brentq(lambda s: uniaxial_stress(s, 1.0, mu1, mu2, C2, C3) - stress, 1.0, 1e3,
-                  xtol=1e-14)
+    return brentq(
+        lambda s: uniaxial_stress(s, 1.0, mu1, mu2, C2, C3) - stress, 1.0, 1e3, xtol=1e-14
+    )
 
 
 # ------------------------------------------------------------ the uncracked strip (numpy)
@@ -259,6 +265,7 @@ def strip_loading(material, stretches, points: int = 4001) -> dict:
     lateral, stress, stored, history = [], [], [], []
     xi_max = 0.0
     for lam in grid:
+
         def slope(lx):
             I1 = lx * lx + lam * lam + 1
             d = material.damage(max(xi_max, I1 - 3))
@@ -266,8 +273,12 @@ def strip_loading(material, stretches, points: int = 4001) -> dict:
 
         if material.pressure_law == "finite_bulk":
             K = material.bulk_modulus
-            lx = brentq(lambda x: 2 * slope(x)[0] * x + K * (x * lam - 1) * lam, 1e-9, 1 / lam
-                        + 1e-9 + 2 * slope(1 / lam)[0] / (K * lam * lam), xtol=1e-15)
+            lx = brentq(
+                lambda x: 2 * slope(x)[0] * x + K * (x * lam - 1) * lam,
+                1e-9,
+                1 / lam + 1e-9 + 2 * slope(1 / lam)[0] / (K * lam * lam),
+                xtol=1e-15,
+            )
             p = -K * (lx * lam - 1)
         else:
             lx = 1 / lam
@@ -286,15 +297,16 @@ def strip_loading(material, stretches, points: int = 4001) -> dict:
     work = np.concatenate([[0.0], np.cumsum(np.diff(grid) * (stress[1:] + stress[:-1]) / 2)])
     at = [int(np.searchsorted(grid, s)) for s in stretches]
     xi_at = [history[i] for i in at]
-    return {"method": "loading path of the material law (plane-strain uniaxial tension)",
-            "stretch": stretches, "W_eff": [float(work[i]) for i in at],
-            "nominal_stress": [float(stress[i]) for i in at],
-            "lateral_stretch": [float(lateral[i]) for i in at],
-            "stored_energy": [stored[i] for i in at],
-            "far_field_xi": xi_at,
-            "far_field_damage": [float(material.damage(x)) for x in xi_at]}
-
-
+    return {
+        "method": "loading path of the material law (plane-strain uniaxial tension)",
+        "stretch": stretches,
+        "W_eff": [float(work[i]) for i in at],
+        "nominal_stress": [float(stress[i]) for i in at],
+        "lateral_stretch": [float(lateral[i]) for i in at],
+        "stored_energy": [stored[i] for i in at],
+        "far_field_xi": xi_at,
+        "far_field_damage": [float(material.damage(x)) for x in xi_at],
+    }
 
 
 def budiansky_hutchinson_height(material, gamma: float, nu: float = 0.5) -> dict:
@@ -305,16 +317,25 @@ def budiansky_hutchinson_height(material, gamma: float, nu: float = 0.5) -> dict
     stands for the critical stress of the transformation (a documented choice).
     """
     mu1 = material.first_network_modulus
-    peak = uniaxial_peak(mu1, *material.yeoh, material.damage_onset_value,
-                             material.damage_final_value, material.damage_shape)
+    peak = uniaxial_peak(
+        mu1,
+        *material.yeoh,
+        material.damage_onset_value,
+        material.damage_final_value,
+        material.damage_shape,
+    )
     if peak is None or gamma is None:
         return {"height": None, "sigma_c": None}
     modulus = 4 * (mu1 + material.second_network_modulus)
     sigma_c = peak[0]
     K2 = modulus * gamma
     height = np.sqrt(3) * (1 + nu) ** 2 / (12 * np.pi) * K2 / sigma_c**2
-    return {"height": float(height / material.intrinsic_length), "sigma_c": sigma_c,
-            "plane_strain_modulus": modulus, "nu": nu}
+    return {
+        "height": float(height / material.intrinsic_length),
+        "sigma_c": sigma_c,
+        "plane_strain_modulus": modulus,
+        "nu": nu,
+    }
 
 
 # ------------------------------------------------- Gamma against W_hys over a sweep (numpy)
@@ -324,7 +345,15 @@ def hysteresis_energy(material) -> float:
     from scipy.integrate import quad
 
     onset, final = material.damage_onset_value, material.damage_final_value
-    value, _ = quad(lambda x: first_network_energy(x + 3, material.first_network_modulus)
-                    * -float(material.damage_slope(x)), onset, final, epsabs=1e-14,
-                    epsrel=1e-12, limit=200)
+    value, _ = quad(
+        lambda x: (
+            first_network_energy(x + 3, material.first_network_modulus)
+            * -float(material.damage_slope(x))
+        ),
+        onset,
+        final,
+        epsabs=1e-14,
+        epsrel=1e-12,
+        limit=200,
+    )
     return float(value)

@@ -27,8 +27,9 @@ class RandomField:
         return self.amplitude * np.cos(arg).sum(axis=1)
 
 
-def scatter_factor(seed: int, correlation_length: float, modes: int, relative_std: float,
-                   stream: int):
+def scatter_factor(
+    seed: int, correlation_length: float, modes: int, relative_std: float, stream: int
+):
     """x -> 1 + relative_std * f(x); stream separates independent fields of one seed."""
     field = RandomField(seed, correlation_length, modes, stream)
     return lambda x: 1.0 + relative_std * field(x)

@@ -37,8 +37,14 @@ def linear_fit(x: np.ndarray, y: np.ndarray) -> dict:
     coef, *_ = np.linalg.lstsq(A, y, rcond=None)
     resid = y - A @ coef
     rms = float(math.sqrt(np.mean(resid**2)))
-    out = {"intercept": float(coef[0]), "slope": float(coef[1]), "rms_residual": rms,
-           "points": n, "intercept_stderr": None, "slope_stderr": None}
+    out = {
+        "intercept": float(coef[0]),
+        "slope": float(coef[1]),
+        "rms_residual": rms,
+        "points": n,
+        "intercept_stderr": None,
+        "slope_stderr": None,
+    }
     if n > 2:
         sigma2 = float(resid @ resid) / (n - 2)
         cov = sigma2 * np.linalg.inv(A.T @ A)
@@ -62,10 +68,15 @@ def crack_velocity(times, tips, window: tuple[float, float], min_points: int = 5
     if fit is None:
         result["status"] = "too few points in the steady window"
         return result
-    result.update(status="ok", v=fit["slope"], v_stderr=fit["slope_stderr"],
-                  rms_residual=fit["rms_residual"],
-                  t_range=[float(times[inside].min()), float(times[inside].max())],
-                  t_used=times[inside].tolist(), tip_used=tips[inside].tolist())
+    result.update(
+        status="ok",
+        v=fit["slope"],
+        v_stderr=fit["slope_stderr"],
+        rms_residual=fit["rms_residual"],
+        t_range=[float(times[inside].min()), float(times[inside].max())],
+        t_used=times[inside].tolist(),
+        tip_used=tips[inside].tolist(),
+    )
     change = speed_change(times, tips, window)
     if change is not None:
         result["speed_change"] = change
@@ -83,10 +94,12 @@ def unsteady_message(change: float | None) -> str | None:
     if change is None or abs(change - 1.0) <= UNSTEADY_TOLERANCE:
         return None
     trend = "faster" if change > 1.0 else "slower"
-    return (f"the crack ran {abs(change - 1.0):.0%} {trend} over the far half of the steady "
-            f"window than over its near half (speed_change {change:.3f}): it has not settled, "
-            "so its v is not a steady-state one; a longer strip (geometry.cells_x or "
-            "geometry.length) gives it room")
+    return (
+        f"the crack ran {abs(change - 1.0):.0%} {trend} over the far half of the steady "
+        f"window than over its near half (speed_change {change:.3f}): it has not settled, "
+        "so its v is not a steady-state one; a longer strip (geometry.cells_x or "
+        "geometry.length) gives it room"
+    )
 
 
 def speed_change(times, tips, window: tuple[float, float], min_points: int = 3):
@@ -137,8 +150,11 @@ def released_per_length(times, energies, velocity: dict, sides: int = 1):
     at = np.interp(velocity["t_used"], np.asarray(times, float), np.asarray(energies, float))
     fit = linear_fit(velocity["tip_used"], at)
     stderr = fit["slope_stderr"]
-    return {"value": -fit["slope"] * sides, "stderr": None if stderr is None else stderr * sides,
-            "points": fit["points"]}
+    return {
+        "value": -fit["slope"] * sides,
+        "stderr": None if stderr is None else stderr * sides,
+        "points": fit["points"],
+    }
 
 
 def arrested(times, tips, arrest_time: float, arrest_distance: float) -> bool:
@@ -164,9 +180,14 @@ def fracture_energy_fit(levels: list[dict]) -> dict:
     except ValueError as exc:
         out["status"] = str(exc)
         return out
-    out.update(status="ok", gamma_0=fit["intercept"], gamma_0_stderr=fit["intercept_stderr"],
-               slope=fit["slope"], slope_stderr=fit["slope_stderr"],
-               rms_residual=fit["rms_residual"])
+    out.update(
+        status="ok",
+        gamma_0=fit["intercept"],
+        gamma_0_stderr=fit["intercept_stderr"],
+        slope=fit["slope"],
+        slope_stderr=fit["slope_stderr"],
+        rms_residual=fit["rms_residual"],
+    )
     # The band energy left behind grows with v too: its v -> 0 intercept is what the
     # discretisation leaves of the exact fracture energy.
     if all("band_energy" in lv for lv in used):
@@ -189,12 +210,20 @@ def richardson(sizes, values) -> dict:
         raise ValueError("the three sizes must have a constant refinement ratio")
     d1, d2 = f[0] - f[1], f[1] - f[2]
     if d1 * d2 <= 0 or d2 == 0:
-        return {"status": "not in the asymptotic range (differences change sign)",
-                "value": float(f[2]), "order": None, "error_estimate": abs(float(d2))}
+        return {
+            "status": "not in the asymptotic range (differences change sign)",
+            "value": float(f[2]),
+            "order": None,
+            "error_estimate": abs(float(d2)),
+        }
     q = math.log(d1 / d2) / math.log(ratio)
     extrap = f[2] - d2 / (ratio**q - 1)
-    return {"status": "ok", "value": float(extrap), "order": float(q),
-            "error_estimate": abs(float(f[2] - extrap))}
+    return {
+        "status": "ok",
+        "value": float(extrap),
+        "order": float(q),
+        "error_estimate": abs(float(f[2] - extrap)),
+    }
 
 
 def equal_speed_extrapolation(sizes, curves, points: int = 5) -> dict:
@@ -215,9 +244,12 @@ def equal_speed_extrapolation(sizes, curves, points: int = 5) -> dict:
         return {"status": "needs two steady levels at each of three sizes", "value": None}
     lo, hi = max(c[0][0] for c in curves), min(c[-1][0] for c in curves)
     if not hi > lo:
-        return {"status": f"no crack speed common to every size (the slowest of the "
-                          f"fastest is {hi:.3g}, the fastest of the slowest {lo:.3g}); add "
-                          f"hold levels", "value": None}
+        return {
+            "status": f"no crack speed common to every size (the slowest of the "
+            f"fastest is {hi:.3g}, the fastest of the slowest {lo:.3g}); add "
+            f"hold levels",
+            "value": None,
+        }
     speeds = np.linspace(lo, hi, points)
     at = []
     for c in curves:
@@ -232,12 +264,17 @@ def equal_speed_extrapolation(sizes, curves, points: int = 5) -> dict:
         statuses.add(ext["status"])
     fit, own = linear_fit(speeds, np.array(limit)), linear_fit(speeds, at[finest])
     ok = statuses == {"ok"}
-    return {"status": "ok" if ok else "; ".join(sorted(statuses - {"ok"})),
-            "value": fit["intercept"], "slope": fit["slope"],
-            "order": float(np.mean(orders)) if ok else None,
-            "orders": orders if ok else None,
-            "error_estimate": abs(own["intercept"] - fit["intercept"]),
-            "speeds": speeds.tolist(), "G_limit": limit, "v_range": [lo, hi]}
+    return {
+        "status": "ok" if ok else "; ".join(sorted(statuses - {"ok"})),
+        "value": fit["intercept"],
+        "slope": fit["slope"],
+        "order": float(np.mean(orders)) if ok else None,
+        "orders": orders if ok else None,
+        "error_estimate": abs(own["intercept"] - fit["intercept"]),
+        "speeds": speeds.tolist(),
+        "G_limit": limit,
+        "v_range": [lo, hi],
+    }
 
 
 def front_events(events: list[dict]) -> list[dict]:

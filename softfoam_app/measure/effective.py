@@ -74,9 +74,17 @@ _prefixes = itertools.count()
 class MirrorCell:
     """The intact mirror cell: mixed space, energy, residual, boundary conditions, solver."""
 
-    def __init__(self, mesh, facet_tags, markers: dict[str, int], shear_modulus: float,
-                 bulk_modulus: float, cell_size: tuple[float, float], elements: str = "P1P1",
-                 petsc_options: dict | None = None):
+    def __init__(
+        self,
+        mesh,
+        facet_tags,
+        markers: dict[str, int],
+        shear_modulus: float,
+        bulk_modulus: float,
+        cell_size: tuple[float, float],
+        elements: str = "P1P1",
+        petsc_options: dict | None = None,
+    ):
         missing = [name for name in EDGES if name not in markers]
         if missing:
             raise ValueError(f"markers lack {', '.join(missing)} (need {', '.join(EDGES)})")
@@ -92,10 +100,15 @@ class MirrorCell:
 
         cell = mesh.basix_cell()
         deg_u, deg_p = DEGREES[elements]
-        self.W = fem.functionspace(mesh, basix.ufl.mixed_element([
-            basix.ufl.element("Lagrange", cell, deg_u, shape=(2,)),
-            basix.ufl.element("Lagrange", cell, deg_p),
-        ]))
+        self.W = fem.functionspace(
+            mesh,
+            basix.ufl.mixed_element(
+                [
+                    basix.ufl.element("Lagrange", cell, deg_u, shape=(2,)),
+                    basix.ufl.element("Lagrange", cell, deg_p),
+                ]
+            ),
+        )
         self.w = fem.Function(self.W, name="state")
         u, p = ufl.split(self.w)
         F2 = ufl.Identity(2) + ufl.grad(u)
@@ -118,10 +131,12 @@ class MirrorCell:
         self.right_displacement = fem.Constant(mesh, 0.0)
         zero = fem.Constant(mesh, 0.0)
         right_x, top_y = dofs(ux, "right"), dofs(uy, "top")
-        bcs = [fem.dirichletbc(zero, dofs(ux, "left"), ux),
-               fem.dirichletbc(zero, dofs(uy, "bottom"), uy),
-               fem.dirichletbc(self.top_displacement, top_y, uy),
-               fem.dirichletbc(self.right_displacement, right_x, ux)]
+        bcs = [
+            fem.dirichletbc(zero, dofs(ux, "left"), ux),
+            fem.dirichletbc(zero, dofs(uy, "bottom"), uy),
+            fem.dirichletbc(self.top_displacement, top_y, uy),
+            fem.dirichletbc(self.right_displacement, right_x, ux),
+        ]
 
         # The reaction on an edge is the residual's action on a function equal to 1 on
         # that edge's dofs of the loaded component and 0 elsewhere.
@@ -135,9 +150,13 @@ class MirrorCell:
         options["snes_atol"] = NEWTON_ATOL * self.force_scale
         options.update(petsc_options or {})
         self.problem = fem_petsc.NonlinearProblem(
-            residual, self.w, bcs=bcs, J=jacobian,
+            residual,
+            self.w,
+            bcs=bcs,
+            J=jacobian,
             petsc_options_prefix=f"softfoam_effective_{next(_prefixes)}_",
-            petsc_options=options)
+            petsc_options=options,
+        )
         self.newton_iterations = 0
         self.solves = 0
 
@@ -222,8 +241,11 @@ class Balancer:
             for _halving in range(8):
                 c_new = c + step
                 # First-order prediction of the state at c_new from the last two solves.
-                guess = state if previous is None else state + (c_new - c) / (
-                    c - previous[0]) * (state - previous[2])
+                guess = (
+                    state
+                    if previous is None
+                    else state + (c_new - c) / (c - previous[0]) * (state - previous[2])
+                )
                 new_reaction = self._evaluate(stretch, c_new, guess)
                 if new_reaction is not None:
                     break
@@ -248,7 +270,8 @@ class Balancer:
                 if stretch - start[0] < MIN_STEP:
                     raise SolverError(
                         f"W_eff: no converged solution beyond stretch {start[0]:.6g} "
-                        f"(step fell below {MIN_STEP})")
+                        f"(step fell below {MIN_STEP})"
+                    )
                 stretch = start[0] + (stretch - start[0]) / 2
                 self.halved_steps += 1
             c_balanced = cell.right_displacement.value.item()
@@ -274,18 +297,28 @@ def lateral_stiffness(cell: MirrorCell, stretch: float, c: float, delta: float) 
     for dc in (delta, -delta):
         cell.w.x.array[:] = state
         if not cell.solve(stretch, c + dc):
-            raise SolverError(f"W_eff: lateral stiffness at stretch {stretch:.6g}: no "
-                              f"converged solution at c {'+-'[dc < 0]} {delta:.3g}")
+            raise SolverError(
+                f"W_eff: lateral stiffness at stretch {stretch:.6g}: no "
+                f"converged solution at c {'+-'[dc < 0]} {delta:.3g}"
+            )
         reactions.append(cell.reaction("right"))
     cell.w.x.array[:] = state
     cell.right_displacement.value = c
     return (reactions[0] - reactions[1]) / (2 * delta) * cell.width / cell.height
 
 
-def effective_energy_curve(mesh, facet_tags, markers: dict[str, int], material,
-                           stretches, cell_size: tuple[float, float], elements: str = "P1P1",
-                           max_step: float = 0.25, petsc_options: dict | None = None,
-                           with_lateral_stiffness: bool = False) -> dict:
+def effective_energy_curve(
+    mesh,
+    facet_tags,
+    markers: dict[str, int],
+    material,
+    stretches,
+    cell_size: tuple[float, float],
+    elements: str = "P1P1",
+    max_step: float = 0.25,
+    petsc_options: dict | None = None,
+    with_lateral_stiffness: bool = False,
+) -> dict:
     """W_eff, nominal stress and lateral stretch of a mirror cell at the given stretches.
 
     mesh, facet_tags: the cell [0, a] x [0, b] with its pores cut out, on any communicator;
@@ -308,8 +341,16 @@ def effective_energy_curve(mesh, facet_tags, markers: dict[str, int], material,
         raise ValueError(f"stretches must be finite and >= 1, got {targets[0]:.6g}")
     if max_step <= 0:
         raise ValueError(f"max_step must be positive, got {max_step}")
-    cell = MirrorCell(mesh, facet_tags, markers, material.shear_modulus,
-                      material.bulk_modulus, cell_size, elements, petsc_options)
+    cell = MirrorCell(
+        mesh,
+        facet_tags,
+        markers,
+        material.shear_modulus,
+        material.bulk_modulus,
+        cell_size,
+        elements,
+        petsc_options,
+    )
     balancer = Balancer(cell, max_step)
     balancer.start()
     keys = ("stretch", "W_eff", "nominal_stress", "lateral_stretch", "horizontal_reaction")
@@ -319,16 +360,29 @@ def effective_energy_curve(mesh, facet_tags, markers: dict[str, int], material,
     for target in targets:
         balancer.advance_to(target)
         stretch, c, _ = balancer.history[-1]
-        for key, value in zip(keys, (stretch, cell.energy_density(), cell.nominal_stress(),
-                                     (cell.width + c) / cell.width, cell.reaction("right"))):
+        for key, value in zip(
+            keys,
+            (
+                stretch,
+                cell.energy_density(),
+                cell.nominal_stress(),
+                (cell.width + c) / cell.width,
+                cell.reaction("right"),
+            ),
+        ):
             out[key].append(float(value))
         if with_lateral_stiffness:
             out["lateral_stiffness"].append(
-                float(lateral_stiffness(cell, stretch, c, 1e-4 * cell.width)))
-    out["statistics"] = {"solves": cell.solves, "newton_iterations": cell.newton_iterations,
-                         "secant_iterations": balancer.secant_iterations,
-                         "halved_steps": balancer.halved_steps,
-                         "ranks": cell.comm.size, "elements": elements}
+                float(lateral_stiffness(cell, stretch, c, 1e-4 * cell.width))
+            )
+    out["statistics"] = {
+        "solves": cell.solves,
+        "newton_iterations": cell.newton_iterations,
+        "secant_iterations": balancer.secant_iterations,
+        "halved_steps": balancer.halved_steps,
+        "ranks": cell.comm.size,
+        "elements": elements,
+    }
     # Every value above comes from allreduce; broadcasting makes bitwise equality explicit.
     return cell.comm.bcast(out, root=0)
 
@@ -347,14 +401,29 @@ def effective_energies(case: Case, comm: MPI.Comm) -> dict:
         return loading_path(mat, stretches)
     if not is_lattice(case.geometry.kind):
         states = [uniaxial_state(s, mat.shear_modulus, mat.bulk_modulus) for s in stretches]
-        return {"method": "closed form", "stretch": stretches,
-                **{key: [st[name] for st in states] for key, name in (
-                    ("W_eff", "energy_density"), ("nominal_stress", "nominal_stress"),
-                    ("lateral_stretch", "lateral_stretch"))}}
+        return {
+            "method": "closed form",
+            "stretch": stretches,
+            **{
+                key: [st[name] for st in states]
+                for key, name in (
+                    ("W_eff", "energy_density"),
+                    ("nominal_stress", "nominal_stress"),
+                    ("lateral_stretch", "lateral_stretch"),
+                )
+            },
+        }
     cell = build_domain(case, comm, part="cell")
     _, _, width, height = mirror_rectangle(case.geometry)
-    curve = effective_energy_curve(cell.mesh, cell.facet_tags, cell.markers, mat, stretches,
-                                   (width, height), elements=case.solver.elements)
+    curve = effective_energy_curve(
+        cell.mesh,
+        cell.facet_tags,
+        cell.markers,
+        mat,
+        stretches,
+        (width, height),
+        elements=case.solver.elements,
+    )
     return {"method": "mirror cell", "mesh": str(cell.mesh_file), **curve}
 
 
@@ -367,13 +436,15 @@ def mirror_rectangle(geometry) -> tuple[float, float, float, float]:
 
 def effective_energies_at(case: Case, stretches, comm: MPI.Comm = MPI.COMM_WORLD) -> dict:
     """effective_energies at other stretches than the case's hold levels."""
-    load = case.loading.model_copy(update={"hold_stretches": sorted(set(stretches)),
-                                           "hold_G": None})
+    load = case.loading.model_copy(
+        update={"hold_stretches": sorted(set(stretches)), "hold_G": None}
+    )
     return effective_energies(case.model_copy(update={"loading": load}), comm)
 
 
-def stretches_for_G(case: Case, targets, comm: MPI.Comm = MPI.COMM_WORLD
-                    ) -> tuple[list[float | None], tuple[float, float]]:
+def stretches_for_G(
+    case: Case, targets, comm: MPI.Comm = MPI.COMM_WORLD
+) -> tuple[list[float | None], tuple[float, float]]:
     """The stretch at which G = W_eff H of the uncracked structure reaches each target.
 
     W_eff H is tabulated on 40 stretches from 1.01 (to 2, widened by 1.5x up to 50 until it
@@ -391,9 +462,11 @@ def stretches_for_G(case: Case, targets, comm: MPI.Comm = MPI.COMM_WORLD
             break
         top *= 1.5
     if np.any(np.diff(G) <= 0):
-        raise CaseError(f"loading.hold_G: G = W_eff H of this structure does not rise "
-                        f"monotonically with the stretch up to {top:g}, so a G level does "
-                        f"not fix a stretch; give loading.hold_stretches instead")
+        raise CaseError(
+            f"loading.hold_G: G = W_eff H of this structure does not rise "
+            f"monotonically with the stretch up to {top:g}, so a G level does "
+            f"not fix a stretch; give loading.hold_stretches instead"
+        )
     reachable = [g for g in targets if g <= G[-1]]
     guess = [float(np.interp(g, G, dense["stretch"])) for g in reachable]
     exact = {}
@@ -419,13 +492,17 @@ def hold_levels(case: Case, comm: MPI.Comm = MPI.COMM_WORLD) -> tuple[list[float
         return list(case.loading.hold_stretches), None
     stretches, (top, reach) = stretches_for_G(case, targets, comm)
     if None in stretches:
-        raise CaseError(f"loading.hold_G: G = W_eff H of this structure reaches only "
-                        f"{reach:.4g} r Wc at stretch {top:g} (asked for {max(targets)})")
+        raise CaseError(
+            f"loading.hold_G: G = W_eff H of this structure reaches only "
+            f"{reach:.4g} r Wc at stretch {top:g} (asked for {max(targets)})"
+        )
     too_far = [g for g, s in zip(targets, stretches) if s > MAX_STRETCH]
     if too_far:
-        raise CaseError(f"loading.hold_G: G = {too_far[0]:g} r Wc needs a stretch above "
-                        f"{MAX_STRETCH:g}, beyond any foam or gel (hold stretches are at most "
-                        f"that)")
+        raise CaseError(
+            f"loading.hold_G: G = {too_far[0]:g} r Wc needs a stretch above "
+            f"{MAX_STRETCH:g}, beyond any foam or gel (hold stretches are at most "
+            f"that)"
+        )
     return stretches, {"hold_G": list(targets), "stretches": stretches}
 
 
@@ -433,8 +510,10 @@ def effective_table(case: Case, stretches=None, targets=None) -> str:
     """Text table of W_eff, G = W_eff H and nominal stress; stretches for target G values."""
     height = case.geometry.height
     curve = effective_energies_at(case, stretches or hold_levels(case)[0])
-    lines = [f"{case.name}: H = {height:.4g} r, W_eff by {curve['method']}",
-             f"{'stretch':>8} {'W_eff/Wc':>11} {'G/(r Wc)':>10}"]
+    lines = [
+        f"{case.name}: H = {height:.4g} r, W_eff by {curve['method']}",
+        f"{'stretch':>8} {'W_eff/Wc':>11} {'G/(r Wc)':>10}",
+    ]
     for s, w in zip(curve["stretch"], curve["W_eff"]):
         lines.append(f"{s:8.4f} {w:11.5g} {w * height:10.4f}")
     if targets:

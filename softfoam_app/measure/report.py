@@ -17,8 +17,10 @@ def _num(value, fmt: str) -> str:
 
 
 def format_summary(summary: dict) -> str:
-    lines = [f"{'stretch':>8} {'G':>7} {'G_rel':>7} {'status':>17} {'v':>8} {'far/near':>8} "
-             f"{'band':>7} {'steps':>6} {'rejected':>8} {'newton/step':>11} {'wall_s':>7}"]
+    lines = [
+        f"{'stretch':>8} {'G':>7} {'G_rel':>7} {'status':>17} {'v':>8} {'far/near':>8} "
+        f"{'band':>7} {'steps':>6} {'rejected':>8} {'newton/step':>11} {'wall_s':>7}"
+    ]
     for lv in summary["levels"]:
         s = lv["solver"]
         lines.append(
@@ -27,37 +29,49 @@ def format_summary(summary: dict) -> str:
             f"{_num((lv.get('velocity_fit') or {}).get('speed_change'), '8.3f')} "
             f"{_num(lv.get('band_energy'), '7.4f')} {s['accepted_steps']:6d} "
             f"{s['rejected_steps']:8d} {s['newton_per_accepted_step']:11.2f} "
-            f"{lv['wall_seconds']:7.0f}")
+            f"{lv['wall_seconds']:7.0f}"
+        )
     for lv in summary["levels"]:
         if "ruptures" in lv:
             events = lv["ruptures"]
             fitted = lv.get("velocity_fit", {}).get("points", 0)
             times = ", ".join(f"{e['t']:.2f}@{e['x']:.1f}" for e in events[:12])
-            lines.append(f"stretch {lv['stretch']:.3f}: {len(events)} ruptures (t@x: {times}"
-                         f"{', ...' if len(events) > 12 else ''}), {fitted} fitted for v")
-    lines.append("G = W_eff H; G_rel: the strain energy released per unit crack advance over "
-                 "the steady window (equal to G in a steady state of an elastic strip); "
-                 "far/near: v over the window's far half / over its near half (1 when "
-                 "steady)")
+            lines.append(
+                f"stretch {lv['stretch']:.3f}: {len(events)} ruptures (t@x: {times}"
+                f"{', ...' if len(events) > 12 else ''}), {fitted} fitted for v"
+            )
+    lines.append(
+        "G = W_eff H; G_rel: the strain energy released per unit crack advance over "
+        "the steady window (equal to G in a steady state of an elastic strip); "
+        "far/near: v over the window's far half / over its near half (1 when "
+        "steady)"
+    )
     for lv in summary["levels"]:  # from speed_change: folders made before `unsteady` too
         unsteady = lv.get("v") is not None and unsteady_message(
-            (lv.get("velocity_fit") or {}).get("speed_change"))
+            (lv.get("velocity_fit") or {}).get("speed_change")
+        )
         if unsteady:
             lines.append(f"stretch {lv['stretch']:.3f}: {unsteady}")
     fit = summary["fit"]
     if summary.get("gamma_0") is not None:
         lines.append(
             f"Gamma_0 = {summary['gamma_0']:.4f} +- {_num(summary['gamma_0_stderr'], '.4f')} r Wc "
-            + (f"({summary['gamma_0_error']:+.1%} against {summary['gamma_bulk_analytic']:.4f}), "
-               if summary.get("gamma_0_error") is not None else "")
-            + f"slope {summary['slope']:.3f}, from stretches {fit['levels_used']}")
+            + (
+                f"({summary['gamma_0_error']:+.1%} against {summary['gamma_bulk_analytic']:.4f}), "
+                if summary.get("gamma_0_error") is not None
+                else ""
+            )
+            + f"slope {summary['slope']:.3f}, from stretches {fit['levels_used']}"
+        )
         if fit.get("band_energy_0") is not None:
             lines.append(f"band energy at v -> 0: {fit['band_energy_0']:.4f} r Wc")
     else:
         lines.append(f"no Gamma_0: {fit['status']}")
     mesh = summary["mesh"]
-    lines.append(f"{mesh['cells']} cells, {mesh['dofs']} dofs, {summary['ranks']} rank(s), "
-                 f"{summary['wall_seconds']['total']:.0f} s, status {summary['status']}")
+    lines.append(
+        f"{mesh['cells']} cells, {mesh['dofs']} dofs, {summary['ranks']} rank(s), "
+        f"{summary['wall_seconds']['total']:.0f} s, status {summary['status']}"
+    )
     return "\n".join(lines)
 
 

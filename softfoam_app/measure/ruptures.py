@@ -19,7 +19,9 @@ class RuptureTracker:
     def __init__(self, model, threshold: float, band: float):
         case = model.case
         geo = case.geometry
-        segments, section_width = (serpentine_layout if geo.kind == "serpentine" else lattice_layout).rupture_segments(geo, case.mesh)
+        segments, section_width = (
+            serpentine_layout if geo.kind == "serpentine" else lattice_layout
+        ).rupture_segments(geo, case.mesh)
         self.comm = model.mesh.comm
         self.threshold = threshold
         self.precrack = geo.precrack_length
@@ -47,8 +49,9 @@ class RuptureTracker:
             s = rel @ d
             across = np.abs(rel[:, 0] * d[1] - rel[:, 1] * d[0])
             inside = (s >= s0) & (s <= length - s0) & (across <= seg.thickness / 2 * 1.01)
-            index = np.minimum(((s[inside] - s0) / (length - 2 * s0) * count).astype(np.int64),
-                               count - 1)
+            index = np.minimum(
+                ((s[inside] - s0) / (length - 2 * s0) * count).astype(np.int64), count - 1
+            )
             bins[np.nonzero(inside)[0]] = n_bins + index
             self.ligaments.append((xm, ym, n_bins, count))
             n_bins += count
@@ -78,7 +81,8 @@ class RuptureTracker:
         for xm, ym, first, count in self.ligaments:
             key = (xm, ym)
             ruptured_now[key] = ruptured_now.get(key, False) or bool(
-                broken[first:first + count].any())
+                broken[first : first + count].any()
+            )
         reported = set()
         for k, (xm, ym, _, _) in enumerate(self.ligaments):
             if self.ruptured[k] or not ruptured_now[(xm, ym)]:
@@ -87,8 +91,13 @@ class RuptureTracker:
             if (xm, ym) in reported:
                 continue
             reported.add((xm, ym))
-            event = {"t": t, "x": xm, "y": ym, "ligament": k,
-                     "precracked": bool(xm < self.precrack and abs(ym) < 1e-9)}
+            event = {
+                "t": t,
+                "x": xm,
+                "y": ym,
+                "ligament": k,
+                "precracked": bool(xm < self.precrack and abs(ym) < 1e-9),
+            }
             new.append(event)
             self.events.append(event)
         return new
@@ -101,8 +110,9 @@ class RuptureTracker:
     def unbroken_before(self, x: float) -> bool:
         """True while a watched ligament ahead of the tip, at most at x, is still whole."""
         tip = self.tip()
-        return any(tip < xm <= x and not r
-                   for (xm, _, _, _), r in zip(self.ligaments, self.ruptured))
+        return any(
+            tip < xm <= x and not r for (xm, _, _, _), r in zip(self.ligaments, self.ruptured)
+        )
 
     def tip(self) -> float:
         """The farthest undeformed x of a ruptured ligament (the pre-crack tip at least)."""

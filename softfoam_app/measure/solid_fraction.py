@@ -1,5 +1,4 @@
-"""Wall thickness, fillet and solid fraction of a lattice strip: target, exact and meshed.
-"""
+"""Wall thickness, fillet and solid fraction of a lattice strip: target, exact and meshed."""
 
 from __future__ import annotations
 
@@ -13,19 +12,24 @@ def lattice_report(case: Case, model: FoamModel) -> dict:
     import ufl
     from dolfinx import fem
 
-
     geo = case.geometry
     if geo.kind == "serpentine":
-
         area = model.assemble_scalar(fem.form(fem.Constant(model.mesh, 1.0) * ufl.dx(model.mesh)))
         return serpentine_layout.report(geo, case.mesh, area)
     lay = lattice_layout.layout(geo, warn_fillet=False)
     area = model.assemble_scalar(fem.form(fem.Constant(model.mesh, 1.0) * ufl.dx(model.mesh)))
     strip = geo.length * (lay.top - lay.bottom)
     h_in, h_out = lattice_layout.element_sizes(lay, case.mesh)
-    return {"wall_thickness": lay.thickness, "fillet_radius": lay.fillet_radius,
-            "volume_fraction_target": geo.volume_fraction,
-            "volume_fraction_lattice": lay.volume_fraction,
-            "volume_fraction_meshed": area / strip, "meshed_area": area,
-            "length": geo.length, "height": geo.height, "precrack_length": geo.precrack_length,
-            "element_size_band": h_in, "element_size_far": h_out}
+    return {
+        "wall_thickness": lay.thickness,
+        "fillet_radius": lay.fillet_radius,
+        "volume_fraction_target": geo.volume_fraction,
+        "volume_fraction_lattice": lay.volume_fraction,
+        "volume_fraction_meshed": area / strip,
+        "meshed_area": area,
+        "length": geo.length,
+        "height": geo.height,
+        "precrack_length": geo.precrack_length,
+        "element_size_band": h_in,
+        "element_size_far": h_out,
+    }

@@ -37,8 +37,9 @@ DISPLACEMENT_FIELDS = {"u": 0, "p": None, "phi": 1}
 def displacement_element(cell, elements: str):
     """The vector element of u: Lagrange of the pair's degree, or P1 + cubic bubble (MINI)."""
     if elements == "MINI":
-        enriched = basix.ufl.enriched_element([basix.ufl.element("Lagrange", cell, 1),
-                                               basix.ufl.element("Bubble", cell, 3)])
+        enriched = basix.ufl.enriched_element(
+            [basix.ufl.element("Lagrange", cell, 1), basix.ufl.element("Bubble", cell, 3)]
+        )
         return basix.ufl.blocked_element(enriched, shape=(2,))
     return basix.ufl.element("Lagrange", cell, DEGREES[elements][0], shape=(2,))
 
@@ -139,10 +140,12 @@ class StripModel(ABC):
         sc = self.case.material.scatter
         modulus = fem.Function(V1, name=name)
         modulus.interpolate(
-            scatter_factor(sc.seed, sc.correlation_length, sc.modes, sc.relative_std, 0))
+            scatter_factor(sc.seed, sc.correlation_length, sc.modes, sc.relative_std, 0)
+        )
         self.toughness = fem.Function(V1, name="toughness_factor")
         self.toughness.interpolate(
-            scatter_factor(sc.seed, sc.correlation_length, sc.modes, sc.relative_std, 1))
+            scatter_factor(sc.seed, sc.correlation_length, sc.modes, sc.relative_std, 1)
+        )
         return modulus
 
     # ------------------------------------------------------------------ dof bookkeeping
@@ -172,8 +175,9 @@ class StripModel(ABC):
         return [
             fem.dirichletbc(zero, fem.locate_dofs_topological(uy, fdim, facets(bottom)), uy),
             fem.dirichletbc(zero, fem.locate_dofs_topological(ux, fdim, facets("right")), ux),
-            fem.dirichletbc(self.top_displacement,
-                            fem.locate_dofs_topological(uy, fdim, facets("top")), uy),
+            fem.dirichletbc(
+                self.top_displacement, fem.locate_dofs_topological(uy, fdim, facets("top")), uy
+            ),
         ]
 
     def _complete_residual(self, residual, dx, u, u_old, v, phi, phi_old, psi) -> None:
@@ -211,8 +215,12 @@ class StripModel(ABC):
         phi = range(start, start + sizes[self.fields["phi"]])
 
         def masked(argument, solved=True):
-            return ufl.as_vector([argument[i] if ((i in phi) == (free == "phi")) == solved
-                                  else 0 for i in range(argument.ufl_shape[0])])
+            return ufl.as_vector(
+                [
+                    argument[i] if ((i in phi) == (free == "phi")) == solved else 0
+                    for i in range(argument.ufl_shape[0])
+                ]
+            )
 
         test, trial = self.residual.arguments()[0], ufl.TrialFunction(self.W)
         residual = ufl.replace(self.residual, {test: masked(test)})
@@ -220,7 +228,8 @@ class StripModel(ABC):
         # phi, for one) in the linear system: a mass term on the held block keeps those
         # rows regular, and their step is 0 since their residual is.
         held = ufl.inner(masked(trial, False), masked(test, False)) * ufl.dx(
-            self.mesh, metadata={"quadrature_degree": 2})
+            self.mesh, metadata={"quadrature_degree": 2}
+        )
         return ufl.derivative(residual, self.w, masked(trial)) + held
 
     # ------------------------------------------------------------------ state
@@ -261,5 +270,3 @@ class StripModel(ABC):
 
     def num_cells(self) -> int:
         return self.mesh.topology.index_map(self.mesh.topology.dim).size_global
-
-

@@ -39,8 +39,6 @@ QUADRATURE_DEGREE = 4
 PROCESS_ZONE_DAMAGE = 0.01
 
 
-
-
 def first_network_stress(F2, d, mu1, g=1.0):
     """g(phi) dmg dW1st/dF, in-plane block: g d mu1 (F - F^-T), of W1st = mu1/2 (I1 - 3)
     - mu1 ln J: (5.6) wherever J = 1, stress free at F = I without the pressure (see
@@ -79,9 +77,13 @@ class DNGelModel(StripModel):
         mat: DNGel = case.material
         cell = msh.basix_cell()
         deg_p = DEGREES[case.solver.elements][1]
-        self._state([displacement_element(cell, case.solver.elements),
-                     basix.ufl.element("Lagrange", cell, deg_p),
-                     basix.ufl.element("Lagrange", cell, 1)])
+        self._state(
+            [
+                displacement_element(cell, case.solver.elements),
+                basix.ufl.element("Lagrange", cell, deg_p),
+                basix.ufl.element("Lagrange", cell, 1),
+            ]
+        )
 
         # Scatter as in FoamModel: both moduli by one field, sqrt(kappa Wc) by another.
         self.modulus_factor = self._scatter()
@@ -113,8 +115,11 @@ class DNGelModel(StripModel):
         alpha = case.solver.pressure_stabilisation
         if alpha > 0:  # Brezzi-Pitkaranta on P1P1, scaled by the intact modulus mu1 + mu2
             self.variational_density += pressure_stabilisation(
-                p, fem.Constant(msh, alpha), ufl.CellDiameter(msh),
-                mat.first_network_modulus + mat.second_network_modulus)
+                p,
+                fem.Constant(msh, alpha),
+                ufl.CellDiameter(msh),
+                mat.first_network_modulus + mat.second_network_modulus,
+            )
         d_now = mat.history_damage(I1, self.xi)  # dmg(max(xi_n, I1 - 3))
         self.first_network_stress = first_network_stress(F2, d_now, mu1, g)
         W1 = law.first_network_energy(I1, mu1) + reference_correction(J, mu1)
@@ -125,8 +130,7 @@ class DNGelModel(StripModel):
 
         md = {"quadrature_degree": QUADRATURE_DEGREE}
         dx = ufl.dx(msh, metadata=md)
-        residual = ufl.derivative(self.variational_density * dx, self.w,
-                                  ufl.TestFunction(self.W))
+        residual = ufl.derivative(self.variational_density * dx, self.w, ufl.TestFunction(self.W))
         residual += ufl.inner(self.first_network_stress, ufl.grad(v)) * dx
         self._complete_residual(residual, dx, u, u_old, v, phi, phi_old, psi)
 
@@ -146,8 +150,11 @@ class DNGelModel(StripModel):
         msh.topology.create_connectivity(0, fdim + 1)
         vertices = np.unique(msh.topology.connectivity(fdim, 0).array.reshape(-1, 2)[pre])
         v2c = msh.topology.connectivity(0, fdim + 1)
-        cells = np.unique(np.concatenate([v2c.links(v) for v in vertices])) if vertices.size \
+        cells = (
+            np.unique(np.concatenate([v2c.links(v) for v in vertices]))
+            if vertices.size
             else np.zeros(0, dtype=np.int32)
+        )
         self._precrack_cells = V0.dofmap.list[cells].reshape(-1)
 
     # ------------------------------------------------------------------ state
@@ -199,8 +206,9 @@ class DNGelModel(StripModel):
         """The largest rise of phi at a node over the step."""
         return self.phi_change(+1.0)
 
-    def process_zone(self, x_from: float, x_to: float,
-                     threshold: float = PROCESS_ZONE_DAMAGE) -> dict:
+    def process_zone(
+        self, x_from: float, x_to: float, threshold: float = PROCESS_ZONE_DAMAGE
+    ) -> dict:
         """Height of the zone where the 1st network is damaged (dmg < 1 - threshold), in
         the reference configuration, from the crack line, over x_from <= x <= x_to.
 
@@ -214,8 +222,13 @@ class DNGelModel(StripModel):
         xy = self.cell_midpoints[damaged]
         xy = np.concatenate(comm.allgather(xy)) if comm.size > 1 else xy
         r = mat.intrinsic_length
-        result = {"threshold": threshold, "x_range": [x_from, x_to], "height": None,
-                  "height_max": None, "damaged_cells": int(xy.shape[0])}
+        result = {
+            "threshold": threshold,
+            "x_range": [x_from, x_to],
+            "height": None,
+            "height_max": None,
+            "damaged_cells": int(xy.shape[0]),
+        }
         inside = xy[(xy[:, 0] >= x_from) & (xy[:, 0] <= x_to)] if xy.size else xy
         if x_to <= x_from or inside.shape[0] == 0:
             return result
@@ -232,8 +245,9 @@ class DNGelModel(StripModel):
     def level_extras(self, level: dict) -> None:
         """The process zone along the crack path that the level opened."""
         geo = self.case.geometry
-        level["process_zone"] = self.process_zone(geo.precrack_length,
-                                                  min(level["final_tip"], geo.length))
+        level["process_zone"] = self.process_zone(
+            geo.precrack_length, min(level["final_tip"], geo.length)
+        )
 
     @classmethod
     def add_summary_extras(cls, case, summary: dict) -> None:
@@ -242,13 +256,17 @@ class DNGelModel(StripModel):
         mat = case.material
         gamma = summary.get("gamma_0")
         bulk = summary["gamma_bulk_analytic"]
-        heights = [lv["process_zone"]["height"] for lv in summary["levels"]
-                   if lv.get("status") == "steady" and lv.get("process_zone", {}).get("height")]
+        heights = [
+            lv["process_zone"]["height"]
+            for lv in summary["levels"]
+            if lv.get("status") == "steady" and lv.get("process_zone", {}).get("height")
+        ]
         far = summary["effective_energy"].get("far_field_damage", [])
         summary["dn_gel"] = {
             "first_network_modulus": mat.first_network_modulus,
             "second_network_modulus": mat.second_network_modulus,
-            "damage_onset": mat.damage_onset_value, "damage_final": mat.damage_final_value,
+            "damage_onset": mat.damage_onset_value,
+            "damage_final": mat.damage_final_value,
             "gamma_second_network_bulk": bulk,
             "toughening_over_bulk_second_network": gamma / bulk if gamma else None,
             "process_zone_height": float(np.mean(heights)) if heights else None,

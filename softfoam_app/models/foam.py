@@ -1,5 +1,4 @@
-"""The chapter-2 foam on a mesh: neo-Hookean solid, pressure term, phase field (phi = 1 intact).
-"""
+"""The chapter-2 foam on a mesh: neo-Hookean solid, pressure term, phase field (phi = 1 intact)."""
 
 from __future__ import annotations
 
@@ -65,15 +64,17 @@ class FoamModel(StripModel):
             alpha = case.solver.pressure_stabilisation
             if alpha > 0:
                 stabilisation = foam.pressure_stabilisation(
-                    self.pressure, fem.Constant(msh, alpha), ufl.CellDiameter(msh), self.mu)
+                    self.pressure, fem.Constant(msh, alpha), ufl.CellDiameter(msh), self.mu
+                )
         self.energy_density = self.strain_density + self.crack_density + stabilisation
 
         degree = case.solver.quadrature_degree
         dx = ufl.dx(msh, metadata={"quadrature_degree": degree} if degree else None)
         residual = ufl.derivative(self.energy_density * dx, self.w, ufl.TestFunction(self.W))
         self._complete_residual(residual, dx, u, u_old, v, phi, phi_old, psi)
-        self.oscillation = (PressureOscillation(msh, self.pressure)
-                            if self.fields["p"] is not None else None)
+        self.oscillation = (
+            PressureOscillation(msh, self.pressure) if self.fields["p"] is not None else None
+        )
 
         self._index_fields()
         self.bcs = self._boundary_conditions()

@@ -10,5 +10,6 @@ rank; docs/bench/README.md, "Assembly through dolfinx's CSR matrix"):
   non-finite and its step is rejected.
 """
 
-JIT_OPTIONS = {"cffi_extra_compile_args": [
-    "-O2", "-g0", "-funsafe-math-optimizations", "-fno-math-errno"]}
+JIT_OPTIONS = {
+    "cffi_extra_compile_args": ["-O2", "-g0", "-funsafe-math-optimizations", "-fno-math-errno"]
+}

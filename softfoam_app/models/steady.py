@@ -72,11 +72,14 @@ class SteadyModel:
         energy = base.energy_density * dx
         static = ufl.derivative(energy, self.w, ufl.TestFunction(self.W))
         # The terms linear in v, per unit v (their sum is d residual / d v for Galerkin).
-        streamwise = (-(1 / m) * phi.dx(0) * psi * dx
-                      - eta / 2 * ufl.inner(ufl.grad(u.dx(0)), ufl.grad(vt)) * dx)
+        streamwise = (
+            -(1 / m) * phi.dx(0) * psi * dx
+            - eta / 2 * ufl.inner(ufl.grad(u.dx(0)), ufl.grad(vt)) * dx
+        )
         eps = fem.Constant(msh, case.steady.broken_stiffness)
-        static = static + (eps * base.mu * (1 - degradation(phi))
-                           * ufl.inner(ufl.grad(u), ufl.grad(vt)) * dx)
+        static = static + (
+            eps * base.mu * (1 - degradation(phi)) * ufl.inner(ufl.grad(u), ufl.grad(vt)) * dx
+        )
         # The rate part: (1/m) dphi/dt psi with dphi/dt = dphi/dtau - v dphi/dx.
         rate = self.v * streamwise + self.inv_dtau / m * (phi - prev[fi]) * psi * dx_vertex
         if case.steady.streamwise == "supg":
@@ -87,12 +90,13 @@ class SteadyModel:
         trial = ufl.TrialFunction(self.W)
         self.static = fem.form(static, jit_options=JIT_OPTIONS)
         self.rate = fem.form(rate, jit_options=JIT_OPTIONS)
-        self.static_jacobian = fem.form(ufl.derivative(static, self.w, trial),
-                                        jit_options=JIT_OPTIONS)
-        self.rate_jacobian = fem.form(ufl.derivative(rate, self.w, trial),
-                                      jit_options=JIT_OPTIONS)
-        self.jacobian = fem.form(ufl.derivative(static + rate, self.w, trial),
-                                 jit_options=JIT_OPTIONS)
+        self.static_jacobian = fem.form(
+            ufl.derivative(static, self.w, trial), jit_options=JIT_OPTIONS
+        )
+        self.rate_jacobian = fem.form(ufl.derivative(rate, self.w, trial), jit_options=JIT_OPTIONS)
+        self.jacobian = fem.form(
+            ufl.derivative(static + rate, self.w, trial), jit_options=JIT_OPTIONS
+        )
         self.streamwise_form = fem.form(streamwise, jit_options=JIT_OPTIONS)
 
         self._tip_dof()
@@ -120,8 +124,9 @@ class SteadyModel:
             strain = foam.compressible_strain_energy(F2, phi_v, base.mu, K)
         else:
             strain = foam.strain_energy(F2, parts[self.fields["p"]], phi_v, base.mu, K)
-        local = ufl.diff(strain + (1 - foam.degradation(phi_v)) * mat.fracture_energy_density,
-                         phi_v)
+        local = ufl.diff(
+            strain + (1 - foam.degradation(phi_v)) * mat.fracture_energy_density, phi_v
+        )
         if self.case.steady.irreversibility:
             e = SUPG_SMOOTHING
             local = (local + ufl.sqrt(local**2 + e**2)) / 2
@@ -138,8 +143,11 @@ class SteadyModel:
         zero = fem.Constant(msh, 0.0)
         one = fem.Constant(msh, 1.0)
         self.unit_top = fem.Constant(msh, self.span)
-        line = (np.concatenate([tags.find(markers["symmetry"]), tags.find(markers["precrack"])])
-                if self.case.geometry.half_model else tags.find(markers["bottom"]))
+        line = (
+            np.concatenate([tags.find(markers["symmetry"]), tags.find(markers["precrack"])])
+            if self.case.geometry.half_model
+            else tags.find(markers["bottom"])
+        )
         right, top = tags.find(markers["right"]), tags.find(markers["top"])
         spec = [(zero, uy, line), (zero, ux, right), (self.top, uy, top), (one, V_phi, right)]
         unit = [zero, zero, self.unit_top, zero]
@@ -148,7 +156,8 @@ class SteadyModel:
             end = self.tip_x - gap
             behind = fem.locate_dofs_geometrical(
                 (V_phi, V_phi.collapse()[0]),
-                lambda x: np.isclose(x[1], 0.0, atol=1e-8) & (x[0] <= end + 1e-8))
+                lambda x: np.isclose(x[1], 0.0, atol=1e-8) & (x[0] <= end + 1e-8),
+            )
             spec.append((zero, V_phi, None))
             unit.append(zero)
         self.bcs, self.unit_bcs = [], []
@@ -223,8 +232,9 @@ class SteadyModel:
 
     def measure(self) -> dict:
         comm = self.mesh.comm
-        vals = {k: comm.allreduce(fem.assemble_scalar(f), op=MPI.SUM)
-                for k, f in self.forms.items()}
+        vals = {
+            k: comm.allreduce(fem.assemble_scalar(f), op=MPI.SUM) for k, f in self.forms.items()
+        }
         sides = 1 if not self.case.geometry.half_model else 2
         v = float(self.v.value)
         self.slope.interpolate(self.slope_expr)
@@ -246,6 +256,7 @@ class SteadyModel:
             "healing_fraction": vals["healing"] / max(vals["damage_slope"], 1e-300),
             "phi_min": comm.allreduce(float(phi.min()) if phi.size else np.inf, op=MPI.MIN),
             "phi_max": comm.allreduce(float(phi.max()) if phi.size else -np.inf, op=MPI.MAX),
-            "cell_peclet": v * self.case.mesh.size_band
+            "cell_peclet": v
+            * self.case.mesh.size_band
             / (2 * self.case.material.mobility * self.case.material.kappa),
         }

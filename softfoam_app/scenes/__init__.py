@@ -36,7 +36,6 @@ SCENES = {
 def run_scene(case, out: str | None = None) -> dict:
     """Run a non-fracture scene into its results folder; summary.json is written there."""
 
-
     comm = MPI.COMM_WORLD
     folder = Path(out) if out else Path(case.output.directory.format(name=case.name))
     with results.locked_folder(folder, comm):

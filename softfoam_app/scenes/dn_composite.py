@@ -38,24 +38,13 @@ from softfoam_app.io import figures
 KPA = 1e-3  # Pa -> kPa
 
 
-
-
-
-
-
-
-
-
-
-
-
-
 def tape_thickness(ratio: str, layer: float) -> float:
     mesh_layers, tape_layers = (float(x) for x in ratio.split(":"))
     return tape_layers / mesh_layers * layer
 
 
 # --- the closed forms of the source --------------------------------------------------------
+
 
 def peak_stress(k: float, f_star: float, mu: float, h: float) -> float:
     """Eq. 3.2."""
@@ -70,10 +59,12 @@ def rupture_increment(f_star: float, mu: float, h: float, fit: float) -> float:
 def plateau_stress(k: float, f_star: float, mu: float, h: float, fit: float) -> float:
     """Eq. 3.4."""
     return peak_stress(k, f_star, mu, h) - 0.5 * rupture_increment(f_star, mu, h, fit) * (
-        k / h + 3.0 * mu)
+        k / h + 3.0 * mu
+    )
 
 
 # --- the tape and the stage-III cell ---------------------------------------------------------
+
 
 def tape_stretch(nominal: float, mu: float) -> float:
     """The uniaxial neo-Hookean stretch at nominal stress s: mu (l - l^-2) = s, l >= 1."""
@@ -81,20 +72,22 @@ def tape_stretch(nominal: float, mu: float) -> float:
 
     if nominal <= 0:
         return 1.0
-    return brentq(lambda x: mu * (x - x ** -2) - nominal, 1.0, nominal / mu + 2.0,
-                  xtol=1e-14, rtol=1e-14)
+    return brentq(
+        lambda x: mu * (x - x**-2) - nominal, 1.0, nominal / mu + 2.0, xtol=1e-14, rtol=1e-14
+    )
 
 
 def _reference_per_force(stretch: float) -> float:
     """G(l) = ln l - (2/3) l^-3: int dF/l(F) = H mu [G] for the neo-Hookean tape."""
-    return math.log(stretch) - 2.0 / 3.0 * stretch ** -3
+    return math.log(stretch) - 2.0 / 3.0 * stretch**-3
 
 
 class FragmentedCell:
     """One period of the fully fragmented composite: an island in full slip and a bare gap."""
 
-    def __init__(self, k: float, mu: float, h: float, tau: float, sample_length: float,
-                 f_star: float):
+    def __init__(
+        self, k: float, mu: float, h: float, tau: float, sample_length: float, f_star: float
+    ):
         self.k, self.mu, self.h, self.tau = k, mu, h, tau
         # the longest island that slides over its whole length with its peak force below f*
         longest = 2.0 * k / tau * math.log1p(f_star / k)
@@ -115,8 +108,13 @@ class FragmentedCell:
         force = nominal * self.h
         if force <= 0:
             return {"stretch": 1.0, "gap_stretch": 1.0, "full_slip": False}
-        coherent = brentq(lambda x: self.k * (x - 1.0) + self.h * self.mu * (x - x ** -2) - force,
-                          1.0, 1.0 + force / self.k + 1.0, xtol=1e-14, rtol=1e-14)
+        coherent = brentq(
+            lambda x: self.k * (x - 1.0) + self.h * self.mu * (x - x**-2) - force,
+            1.0,
+            1.0 + force / self.k + 1.0,
+            xtol=1e-14,
+            rtol=1e-14,
+        )
         full_slip = self.k * (coherent - 1.0) >= self.peak_force
         centre_force = self.peak_force if full_slip else self.k * (coherent - 1.0)
         centre = tape_stretch((force - centre_force) / self.h, self.mu)  # = coherent if stuck
@@ -124,17 +122,21 @@ class FragmentedCell:
         half = 0.5 * self.island
         slipping_mesh = self.k / self.tau * math.log1p(centre_force / self.k)  # reference
         stuck = 0.0 if full_slip else max(half - slipping_mesh, 0.0)
-        under_slip = self.h * self.mu / self.tau * (
-            _reference_per_force(gap) - _reference_per_force(centre))
+        under_slip = (
+            self.h * self.mu / self.tau * (_reference_per_force(gap) - _reference_per_force(centre))
+        )
         gap_reference = half - stuck - under_slip
         if gap_reference < -1e-12 * half:
-            raise SolverError(f"stage III at s = {nominal * KPA:.4g} kPa: the tape under an "
-                              "island is shorter than the island; the shear-lag cell fails")
+            raise SolverError(
+                f"stage III at s = {nominal * KPA:.4g} kPa: the tape under an "
+                "island is shorter than the island; the shear-lag cell fails"
+            )
         deformed = centre * stuck + centre_force / self.tau + gap * max(gap_reference, 0.0)
         return {"stretch": deformed / half, "gap_stretch": gap, "full_slip": bool(full_slip)}
 
 
 # --- one composition ----------------------------------------------------------------------
+
 
 def composition_curve(case: CASE, ratio: str) -> dict:
     """The stress-stretch curve of one mesh-to-tape ratio and its summary numbers."""
@@ -150,15 +152,24 @@ def composition_curve(case: CASE, ratio: str) -> dict:
     increment = rupture_increment(f_star, mu, h, case.sliding.fit)
     drop = increment * modulus
     stretch, stress = [1.0, onset], [0.0, peak]
-    result = {"ratio": ratio, "tape_thickness_mm": h * 1e3, "peak_stress_kpa": peak * KPA,
-              "damage_stretch": onset, "rupture_increment": increment,
-              "eq_3_4_plateau_kpa": plateau_stress(k, f_star, mu, h, case.sliding.fit) * KPA}
+    result = {
+        "ratio": ratio,
+        "tape_thickness_mm": h * 1e3,
+        "peak_stress_kpa": peak * KPA,
+        "damage_stretch": onset,
+        "rupture_increment": increment,
+        "eq_3_4_plateau_kpa": plateau_stress(k, f_star, mu, h, case.sliding.fit) * KPA,
+    }
     if peak >= strength:  # the bare tape over the first mesh crack carries s_peak
         stretch.append(onset)
         stress.append(0.0)
-        result.update(status="tape ruptures at the first mesh crack", ruptures=0,
-                      plateau_stress_kpa=None, failure_stress_kpa=peak * KPA,
-                      failure_stretch=onset)
+        result.update(
+            status="tape ruptures at the first mesh crack",
+            ruptures=0,
+            plateau_stress_kpa=None,
+            failure_stress_kpa=peak * KPA,
+            failure_stretch=onset,
+        )
         return {**result, "stretch": stretch, "stress": stress}
     cell = FragmentedCell(k, mu, h, tau, case.sliding.sample_length, f_star)
 
@@ -192,22 +203,28 @@ def composition_curve(case: CASE, ratio: str) -> dict:
     full_teeth = ruptures - 1  # teeth that reached the peak again
     plateau = None
     if full_teeth >= 1:
-        x = np.array(stretch[1:2 + 2 * full_teeth])
-        y = np.array(stress[1:2 + 2 * full_teeth])
+        x = np.array(stretch[1 : 2 + 2 * full_teeth])
+        y = np.array(stress[1 : 2 + 2 * full_teeth])
         plateau = float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(x)) / (x[-1] - x[0]))
     stage_ii_end = stretch[-1]
     for s in np.linspace(stress[-1], strength, case.curves.stage_iii_points)[1:]:
         stretch.append(stage_iii(float(s)))
         stress.append(float(s))
     final = cell.stretch(strength)
-    result.update(status="tape ruptures in stage III", ruptures=ruptures,
-                  plateau_stress_kpa=None if plateau is None else plateau * KPA,
-                  stage_ii_end_stretch=stage_ii_end, fragmented_stretch_at_peak=fragmented_at_peak,
-                  islands=cell.islands, island_length_mm=cell.island * 1e3,
-                  island_peak_force=cell.peak_force,
-                  full_slip_from_stress_kpa=_full_slip_onset(cell, strength) * KPA,
-                  failure_stress_kpa=strength * KPA, failure_stretch=final["stretch"],
-                  gap_stretch_at_failure=final["gap_stretch"])
+    result.update(
+        status="tape ruptures in stage III",
+        ruptures=ruptures,
+        plateau_stress_kpa=None if plateau is None else plateau * KPA,
+        stage_ii_end_stretch=stage_ii_end,
+        fragmented_stretch_at_peak=fragmented_at_peak,
+        islands=cell.islands,
+        island_length_mm=cell.island * 1e3,
+        island_peak_force=cell.peak_force,
+        full_slip_from_stress_kpa=_full_slip_onset(cell, strength) * KPA,
+        failure_stress_kpa=strength * KPA,
+        failure_stretch=final["stretch"],
+        gap_stretch_at_failure=final["gap_stretch"],
+    )
     return {**result, "stretch": stretch, "stress": stress}
 
 
@@ -228,10 +245,15 @@ def sliding_stress(case: CASE) -> float:
 def run(case: CASE, folder: Path) -> dict:
     tau = sliding_stress(case)
     curves = [composition_curve(case, ratio) for ratio in case.composite.ratios]
-    summary: dict = {"status": "done", "sliding_stress_kpa": tau * KPA,
-                     "sliding_zone_mm": case.mesh.strength / tau * 1e3,
-                     "compositions": [{key: value for key, value in c.items()
-                                       if key not in ("stretch", "stress")} for c in curves]}
+    summary: dict = {
+        "status": "done",
+        "sliding_stress_kpa": tau * KPA,
+        "sliding_zone_mm": case.mesh.strength / tau * 1e3,
+        "compositions": [
+            {key: value for key, value in c.items() if key not in ("stretch", "stress")}
+            for c in curves
+        ],
+    }
     summary["figures"] = _figures(case, curves)
     for figure in summary["figures"]:
         figures.draw(figure, folder)
@@ -245,28 +267,60 @@ def _figures(case: CASE, curves: list[dict]) -> list[dict]:
     h = 1.0 / inverse
     eq_peak = peak_stress(k, f_star, mu, h) * KPA
     eq_plateau = plateau_stress(k, f_star, mu, h, case.sliding.fit) * KPA
-    points = [(1e-3 / t, c["peak_stress_kpa"], c["plateau_stress_kpa"])
-              for t, c in zip(thickness, curves)]
+    points = [
+        (1e-3 / t, c["peak_stress_kpa"], c["plateau_stress_kpa"]) for t, c in zip(thickness, curves)
+    ]
     strength_figure = {
         "file": "peak_plateau_vs_inverse_thickness.png",
-        "title": "Peak and plateau stress (Fig. 3.10)", "x_label": "1 / H (1/mm)",
+        "title": "Peak and plateau stress (Fig. 3.10)",
+        "x_label": "1 / H (1/mm)",
         "y_label": "nominal stress (kPa)",
-        "series": [{"label": "Eq. 3.2 peak", "x": (inverse * 1e-3).tolist(),
-                    "y": eq_peak.tolist(), "style": "b-"},
-                   {"label": f"Eq. 3.4 plateau, alpha L_s/D = {case.sliding.fit}",
-                    "x": (inverse * 1e-3).tolist(), "y": eq_plateau.tolist(), "style": "r-"},
-                   {"label": "computed peak", "x": [p[0] for p in points],
-                    "y": [p[1] for p in points], "style": "bo"},
-                   {"label": "computed plateau (mean over the stick-slip teeth)",
-                    "x": [p[0] for p in points if p[2] is not None],
-                    "y": [p[2] for p in points if p[2] is not None], "style": "rs"},
-                   {"label": "tape strength", "x": [float(inverse[0] * 1e-3),
-                                                    float(inverse[-1] * 1e-3)],
-                    "y": [case.tape.strength * KPA] * 2, "style": "k--"}]}
-    curve_figure = {"file": "stress_stretch.png",
-                    "title": "DN composite, shear-lag model (Fig. 3.11)",
-                    "x_label": "overall stretch Lambda", "y_label": "nominal stress (kPa)",
-                    "series": [{"label": c["ratio"], "x": list(map(float, c["stretch"])),
-                                "y": [float(s) * KPA for s in c["stress"]], "style": "-"}
-                               for c in curves]}
+        "series": [
+            {
+                "label": "Eq. 3.2 peak",
+                "x": (inverse * 1e-3).tolist(),
+                "y": eq_peak.tolist(),
+                "style": "b-",
+            },
+            {
+                "label": f"Eq. 3.4 plateau, alpha L_s/D = {case.sliding.fit}",
+                "x": (inverse * 1e-3).tolist(),
+                "y": eq_plateau.tolist(),
+                "style": "r-",
+            },
+            {
+                "label": "computed peak",
+                "x": [p[0] for p in points],
+                "y": [p[1] for p in points],
+                "style": "bo",
+            },
+            {
+                "label": "computed plateau (mean over the stick-slip teeth)",
+                "x": [p[0] for p in points if p[2] is not None],
+                "y": [p[2] for p in points if p[2] is not None],
+                "style": "rs",
+            },
+            {
+                "label": "tape strength",
+                "x": [float(inverse[0] * 1e-3), float(inverse[-1] * 1e-3)],
+                "y": [case.tape.strength * KPA] * 2,
+                "style": "k--",
+            },
+        ],
+    }
+    curve_figure = {
+        "file": "stress_stretch.png",
+        "title": "DN composite, shear-lag model (Fig. 3.11)",
+        "x_label": "overall stretch Lambda",
+        "y_label": "nominal stress (kPa)",
+        "series": [
+            {
+                "label": c["ratio"],
+                "x": list(map(float, c["stretch"])),
+                "y": [float(s) * KPA for s in c["stress"]],
+                "style": "-",
+            }
+            for c in curves
+        ],
+    }
     return [strength_figure, curve_figure]

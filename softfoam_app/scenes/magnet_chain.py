@@ -34,25 +34,20 @@ from softfoam_app.io import figures
 CONTACT = 16.0  # (1 - 1/2)^-4: the contact attraction of a unit-strength link
 
 
-
-
-
-
-
-
 # --- the cell law ------------------------------------------------------------------------
+
 
 def cell_stress(stretch, alpha: float, strength=1.0):
     """s(lambda) of an open cell (Eq. 4.4), dimensionless."""
     stretch = np.asarray(stretch, dtype=float)
-    return strength * (stretch - 0.5) ** -4 + alpha * (stretch - stretch ** -2)
+    return strength * (stretch - 0.5) ** -4 + alpha * (stretch - stretch**-2)
 
 
 def cell_energy(stretch, alpha: float, strength=1.0):
     """U(lambda) = integral of s from 1 to lambda: the energy stored in an opened cell."""
     stretch = np.asarray(stretch, dtype=float)
     magnetic = strength * (8.0 - (stretch - 0.5) ** -3) / 3.0
-    elastic = alpha * (stretch ** 2 / 2.0 + 1.0 / stretch - 1.5)
+    elastic = alpha * (stretch**2 / 2.0 + 1.0 / stretch - 1.5)
     return magnetic + elastic
 
 
@@ -61,11 +56,13 @@ def trough_stretch(alpha: float, strength: float = 1.0) -> float:
     from scipy.optimize import brentq
 
     def slope(x):
-        return -4.0 * strength * (x - 0.5) ** -5 + alpha * (1.0 + 2.0 * x ** -3)
+        return -4.0 * strength * (x - 0.5) ** -5 + alpha * (1.0 + 2.0 * x**-3)
 
     if slope(1.0) >= 0:
-        raise SolverError(f"chain.alpha = {alpha} >= 128 c / 3 for a link of strength {strength}:"
-                          " the cell law does not soften, there is no plateau")
+        raise SolverError(
+            f"chain.alpha = {alpha} >= 128 c / 3 for a link of strength {strength}:"
+            " the cell law does not soften, there is no plateau"
+        )
     upper = 2.0
     while slope(upper) < 0:
         upper *= 2.0
@@ -80,24 +77,30 @@ def rising_stretch(stress: float, alpha: float, strength: float, trough: float) 
     if stress <= low_stress:
         return trough
     upper = max(stress / alpha + 1.0, trough) + 1.0  # s(lambda) >= alpha (lambda - 1)
-    return brentq(lambda x: float(cell_stress(x, alpha, strength)) - stress, trough, upper,
-                  xtol=1e-13, rtol=1e-14)
+    return brentq(
+        lambda x: float(cell_stress(x, alpha, strength)) - stress,
+        trough,
+        upper,
+        xtol=1e-13,
+        rtol=1e-14,
+    )
 
 
-def _rising_newton(stress: float, alpha: float, strength: float, trough: float,
-                  guess: float | None) -> float:
+def _rising_newton(
+    stress: float, alpha: float, strength: float, trough: float, guess: float | None
+) -> float:
     """lambda^+(s) by Newton kept inside a shrinking bracket (plain floats: called often)."""
     low, high = trough, max(stress / alpha + 1.0, trough) + 1.0  # s >= alpha (lambda - 1)
-    if strength * (trough - 0.5) ** -4 + alpha * (trough - trough ** -2) >= stress:
+    if strength * (trough - 0.5) ** -4 + alpha * (trough - trough**-2) >= stress:
         return trough
     x = guess if guess is not None and low < guess < high else high
     for _ in range(200):
-        residual = strength * (x - 0.5) ** -4 + alpha * (x - x ** -2) - stress
+        residual = strength * (x - 0.5) ** -4 + alpha * (x - x**-2) - stress
         if residual < 0:
             low = x
         else:
             high = x
-        slope = -4.0 * strength * (x - 0.5) ** -5 + alpha * (1.0 + 2.0 * x ** -3)
+        slope = -4.0 * strength * (x - 0.5) ** -5 + alpha * (1.0 + 2.0 * x**-3)
         step = x - residual / slope if slope > 0 else -1.0
         x_new = step if low < step < high else 0.5 * (low + high)
         if abs(x_new - x) <= 1e-14 * x_new or high - low <= 1e-14 * high:
@@ -107,6 +110,7 @@ def _rising_newton(stress: float, alpha: float, strength: float, trough: float,
 
 
 # --- the chain ---------------------------------------------------------------------------
+
 
 class _Chain:
     """The open set and the equilibrium of the chain at an imposed overall stretch."""
@@ -127,8 +131,9 @@ class _Chain:
         for i in self.open:  # identical links share one solve (the cache is keyed by c)
             key = float(self.strengths[i])
             if key not in self._solved:
-                self._solved[key] = _rising_newton(stress, self.alpha, key, self.troughs[i],
-                                                   self._guess.get(key))
+                self._solved[key] = _rising_newton(
+                    stress, self.alpha, key, self.troughs[i], self._guess.get(key)
+                )
                 self._guess[key] = self._solved[key]
             total += self._solved[key]
         self._solved.clear()
@@ -144,17 +149,19 @@ class _Chain:
 
         if len(self.open) == 1:  # the others rigid: the open cell takes all the extension
             i = self.open[0]
-            return float(cell_stress(self.n * overall - (self.n - 1), self.alpha,
-                                     self.strengths[i]))
+            return float(
+                cell_stress(self.n * overall - (self.n - 1), self.alpha, self.strengths[i])
+            )
         low = self.lowest_stress()
         if self.stretch_at(low) > overall + 1e-12:
-            raise SolverError(f"no stable state with {len(self.open)} open cells at "
-                              f"Lambda = {overall:.6g} (an opened cell would sit on the "
-                              f"falling part of its law; alpha = {self.alpha} is too large)")
+            raise SolverError(
+                f"no stable state with {len(self.open)} open cells at "
+                f"Lambda = {overall:.6g} (an opened cell would sit on the "
+                f"falling part of its law; alpha = {self.alpha} is too large)"
+            )
         target = self.n * overall - (self.n - len(self.open))
         high = self.alpha * target + CONTACT * float(self.strengths.max())
-        return brentq(lambda s: self.stretch_at(s) - overall, low, high, xtol=1e-13,
-                      rtol=1e-14)
+        return brentq(lambda s: self.stretch_at(s) - overall, low, high, xtol=1e-13, rtol=1e-14)
 
 
 def _strengths(chain: Chain) -> np.ndarray:
@@ -178,16 +185,18 @@ def equilibrium_path(chain: Chain, loading: Loading) -> dict:
     first = closed.pop(0)
     record(1.0, CONTACT * model.strengths[first])  # stage I: rigid links, a vertical rise
     model.open.append(first)
-    opens.append({"stretch": 1.0, "stress": CONTACT * float(model.strengths[first]),
-                  "open_after": 1})
+    opens.append(
+        {"stretch": 1.0, "stress": CONTACT * float(model.strengths[first]), "open_after": 1}
+    )
     grid = np.linspace(1.0, loading.max_stretch, loading.steps)
     for overall in grid[1:]:
         while closed:  # open every link whose contact attraction the stress reaches first
             threshold = CONTACT * float(model.strengths[closed[0]])
             if len(model.open) == 1:
                 i = model.open[0]
-                stretch = rising_stretch(threshold, chain.alpha, model.strengths[i],
-                                         model.troughs[i])
+                stretch = rising_stretch(
+                    threshold, chain.alpha, model.strengths[i], model.troughs[i]
+                )
                 event = (stretch + n - 1) / n
             else:
                 event = model.stretch_at(threshold)
@@ -197,8 +206,14 @@ def equilibrium_path(chain: Chain, loading: Loading) -> dict:
             model.open.append(closed.pop(0))
             after = model.stress_at(event)
             record(event, after)
-            opens.append({"stretch": event, "stress": threshold, "stress_after": after,
-                          "open_after": len(model.open)})
+            opens.append(
+                {
+                    "stretch": event,
+                    "stress": threshold,
+                    "stress_after": after,
+                    "open_after": len(model.open),
+                }
+            )
         record(overall, model.stress_at(overall))
     loading_end = len(points)
     if loading.unload:
@@ -214,18 +229,34 @@ def equilibrium_path(chain: Chain, loading: Loading) -> dict:
                 closed.append(shut)
                 after = model.stress_at(event)
                 record(event, after)
-                closes.append({"stretch": event, "stress": low, "stress_after": after,
-                               "open_after": len(model.open)})
+                closes.append(
+                    {
+                        "stretch": event,
+                        "stress": low,
+                        "stress_after": after,
+                        "open_after": len(model.open),
+                    }
+                )
                 too_strong = [i for i in closed if CONTACT * model.strengths[i] < after]
                 if too_strong:
-                    raise SolverError(f"after a link snapped shut at Lambda = {event:.6g} the "
-                                      f"stress {after:.6g} exceeds a closed link's attraction")
+                    raise SolverError(
+                        f"after a link snapped shut at Lambda = {event:.6g} the "
+                        f"stress {after:.6g} exceeds a closed link's attraction"
+                    )
             record(overall, model.stress_at(overall))
         record(1.0, 0.0)  # stage I unloading at Lambda = 1
     stretch, stress, open_count = (np.array(c) for c in zip(*points))
-    return {"stretch": stretch, "stress": stress, "open": open_count, "loading_end": loading_end,
-            "opens": opens, "closes": closes, "strengths": model.strengths,
-            "troughs": model.troughs, "trough_stress": model.trough_stress}
+    return {
+        "stretch": stretch,
+        "stress": stress,
+        "open": open_count,
+        "loading_end": loading_end,
+        "opens": opens,
+        "closes": closes,
+        "strengths": model.strengths,
+        "troughs": model.troughs,
+        "trough_stress": model.trough_stress,
+    }
 
 
 def _trapezoid(x: np.ndarray, y: np.ndarray) -> float:
@@ -264,31 +295,68 @@ def run(case: CASE, folder: Path) -> dict:
 def _figures(case: CASE, path: dict) -> list[dict]:
     chain = case.chain
     stretch, stress, split = path["stretch"], path["stress"], path["loading_end"]
-    series = [{"label": "loading", "x": stretch[:split].tolist(), "y": stress[:split].tolist(),
-               "style": "b-"}]
+    series = [
+        {
+            "label": "loading",
+            "x": stretch[:split].tolist(),
+            "y": stress[:split].tolist(),
+            "style": "b-",
+        }
+    ]
     if case.loading.unload:
-        series.append({"label": "unloading", "x": stretch[split - 1:].tolist(),
-                       "y": stress[split - 1:].tolist(), "style": "r-"})
+        series.append(
+            {
+                "label": "unloading",
+                "x": stretch[split - 1 :].tolist(),
+                "y": stress[split - 1 :].tolist(),
+                "style": "r-",
+            }
+        )
     for m in range(1, min(chain.cells, 5) + 1):  # the uniform branches of Fig. 4.6
         local = np.linspace(1.0, 1.0 + (case.loading.max_stretch - 1.0) * chain.cells / m, 400)
         overall = 1.0 + m * (local - 1.0) / chain.cells
         branch = cell_stress(local, chain.alpha)
         keep = (overall <= case.loading.max_stretch) & (branch <= 1.25 * CONTACT)
-        series.append({"label": "uniform branches, M = 1..5 open" if m == 1 else None,
-                       "x": overall[keep].tolist(), "y": branch[keep].tolist(), "style": "k:"})
-    chain_figure = {"file": "stress_stretch.png",
-                    "title": f"Magnet chain, N = {chain.cells}, alpha = {chain.alpha}",
-                    "x_label": "overall stretch Lambda",
-                    "y_label": "s / (3 mu0 m^2 / 2 pi A L^4)", "series": series}
+        series.append(
+            {
+                "label": "uniform branches, M = 1..5 open" if m == 1 else None,
+                "x": overall[keep].tolist(),
+                "y": branch[keep].tolist(),
+                "style": "k:",
+            }
+        )
+    chain_figure = {
+        "file": "stress_stretch.png",
+        "title": f"Magnet chain, N = {chain.cells}, alpha = {chain.alpha}",
+        "x_label": "overall stretch Lambda",
+        "y_label": "s / (3 mu0 m^2 / 2 pi A L^4)",
+        "series": series,
+    }
     local = np.linspace(1.0, max(3.0, min(case.loading.max_stretch, 40.0)), 600)
-    cell_figure = {"file": "unit_cell.png",
-                   "title": f"One unit cell (Eq. 4.4), alpha = {chain.alpha}",
-                   "x_label": "cell stretch lambda", "y_label": "s",
-                   "series": [{"label": "magnetic (lambda - 1/2)^-4",
-                               "x": local.tolist(), "y": ((local - 0.5) ** -4).tolist(),
-                               "style": "--"},
-                              {"label": "matrix alpha (lambda - lambda^-2)", "x": local.tolist(),
-                               "y": (chain.alpha * (local - local ** -2)).tolist(), "style": ":"},
-                              {"label": "cell s(lambda)", "x": local.tolist(),
-                               "y": cell_stress(local, chain.alpha).tolist(), "style": "k-"}]}
+    cell_figure = {
+        "file": "unit_cell.png",
+        "title": f"One unit cell (Eq. 4.4), alpha = {chain.alpha}",
+        "x_label": "cell stretch lambda",
+        "y_label": "s",
+        "series": [
+            {
+                "label": "magnetic (lambda - 1/2)^-4",
+                "x": local.tolist(),
+                "y": ((local - 0.5) ** -4).tolist(),
+                "style": "--",
+            },
+            {
+                "label": "matrix alpha (lambda - lambda^-2)",
+                "x": local.tolist(),
+                "y": (chain.alpha * (local - local**-2)).tolist(),
+                "style": ":",
+            },
+            {
+                "label": "cell s(lambda)",
+                "x": local.tolist(),
+                "y": cell_stress(local, chain.alpha).tolist(),
+                "style": "k-",
+            },
+        ],
+    }
     return [chain_figure, cell_figure]

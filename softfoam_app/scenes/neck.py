@@ -49,12 +49,6 @@ from softfoam_app.materials.scatter import scatter_factor
 TRANSFORMED = 0.5
 
 
-
-
-
-
-
-
 # ------------------------------------------------------------------ the law alone (numpy)
 def _branches(stretch: np.ndarray, stress: np.ndarray) -> tuple[int, int, int] | None:
     """Indices of a loading curve's first peak, of its trough after it, and of where it
@@ -63,7 +57,7 @@ def _branches(stretch: np.ndarray, stress: np.ndarray) -> tuple[int, int, int] |
     if falling.size == 0:
         return None
     peak = int(falling[0])
-    back = np.flatnonzero(stress[peak + 1:] > stress[peak])
+    back = np.flatnonzero(stress[peak + 1 :] > stress[peak])
     if back.size == 0:
         return None
     end = peak + 1 + int(back[0])
@@ -74,8 +68,10 @@ def branch_stretches(stretch, stress, s: float, branches=None) -> tuple[float, f
     """l_a and l_b at which the rising and the re-stiffening branch carry the stress s
     (branches: _branches(stretch, stress), where the caller has it already)."""
     peak, trough, end = branches or _branches(stretch, stress)
-    return (float(np.interp(s, stress[: peak + 1], stretch[: peak + 1])),
-            float(np.interp(s, stress[trough: end + 1], stretch[trough: end + 1])))
+    return (
+        float(np.interp(s, stress[: peak + 1], stretch[: peak + 1])),
+        float(np.interp(s, stress[trough : end + 1], stretch[trough : end + 1])),
+    )
 
 
 def equal_area_stress(stretch: np.ndarray, stress: np.ndarray) -> dict | None:
@@ -98,9 +94,15 @@ def equal_area_stress(stretch: np.ndarray, stress: np.ndarray) -> dict | None:
 
     s_p = brentq(excess, stress[trough], stress[peak], xtol=1e-12)
     a, b = branch_stretches(stretch, stress, s_p, found)
-    return {"stress": float(s_p), "stretch_intact": a, "stretch_transformed": b,
-            "peak_stress": float(stress[peak]), "peak_stretch": float(stretch[peak]),
-            "trough_stress": float(stress[trough]), "trough_stretch": float(stretch[trough])}
+    return {
+        "stress": float(s_p),
+        "stretch_intact": a,
+        "stretch_transformed": b,
+        "peak_stress": float(stress[peak]),
+        "peak_stretch": float(stretch[peak]),
+        "trough_stress": float(stress[trough]),
+        "trough_stretch": float(stretch[trough]),
+    }
 
 
 # ------------------------------------------------------------------ the strip (dolfinx)
@@ -116,14 +118,24 @@ class NeckStrip:
         geo, mat = case.geometry, case.material
         nx = max(2, round(geo.width / geo.cell_size))
         ny = max(2, round(geo.length / geo.cell_size))
-        msh = mesh.create_rectangle(MPI.COMM_SELF, [[0.0, 0.0], [geo.width, geo.length]],
-                                    [nx, ny], mesh.CellType.triangle,
-                                    diagonal=mesh.DiagonalType.crossed)
+        msh = mesh.create_rectangle(
+            MPI.COMM_SELF,
+            [[0.0, 0.0], [geo.width, geo.length]],
+            [nx, ny],
+            mesh.CellType.triangle,
+            diagonal=mesh.DiagonalType.crossed,
+        )
         self.mesh = msh
         cell = msh.basix_cell()
-        self.W = fem.functionspace(msh, basix.ufl.mixed_element([
-            basix.ufl.element("Lagrange", cell, 2, shape=(2,)),
-            basix.ufl.element("Lagrange", cell, 1)]))
+        self.W = fem.functionspace(
+            msh,
+            basix.ufl.mixed_element(
+                [
+                    basix.ufl.element("Lagrange", cell, 2, shape=(2,)),
+                    basix.ufl.element("Lagrange", cell, 1),
+                ]
+            ),
+        )
         self.w = fem.Function(self.W)
         self.w_old = fem.Function(self.W)
         self.dt = fem.Constant(msh, 1.0)
@@ -132,8 +144,9 @@ class NeckStrip:
         sc = mat.scatter
         V1 = fem.functionspace(msh, ("Lagrange", 1))
         factor = fem.Function(V1)
-        factor.interpolate(scatter_factor(sc.seed, sc.correlation_length, sc.modes,
-                                          sc.relative_std, 0))
+        factor.interpolate(
+            scatter_factor(sc.seed, sc.correlation_length, sc.modes, sc.relative_std, 0)
+        )
         mu1 = mat.first_network_modulus * factor
         mu2 = mat.second_network_modulus * factor
 
@@ -149,8 +162,11 @@ class NeckStrip:
         I1 = ufl.inner(F2, F2) + 1
         J = ufl.det(F2)
         zero = fem.Constant(msh, 0.0)
-        energy = (law.second_network_energy(I1, mu2, mat.yeoh_c2, mat.yeoh_c3)
-                  + reference_correction(J, mu2) + mat.pressure(J, p, zero))
+        energy = (
+            law.second_network_energy(I1, mu2, mat.yeoh_c2, mat.yeoh_c3)
+            + reference_correction(J, mu2)
+            + mat.pressure(J, p, zero)
+        )
         dx = ufl.dx(msh, metadata={"quadrature_degree": 4})
         stress1 = first_network_stress(F2, mat.history_damage(I1, self.xi), mu1)
         eta = fem.Constant(msh, mat.viscosity)
@@ -165,21 +181,31 @@ class NeckStrip:
         top = mesh.locate_entities_boundary(msh, fdim, lambda x: np.isclose(x[1], geo.length))
         corner = fem.locate_dofs_geometrical(
             (Vu.sub(0), Vu.sub(0).collapse()[0]),
-            lambda x: np.isclose(x[0], 0.0) & np.isclose(x[1], 0.0))
+            lambda x: np.isclose(x[0], 0.0) & np.isclose(x[1], 0.0),
+        )
         self.bcs = [
             fem.dirichletbc(zero, fem.locate_dofs_topological(Vu.sub(1), fdim, bottom), Vu.sub(1)),
-            fem.dirichletbc(self.top, fem.locate_dofs_topological(Vu.sub(1), fdim, top),
-                            Vu.sub(1)),
+            fem.dirichletbc(self.top, fem.locate_dofs_topological(Vu.sub(1), fdim, top), Vu.sub(1)),
             fem.dirichletbc(fem.Function(Vu.sub(0).collapse()[0]), corner, Vu.sub(0)),
         ]
         from dolfinx.fem.petsc import NonlinearProblem
 
         self.problem = NonlinearProblem(
-            residual, self.w, bcs=self.bcs, petsc_options_prefix="neck_",
-            petsc_options={"snes_type": "newtonls", "snes_linesearch_type": "basic",
-                           "snes_rtol": 1e-9, "snes_atol": 1e-10, "snes_max_it": 12,
-                           "ksp_type": "preonly", "pc_type": "lu",
-                           "pc_factor_mat_solver_type": "mumps"})
+            residual,
+            self.w,
+            bcs=self.bcs,
+            petsc_options_prefix="neck_",
+            petsc_options={
+                "snes_type": "newtonls",
+                "snes_linesearch_type": "basic",
+                "snes_rtol": 1e-9,
+                "snes_atol": 1e-10,
+                "snes_max_it": 12,
+                "ksp_type": "preonly",
+                "pc_type": "lu",
+                "pc_factor_mat_solver_type": "mumps",
+            },
+        )
         # Reaction of the top edge: the residual tested with the lift v = (0, y / L), which
         # is 1 on the top edge and 0 on the bottom; at equilibrium only the top's traction
         # does work on it.
@@ -244,8 +270,9 @@ def _maps(strip: NeckStrip, snapshots: list[tuple[float, np.ndarray]], path: Pat
     if not snapshots:
         return
     geo = strip.case.geometry
-    fig, axes = plt.subplots(1, len(snapshots), figsize=(1.6 + 1.5 * len(snapshots), 4.8),
-                             squeeze=False)
+    fig, axes = plt.subplots(
+        1, len(snapshots), figsize=(1.6 + 1.5 * len(snapshots), 4.8), squeeze=False
+    )
     x, y = strip.mesh.geometry.x[:, 0], strip.mesh.geometry.x[:, 1]
     triangles = strip.mesh.geometry.dofmaps[0]  # cell i, in the order of the DG0 values
     for ax, (stretch, dmg) in zip(axes[0], snapshots):
@@ -295,32 +322,51 @@ def run(case: CASE, folder: Path) -> dict:
             step = (target - stretch) / 4
             if step < load.min_step:
                 status = "solver_failed"
-                message = (f"Newton did not converge at stretch {target:.6f} even with a "
-                           f"stretch step below min_step {load.min_step:g}")
+                message = (
+                    f"Newton did not converge at stretch {target:.6f} even with a "
+                    f"stretch step below min_step {load.min_step:g}"
+                )
                 break
             continue
         strip.accept()
         accepted += 1
         stretch = target
-        rows.append((stretch, strip.nominal_stress(), strip.transformed_length(), its,
-                     time.perf_counter() - start))
+        rows.append(
+            (
+                stretch,
+                strip.nominal_stress(),
+                strip.transformed_length(),
+                its,
+                time.perf_counter() - start,
+            )
+        )
         if pending and np.isclose(stretch, pending[0]):
             snapshots.append((pending.pop(0), strip.damage()))
-        step = min(load.step, (target - rows[-2][0]) * (1.5 if its <= 4 else 1.0 if its <= 7
-                                                        else 0.5))
+        step = min(
+            load.step, (target - rows[-2][0]) * (1.5 if its <= 4 else 1.0 if its <= 7 else 0.5)
+        )
     data = np.array([r[:3] for r in rows])
     with (folder / "curve.csv").open("w", newline="") as handle:
         writer = csv.writer(handle)
-        writer.writerow(["stretch", "nominal_stress", "transformed_length", "newton",
-                         "wall_seconds"])
+        writer.writerow(
+            ["stretch", "nominal_stress", "transformed_length", "newton", "wall_seconds"]
+        )
         writer.writerows(rows)
     summary = _measure(case, data, rule, law_stretch, law_stress)
-    summary.update(status=status, message=message, dofs=strip.num_dofs,
-                   cells=int(strip.cells.shape[0]), accepted_steps=accepted,
-                   rejected_steps=rejected, newton_iterations=newton,
-                   equal_area=rule)
-    summary["figures"] = [_stress_figure(data, rule, law_stretch, law_stress),
-                          _length_figure(data, case)]
+    summary.update(
+        status=status,
+        message=message,
+        dofs=strip.num_dofs,
+        cells=int(strip.cells.shape[0]),
+        accepted_steps=accepted,
+        rejected_steps=rejected,
+        newton_iterations=newton,
+        equal_area=rule,
+    )
+    summary["figures"] = [
+        _stress_figure(data, rule, law_stretch, law_stress),
+        _length_figure(data, case),
+    ]
     for figure in summary["figures"]:
         figures.draw(figure, folder)
     _maps(strip, snapshots, folder / "neck.png")
@@ -341,51 +387,84 @@ def _measure(case: CASE, data: np.ndarray, rule: dict | None, law_stretch, law_s
     # strip (the front away from both ends).
     plateau = (fraction > 0.2) & (fraction < 0.8)
     result = {
-        "peak_stress": float(stress[peak]), "peak_stretch": float(stretch[peak]),
+        "peak_stress": float(stress[peak]),
+        "peak_stretch": float(stretch[peak]),
         "homogeneous_deviation_before_peak": homogeneous_error,
         "transformed_fraction_final": float(fraction[-1]),
-        "plateau_stress": None, "plateau_stress_spread": None,
-        "plateau_stretch_range": None, "front_length_per_stretch": None,
+        "plateau_stress": None,
+        "plateau_stress_spread": None,
+        "plateau_stretch_range": None,
+        "front_length_per_stretch": None,
         "plateau_over_equal_area": None,
         "localised": bool(np.any((fraction > 0) & (fraction < 0.5))),
     }
     if plateau.sum() >= 3:
         s = stress[plateau]
         slope = np.polyfit(stretch[plateau], length[plateau], 1)[0]
-        result.update(plateau_stress=float(np.mean(s)),
-                      plateau_stress_spread=float(s.max() - s.min()),
-                      plateau_stretch_range=[float(stretch[plateau][0]),
-                                             float(stretch[plateau][-1])],
-                      front_length_per_stretch=float(slope))
+        result.update(
+            plateau_stress=float(np.mean(s)),
+            plateau_stress_spread=float(s.max() - s.min()),
+            plateau_stretch_range=[float(stretch[plateau][0]), float(stretch[plateau][-1])],
+            front_length_per_stretch=float(slope),
+        )
         if rule:
             result["plateau_over_equal_area"] = float(np.mean(s) / rule["stress"])
             # At the plateau stress s the intact part sits at l_a(s) on the law's rising
             # branch and the neck at l_b(s) on its re-stiffening one, so each unit of
             # overall stretch transforms L / (l_b - l_a) of the strip.
             a, b = branch_stretches(law_stretch, law_stress, float(np.mean(s)))
-            result.update(plateau_branch_stretches=[a, b],
-                          front_length_per_stretch_expected=float(geo.length / (b - a)))
+            result.update(
+                plateau_branch_stretches=[a, b],
+                front_length_per_stretch_expected=float(geo.length / (b - a)),
+            )
     return result
 
 
 def _stress_figure(data, rule, law_stretch, law_stress) -> dict:
     shown = law_stretch <= data[-1, 0]
-    series = [{"label": "strip (2D, plane strain)", "x": data[:, 0].tolist(),
-               "y": data[:, 1].tolist(), "style": "-"},
-              {"label": "law, homogeneous plane-strain tension",
-               "x": law_stretch[shown].tolist(), "y": law_stress[shown].tolist(),
-               "style": "k--"}]
+    series = [
+        {
+            "label": "strip (2D, plane strain)",
+            "x": data[:, 0].tolist(),
+            "y": data[:, 1].tolist(),
+            "style": "-",
+        },
+        {
+            "label": "law, homogeneous plane-strain tension",
+            "x": law_stretch[shown].tolist(),
+            "y": law_stress[shown].tolist(),
+            "style": "k--",
+        },
+    ]
     if rule:
-        series.append({"label": f"equal-area stress {rule['stress']:.3f}",
-                       "x": [rule["stretch_intact"], rule["stretch_transformed"]],
-                       "y": [rule["stress"], rule["stress"]], "style": "r:"})
-    return {"file": "stress_stretch.png", "title": "DN gel strip: necking",
-            "x_label": "overall stretch", "y_label": "nominal stress / mu1", "series": series}
+        series.append(
+            {
+                "label": f"equal-area stress {rule['stress']:.3f}",
+                "x": [rule["stretch_intact"], rule["stretch_transformed"]],
+                "y": [rule["stress"], rule["stress"]],
+                "style": "r:",
+            }
+        )
+    return {
+        "file": "stress_stretch.png",
+        "title": "DN gel strip: necking",
+        "x_label": "overall stretch",
+        "y_label": "nominal stress / mu1",
+        "series": series,
+    }
 
 
 def _length_figure(data, case: CASE) -> dict:
-    return {"file": "transformed.png", "title": "Neck propagation",
-            "x_label": "overall stretch",
-            "y_label": f"transformed length (dmg < {TRANSFORMED}) / L",
-            "series": [{"x": data[:, 0].tolist(),
-                        "y": (data[:, 2] / case.geometry.length).tolist(), "style": "-"}]}
+    return {
+        "file": "transformed.png",
+        "title": "Neck propagation",
+        "x_label": "overall stretch",
+        "y_label": f"transformed length (dmg < {TRANSFORMED}) / L",
+        "series": [
+            {
+                "x": data[:, 0].tolist(),
+                "y": (data[:, 2] / case.geometry.length).tolist(),
+                "style": "-",
+            }
+        ],
+    }

@@ -52,17 +52,22 @@ def _turning_stretch(material: DNGel, loading: UniaxialLoading) -> float:
     from scipy.optimize import brentq
 
     final = law.uniaxial_stretch(material.damage_final_value)
-    peak = law.uniaxial_peak(material.first_network_modulus, *material.yeoh,
-                             material.damage_onset_value, material.damage_final_value,
-                             material.damage_shape)
+    peak = law.uniaxial_peak(
+        material.first_network_modulus,
+        *material.yeoh,
+        material.damage_onset_value,
+        material.damage_final_value,
+        material.damage_shape,
+    )
     start = final if peak is not None else 1.0
     if _loading_stress(material, start) >= loading.max_stress:
         return start
     hi = 2 * start
     while _loading_stress(material, hi) < loading.max_stress:
         hi *= 2
-    return float(brentq(lambda s: _loading_stress(material, s) - loading.max_stress, start, hi,
-                        xtol=1e-12))
+    return float(
+        brentq(lambda s: _loading_stress(material, s) - loading.max_stress, start, hi, xtol=1e-12)
+    )
 
 
 def curve(material: DNGel, loading: UniaxialLoading) -> dict:
@@ -74,8 +79,11 @@ def curve(material: DNGel, loading: UniaxialLoading) -> dict:
     onset, final = material.damage_onset_value, material.damage_final_value
     turn = _turning_stretch(material, loading)
     kinks = [law.uniaxial_stretch(x) for x in (onset, final)]
-    stretch = np.unique(np.concatenate([np.linspace(1.0, turn, loading.points),
-                                        [k for k in kinks if 1.0 < k < turn]]))
+    stretch = np.unique(
+        np.concatenate(
+            [np.linspace(1.0, turn, loading.points), [k for k in kinks if 1.0 < k < turn]]
+        )
+    )
     xi = law.uniaxial_invariant(stretch) - 3
     history = np.maximum.accumulate(xi)  # monotone loading: the history maximum is xi
     d_load = material.damage(history)
@@ -86,10 +94,14 @@ def curve(material: DNGel, loading: UniaxialLoading) -> dict:
 
     work_in = float(np.trapezoid(s_load, stretch))
     stored = float(law.elastic_energy(xi_turn + 3, d_turn, mu1, mu2, c2, c3))
-    dissipated, _ = quad(lambda x: law.first_network_energy(x + 3, mu1)
-                         * -float(material.damage_slope(x)),
-                         onset, max(onset, min(xi_turn, final)), epsabs=1e-14, epsrel=1e-12,
-                         limit=200)
+    dissipated, _ = quad(
+        lambda x: law.first_network_energy(x + 3, mu1) * -float(material.damage_slope(x)),
+        onset,
+        max(onset, min(xi_turn, final)),
+        epsabs=1e-14,
+        epsrel=1e-12,
+        limit=200,
+    )
     area = float(np.trapezoid(s_load - s_unload, stretch)) if loading.unload else None
 
     result: dict = {
@@ -101,10 +113,16 @@ def curve(material: DNGel, loading: UniaxialLoading) -> dict:
         "W_hys_area": area,
         "W_hys_damage_integral": float(dissipated),
         "W_hys_energy_balance": work_in - stored,
-        "W_hys_relative_difference": (abs(area - dissipated) / dissipated
-                                      if area is not None and dissipated > 0 else None),
-        "yield_stress": None, "yield_stretch": None, "intact_stretch": None,
-        "damaged_stretch": None, "theta_e": None, "theta_T": None, "theta_T_over_theta_e": None,
+        "W_hys_relative_difference": (
+            abs(area - dissipated) / dissipated if area is not None and dissipated > 0 else None
+        ),
+        "yield_stress": None,
+        "yield_stretch": None,
+        "intact_stretch": None,
+        "damaged_stretch": None,
+        "theta_e": None,
+        "theta_T": None,
+        "theta_T_over_theta_e": None,
         "plateau_reached": None,
     }
     peak = law.uniaxial_peak(mu1, mu2, c2, c3, onset, final, material.damage_shape)
@@ -112,12 +130,19 @@ def curve(material: DNGel, loading: UniaxialLoading) -> dict:
         yield_stress, yield_stretch = peak
         intact = _branch_stretch(material, 1.0, yield_stress)
         damaged = _branch_stretch(material, 0.0, yield_stress)
-        result.update(yield_stress=yield_stress, yield_stretch=yield_stretch,
-                      intact_stretch=intact, damaged_stretch=damaged, theta_e=intact - 1)
+        result.update(
+            yield_stress=yield_stress,
+            yield_stretch=yield_stretch,
+            intact_stretch=intact,
+            damaged_stretch=damaged,
+            theta_e=intact - 1,
+        )
         if damaged is not None:
-            result.update(theta_T=damaged - intact,
-                          theta_T_over_theta_e=(damaged - intact) / (intact - 1),
-                          plateau_reached=bool(turn >= damaged))
+            result.update(
+                theta_T=damaged - intact,
+                theta_T_over_theta_e=(damaged - intact) / (intact - 1),
+                plateau_reached=bool(turn >= damaged),
+            )
     result["_curves"] = (stretch, s_load, s_unload if loading.unload else None, xi, d_load)
     return result
 
@@ -137,26 +162,52 @@ def run(case: CASE, folder: Path) -> dict:
         result = curve(material, case.loading)
         stretch, s_load, s_unload, xi, d_load = result.pop("_curves")
         color = f"C{index % 10}"
-        stress_series.append({"label": f"mu2 = {mu2:g}", "x": _thin(stretch),
-                              "y": _thin(s_load), "style": f"{color}-"})
+        stress_series.append(
+            {
+                "label": f"mu2 = {mu2:g}",
+                "x": _thin(stretch),
+                "y": _thin(s_load),
+                "style": f"{color}-",
+            }
+        )
         if s_unload is not None:
-            stress_series.append({"label": None, "x": _thin(stretch[::-1]),
-                                  "y": _thin(s_unload[::-1]), "style": f"{color}--"})
+            stress_series.append(
+                {
+                    "label": None,
+                    "x": _thin(stretch[::-1]),
+                    "y": _thin(s_unload[::-1]),
+                    "style": f"{color}--",
+                }
+            )
         if result["theta_T"] is not None:  # the plateau of the Maxwell construction
-            stress_series.append({"label": None,
-                                  "x": [result["intact_stretch"], result["damaged_stretch"]],
-                                  "y": [result["yield_stress"]] * 2, "style": f"{color}:"})
-        damage_series.append({"label": f"mu2 = {mu2:g}", "x": _thin(xi), "y": _thin(d_load),
-                              "style": f"{color}-"})
+            stress_series.append(
+                {
+                    "label": None,
+                    "x": [result["intact_stretch"], result["damaged_stretch"]],
+                    "y": [result["yield_stress"]] * 2,
+                    "style": f"{color}:",
+                }
+            )
+        damage_series.append(
+            {"label": f"mu2 = {mu2:g}", "x": _thin(xi), "y": _thin(d_load), "style": f"{color}-"}
+        )
         results.append(result)
     mu1 = case.material.first_network_modulus
     figs = [
-        {"file": "stress_stretch.png",
-         "title": "DN gel, uniaxial tension (loading -, unloading --, plateau :)",
-         "x_label": "stretch", "y_label": f"nominal stress / mu1 (mu1 = {mu1:g})",
-         "series": [dict(s, y=[v / mu1 for v in s["y"]]) for s in stress_series]},
-        {"file": "damage.png", "title": "1st-network damage along the loading",
-         "x_label": "max I1 - 3", "y_label": "dmg", "series": damage_series},
+        {
+            "file": "stress_stretch.png",
+            "title": "DN gel, uniaxial tension (loading -, unloading --, plateau :)",
+            "x_label": "stretch",
+            "y_label": f"nominal stress / mu1 (mu1 = {mu1:g})",
+            "series": [dict(s, y=[v / mu1 for v in s["y"]]) for s in stress_series],
+        },
+        {
+            "file": "damage.png",
+            "title": "1st-network damage along the loading",
+            "x_label": "max I1 - 3",
+            "y_label": "dmg",
+            "series": damage_series,
+        },
     ]
     for figure in figs:
         figures.draw(figure, folder)

@@ -34,8 +34,9 @@ class CsrJacobian:
         self.entries = int(indptr[owned])
         local_rows = np.repeat(np.arange(owned, dtype=np.int32), np.diff(indptr[: owned + 1]))
         global_rows = rows_map.local_to_global(local_rows).astype(PETSc.IntType)
-        global_cols = cols_map.local_to_global(
-            self.csr.indices[: self.entries]).astype(PETSc.IntType)
+        global_cols = cols_map.local_to_global(self.csr.indices[: self.entries]).astype(
+            PETSc.IntType
+        )
         A.setPreallocationCOO(global_rows, global_cols)
 
     def __call__(self, snes, x: PETSc.Vec, A: PETSc.Mat, P: PETSc.Mat) -> None:

@@ -118,8 +118,7 @@ class Statistics:
         """Count a detected failure; True the first time this kind is seen."""
         entry = self.failures.get(kind)
         if entry is None:
-            self.failures[kind] = {"count": 1, "first_t": t, "worst": value,
-                                   "message": message}
+            self.failures[kind] = {"count": 1, "first_t": t, "worst": value, "message": message}
             return True
         entry["count"] += 1
         entry["worst"] = max(entry["worst"], value)
@@ -154,19 +153,26 @@ class TimeIntegrator:
         self.model = model
         solver = model.case.solver
         options = dict(DEFAULT_PETSC)
-        options.update({
-            "snes_rtol": solver.rtol,
-            "snes_atol": solver.atol,
-            "snes_max_it": solver.max_iterations,
-            "snes_error_if_not_converged": False,
-        })
+        options.update(
+            {
+                "snes_rtol": solver.rtol,
+                "snes_atol": solver.atol,
+                "snes_max_it": solver.max_iterations,
+                "snes_error_if_not_converged": False,
+            }
+        )
         options.update(solver.petsc_options)
         database = PETSc.Options()
         for key in [k for k in options if k.startswith(PERSISTENT_PREFIXES)]:
             database[f"{prefix}{key}"] = options.pop(key)
         self.problem = fem_petsc.NonlinearProblem(
-            model.residual, model.w, bcs=model.bcs, J=model.jacobian,
-            petsc_options_prefix=prefix, petsc_options=options, jit_options=JIT_OPTIONS,
+            model.residual,
+            model.w,
+            bcs=model.bcs,
+            J=model.jacobian,
+            petsc_options_prefix=prefix,
+            petsc_options=options,
+            jit_options=JIT_OPTIONS,
         )
         self.snes = self.problem.solver
         self.jacobian = use_csr_jacobian(self.problem, model.bcs)
@@ -175,20 +181,25 @@ class TimeIntegrator:
         if solver.strategy == "staggered" and hasattr(model, "block_jacobian"):
             self.block_jacobians = {
                 free: fem.form(model.block_jacobian(free), jit_options=JIT_OPTIONS)
-                for free in ("mechanics", "phi")}
+                for free in ("mechanics", "phi")
+            }
         self.lower = self.problem.x.duplicate()
         self.upper = self.problem.x.duplicate()
         self.fixed_pattern = solver.active_set == "fixed_pattern"
         self.lagged = solver.linear_solver == "lagged_lu"
-        self.direct = self.lagged or (options.get("ksp_type") == "preonly"
-                                      and options.get("pc_type") in ("lu", "cholesky"))
+        self.direct = self.lagged or (
+            options.get("ksp_type") == "preonly" and options.get("pc_type") in ("lu", "cholesky")
+        )
         if self.fixed_pattern:
             # Zeroed rows and columns keep their entries: the pattern never changes.
             self.problem.A.setOption(PETSc.Mat.Option.KEEP_NONZERO_PATTERN, True)
             self._dx = self.problem.x.duplicate()
             self._rhs = self.problem.x.duplicate()
-            self.ksp = (self._lagged_ksp(model.mesh.comm, prefix, options, solver)
-                        if self.lagged else self.snes.getKSP())  # from the same options
+            self.ksp = (
+                self._lagged_ksp(model.mesh.comm, prefix, options, solver)
+                if self.lagged
+                else self.snes.getKSP()
+            )  # from the same options
             self._kept = None  # lagged_lu: the matrix whose factorisation is kept
         n_owned = self.lower.getLocalSize()
         mechanics = np.ones(n_owned, dtype=bool)
@@ -221,11 +232,21 @@ class TimeIntegrator:
         if model.case.solver.predictor == "linear":
             model.w.x.array[:] += dt * self.rate.x.array
 
-    def _attempt(self, t: float, dt: float, accepted: int, converged: int, its: int,
-                 drop: float = np.nan, error: float | None = None) -> None:
+    def _attempt(
+        self,
+        t: float,
+        dt: float,
+        accepted: int,
+        converged: int,
+        its: int,
+        drop: float = np.nan,
+        error: float | None = None,
+    ) -> None:
         """Log one step tried (steps.csv): from t, of size dt, its outcome and measures."""
-        for name, value in zip(ATTEMPT_COLUMNS, (t, dt, accepted, converged, its, drop,
-                                                 np.nan if error is None else error)):
+        for name, value in zip(
+            ATTEMPT_COLUMNS,
+            (t, dt, accepted, converged, its, drop, np.nan if error is None else error),
+        ):
             self.attempts[name].append(value)
 
     def accept(self, dt: float) -> None:
@@ -246,8 +267,11 @@ class TimeIntegrator:
         model = self.model
         owned = model.phi_owned
         w, old = model.w.x.array, model.w_old.x.array
-        local = (float(np.abs(w[owned] - old[owned] - dt * self.rate.x.array[owned]).max())
-                 if owned.size else 0.0)
+        local = (
+            float(np.abs(w[owned] - old[owned] - dt * self.rate.x.array[owned]).max())
+            if owned.size
+            else 0.0
+        )
         return model.mesh.comm.allreduce(local, op=_max())
 
     def _set_bounds(self, held=None) -> None:
@@ -369,15 +393,17 @@ class TimeIntegrator:
             xa, f = x.getArray(readonly=True), b.getArray(readonly=True)
             # vinewtonrsls's rule (SNESVIGetActiveSetIS): a dof is active at a bound that
             # the Newton step would cross; a dof with equal bounds always is.
-            free = (((xa > lower + ACTIVE_TOLERANCE) | (f < 0.0))
-                    & ((xa < upper - ACTIVE_TOLERANCE) | (f > 0.0)))
+            free = ((xa > lower + ACTIVE_TOLERANCE) | (f < 0.0)) & (
+                (xa < upper - ACTIVE_TOLERANCE) | (f > 0.0)
+            )
             fnorm = np.sqrt(comm.allreduce(float(np.dot(f[free], f[free]))))
             if not np.isfinite(fnorm):
                 break
             if its == 0:
                 fnorm0 = fnorm
-            if fnorm <= cfg.atol or (its > 0 and (fnorm <= cfg.rtol * fnorm0
-                                                  or snorm <= STEP_TOLERANCE * x.norm())):
+            if fnorm <= cfg.atol or (
+                its > 0 and (fnorm <= cfg.rtol * fnorm0 or snorm <= STEP_TOLERANCE * x.norm())
+            ):
                 ok = True
                 break
             if its >= cfg.max_iterations:
@@ -461,30 +487,50 @@ class TimeIntegrator:
             rise = model.max_healing()
             stats.max_healing = max(stats.max_healing, rise)
             if rise > HEALING_TOLERANCE:
-                found.append(("phi_rising", rise, f"phi rose by {rise:.3g} at a node in the "
-                              f"step to t = {t:.6g} (irreversibility broken)"))
+                found.append(
+                    (
+                        "phi_rising",
+                        rise,
+                        f"phi rose by {rise:.3g} at a node in the "
+                        f"step to t = {t:.6g} (irreversibility broken)",
+                    )
+                )
         if hasattr(model, "pressure_oscillation"):
             indicator = model.pressure_oscillation()
             if indicator is not None:
                 stats.max_pressure_oscillation = max(stats.max_pressure_oscillation, indicator)
                 if indicator > cfg.checkerboard_bound:
-                    found.append(("pressure_checkerboard", indicator,
-                                  f"pressure oscillation indicator {indicator:.3g} above "
-                                  f"solver.checkerboard_bound = {cfg.checkerboard_bound:g} "
-                                  f"at t = {t:.6g}"))
+                    found.append(
+                        (
+                            "pressure_checkerboard",
+                            indicator,
+                            f"pressure oscillation indicator {indicator:.3g} above "
+                            f"solver.checkerboard_bound = {cfg.checkerboard_bound:g} "
+                            f"at t = {t:.6g}",
+                        )
+                    )
         if self._unconverged_change is not None:
             stats.staggered_unconverged += 1
             change = self._unconverged_change
-            found.append(("staggered_unconverged", change,
-                          f"staggered alternation stopped after {cfg.staggered_max_iterations} "
-                          f"iterations with phi still changing by {change:.3g} (tolerance "
-                          f"{cfg.staggered_tolerance:g}) at t = {t:.6g}"))
+            found.append(
+                (
+                    "staggered_unconverged",
+                    change,
+                    f"staggered alternation stopped after {cfg.staggered_max_iterations} "
+                    f"iterations with phi still changing by {change:.3g} (tolerance "
+                    f"{cfg.staggered_tolerance:g}) at t = {t:.6g}",
+                )
+            )
             self._unconverged_change = None
         for kind, value, message in found:
             if stats.add_failure(kind, t, value, message):
                 log.warn(message)
-        stopping = [f for f in found if cfg.on_failure == "strict"
-                    or (cfg.on_failure == "stop" and f[0] != "pressure_checkerboard")]
+        stopping = [
+            f
+            for f in found
+            if cfg.on_failure == "strict"
+            or (cfg.on_failure == "stop" and f[0] != "pressure_checkerboard")
+        ]
         if stopping:
             raise FailureDetected(t, self.dt, stopping[0][2])
 
@@ -499,8 +545,9 @@ class TimeIntegrator:
         while True:
             dt = min(self.dt, self.dt_cap, cfg.dt_max, t_stop - t)
             if dt < cfg.dt_min * (1 - 1e-12) and t_stop - t > cfg.dt_min:
-                self.stats.add_failure("not_converged", t, self.dt,
-                                       f"time step fell below dt_min at t = {t:.6g}")
+                self.stats.add_failure(
+                    "not_converged", t, self.dt, f"time step fell below dt_min at t = {t:.6g}"
+                )
                 raise StepTooSmall(t, self.dt)
             self._predict(dt)
             converged, its = self.step(t, dt, stretch)

@@ -78,8 +78,9 @@ class BorderedNewton:
         self.phi_rows = model.base.phi_owned
         self.mask = self.b.duplicate()
         self.scratch = self.b.duplicate()
-        self.bc_rows = np.unique(np.concatenate(
-            [bc.dof_indices()[0][: bc.dof_indices()[1]] for bc in model.bcs]))
+        self.bc_rows = np.unique(
+            np.concatenate([bc.dof_indices()[0][: bc.dof_indices()[1]] for bc in model.bcs])
+        )
         self.driven = np.ones(n_owned)
         self.smoothing = model.case.steady.irreversibility_smoothing
         # homotopy from the smooth equation (0) to the irreversible one (1)
@@ -130,8 +131,9 @@ class BorderedNewton:
         self.stats["residual_evaluations"] += 1
         xa, f = self.x.getArray(readonly=True), self.b.getArray(readonly=True)
         # vinewtonrsls's rule: a dof is active at a bound that its Newton step would cross
-        self.free = (((xa > self.lower + ACTIVE_TOLERANCE) | (f < 0.0))
-                     & ((xa < self.upper - ACTIVE_TOLERANCE) | (f > 0.0)))
+        self.free = ((xa > self.lower + ACTIVE_TOLERANCE) | (f < 0.0)) & (
+            (xa < self.upper - ACTIVE_TOLERANCE) | (f > 0.0)
+        )
         local = float(np.dot(f[self.free], f[self.free]))
         return float(np.sqrt(m.mesh.comm.allreduce(local)))
 
@@ -237,14 +239,18 @@ class BorderedNewton:
                     print(f"      tip {phi_tip:.4f} a {a_tip:.3e} z {z_tip:.3e} dmu {dmu:.3e}")
                 # a trust region on the parameter: a tip far off its level has a small
                 # sensitivity z_tip, and the step it asks for is no guide
-                limit = MAX_PARAMETER_STEP * abs(self.get_parameter() - (
-                    1.0 if self.mode == "speed" else 0.0))
+                limit = MAX_PARAMETER_STEP * abs(
+                    self.get_parameter() - (1.0 if self.mode == "speed" else 0.0)
+                )
                 if abs(dmu) > limit:
-                        dmu = float(np.sign(dmu)) * limit
+                    dmu = float(np.sign(dmu)) * limit
                 self.a.axpy(dmu, self.z)
             # An update at round-off of the state: converged (the residual is at its floor).
-            if self.a.norm(PETSc.NormType.NORM_INFINITY) < STEP_TOLERANCE and \
-                    abs(dmu) < STEP_TOLERANCE and norm <= 1e-4 * first:
+            if (
+                self.a.norm(PETSc.NormType.NORM_INFINITY) < STEP_TOLERANCE
+                and abs(dmu) < STEP_TOLERANCE
+                and norm <= 1e-4 * first
+            ):
                 return True, its, norm
             its += 1
             self.stats["newton_iterations"] += 1
@@ -258,16 +264,22 @@ class BorderedNewton:
                 if bordered:
                     self.set_parameter(mu0 + step * dmu)
                 trial = self.residual_norm()
-                if np.isfinite(trial) and trial < max(norm, cfg.atol) * (1 - 1e-4 * step) \
-                        or step < 0.5 ** LINE_SEARCH_HALVINGS:
+                if (
+                    np.isfinite(trial)
+                    and trial < max(norm, cfg.atol) * (1 - 1e-4 * step)
+                    or step < 0.5**LINE_SEARCH_HALVINGS
+                ):
                     break
                 step /= 2
             x0.destroy()
             norm = trial
             if DEBUG:
-                print(f"    newton {its}: |R| = {norm:.3e}, step {step:g}, mu = "
-                      f"{self.get_parameter():.6g} phi in [{m.w.x.array[m.base.phi_dofs].min():.3g}, "
-                      f"{m.w.x.array[m.base.phi_dofs].max():.4g}]", flush=True)
+                print(
+                    f"    newton {its}: |R| = {norm:.3e}, step {step:g}, mu = "
+                    f"{self.get_parameter():.6g} phi in [{m.w.x.array[m.base.phi_dofs].min():.3g}, "
+                    f"{m.w.x.array[m.base.phi_dofs].max():.4g}]",
+                    flush=True,
+                )
             tip_error = abs(m.tip_value(m.w.x.array) - level) if bordered else 0.0
 
     def pseudo_transient(self, bordered: bool = True, initial: float | None = None) -> dict:
@@ -284,8 +296,12 @@ class BorderedNewton:
             its_total += its
             steps += 1
             if ok and final:
-                return {"pseudo_time_steps": steps, "pseudo_time_rejected": failed,
-                        "newton_iterations": its_total, "converged": True}
+                return {
+                    "pseudo_time_steps": steps,
+                    "pseudo_time_rejected": failed,
+                    "newton_iterations": its_total,
+                    "converged": True,
+                }
             if ok:
                 dtau *= cfg.pseudo_time_growth if its <= 6 else 1.0
             else:
@@ -297,8 +313,12 @@ class BorderedNewton:
                 if dtau < 1e-6:
                     break
         m.inv_dtau.value = 0.0
-        return {"pseudo_time_steps": steps, "pseudo_time_rejected": failed,
-                "newton_iterations": its_total, "converged": False}
+        return {
+            "pseudo_time_steps": steps,
+            "pseudo_time_rejected": failed,
+            "newton_iterations": its_total,
+            "converged": False,
+        }
 
 
 # ---------------------------------------------------------------------------- guesses
@@ -323,8 +343,9 @@ def initial_state(model, stretch: float) -> None:
     # The first row of band cells broken through (their nodes at the floor): the wake's
     # opening then has a soft row of cells to go into while the guess is relaxed.
     shifted = np.maximum(np.abs(xy[:, 1]) - case.mesh.size_band, 0.0)
-    profile = np.maximum(wake_profile(shifted, mat.kappa, mat.fracture_energy_density),
-                         GUESS_PHI_FLOOR)
+    profile = np.maximum(
+        wake_profile(shifted, mat.kappa, mat.fracture_energy_density), GUESS_PHI_FLOOR
+    )
     phi = 1 - (1 - profile) * blend
     arr = model.w.x.array
     arr[:] = 0.0
@@ -378,8 +399,10 @@ def start(newton: BorderedNewton, v: float, stretch: float, ramp_steps: int = 20
         model.w.x.array[:] = saved
         step /= 2
         if step < (stretch - 1.0) / (64 * ramp_steps):
-            raise NoSteadyState(f"steady: the starting guess did not reach mechanical "
-                                f"equilibrium at stretch {target:.4g} ({ramp} Newton iterations)")
+            raise NoSteadyState(
+                f"steady: the starting guess did not reach mechanical "
+                f"equilibrium at stretch {target:.4g} ({ramp} Newton iterations)"
+            )
     newton.stretch = stretch
     model.v.value = v
     model.w_prev.x.array[:] = model.w.x.array

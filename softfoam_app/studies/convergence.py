@@ -35,8 +35,13 @@ def finished_run(folder: Path, case: Case) -> dict | None:
     return summary
 
 
-def convergence(case_file: str, sizes: list[float], out: str | None,
-                overrides: list[str], comm: MPI.Comm = MPI.COMM_WORLD) -> dict:
+def convergence(
+    case_file: str,
+    sizes: list[float],
+    out: str | None,
+    overrides: list[str],
+    comm: MPI.Comm = MPI.COMM_WORLD,
+) -> dict:
     from softfoam_app.runner import run_case
 
     base = load_case(case_file, overrides)
@@ -51,22 +56,30 @@ def convergence(case_file: str, sizes: list[float], out: str | None,
         if summary is None:
             added = bool(restart.only_levels_added(sub, case)) if comm.rank == 0 else None
             added = comm.bcast(added, root=0)
-            log.info(f"size_band {size:g}: " + ("adding hold levels to " + str(sub) if added
-                                                else "running"))
+            log.info(
+                f"size_band {size:g}: "
+                + ("adding hold levels to " + str(sub) if added else "running")
+            )
             summary = run_case(case, str(sub), comm, resume=str(sub) if added else None)
         else:
             log.info(f"size_band {size:g}: reusing {sub}")
         exact = summary["gamma_bulk_analytic"]
-        rows.append({
-            "size_band": size, "dofs": summary["mesh"]["dofs"],
-            "gamma_0": summary["gamma_0"], "gamma_0_stderr": summary["gamma_0_stderr"],
-            "gamma_0_error": _rel(summary["gamma_0"], exact),
-            "band_energy_0": summary["fit"].get("band_energy_0"),
-            "band_energy_error": _rel(summary["fit"].get("band_energy_0"), exact),
-            "wall_seconds": _wall(summary), "folder": str(sub),
-            "curve": [[lv["v"], lv["G"]] for lv in summary["levels"]
-                      if lv.get("status") == "steady"],
-        })
+        rows.append(
+            {
+                "size_band": size,
+                "dofs": summary["mesh"]["dofs"],
+                "gamma_0": summary["gamma_0"],
+                "gamma_0_stderr": summary["gamma_0_stderr"],
+                "gamma_0_error": _rel(summary["gamma_0"], exact),
+                "band_energy_0": summary["fit"].get("band_energy_0"),
+                "band_energy_error": _rel(summary["fit"].get("band_energy_0"), exact),
+                "wall_seconds": _wall(summary),
+                "folder": str(sub),
+                "curve": [
+                    [lv["v"], lv["G"]] for lv in summary["levels"] if lv.get("status") == "steady"
+                ],
+            }
+        )
     result = {"case": str(case_file), "gamma_bulk_analytic": exact, "rows": rows}
     for key in ("gamma_0", "band_energy_0"):
         values = [r[key] for r in rows]
@@ -89,8 +102,11 @@ def convergence(case_file: str, sizes: list[float], out: str | None,
 def _wall(summary: dict) -> float:
     """A size's wall time: its levels' (however many sessions ran them) plus set-up."""
     seconds = summary["wall_seconds"]
-    return (sum(level["wall_seconds"] for level in summary["levels"])
-            + seconds.get("meshing", 0.0) + seconds.get("setup", 0.0))
+    return (
+        sum(level["wall_seconds"] for level in summary["levels"])
+        + seconds.get("meshing", 0.0)
+        + seconds.get("setup", 0.0)
+    )
 
 
 def _rel(value, exact):
@@ -98,32 +114,43 @@ def _rel(value, exact):
 
 
 def format_table(result: dict) -> str:
-    lines = [f"{'h_band':>7} {'dofs':>7} {'Gamma_0':>9} {'err':>7} {'band_0':>8} {'err':>7} "
-             f"{'wall_s':>8}"]
+    lines = [
+        f"{'h_band':>7} {'dofs':>7} {'Gamma_0':>9} {'err':>7} {'band_0':>8} {'err':>7} "
+        f"{'wall_s':>8}"
+    ]
 
     def num(v, fmt):
         return format(v, fmt) if v is not None else "-"
 
     for r in result["rows"]:
-        lines.append(f"{r['size_band']:7g} {r['dofs']:7d} {num(r['gamma_0'], '9.4f')} "
-                     f"{num(r['gamma_0_error'], '+7.1%')} {num(r['band_energy_0'], '8.4f')} "
-                     f"{num(r['band_energy_error'], '+7.1%')} {r['wall_seconds']:8.0f}")
+        lines.append(
+            f"{r['size_band']:7g} {r['dofs']:7d} {num(r['gamma_0'], '9.4f')} "
+            f"{num(r['gamma_0_error'], '+7.1%')} {num(r['band_energy_0'], '8.4f')} "
+            f"{num(r['band_energy_error'], '+7.1%')} {r['wall_seconds']:8.0f}"
+        )
     ext = result.get("gamma_0_equal_speed")
     if ext and ext["value"] is not None:
-        orders = (f"{ext['order']:.2f} ({min(ext['orders']):.2f}-{max(ext['orders']):.2f})"
-                  if ext["order"] is not None else "-")
-        lines.append(f"extrapolated at equal crack speed (v {ext['v_range'][0]:.2f}-"
-                     f"{ext['v_range'][1]:.2f}): Gamma_0 {ext['value']:.4f} "
-                     f"(error {num(ext['error'], '+.2%')}, estimate "
-                     f"+-{ext['error_estimate']:.4f}, observed order {orders}; {ext['status']})")
+        orders = (
+            f"{ext['order']:.2f} ({min(ext['orders']):.2f}-{max(ext['orders']):.2f})"
+            if ext["order"] is not None
+            else "-"
+        )
+        lines.append(
+            f"extrapolated at equal crack speed (v {ext['v_range'][0]:.2f}-"
+            f"{ext['v_range'][1]:.2f}): Gamma_0 {ext['value']:.4f} "
+            f"(error {num(ext['error'], '+.2%')}, estimate "
+            f"+-{ext['error_estimate']:.4f}, observed order {orders}; {ext['status']})"
+        )
     elif ext:
         lines.append(f"extrapolated at equal crack speed: not possible ({ext['status']})")
     for key, label in (("gamma_0", "Gamma_0"), ("band_energy_0", "band energy")):
         ext = result.get(f"{key}_extrapolated")
         if ext:
             order = f"{ext['order']:.2f}" if ext["order"] is not None else "-"
-            lines.append(f"extrapolated {label}: {ext['value']:.4f} "
-                         f"(error {num(ext['error'], '+.2%')}, estimate +-{ext['error_estimate']:.4f}, "
-                         f"observed order {order}; {ext['status']})")
+            lines.append(
+                f"extrapolated {label}: {ext['value']:.4f} "
+                f"(error {num(ext['error'], '+.2%')}, estimate +-{ext['error_estimate']:.4f}, "
+                f"observed order {order}; {ext['status']})"
+            )
     lines.append(f"analytic bulk value: {result['gamma_bulk_analytic']:.4f} r Wc")
     return "\n".join(lines)

@@ -36,8 +36,6 @@ from softfoam_app.measure.effective import mirror_rectangle
 MODULUS_STEP = 1e-3
 
 
-
-
 def one_sided_slope(values, step: float) -> float:
     """d/dstretch at the first of three equally spaced values (second order)."""
     v0, v1, v2 = values
@@ -59,23 +57,30 @@ def stress_stretch(case: Case, stretches, comm: MPI.Comm = MPI.COMM_WORLD) -> di
     targets = sorted({float(s) for s in stretches} | set(start))
     if not is_lattice(case.geometry.kind):
         states = [uniaxial_state(s, mu, K) for s in targets]
-        curve = {"stretch": targets,
-                 "W_eff": [st["energy_density"] for st in states],
-                 "nominal_stress": [st["nominal_stress"] for st in states],
-                 "lateral_stretch": [st["lateral_stretch"] for st in states]}
+        curve = {
+            "stretch": targets,
+            "W_eff": [st["energy_density"] for st in states],
+            "nominal_stress": [st["nominal_stress"] for st in states],
+            "lateral_stretch": [st["lateral_stretch"] for st in states],
+        }
         method, mesh_info = "closed form", None
     else:
         from softfoam_app.measure.effective import effective_energy_curve
 
         cell = build_domain(case, comm, part="cell")
         _, _, width, height = mirror_rectangle(case.geometry)
-        curve = effective_energy_curve(cell.mesh, cell.facet_tags, cell.markers, mat,
-                                       targets, (width, height),
-                                       elements=case.solver.elements)
+        curve = effective_energy_curve(
+            cell.mesh,
+            cell.facet_tags,
+            cell.markers,
+            mat,
+            targets,
+            (width, height),
+            elements=case.solver.elements,
+        )
         cells = cell.mesh.topology.index_map(cell.mesh.topology.dim).size_global
         method = "mirror cell"
-        mesh_info = {"file": str(cell.mesh_file), "cells": cells,
-                     "cell_size": [width, height]}
+        mesh_info = {"file": str(cell.mesh_file), "cells": cells, "cell_size": [width, height]}
     stretch = np.asarray(curve["stretch"])
     stress = np.asarray(curve["nominal_stress"])
     solid = np.array([uniaxial_state(s, mu, K)["nominal_stress"] for s in stretch])
@@ -83,14 +88,21 @@ def stress_stretch(case: Case, stretches, comm: MPI.Comm = MPI.COMM_WORLD) -> di
     first = [index[s] for s in start]
     modulus = one_sided_slope(stress[first], h)
     solid_modulus = one_sided_slope(solid[first], h)
-    out = {"method": method, "kind": case.geometry.kind,
-           "stretch": stretch.tolist(), "nominal_stress": stress.tolist(),
-           "W_eff": list(curve["W_eff"]), "lateral_stretch": list(curve["lateral_stretch"]),
-           "tangent_modulus": np.gradient(stress, stretch).tolist(),
-           "solid_nominal_stress": solid.tolist(),
-           "initial_modulus": float(modulus), "solid_initial_modulus": float(solid_modulus),
-           "modulus_ratio": float(modulus / solid_modulus),
-           "shear_modulus": mu, "bulk_modulus": K}
+    out = {
+        "method": method,
+        "kind": case.geometry.kind,
+        "stretch": stretch.tolist(),
+        "nominal_stress": stress.tolist(),
+        "W_eff": list(curve["W_eff"]),
+        "lateral_stretch": list(curve["lateral_stretch"]),
+        "tangent_modulus": np.gradient(stress, stretch).tolist(),
+        "solid_nominal_stress": solid.tolist(),
+        "initial_modulus": float(modulus),
+        "solid_initial_modulus": float(solid_modulus),
+        "modulus_ratio": float(modulus / solid_modulus),
+        "shear_modulus": mu,
+        "bulk_modulus": K,
+    }
     if mesh_info:
         out["mesh"] = mesh_info
     if "statistics" in curve:
@@ -115,9 +127,15 @@ def peak_driving_energy(case: Case, stretches, comm: MPI.Comm = MPI.COMM_WORLD) 
     mat = case.material
     cell_domain = build_domain(case, comm, part="cell")
     _, _, width, height = mirror_rectangle(case.geometry)
-    cell = MirrorCell(cell_domain.mesh, cell_domain.facet_tags, cell_domain.markers,
-                      mat.shear_modulus, mat.bulk_modulus, (width, height),
-                      case.solver.elements)
+    cell = MirrorCell(
+        cell_domain.mesh,
+        cell_domain.facet_tags,
+        cell_domain.markers,
+        mat.shear_modulus,
+        mat.bulk_modulus,
+        (width, height),
+        case.solver.elements,
+    )
     u, p = ufl.split(cell.w)
     F2 = ufl.Identity(2) + ufl.grad(u)
     drive = foam.neo_hookean(F2, mat.shear_modulus) - p * (ufl.det(F2) - 1)
@@ -146,13 +164,13 @@ def onset_stretch(curve: dict) -> float | None:
     k = int(above[0])
     if k == 0:
         return float(stretch[0])
-    return float(np.interp(1.0, peak[k - 1:k + 1], stretch[k - 1:k + 1]))
+    return float(np.interp(1.0, peak[k - 1 : k + 1], stretch[k - 1 : k + 1]))
 
 
-def write_curve(case: Case, stretches=None, out: str | None = None,
-                comm: MPI.Comm = MPI.COMM_WORLD) -> str:
+def write_curve(
+    case: Case, stretches=None, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
+) -> str:
     """`softfoam curve`: the stress-stretch scene; writes curve.json and curve.png."""
-
 
     if stretches is None:
         stretches = [round(1.0 + 0.05 * k, 4) for k in range(1, 61)]
@@ -160,9 +178,11 @@ def write_curve(case: Case, stretches=None, out: str | None = None,
     folder = Path(out or f"results/{case.name}_curve")
     if comm.rank == 0:
         folder.mkdir(parents=True, exist_ok=True)
-    results.write_json_atomic(folder / "curve.json",
-                         {"versions": results.versions(), "case": case.model_dump(mode="json"),
-                          **curve}, comm)
+    results.write_json_atomic(
+        folder / "curve.json",
+        {"versions": results.versions(), "case": case.model_dump(mode="json"), **curve},
+        comm,
+    )
     if comm.rank == 0:
         import matplotlib
 
@@ -182,9 +202,11 @@ def write_curve(case: Case, stretches=None, out: str | None = None,
         fig.tight_layout()
         fig.savefig(folder / "curve.png", dpi=120)
         plt.close(fig)
-    lines = [f"{case.name}: {curve['method']}; initial modulus {curve['initial_modulus']:.4g} Wc"
-             f" = {curve['modulus_ratio']:.3g} x the solid's ({curve['solid_initial_modulus']:.4g})",
-             f"{'stretch':>8} {'s/Wc':>11} {'ds/dstretch':>12}"]
+    lines = [
+        f"{case.name}: {curve['method']}; initial modulus {curve['initial_modulus']:.4g} Wc"
+        f" = {curve['modulus_ratio']:.3g} x the solid's ({curve['solid_initial_modulus']:.4g})",
+        f"{'stretch':>8} {'s/Wc':>11} {'ds/dstretch':>12}",
+    ]
     for x, y, m in zip(curve["stretch"], curve["nominal_stress"], curve["tangent_modulus"]):
         lines.append(f"{x:8.3f} {y:11.4g} {m:12.4g}")
     lines.append(f"written: {folder / 'curve.json'}, {folder / 'curve.png'}")

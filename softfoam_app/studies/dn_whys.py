@@ -1,6 +1,6 @@
 """Gamma_0 against W_hys over a DN-gel sweep (the source's Gamma ~ W_hys^0.52).
 
-    python -m softfoam_app.studies.dn_whys results/sweeps/dn_gamma_whys_small
+python -m softfoam_app.studies.dn_whys results/sweeps/dn_gamma_whys_small
 """
 
 from __future__ import annotations
@@ -29,9 +29,13 @@ def power_fit(w_hys, gamma, gamma_stderr=None) -> dict:
 
     x, y = np.log(np.asarray(w_hys, float)), np.log(np.asarray(gamma, float))
     fit = linear_fit(x, y)
-    out = {"power": fit["slope"], "power_stderr": fit["slope_stderr"],
-           "prefactor": float(np.exp(fit["intercept"])), "points": fit["points"],
-           "source_power": 0.52}
+    out = {
+        "power": fit["slope"],
+        "power_stderr": fit["slope_stderr"],
+        "prefactor": float(np.exp(fit["intercept"])),
+        "points": fit["points"],
+        "source_power": 0.52,
+    }
     if gamma_stderr is not None and all(s is not None for s in gamma_stderr):
         sigma = np.asarray(gamma_stderr, float) / np.asarray(gamma, float)  # of log Gamma
         if np.all(sigma > 0):
@@ -53,7 +57,6 @@ def steady_state_fit(summary: dict, folder, tolerance: float = SPEED_TOLERANCE) 
 
     Returns the fit (crack.fracture_energy_fit) with levels: G, v, speed_change, status."""
 
-
     levels = []
     for level in summary["levels"]:
         level = dict(level)
@@ -63,14 +66,15 @@ def steady_state_fit(summary: dict, folder, tolerance: float = SPEED_TOLERANCE) 
         if change is None and level.get("status") == "steady" and history.is_file():
             columns = read_history(history)
             change = crack.speed_change(columns["t"], columns["tip"], vel["window"])
-        if level.get("status") == "steady" and change is not None \
-                and abs(change - 1.0) > tolerance:
+        if level.get("status") == "steady" and change is not None and abs(change - 1.0) > tolerance:
             level["status"] = "not_steady"
         level["speed_change"] = change
         levels.append(level)
     fit = crack.fracture_energy_fit(levels)
-    fit["levels"] = [{"G": lv["G"], "v": lv.get("v"), "speed_change": lv["speed_change"],
-                      "status": lv["status"]} for lv in levels]
+    fit["levels"] = [
+        {"G": lv["G"], "v": lv.get("v"), "speed_change": lv["speed_change"], "status": lv["status"]}
+        for lv in levels
+    ]
     return fit
 
 
@@ -82,44 +86,63 @@ def sweep_report(sweep_json, speed_tolerance: float = SPEED_TOLERANCE) -> dict:
     Gamma_0 here is steady_state_fit's (levels at a constant speed only, within
     speed_tolerance); the run's own fit is kept as gamma_0_run."""
 
-
     sweep = json.loads(Path(sweep_json).read_text())
     base = Path(sweep_json).parent
     rows, second = [], None
     for row in sweep["points"]:
         folder = base / row["folder"] if row.get("folder") else None
-        summary = (json.loads((folder / "summary.json").read_text())
-                   if folder and (folder / "summary.json").is_file() else None)
+        summary = (
+            json.loads((folder / "summary.json").read_text())
+            if folder and (folder / "summary.json").is_file()
+            else None
+        )
         if summary is None:
             continue
-        material = DNGel.model_validate({k: v for k, v in summary["case"]["material"].items()
-                                         if k in DNGel.model_fields})
+        material = DNGel.model_validate(
+            {k: v for k, v in summary["case"]["material"].items() if k in DNGel.model_fields}
+        )
         dn = summary.get("dn_gel", {})
         steady = steady_state_fit(summary, folder, speed_tolerance)
-        entry = {"point": row["point"], "values": row["values"],
-                 "gamma_0": steady.get("gamma_0"), "gamma_0_stderr": steady.get("gamma_0_stderr"),
-                 "gamma_0_run": summary.get("gamma_0"), "levels": steady["levels"],
-                 "process_zone_height": dn.get("process_zone_height"),
-                 "budiansky_hutchinson_height": dn.get("budiansky_hutchinson", {}).get("height")}
+        entry = {
+            "point": row["point"],
+            "values": row["values"],
+            "gamma_0": steady.get("gamma_0"),
+            "gamma_0_stderr": steady.get("gamma_0_stderr"),
+            "gamma_0_run": summary.get("gamma_0"),
+            "levels": steady["levels"],
+            "process_zone_height": dn.get("process_zone_height"),
+            "budiansky_hutchinson_height": dn.get("budiansky_hutchinson", {}).get("height"),
+        }
         if material.first_network_modulus < 1e-6:
             second = entry
             entry["role"] = "second network alone"
         else:
             uni = curve(material, UniaxialLoading())
-            entry.update(W_hys=hysteresis_energy(material), theta_T=uni["theta_T"],
-                         theta_T_over_theta_e=uni["theta_T_over_theta_e"])
+            entry.update(
+                W_hys=hysteresis_energy(material),
+                theta_T=uni["theta_T"],
+                theta_T_over_theta_e=uni["theta_T_over_theta_e"],
+            )
         rows.append(entry)
     fitted = [r for r in rows if r.get("W_hys") and r["gamma_0"]]
-    report = {"speed_tolerance": speed_tolerance, "points": rows,
-              "gamma_second_network": second["gamma_0"] if second else None}
+    report = {
+        "speed_tolerance": speed_tolerance,
+        "points": rows,
+        "gamma_second_network": second["gamma_0"] if second else None,
+    }
     if report["gamma_second_network"]:
         for r in rows:
             if r.get("W_hys") and r["gamma_0"]:
                 r["toughening"] = r["gamma_0"] / report["gamma_second_network"]
-    report["fit"] = (power_fit([r["W_hys"] for r in fitted], [r["gamma_0"] for r in fitted],
-                               [r["gamma_0_stderr"] for r in fitted])
-                     if len({r["W_hys"] for r in fitted}) >= 2 else
-                     {"status": "fewer than two points with a Gamma_0"})
+    report["fit"] = (
+        power_fit(
+            [r["W_hys"] for r in fitted],
+            [r["gamma_0"] for r in fitted],
+            [r["gamma_0_stderr"] for r in fitted],
+        )
+        if len({r["W_hys"] for r in fitted}) >= 2
+        else {"status": "fewer than two points with a Gamma_0"}
+    )
     return report
 
 
@@ -128,10 +151,14 @@ def main(argv=None) -> int:
 
     parser = argparse.ArgumentParser(prog="python -m softfoam_app.studies.dn_whys")
     parser.add_argument("sweep", help="results folder of a dn_gamma_whys sweep (or its sweep.json)")
-    parser.add_argument("--speed-tolerance", type=float, default=SPEED_TOLERANCE,
-                        help="a steady level's crack speed may change by this fraction from "
-                             "the near to the far half of the steady window (default "
-                             f"{SPEED_TOLERANCE}; inf keeps every level the run fitted)")
+    parser.add_argument(
+        "--speed-tolerance",
+        type=float,
+        default=SPEED_TOLERANCE,
+        help="a steady level's crack speed may change by this fraction from "
+        "the near to the far half of the steady window (default "
+        f"{SPEED_TOLERANCE}; inf keeps every level the run fitted)",
+    )
     args = parser.parse_args(argv)
     path = Path(args.sweep)
     path = path / "sweep.json" if path.is_dir() else path

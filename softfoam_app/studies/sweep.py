@@ -46,8 +46,9 @@ from softfoam_app.errors import CaseError, EnvironmentFailure, SoftfoamError
 from softfoam_app.io import results
 from softfoam_app.io.restart import Interrupted, only_levels_added
 
-DottedKey = Annotated[str, StringConstraints(
-    pattern=r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")]
+DottedKey = Annotated[
+    str, StringConstraints(pattern=r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")
+]
 MAX_SLUG = 120  # longer names are cut and made unique by a hash (file names stop at 255)
 FAILED = "failed.json"  # in a point's folder: why its last run stopped before a summary
 
@@ -59,8 +60,10 @@ class SweepFile(BaseModel):
     """The case file every point starts from, relative to the sweep file."""
     fixed: dict[DottedKey, Any] = Field(default_factory=dict, alias="set")
     """Dotted key -> value applied to every point, as --set KEY=VALUE would."""
-    vary: Annotated[dict[DottedKey, Annotated[list[Any], Field(min_length=1)]],
-                    Field(min_length=1)] | None = None
+    vary: (
+        Annotated[dict[DottedKey, Annotated[list[Any], Field(min_length=1)]], Field(min_length=1)]
+        | None
+    ) = None
     """Dotted key -> list of values; the points are their cartesian product."""
     points: Annotated[list[dict[DottedKey, Any]], Field(min_length=1)] | None = None
     """A list of points, each a mapping of dotted key -> value (instead of vary)."""
@@ -135,7 +138,7 @@ def _assign(data: dict, key: str, value: Any, source: str) -> None:
             node[part] = {}
         node = node[part]
         if not isinstance(node, dict):
-            raise CaseError(f"{source}: {key}: {'.'.join(parts[:depth + 1])} is not a section")
+            raise CaseError(f"{source}: {key}: {'.'.join(parts[: depth + 1])} is not a section")
     node[parts[-1]] = copy.deepcopy(value)
 
 
@@ -169,15 +172,17 @@ def slug(values: dict[str, Any]) -> str:
     text = re.sub(r"[^A-Za-z0-9._,=+-]+", "_", text) or "base"
     if len(text) > MAX_SLUG:
         digest = hashlib.sha256(_same(values).encode()).hexdigest()[:10]
-        text = f"{text[:MAX_SLUG - 11]}-{digest}"
+        text = f"{text[: MAX_SLUG - 11]}-{digest}"
     return text
 
 
 def _point_values(path: Path, spec: SweepFile) -> tuple[list[str], list[dict[str, Any]]]:
     """The varied keys (in the order written) and each point's values."""
     if (spec.vary is None) == (spec.points is None):
-        raise CaseError(f"{path}: vary, points: give exactly one of them "
-                        f"(vary: a product of value lists; points: a list of points)")
+        raise CaseError(
+            f"{path}: vary, points: give exactly one of them "
+            f"(vary: a product of value lists; points: a list of points)"
+        )
     if spec.vary is not None:
         for key, values in spec.vary.items():
             if len({_same(v) for v in values}) != len(values):
@@ -202,10 +207,12 @@ def _no_overlap(path: Path, label: str, keys: list[str]) -> None:
     """Two keys of one point must not set the same case key (mesh.size_band and mesh:
     {size_band: ...}): one value would run and the table would show the other."""
     for i, a in enumerate(keys):
-        for b in keys[i + 1:]:
+        for b in keys[i + 1 :]:
             if _overlap(a, b):
-                raise CaseError(f"{path}: {label}: {a} and {b} both set "
-                                f"{a if len(a) > len(b) else b}; give it once")
+                raise CaseError(
+                    f"{path}: {label}: {a} and {b} both set "
+                    f"{a if len(a) > len(b) else b}; give it once"
+                )
 
 
 def _check_keys(path: Path, spec: SweepFile, keys: list[str], overrides: list[str]) -> str:
@@ -213,30 +220,39 @@ def _check_keys(path: Path, spec: SweepFile, keys: list[str], overrides: list[st
     x = spec.x or keys[0]
     for label, key in (("x", x), ("group", spec.group)):
         if key is not None and key not in keys:
-            raise CaseError(f"{path}: {label}: {key} is not a varied key "
-                            f"(varied: {', '.join(keys)})")
+            raise CaseError(
+                f"{path}: {label}: {key} is not a varied key (varied: {', '.join(keys)})"
+            )
     if spec.group == x:
         raise CaseError(f"{path}: group: {spec.group} is already x")
     set_keys = [(f"set.{key}", key) for key in spec.fixed]
-    set_keys += [(f"--set {key}", key) for key in
-                 (item.partition("=")[0].strip() for item in overrides) if key]
+    set_keys += [
+        (f"--set {key}", key)
+        for key in (item.partition("=")[0].strip() for item in overrides)
+        if key
+    ]
     for label, key in set_keys:
         for varied in keys:
             if _overlap(key, varied):
-                raise CaseError(f"{path}: {label}: {varied} is varied by the sweep; a key is "
-                                f"either set for every point or varied")
+                raise CaseError(
+                    f"{path}: {label}: {varied} is varied by the sweep; a key is "
+                    f"either set for every point or varied"
+                )
     return x
 
 
-def load_sweep(path: str | Path, overrides: list[str] | None = None,
-               out: str | None = None) -> Sweep:
+def load_sweep(
+    path: str | Path, overrides: list[str] | None = None, out: str | None = None
+) -> Sweep:
     """Read and check a sweep file and the case of every point; nothing is written."""
     path = Path(path)
     overrides = list(overrides or [])
     data = _read_yaml(path, "sweep file")
     if not isinstance(data, dict):
-        raise CaseError(f"{path}: expected a mapping with the keys base and vary or points "
-                        f"(got {type(data).__name__})")
+        raise CaseError(
+            f"{path}: expected a mapping with the keys base and vary or points "
+            f"(got {type(data).__name__})"
+        )
     try:
         spec = SweepFile.model_validate(data)
     except ValidationError as exc:
@@ -245,8 +261,10 @@ def load_sweep(path: str | Path, overrides: list[str] | None = None,
     x = _check_keys(path, spec, keys, overrides)
     base = path.parent / spec.base
     if not base.is_file():
-        raise CaseError(f"{path}: base: cannot read the base case file {base} (no such file; "
-                        f"base is relative to the sweep file)")
+        raise CaseError(
+            f"{path}: base: cannot read the base case file {base} (no such file; "
+            f"base is relative to the sweep file)"
+        )
     base_data = _read_yaml(base, "base case file")
     if not isinstance(base_data, dict):
         raise CaseError(f"{base}: expected a mapping of sections (got {type(base_data).__name__})")
@@ -305,9 +323,11 @@ def _previous(point: Point) -> tuple[str, Any]:
         return "rerun", None
     case = point.case.model_dump(mode="json")
     if summary.get("case") != case:
-        return "conflict", (f"{point.folder} holds a run of another case "
-                            f"({_first_difference(summary.get('case'), case)}); choose another "
-                            f"out (--out DIR) or remove that folder")
+        return "conflict", (
+            f"{point.folder} holds a run of another case "
+            f"({_first_difference(summary.get('case'), case)}); choose another "
+            f"out (--out DIR) or remove that folder"
+        )
     if summary.get("status") == "done":
         return "reuse", summary
     # A point stopped part-way goes on from its finished levels and its checkpoint.
@@ -332,26 +352,50 @@ def _extended_from(point: Point) -> Path | None:
 
 def _row(sweep: Sweep, point: Point) -> dict:
     dump = point.case.model_dump(mode="json")
-    values = {key: point.values[key] if key in point.values else _lookup(dump, key)
-              for key in sweep.varied}
-    return {"point": point.number, "name": point.name, "values": values, "gamma_0": None,
-            "gamma_0_stderr": None, "status": "pending", "steady_levels": None,
-            "wall_seconds": None, "folder": str(point.folder.relative_to(sweep.out)),
-            "reused": False, "message": None, "gamma_bulk_analytic": None}
+    values = {
+        key: point.values[key] if key in point.values else _lookup(dump, key)
+        for key in sweep.varied
+    }
+    return {
+        "point": point.number,
+        "name": point.name,
+        "values": values,
+        "gamma_0": None,
+        "gamma_0_stderr": None,
+        "status": "pending",
+        "steady_levels": None,
+        "wall_seconds": None,
+        "folder": str(point.folder.relative_to(sweep.out)),
+        "reused": False,
+        "message": None,
+        "gamma_bulk_analytic": None,
+    }
 
 
 def _fill(row: dict, summary: dict, wall: float) -> None:
     levels = summary.get("levels", [])
-    row.update(gamma_0=summary.get("gamma_0"), gamma_0_stderr=summary.get("gamma_0_stderr"),
-               status=summary.get("status"), wall_seconds=wall,
-               steady_levels=sum(1 for lv in levels if lv.get("status") == "steady"),
-               message=summary.get("message"),
-               gamma_bulk_analytic=(summary.get("gamma_bulk_analytic")
-                                    if summary.get("gamma_0_error") is not None else None))
+    row.update(
+        gamma_0=summary.get("gamma_0"),
+        gamma_0_stderr=summary.get("gamma_0_stderr"),
+        status=summary.get("status"),
+        wall_seconds=wall,
+        steady_levels=sum(1 for lv in levels if lv.get("status") == "steady"),
+        message=summary.get("message"),
+        gamma_bulk_analytic=(
+            summary.get("gamma_bulk_analytic") if summary.get("gamma_0_error") is not None else None
+        ),
+    )
 
 
-CSV_TAIL = ("gamma_0", "gamma_0_stderr", "status", "steady_levels", "wall_seconds", "folder",
-            "message")
+CSV_TAIL = (
+    "gamma_0",
+    "gamma_0_stderr",
+    "status",
+    "steady_levels",
+    "wall_seconds",
+    "folder",
+    "message",
+)
 
 
 def _csv_value(value: Any) -> Any:
@@ -368,9 +412,13 @@ def write_tables(result: dict, out: Path, comm: MPI.Comm = MPI.COMM_WORLD) -> No
         writer = csv.writer(handle)
         writer.writerow(["point", *result["varied"], *CSV_TAIL])
         for row in result["points"]:
-            writer.writerow([row["point"], *(_csv_value(row["values"][k])
-                                             for k in result["varied"]),
-                             *(_csv_value(row[k]) for k in CSV_TAIL)])
+            writer.writerow(
+                [
+                    row["point"],
+                    *(_csv_value(row["values"][k]) for k in result["varied"]),
+                    *(_csv_value(row[k]) for k in CSV_TAIL),
+                ]
+            )
         results.write_text_atomic(out / "sweep.csv", handle.getvalue())
 
 
@@ -385,9 +433,14 @@ def _caused_by_interrupt(exc: BaseException | None) -> bool:
     return False
 
 
-def sweep(path: str | Path, out: str | None = None, overrides: list[str] | None = None,
-          dry_run: bool = False, comm: MPI.Comm = MPI.COMM_WORLD,
-          only: list[int] | None = None) -> dict:
+def sweep(
+    path: str | Path,
+    out: str | None = None,
+    overrides: list[str] | None = None,
+    dry_run: bool = False,
+    comm: MPI.Comm = MPI.COMM_WORLD,
+    only: list[int] | None = None,
+) -> dict:
     """Run (or, with dry_run, only check and list) every point of a sweep file; with only,
     just those point numbers (1-based; the others are reused if finished, else left
     pending)."""
@@ -395,22 +448,37 @@ def sweep(path: str | Path, out: str | None = None, overrides: list[str] | None 
     if only is not None:
         bad = sorted(n for n in set(only) if not 1 <= n <= len(plan.points))
         if bad:
-            raise SoftfoamError(f"--points {' '.join(map(str, bad))}: {plan.file} has points "
-                                f"1 to {len(plan.points)}")
+            raise SoftfoamError(
+                f"--points {' '.join(map(str, bad))}: {plan.file} has points "
+                f"1 to {len(plan.points)}"
+            )
     previous = [_previous(p) for p in plan.points] if comm.rank == 0 else None
     previous = comm.bcast(previous, root=0)
     conflicts = [detail for state, detail in previous if state == "conflict"]
     if conflicts:
         raise SoftfoamError("\n".join(conflicts))
-    result = {"softfoam_sweep_version": 1, "sweep": str(plan.file), "base": str(plan.base),
-              "set": plan.spec.fixed, "overrides": plan.overrides, "varied": plan.varied,
-              "x": plan.x, "group": plan.group, "status": "running",
-              "points": [_row(plan, p) for p in plan.points]}
+    result = {
+        "softfoam_sweep_version": 1,
+        "sweep": str(plan.file),
+        "base": str(plan.base),
+        "set": plan.spec.fixed,
+        "overrides": plan.overrides,
+        "varied": plan.varied,
+        "x": plan.x,
+        "group": plan.group,
+        "status": "running",
+        "points": [_row(plan, p) for p in plan.points],
+    }
     if dry_run:
         for row, (state, _) in zip(result["points"], previous):
-            row["status"] = {"reuse": "reuse", "rerun": "rerun", "run": "to run",
-                             "resume": "resume", "failed": "rerun (failed)",
-                             "extend": "add levels"}[state]
+            row["status"] = {
+                "reuse": "reuse",
+                "rerun": "rerun",
+                "run": "to run",
+                "resume": "resume",
+                "failed": "rerun (failed)",
+                "extend": "add levels",
+            }[state]
         if comm.rank == 0:
             print(format_table(result, dry_run=True))
         return result
@@ -450,20 +518,27 @@ def _run_points(plan: Sweep, result: dict, previous: list, only, comm: MPI.Comm)
                 row["status"] = "running"
                 start = time.perf_counter()
                 try:
-                    summary = run_case(point.case, str(point.folder), comm,
-                                       resume=str(point.folder) if state == "resume" else None,
-                                       command=f"softfoam sweep {plan.file}")
+                    summary = run_case(
+                        point.case,
+                        str(point.folder),
+                        comm,
+                        resume=str(point.folder) if state == "resume" else None,
+                        command=f"softfoam sweep {plan.file}",
+                    )
                 except EnvironmentFailure:
                     raise  # a full disk fails every point after this one too: stop here
                 except SoftfoamError as exc:
                     log.error(f"{label}: failed: {exc}")
-                    row.update(status="failed", message=str(exc),
-                               wall_seconds=time.perf_counter() - start)
+                    row.update(
+                        status="failed", message=str(exc), wall_seconds=time.perf_counter() - start
+                    )
                     if comm.rank == 0 and not (point.folder / "summary.json").exists():
                         point.folder.mkdir(parents=True, exist_ok=True)
-                        results.write_json_atomic(point.folder / FAILED, {
-                            "message": str(exc), "case": point.case.model_dump(mode="json")},
-                            MPI.COMM_SELF)
+                        results.write_json_atomic(
+                            point.folder / FAILED,
+                            {"message": str(exc), "case": point.case.model_dump(mode="json")},
+                            MPI.COMM_SELF,
+                        )
                 else:
                     _fill(row, summary, time.perf_counter() - start)
                     if comm.rank == 0:
@@ -472,15 +547,18 @@ def _run_points(plan: Sweep, result: dict, previous: list, only, comm: MPI.Comm)
     except BaseException as exc:  # Ctrl-C or a bug: keep the table true, then stop
         ctrl_c = _caused_by_interrupt(exc)
         if row is not None and row["status"] == "running":
-            row.update(status="interrupted",
-                       message="KeyboardInterrupt" if ctrl_c else f"{type(exc).__name__}: {exc}")
+            row.update(
+                status="interrupted",
+                message="KeyboardInterrupt" if ctrl_c else f"{type(exc).__name__}: {exc}",
+            )
         result["status"] = "interrupted"
         write_tables(result, plan.out, comm)
         if ctrl_c and not isinstance(exc, (KeyboardInterrupt, Interrupted)):
             raise KeyboardInterrupt from exc
         raise
-    result["status"] = ("done" if all(r["status"] == "done" for r in result["points"])
-                        else "incomplete")
+    result["status"] = (
+        "done" if all(r["status"] == "done" for r in result["points"]) else "incomplete"
+    )
     write_tables(result, plan.out, comm)
     if comm.rank == 0:
         plot(result, plan.out / "sweep.png")
@@ -502,10 +580,13 @@ def plot(result: dict, path: Path) -> None:
     from matplotlib.figure import Figure
 
     x_key = result["x"]
-    rows = [r for r in result["points"]
-            if r["gamma_0"] is not None and r["values"][x_key] is not None]
-    numeric = all(isinstance(r["values"][x_key], (int, float))
-                  and not isinstance(r["values"][x_key], bool) for r in rows)
+    rows = [
+        r for r in result["points"] if r["gamma_0"] is not None and r["values"][x_key] is not None
+    ]
+    numeric = all(
+        isinstance(r["values"][x_key], (int, float)) and not isinstance(r["values"][x_key], bool)
+        for r in rows
+    )
     curves: dict[str, list[dict]] = {}
     for row in rows:
         curves.setdefault(_curve_key(result, row), []).append(row)
@@ -515,15 +596,19 @@ def plot(result: dict, path: Path) -> None:
     for label, members in curves.items():
         if numeric:
             members = sorted(members, key=lambda r: r["values"][x_key])
-        xs = [r["values"][x_key] if numeric else _format_value(r["values"][x_key])
-              for r in members]
+        xs = [r["values"][x_key] if numeric else _format_value(r["values"][x_key]) for r in members]
         errors = [r["gamma_0_stderr"] or 0.0 for r in members]
-        ax.errorbar(xs, [r["gamma_0"] for r in members], yerr=errors, marker="o", capsize=3,
-                    label=label or None)
+        ax.errorbar(
+            xs,
+            [r["gamma_0"] for r in members],
+            yerr=errors,
+            marker="o",
+            capsize=3,
+            label=label or None,
+        )
     exact = {r["gamma_bulk_analytic"] for r in rows}
     if len(exact) == 1 and None not in exact:
-        ax.axhline(exact.pop(), color="0.5", linestyle="--", linewidth=1,
-                   label="bulk analytic")
+        ax.axhline(exact.pop(), color="0.5", linestyle="--", linewidth=1, label="bulk analytic")
     ax.set_xlabel(x_key)
     ax.set_ylabel("Gamma_0 (r Wc)")
     ax.set_title(Path(result["sweep"]).stem)
@@ -539,18 +624,31 @@ def format_table(result: dict, dry_run: bool = False) -> str:
         return format(value, fmt) if value is not None else "-"
 
     header = ["#", *result["varied"]]
-    header += ["status", "folder"] if dry_run else ["Gamma_0", "+-", "status", "steady",
-                                                     "wall_s", "folder"]
+    header += (
+        ["status", "folder"]
+        if dry_run
+        else ["Gamma_0", "+-", "status", "steady", "wall_s", "folder"]
+    )
     table = [header]
     for r in result["points"]:
         line = [str(r["point"]), *(_format_value(r["values"][k]) for k in result["varied"])]
         if dry_run:
             line += [r["status"], r["folder"]]
         else:
-            line += [num(r["gamma_0"], ".4f"), num(r["gamma_0_stderr"], ".4f"), r["status"],
-                     num(r["steady_levels"], "d"), num(r["wall_seconds"], ".0f"), r["folder"]]
+            line += [
+                num(r["gamma_0"], ".4f"),
+                num(r["gamma_0_stderr"], ".4f"),
+                r["status"],
+                num(r["steady_levels"], "d"),
+                num(r["wall_seconds"], ".0f"),
+                r["folder"],
+            ]
         table.append(line)
     widths = [max(len(line[i]) for line in table) for i in range(len(header))]
-    return "\n".join(" ".join(cell.rjust(w) if i < len(line) - 1 else cell
-                              for i, (cell, w) in enumerate(zip(line, widths)))
-                     for line in table)
+    return "\n".join(
+        " ".join(
+            cell.rjust(w) if i < len(line) - 1 else cell
+            for i, (cell, w) in enumerate(zip(line, widths))
+        )
+        for line in table
+    )

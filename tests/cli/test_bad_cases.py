@@ -19,8 +19,13 @@ from softfoam_app.cli import main
 
 GOOD = {
     "name": "bad",
-    "geometry": {"kind": "bulk_strip", "height": 20.0, "length": 60.0,
-                 "precrack_length": 10.0, "half_model": True},
+    "geometry": {
+        "kind": "bulk_strip",
+        "height": 20.0,
+        "length": 60.0,
+        "precrack_length": 10.0,
+        "half_model": True,
+    },
     "mesh": {"size_band": 0.5, "band_half_height": 3.0, "size_far": 4.0},
     "material": {"shear_modulus": 0.2, "bulk_modulus": 200.0, "viscosity": 1.0e-4},
     "loading": {"hold_stretches": [1.8, 1.9, 2.0]},
@@ -36,6 +41,7 @@ def _set(path: str, value):
         for part in parents:
             node = node.setdefault(part, {})
         node[last] = value
+
     return edit
 
 
@@ -47,6 +53,7 @@ def _both(*edits):
     def edit(case: dict) -> None:
         for e in edits:
             e(case)
+
     return edit
 
 
@@ -54,31 +61,63 @@ def _both(*edits):
 BAD_CASES = {
     "unknown-top-level-key": (_set("bogus", 1), "bogus", "unknown key"),
     "unknown-key-in-section": (_set("geometry.colour", "red"), "geometry.colour", "unknown key"),
-    "unknown-key-in-scatter": (_set("material.scatter.seedz", 3), "material.scatter.seedz",
-                               "did you mean 'seed'"),
-    "negative-modulus": (_set("material.shear_modulus", -1), "material.shear_modulus",
-                         "(got -1)"),
+    "unknown-key-in-scatter": (
+        _set("material.scatter.seedz", 3),
+        "material.scatter.seedz",
+        "did you mean 'seed'",
+    ),
+    "negative-modulus": (_set("material.shear_modulus", -1), "material.shear_modulus", "(got -1)"),
     "missing-section": (_delete("solver"), "solver", "missing"),
-    "string-for-number": (_set("material.shear_modulus", "soft"), "material.shear_modulus",
-                          "(got 'soft')"),
-    "string-in-list": (_set("loading.hold_stretches", [1.8, "x"]), "loading.hold_stretches.1",
-                       "(got 'x')"),
-    "initial-phase-above-1": (_set("material.initial_phase", 1.5), "material.initial_phase",
-                              "(got 1.5)"),
-    "scatter-modes-too-few": (_set("material.scatter.modes", 4), "material.scatter.modes",
-                              "(got 4)"),
-    "precrack-not-shorter": (_set("geometry.precrack_length", 60.0),
-                             "geometry.precrack_length", "shorter than length"),
-    "dt-min-above-dt-initial": (_both(_set("solver.dt_min", 0.1), _set("solver.dt_initial", 0.01)),
-                                "solver.dt_min", "dt_min <= dt_initial"),
-    "size-far-below-size-band": (_set("mesh.size_far", 0.1), "mesh.size_far",
-                                 "size_far (0.1) must not be smaller"),
-    "band-wider-than-strip": (_set("geometry.height", 4.0), "mesh.band_half_height",
-                              "half the geometry height"),
-    "unknown-geometry-kind": (_set("geometry.kind", "porous_strip"), "geometry.kind",
-                              "(got 'porous_strip')"),
-    "missing-geometry-kind": (lambda case: case["geometry"].pop("kind"), "geometry.kind",
-                              "missing"),
+    "string-for-number": (
+        _set("material.shear_modulus", "soft"),
+        "material.shear_modulus",
+        "(got 'soft')",
+    ),
+    "string-in-list": (
+        _set("loading.hold_stretches", [1.8, "x"]),
+        "loading.hold_stretches.1",
+        "(got 'x')",
+    ),
+    "initial-phase-above-1": (
+        _set("material.initial_phase", 1.5),
+        "material.initial_phase",
+        "(got 1.5)",
+    ),
+    "scatter-modes-too-few": (
+        _set("material.scatter.modes", 4),
+        "material.scatter.modes",
+        "(got 4)",
+    ),
+    "precrack-not-shorter": (
+        _set("geometry.precrack_length", 60.0),
+        "geometry.precrack_length",
+        "shorter than length",
+    ),
+    "dt-min-above-dt-initial": (
+        _both(_set("solver.dt_min", 0.1), _set("solver.dt_initial", 0.01)),
+        "solver.dt_min",
+        "dt_min <= dt_initial",
+    ),
+    "size-far-below-size-band": (
+        _set("mesh.size_far", 0.1),
+        "mesh.size_far",
+        "size_far (0.1) must not be smaller",
+    ),
+    "band-wider-than-strip": (
+        _set("geometry.height", 4.0),
+        "mesh.band_half_height",
+        "half the geometry height",
+    ),
+    "unknown-geometry-kind": (
+        _set("geometry.kind", "porous_strip"),
+        "geometry.kind",
+        "(got 'porous_strip')",
+    ),
+    "missing-geometry-kind": (
+        lambda case: case["geometry"].pop("kind"),
+        "geometry.kind",
+        "missing",
+    ),
     "section-not-a-mapping": (_set("solver", 3), "solver", "(got 3)"),
 }
 
@@ -151,8 +190,9 @@ def test_bad_case_is_one_line_naming_file_and_key(bad, command, work, capsys):
 def test_yaml_syntax_error_gives_the_line(command, work, capsys):
     root, cache, _ = work
     path = root / "cases" / "syntax.yaml"
-    text = yaml.safe_dump({**GOOD, "mesh": {**GOOD["mesh"], "cache_dir": str(cache)}},
-                          sort_keys=False).splitlines()
+    text = yaml.safe_dump(
+        {**GOOD, "mesh": {**GOOD["mesh"], "cache_dir": str(cache)}}, sort_keys=False
+    ).splitlines()
     broken = next(i for i, t in enumerate(text) if t.strip().startswith("length:"))
     text[broken] = "  length: 60.0: 70.0"  # a second value on the line
     path.write_text("\n".join(text) + "\n")
@@ -169,13 +209,17 @@ def test_missing_file(command, work, capsys):
 
 
 @pytest.mark.parametrize("command", ["validate", "run"])
-@pytest.mark.parametrize("item, key, text", [
-    ("loading.ramp_time", "loading.ramp_time", "--set expects KEY=VALUE"),
-    ("loading.ramp_time=[", "loading.ramp_time", "not valid YAML"),
-    ("geometry.height.x=2", "geometry.height.x", "is not a section"),
-    ("solver.rtol=abc", "solver.rtol", "(got 'abc')"),
-    ("loading.hold_stretches=[1.9,0.5]", "loading.hold_stretches.1", "(got 0.5)"),
-], ids=["no-equals", "bad-yaml", "into-a-number", "wrong-type", "out-of-range"])
+@pytest.mark.parametrize(
+    "item, key, text",
+    [
+        ("loading.ramp_time", "loading.ramp_time", "--set expects KEY=VALUE"),
+        ("loading.ramp_time=[", "loading.ramp_time", "not valid YAML"),
+        ("geometry.height.x=2", "geometry.height.x", "is not a section"),
+        ("solver.rtol=abc", "solver.rtol", "(got 'abc')"),
+        ("loading.hold_stretches=[1.9,0.5]", "loading.hold_stretches.1", "(got 0.5)"),
+    ],
+    ids=["no-equals", "bad-yaml", "into-a-number", "wrong-type", "out-of-range"],
+)
 def test_bad_set(command, item, key, text, work, capsys):
     path = _write_case(work, None, name="good")
     argv = _argv(command, path, work, ["--set", item])
@@ -201,7 +245,12 @@ def test_installed_command_in_a_subprocess(work):
     before = _tree(root)
     proc = subprocess.run(
         [sys.executable, "-m", "softfoam_app.cli", "run", str(path), "--out", str(out)],
-        cwd=root, capture_output=True, text=True, timeout=120, stdin=subprocess.DEVNULL)
+        cwd=root,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        stdin=subprocess.DEVNULL,
+    )
     assert proc.returncode != 0, proc
     assert proc.stdout == ""
     line = _one_error_line(proc.stderr, path)

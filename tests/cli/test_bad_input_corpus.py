@@ -44,8 +44,9 @@ def _header(path: Path) -> tuple[str, list[str]]:
 
 
 def _tree(root: Path) -> list[tuple[str, int]]:
-    return sorted((str(p.relative_to(root)), p.stat().st_size if p.is_file() else -1)
-                  for p in root.rglob("*"))
+    return sorted(
+        (str(p.relative_to(root)), p.stat().st_size if p.is_file() else -1) for p in root.rglob("*")
+    )
 
 
 class ReachedTheSolver(AssertionError):
@@ -97,8 +98,7 @@ def test_bad_input_is_rejected_before_meshing(name, command, sandbox, capsys):
     path = cases / f"{name}.yaml"
     expect, sets = _header(path)
     out = work / "out"
-    argv = (["run", str(path), "--out", str(out)] if command == "run"
-            else ["validate", str(path)])
+    argv = ["run", str(path), "--out", str(out)] if command == "run" else ["validate", str(path)]
     for item in sets:
         argv += ["--set", item]
     before = _tree(cases.parent)
@@ -121,8 +121,11 @@ def test_oversized_file(command, sandbox, capsys):
     path = cases / "oversized.yaml"
     good = (CORPUS / "set_unknown_key.yaml").read_text()
     path.write_text(good + "# padding\n" * (safe_yaml.MAX_BYTES // 10 + 1))
-    argv = ["run", str(path), "--out", str(work / "out")] if command == "run" else [
-        "validate", str(path)]
+    argv = (
+        ["run", str(path), "--out", str(work / "out")]
+        if command == "run"
+        else ["validate", str(path)]
+    )
     assert main(argv) != 0
     assert "is larger than 1024 KiB" in capsys.readouterr().err
     assert not (work / "out").exists() and list(work.iterdir()) == []
@@ -137,12 +140,12 @@ def test_case_file_that_is_a_folder(sandbox, capsys):
 def test_unreadable_mesh_file(sandbox, capsys, monkeypatch):
     import builtins
 
-
     cases, _ = sandbox
     mesh = cases / "data" / "locked.msh"
     mesh.write_text("$MeshFormat\n2.2 0 8\n$EndMeshFormat\n")
     mesh.chmod(0)
     if os.access(mesh, os.R_OK):  # root reads any file: deny it the way the OS would
+
         def locked_open(path, *args, **kwargs):
             if Path(path) == mesh:
                 raise PermissionError(13, "Permission denied", str(path))
@@ -150,8 +153,11 @@ def test_unreadable_mesh_file(sandbox, capsys, monkeypatch):
 
         monkeypatch.setattr(case_geometry, "open", locked_open, raising=False)
     case = cases / "locked.yaml"
-    case.write_text((CORPUS / "mesh_file_garbage.yaml").read_text()
-                    .replace("data/garbage.msh", "data/locked.msh"))
+    case.write_text(
+        (CORPUS / "mesh_file_garbage.yaml")
+        .read_text()
+        .replace("data/garbage.msh", "data/locked.msh")
+    )
     assert main(["validate", str(case)]) != 0
     assert "cannot read the mesh file (Permission denied)" in capsys.readouterr().err
 
@@ -159,8 +165,11 @@ def test_unreadable_mesh_file(sandbox, capsys, monkeypatch):
 def test_absolute_paths_are_taken_as_written(tmp_path, monkeypatch):
     """The policy refuses only relative paths that climb out; absolute ones are explicit."""
     monkeypatch.chdir(tmp_path)
-    data = {"output": {"directory": str(tmp_path.parent / "elsewhere")},
-            "mesh": {"cache_dir": "/tmp/meshes"}, "name": "x"}
+    data = {
+        "output": {"directory": str(tmp_path.parent / "elsewhere")},
+        "mesh": {"cache_dir": "/tmp/meshes"},
+        "name": "x",
+    }
     check_paths(data, tmp_path / "case.yaml")
     data = {"output": {"directory": "results/./{name}/../{name}"}, "mesh": {"cache_dir": "a/.."}}
     check_paths(data, tmp_path / "case.yaml")
@@ -168,9 +177,15 @@ def test_absolute_paths_are_taken_as_written(tmp_path, monkeypatch):
 
 def test_mesh_estimate_is_close_to_the_generated_meshes():
     """estimate_cells against gmsh 4.15's cell counts of the cases in cases/ (measured once)."""
-    measured = {"bulk_strip.yaml": 2555, "honeycomb_zigzag.yaml": 8948,
-                "honeycomb_armchair.yaml": 20541, "square.yaml": 80017,
-                "serpentine.yaml": 25840, "square45.yaml": 143496, "triangle.yaml": 402242}
+    measured = {
+        "bulk_strip.yaml": 2555,
+        "honeycomb_zigzag.yaml": 8948,
+        "honeycomb_armchair.yaml": 20541,
+        "square.yaml": 80017,
+        "serpentine.yaml": 25840,
+        "square45.yaml": 143496,
+        "triangle.yaml": 402242,
+    }
     root = Path(__file__).parents[2] / "cases"
     for name, cells in measured.items():
         case = load_case(root / name)

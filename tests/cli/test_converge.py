@@ -18,11 +18,27 @@ SIZES = ["1.0", "0.7071068", "0.5"]
 
 def _converge(tmp: Path, *levels: float) -> subprocess.CompletedProcess:
     return subprocess.run(
-        [sys.executable, "-m", "softfoam_app.cli", "converge", str(CASE), "--sizes", *SIZES,
-         "--out", str(tmp / "study"), "--set", f"mesh.cache_dir={tmp / 'meshes'}",
-         "--set", f"loading.hold_stretches=[{','.join(map(str, levels))}]",
-         "--set", "output.fields=false"],
-        capture_output=True, text=True, timeout=900)
+        [
+            sys.executable,
+            "-m",
+            "softfoam_app.cli",
+            "converge",
+            str(CASE),
+            "--sizes",
+            *SIZES,
+            "--out",
+            str(tmp / "study"),
+            "--set",
+            f"mesh.cache_dir={tmp / 'meshes'}",
+            "--set",
+            f"loading.hold_stretches=[{','.join(map(str, levels))}]",
+            "--set",
+            "output.fields=false",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -59,8 +75,10 @@ def test_finished_sizes_are_reused(study):
 
 def test_appended_level_runs_alone_at_each_size(study):
     tmp, _, result = study
-    before = {r["size_band"]: json.loads((Path(r["folder"]) / "summary.json").read_text())
-              for r in result["rows"]}
+    before = {
+        r["size_band"]: json.loads((Path(r["folder"]) / "summary.json").read_text())
+        for r in result["rows"]
+    }
     proc = _converge(tmp, 2.6, 2.8, 3.0)
     assert proc.returncode == 0, proc.stderr
     assert proc.stderr.count("adding hold levels") == 3
@@ -68,8 +86,10 @@ def test_appended_level_runs_alone_at_each_size(study):
     extended = json.loads((tmp / "study" / "convergence.json").read_text())
     equal = extended["gamma_0_equal_speed"]
     curves = [r["curve"] for r in extended["rows"]]
-    assert equal["v_range"] == [max(min(v for v, _ in c) for c in curves),
-                                min(max(v for v, _ in c) for c in curves)]
+    assert equal["v_range"] == [
+        max(min(v for v, _ in c) for c in curves),
+        min(max(v for v, _ in c) for c in curves),
+    ]
     assert equal["value"] is not None and len(equal["G_limit"]) == 5
     assert "extrapolated at equal crack speed (v" in proc.stdout
     for row in extended["rows"]:

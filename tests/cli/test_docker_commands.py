@@ -95,18 +95,27 @@ def test_the_image_runs_as_a_user_with_a_results_volume():
 
 
 def _ignored(name: str) -> bool:
-    ignore = [p.strip() for p in (ROOT / ".dockerignore").read_text().splitlines()
-              if p.strip() and not p.startswith("#")]
-    return any(fnmatch.fnmatch(name, p) or name.startswith(p.rstrip("/") + "/")
-               for p in ignore)
+    ignore = [
+        p.strip()
+        for p in (ROOT / ".dockerignore").read_text().splitlines()
+        if p.strip() and not p.startswith("#")
+    ]
+    return any(fnmatch.fnmatch(name, p) or name.startswith(p.rstrip("/") + "/") for p in ignore)
 
 
 def test_the_build_context_has_what_the_image_and_its_tests_need():
     script = (ROOT / "docker" / "image_test.sh").read_text()
     tests = re.search(r"SOFTFOAM_IMAGE_TESTS:-([^}]*)\}", script).group(1).split()
     case = re.search(r"^CASE=(\S+)", script, re.MULTILINE).group(1)
-    needed = ["pyproject.toml", "README.md", "softfoam_app/__init__.py", "docker/entrypoint.sh",
-              "cases/bulk_strip.yaml", case, *tests]
+    needed = [
+        "pyproject.toml",
+        "README.md",
+        "softfoam_app/__init__.py",
+        "docker/entrypoint.sh",
+        "cases/bulk_strip.yaml",
+        case,
+        *tests,
+    ]
     for name in needed:
         assert (ROOT / name).is_file(), name
         assert not _ignored(name), f"{name} is left out of the image by .dockerignore"
@@ -114,8 +123,14 @@ def test_the_build_context_has_what_the_image_and_its_tests_need():
 
 
 def _entry(args, env=None, cwd=ROOT):
-    return subprocess.run(["bash", str(ENTRYPOINT), *args], cwd=cwd, env=env,
-                          capture_output=True, text=True, timeout=300)
+    return subprocess.run(
+        ["bash", str(ENTRYPOINT), *args],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
 
 
 def _venv_env():
@@ -123,10 +138,17 @@ def _venv_env():
     return {**os.environ, "PATH": f"{bin_dir}:{os.environ['PATH']}"}
 
 
-@pytest.mark.parametrize("args", [[], ["--version"], ["softfoam", "--version"],
-                                  ["validate", "cases/bulk_strip.yaml"],
-                                  ["softfoam", "validate", "cases/bulk_strip.yaml"],
-                                  ["mpiexec", "-n", "1", "softfoam", "--version"]])
+@pytest.mark.parametrize(
+    "args",
+    [
+        [],
+        ["--version"],
+        ["softfoam", "--version"],
+        ["validate", "cases/bulk_strip.yaml"],
+        ["softfoam", "validate", "cases/bulk_strip.yaml"],
+        ["mpiexec", "-n", "1", "softfoam", "--version"],
+    ],
+)
 def test_the_entry_point_forms_work_with_the_installed_softfoam(args):
     proc = _entry(args, env=_venv_env())
     assert proc.returncode == 0, f"{shlex.join(args)}\n{proc.stdout}\n{proc.stderr}"
@@ -147,17 +169,24 @@ def stand_ins(tmp_path):
     return tmp_path, env
 
 
-@pytest.mark.parametrize("args, expected", [
-    ("run c.yaml --out results/started", "softfoam run c.yaml --resume results/started"),
-    ("softfoam run c.yaml --out=results/started --set a=1",
-     "softfoam run c.yaml --resume=results/started --set a=1"),
-    ("mpiexec -n 2 softfoam run c.yaml --out results/started --quiet",
-     "mpiexec -n 2 softfoam run c.yaml --resume results/started --quiet"),
-    ("run c.yaml --out results/new", "softfoam run c.yaml --out results/new"),
-    ("run c.yaml --resume results/started", "softfoam run c.yaml --resume results/started"),
-    ("validate c.yaml --out results/started", "softfoam validate c.yaml --out results/started"),
-    ("sweep s.yaml --out results/started", "softfoam sweep s.yaml --out results/started"),
-])
+@pytest.mark.parametrize(
+    "args, expected",
+    [
+        ("run c.yaml --out results/started", "softfoam run c.yaml --resume results/started"),
+        (
+            "softfoam run c.yaml --out=results/started --set a=1",
+            "softfoam run c.yaml --resume=results/started --set a=1",
+        ),
+        (
+            "mpiexec -n 2 softfoam run c.yaml --out results/started --quiet",
+            "mpiexec -n 2 softfoam run c.yaml --resume results/started --quiet",
+        ),
+        ("run c.yaml --out results/new", "softfoam run c.yaml --out results/new"),
+        ("run c.yaml --resume results/started", "softfoam run c.yaml --resume results/started"),
+        ("validate c.yaml --out results/started", "softfoam validate c.yaml --out results/started"),
+        ("sweep s.yaml --out results/started", "softfoam sweep s.yaml --out results/started"),
+    ],
+)
 def test_a_run_into_a_started_folder_resumes_it(stand_ins, args, expected):
     cwd, env = stand_ins
     proc = _entry(args.split(), env=env, cwd=cwd)
@@ -168,6 +197,9 @@ def test_a_run_into_a_started_folder_resumes_it(stand_ins, args, expected):
 
 def test_auto_resume_can_be_turned_off(stand_ins):
     cwd, env = stand_ins
-    proc = _entry("run c.yaml --out results/started".split(),
-                  env={**env, "SOFTFOAM_AUTO_RESUME": "0"}, cwd=cwd)
+    proc = _entry(
+        "run c.yaml --out results/started".split(),
+        env={**env, "SOFTFOAM_AUTO_RESUME": "0"},
+        cwd=cwd,
+    )
     assert proc.stdout.strip() == "softfoam run c.yaml --out results/started"

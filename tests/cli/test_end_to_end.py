@@ -15,8 +15,17 @@ CASE = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
 @pytest.fixture(scope="module")
 def finished_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("run")
-    cmd = [sys.executable, "-m", "softfoam_app.cli", "run", str(CASE), "--out", str(out / "res"),
-           "--set", f"mesh.cache_dir={out / 'meshes'}"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "softfoam_app.cli",
+        "run",
+        str(CASE),
+        "--out",
+        str(out / "res"),
+        "--set",
+        f"mesh.cache_dir={out / 'meshes'}",
+    ]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr
     return out, proc
@@ -83,12 +92,28 @@ def test_a_level_that_cannot_go_on_stops_cleanly_with_results(tmp_path):
     from softfoam_app.cli import main
 
     out = tmp_path / "res"
-    code = main(["run", str(CASE), "--out", str(out), "--quiet",
-                 "--set", f"mesh.cache_dir={tmp_path / 'meshes'}",
-                 "--set", "loading.hold_stretches=[2.6]",
-                 # Two Newton iterations can never converge a step: cut back to dt_min.
-                 "--set", "solver.max_iterations=2", "--set", "solver.target_iterations=1",
-                 "--set", "solver.dt_min=1e-3", "--set", "solver.dt_initial=0.01"])
+    code = main(
+        [
+            "run",
+            str(CASE),
+            "--out",
+            str(out),
+            "--quiet",
+            "--set",
+            f"mesh.cache_dir={tmp_path / 'meshes'}",
+            "--set",
+            "loading.hold_stretches=[2.6]",
+            # Two Newton iterations can never converge a step: cut back to dt_min.
+            "--set",
+            "solver.max_iterations=2",
+            "--set",
+            "solver.target_iterations=1",
+            "--set",
+            "solver.dt_min=1e-3",
+            "--set",
+            "solver.dt_initial=0.01",
+        ]
+    )
     assert code == 3
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "incomplete"

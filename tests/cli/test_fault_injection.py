@@ -33,15 +33,15 @@ def xdmf_times(path: Path) -> list[float]:
     """The times of the first series of an XDMF file, in the order listed."""
     import xml.etree.ElementTree as ET
 
-    series = next(g for g in ET.parse(path).getroot().iter("Grid")
-                  if g.get("GridType") == "Collection")
+    series = next(
+        g for g in ET.parse(path).getroot().iter("Grid") if g.get("GridType") == "Collection"
+    )
     return [float(g.find("Time").get("Value")) for g in series.findall("Grid")]
 
 
 def _command(meshes: Path, *extra: str) -> list[str]:
     sets = [a for item in [*SETS, f"mesh.cache_dir={meshes}"] for a in ("--set", item)]
-    return [sys.executable, "-m", "softfoam_app.cli", "run", str(CASE), "--quiet", *sets,
-            *extra]
+    return [sys.executable, "-m", "softfoam_app.cli", "run", str(CASE), "--quiet", *sets, *extra]
 
 
 @pytest.fixture(scope="module")
@@ -49,8 +49,9 @@ def reference(tmp_path_factory):
     """The uninterrupted run, and how long it runs once its folder exists (seconds)."""
     tmp = tmp_path_factory.mktemp("faults")
     out = tmp / "ref"
-    proc = subprocess.Popen(_command(tmp / "meshes", "--out", str(out)),
-                            stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        _command(tmp / "meshes", "--out", str(out)), stderr=subprocess.PIPE, text=True
+    )
     started = _wait_for(out / "level_00", proc)
     _, err = proc.communicate(timeout=300)
     assert proc.returncode == 0, err
@@ -81,15 +82,20 @@ def _assert_like_reference(out: Path, ref: Path) -> None:
     expected = json.loads((ref / "summary.json").read_text())
     assert summary["status"] == "done", summary.get("message")
     assert summary["gamma_0"] == expected["gamma_0"] or (
-        summary["gamma_0"] == pytest.approx(expected["gamma_0"], rel=1e-9))
+        summary["gamma_0"] == pytest.approx(expected["gamma_0"], rel=1e-9)
+    )
     for level, want in zip(summary["levels"], expected["levels"], strict=True):
         assert level["status"] == want["status"]
         assert level["solver"]["accepted_steps"] == want["solver"]["accepted_steps"]
         assert level["v"] == pytest.approx(want["v"], rel=1e-9)
     for name in ("history.csv", "steps.csv"):
         got = np.loadtxt(out / "level_00" / name, delimiter=",", skiprows=1)
-        np.testing.assert_allclose(got, np.loadtxt(ref / "level_00" / name, delimiter=",",
-                                                   skiprows=1), rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(
+            got,
+            np.loadtxt(ref / "level_00" / name, delimiter=",", skiprows=1),
+            rtol=1e-9,
+            atol=1e-12,
+        )
     times = xdmf_times(out / "level_00" / "fields.xdmf")
     assert len(times) == len(set(times)), f"an XDMF time listed twice: {times}"
     assert times == xdmf_times(ref / "level_00" / "fields.xdmf")
@@ -112,8 +118,7 @@ def test_kill_9_at_random_moments_then_resume(reference):
     kills = []
     for attempt in range(2):
         extra = ["--out", str(out)] if attempt == 0 else ["--resume", str(out)]
-        proc = subprocess.Popen(_command(tmp / "meshes", *extra), stderr=subprocess.PIPE,
-                                text=True)
+        proc = subprocess.Popen(_command(tmp / "meshes", *extra), stderr=subprocess.PIPE, text=True)
         _wait_for_lock(out, proc)  # this process has the folder: it is past its imports
         delay = rng.uniform(0.1, 0.9) * seconds
         time.sleep(delay)
@@ -122,8 +127,9 @@ def test_kill_9_at_random_moments_then_resume(reference):
         proc.communicate(timeout=300)
         kills.append((round(delay, 2), proc.returncode))
     assert any(code == -signal.SIGKILL for _, code in kills), kills
-    final = subprocess.run(_command(tmp / "meshes", "--resume", str(out)), capture_output=True,
-                           text=True, timeout=300)
+    final = subprocess.run(
+        _command(tmp / "meshes", "--resume", str(out)), capture_output=True, text=True, timeout=300
+    )
     assert final.returncode == 0, (kills, final.stderr)
     assert "Traceback" not in final.stderr
     _assert_like_reference(out, ref)
@@ -140,8 +146,9 @@ def test_figures_lost_to_a_kill_are_drawn_on_resume(reference):
     (out / "summary.json").write_text(json.dumps(summary))
     (out / names[-1]).unlink()
     (out / "figures" / "half.tmp.png").write_bytes(b"\x89PNG")  # the one being drawn
-    proc = subprocess.run(_command(tmp / "meshes", "--resume", str(out)), capture_output=True,
-                          text=True, timeout=300)
+    proc = subprocess.run(
+        _command(tmp / "meshes", "--resume", str(out)), capture_output=True, text=True, timeout=300
+    )
     assert proc.returncode == 0, proc.stderr
     _assert_like_reference(out, ref)
 
@@ -155,8 +162,11 @@ def _mount_tmpfs(where: Path, size: str) -> str | None:
     if shutil.which("mount") is None:
         return "no mount command"
     where.mkdir(parents=True, exist_ok=True)
-    proc = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", str(where)],
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        ["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", str(where)],
+        capture_output=True,
+        text=True,
+    )
     return None if proc.returncode == 0 else f"mount -t tmpfs failed: {proc.stderr.strip()}"
 
 
@@ -172,8 +182,9 @@ def test_disk_full_during_a_level_then_resume(reference):
         free = shutil.disk_usage(disk).free
         (disk / "filler").write_bytes(b"\0" * (free - 250_000))
         out = disk / "run"
-        full = subprocess.run(_command(tmp / "meshes", "--out", str(out)), capture_output=True,
-                              text=True, timeout=300)
+        full = subprocess.run(
+            _command(tmp / "meshes", "--out", str(out)), capture_output=True, text=True, timeout=300
+        )
         lines = full.stderr.strip().splitlines()
         assert full.returncode == 4, full.stderr
         assert "Traceback" not in full.stderr and "Segmentation" not in full.stderr
@@ -184,8 +195,12 @@ def test_disk_full_during_a_level_then_resume(reference):
         assert "--resume" in summary["resume_command"]
 
         (disk / "filler").unlink()  # space freed: the same run goes on
-        resumed = subprocess.run(_command(tmp / "meshes", "--resume", str(out)),
-                                 capture_output=True, text=True, timeout=300)
+        resumed = subprocess.run(
+            _command(tmp / "meshes", "--resume", str(out)),
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
         assert resumed.returncode == 0, resumed.stderr
         _assert_like_reference(out, ref)
     finally:

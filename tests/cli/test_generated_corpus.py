@@ -61,14 +61,20 @@ def _constraints(field) -> list:
 
 
 def _lower(field) -> float | None:
-    bounds = [c.gt if isinstance(c, annotated_types.Gt) else c.ge for c in _constraints(field)
-              if isinstance(c, (annotated_types.Gt, annotated_types.Ge))]
+    bounds = [
+        c.gt if isinstance(c, annotated_types.Gt) else c.ge
+        for c in _constraints(field)
+        if isinstance(c, (annotated_types.Gt, annotated_types.Ge))
+    ]
     return max(bounds) if bounds else None
 
 
 def _upper(field) -> float | None:
-    bounds = [c.lt if isinstance(c, annotated_types.Lt) else c.le for c in _constraints(field)
-              if isinstance(c, (annotated_types.Lt, annotated_types.Le))]
+    bounds = [
+        c.lt if isinstance(c, annotated_types.Lt) else c.le
+        for c in _constraints(field)
+        if isinstance(c, (annotated_types.Lt, annotated_types.Le))
+    ]
     return min(bounds) if bounds else None
 
 
@@ -106,17 +112,28 @@ def mutations(path: Path) -> list[tuple[str, str, dict]]:
     out = []
     for where, section, given in _sections(case, data):
         fields = type(section).model_fields
-        out.append((f"extra {'.'.join(where) or 'top'}", ".".join((*where, "bogus_key")),
-                    _set(data, (*where, "bogus_key"), 1) if where else {**data, "bogus_key": 1}))
+        out.append(
+            (
+                f"extra {'.'.join(where) or 'top'}",
+                ".".join((*where, "bogus_key")),
+                _set(data, (*where, "bogus_key"), 1) if where else {**data, "bogus_key": 1},
+            )
+        )
         for name, value in given.items():
             field = fields.get(name)
             if field is None or name in FREE_FORM:
                 continue
             key = ".".join((*where, name))
             at = (*where, name)
-            if field.is_required() or (where == ("geometry",) and name == "kind") \
-                    or (not where and name in ("geometry", "mesh", "material", "loading",
-                                                "solver", "output") and "scene" not in data):
+            if (
+                field.is_required()
+                or (where == ("geometry",) and name == "kind")
+                or (
+                    not where
+                    and name in ("geometry", "mesh", "material", "loading", "solver", "output")
+                    and "scene" not in data
+                )
+            ):
                 out.append((f"missing {key}", key, _drop(data, at)))
             if isinstance(value, dict):
                 continue  # a section: its own keys are mutated
@@ -176,8 +193,11 @@ def test_mutants_of_a_shipped_case_are_refused(path, tmp_path, monkeypatch, caps
         problems = []
         if code != 2:
             problems.append(f"exit {code}")
-        if "Traceback" in err or not lines or not all(
-                line.startswith(f"softfoam: error: {mutant}: ") for line in lines):
+        if (
+            "Traceback" in err
+            or not lines
+            or not all(line.startswith(f"softfoam: error: {mutant}: ") for line in lines)
+        ):
             problems.append("not one error line per problem")
         if key not in err:
             problems.append(f"the key {key} is not named")

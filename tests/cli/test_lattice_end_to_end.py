@@ -15,8 +15,17 @@ CASE = Path(__file__).parents[1] / "cases" / "tiny_honeycomb.yaml"
 @pytest.fixture(scope="module")
 def summary(tmp_path_factory):
     out = tmp_path_factory.mktemp("tiny_honeycomb")
-    code = main(["run", str(CASE), "--out", str(out / "run"), "--quiet",
-                 "--set", f"mesh.cache_dir={out / 'meshes'}"])
+    code = main(
+        [
+            "run",
+            str(CASE),
+            "--out",
+            str(out / "run"),
+            "--quiet",
+            "--set",
+            f"mesh.cache_dir={out / 'meshes'}",
+        ]
+    )
     assert code == 0
     return json.loads((out / "run" / "summary.json").read_text())
 
@@ -34,8 +43,10 @@ def test_ruptures_run_along_the_crack_line(summary):
         assert level["run_status"] == "reached_end" and level["status"] == "steady"
         assert level["velocity_fit"]["points"] >= 3
     # One wall per cell, sqrt(3) l apart.
-    spacing = [b["x"] - a["x"] for a, b in zip(summary["levels"][0]["ruptures"],
-                                                summary["levels"][0]["ruptures"][1:])]
+    spacing = [
+        b["x"] - a["x"]
+        for a, b in zip(summary["levels"][0]["ruptures"], summary["levels"][0]["ruptures"][1:])
+    ]
     assert spacing == pytest.approx([3**0.5 * 4.2] * 4)
 
 
@@ -67,8 +78,20 @@ def test_gamma_0_and_geometry_report(summary):
 def test_curve_scene(tmp_path):
     """`softfoam curve`: a foam starts far softer than its solid; its stress only rises."""
     out = tmp_path / "curve"
-    code = main(["curve", str(CASE), "--stretches", "1.2", "2.0", "3.0", "--out", str(out),
-                 "--set", f"mesh.cache_dir={tmp_path / 'meshes'}"])
+    code = main(
+        [
+            "curve",
+            str(CASE),
+            "--stretches",
+            "1.2",
+            "2.0",
+            "3.0",
+            "--out",
+            str(out),
+            "--set",
+            f"mesh.cache_dir={tmp_path / 'meshes'}",
+        ]
+    )
     assert code == 0
     curve = json.loads((out / "curve.json").read_text())
     assert (out / "curve.png").stat().st_size > 1000

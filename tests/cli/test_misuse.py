@@ -62,8 +62,11 @@ def test_the_errors_page_names_every_exit_code_and_error():
     page = (ROOT / "docs" / "errors.md").read_text()
     for code in ("0", "2", "3", "4", "128 + N", "130"):
         assert f"| {code} |" in page, code
-    kinds = [c for c in vars(errors).values()
-             if isinstance(c, type) and issubclass(c, errors.SoftfoamError)]
+    kinds = [
+        c
+        for c in vars(errors).values()
+        if isinstance(c, type) and issubclass(c, errors.SoftfoamError)
+    ]
     for kind in kinds:
         assert f"`{kind.__name__}`" in page, kind.__name__
         assert f"| {kind.exit_code} |" in page
@@ -96,8 +99,7 @@ def test_an_os_error_of_a_run_is_one_line_and_exit_4(work, capsys, monkeypatch):
     assert "x.h5: No space left on device" in _one_error(text)
 
 
-def test_an_unexpected_error_is_one_line_and_a_second_signal_exits_130(work, capsys,
-                                                                        monkeypatch):
+def test_an_unexpected_error_is_one_line_and_a_second_signal_exits_130(work, capsys, monkeypatch):
     import softfoam_app.runner as runner
 
     def bug(*args, **kwargs):
@@ -149,9 +151,16 @@ def test_a_degenerate_triangle_is_refused_by_validate_and_run(work, capsys):
     meshio.write(work / "bad.vtu", mesh)
     case = work / "bad.yaml"
     data = yaml.safe_load(TINY_STRIP.read_text())
-    data["geometry"] = {"kind": "mesh_file", "path": "bad.vtu", "height": 8.0, "length": 20.0,
-                        "precrack_length": 4.0, "half_model": False, "cell_data": "gmsh:physical",
-                        "markers": {"top": 3, "right": 2, "precrack": 6, "bottom": 5}}
+    data["geometry"] = {
+        "kind": "mesh_file",
+        "path": "bad.vtu",
+        "height": 8.0,
+        "length": 20.0,
+        "precrack_length": 4.0,
+        "half_model": False,
+        "cell_data": "gmsh:physical",
+        "markers": {"top": 3, "right": 2, "precrack": 6, "bottom": 5},
+    }
     case.write_text(yaml.safe_dump(data))
     code, text = _run(["validate", case, *_tiny(work)], capsys)
     line = _one_error(text)
@@ -177,8 +186,9 @@ with locked_folder(Path(sys.argv[1]), MPI.COMM_SELF):
 
 def test_a_folder_in_use_by_another_run_is_refused(work, capsys):
     out = work / "out"
-    holder = subprocess.Popen([sys.executable, "-c", _HOLD, str(out)], stdout=subprocess.PIPE,
-                              text=True)
+    holder = subprocess.Popen(
+        [sys.executable, "-c", _HOLD, str(out)], stdout=subprocess.PIPE, text=True
+    )
     try:
         assert holder.stdout.readline().strip() == "held"
         code, text = _run(["run", TINY_STRIP, "--out", out, *_tiny(work)], capsys)
@@ -197,8 +207,10 @@ def test_a_folder_in_use_by_another_run_is_refused(work, capsys):
 
 def test_a_sweep_folder_in_use_is_refused(work, capsys):
     sweep = work / "s.yaml"
-    sweep.write_text(f"base: {TINY_STRIP}\nvary: {{loading.ramp_time: [0.4, 0.5]}}\n"
-                     f"set: {{mesh.cache_dir: {work / 'meshes'}}}\n")
+    sweep.write_text(
+        f"base: {TINY_STRIP}\nvary: {{loading.ramp_time: [0.4, 0.5]}}\n"
+        f"set: {{mesh.cache_dir: {work / 'meshes'}}}\n"
+    )
     with results.locked_folder(work / "sw", MPI.COMM_SELF):
         code, text = _run(["sweep", sweep, "--out", work / "sw"], capsys)
     assert code == 2 and "sweep folder" in _one_error(text) and "in use" in text
@@ -215,8 +227,9 @@ def test_run_refuses_another_cases_results_folder(work, capsys):
     assert code == 2
     line = _one_error(text)
     assert "holds the results of another case" in line and "loading.ramp_time" in line
-    assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file() and p.name != results.LOCK} \
-        == {p: b for p, b in before.items()}
+    assert {
+        p: p.read_bytes() for p in out.rglob("*") if p.is_file() and p.name != results.LOCK
+    } == {p: b for p, b in before.items()}
 
 
 def test_a_rerun_of_the_same_case_replaces_the_earlier_run(tmp_path):
@@ -238,8 +251,17 @@ def test_field_interval_below_dt_min_is_refused(work, capsys):
     assert code == 2 and "output.field_interval" in _one_error(text)
     code, text = _run(["validate", TINY_STRIP, "--set", "output.field_interval=1e-4"], capsys)
     assert code == 2 and "field writes" in _one_error(text)
-    code, text = _run(["validate", TINY_STRIP, "--set", "output.field_interval=1e-9",
-                       "--set", "output.fields=false"], capsys)
+    code, text = _run(
+        [
+            "validate",
+            TINY_STRIP,
+            "--set",
+            "output.field_interval=1e-9",
+            "--set",
+            "output.fields=false",
+        ],
+        capsys,
+    )
     assert code == 0, text
 
 
@@ -320,8 +342,10 @@ def _read_only(folder: Path) -> str | None:
     if os.geteuid() != 0:
         folder.chmod(0o555)
         return None
-    for args in (["mount", "--bind", str(folder), str(folder)],
-                 ["mount", "-o", "remount,bind,ro", str(folder)]):
+    for args in (
+        ["mount", "--bind", str(folder), str(folder)],
+        ["mount", "-o", "remount,bind,ro", str(folder)],
+    ):
         proc = subprocess.run(args, capture_output=True, text=True)
         if proc.returncode:
             return f"root ignores permissions and {' '.join(args[:2])} failed: {proc.stderr}"
@@ -337,8 +361,10 @@ def test_a_read_only_results_folder(work, capsys):
         code, text = _run(["run", TINY_STRIP, "--out", folder / "run", *_tiny(work)], capsys)
         assert code == 2, text
         assert "Read-only file system" in _one_error(text) or "permission" in text
-        code, text = _run(["run", TINY_STRIP, "--out", work / "o", "--log-file",
-                           folder / "l.log", *_tiny(work)], capsys)
+        code, text = _run(
+            ["run", TINY_STRIP, "--out", work / "o", "--log-file", folder / "l.log", *_tiny(work)],
+            capsys,
+        )
         assert code == 2 and "--log-file" in _one_error(text)
     finally:
         if os.geteuid() == 0:
@@ -408,23 +434,28 @@ def test_a_truncated_checkpoint_is_set_aside(tmp_path):
 
 # ---------------------------------------------------------------------------- item 8
 def test_a_snes_type_without_bounds(work, capsys):
-    code, text = _run(["validate", TINY_STRIP, "--set",
-                       "solver.petsc_options={snes_type: newtonls}"], capsys)
+    code, text = _run(
+        ["validate", TINY_STRIP, "--set", "solver.petsc_options={snes_type: newtonls}"], capsys
+    )
     line = _one_error(text)
     assert code == 2 and "solver.petsc_options" in line and "vinewtonrsls" in line
-    code, text = _run(["validate", TINY_STRIP, "--set",
-                       "solver.petsc_options={snes_type: vinewtonssls}"], capsys)
+    code, text = _run(
+        ["validate", TINY_STRIP, "--set", "solver.petsc_options={snes_type: vinewtonssls}"], capsys
+    )
     assert code == 0, text
 
 
 # ---------------------------------------------------------------------------- item 10
-@pytest.mark.parametrize("setting, key", [
-    ("loading.stop_before_end=30", "loading.stop_before_end"),
-    ("loading.hold_stretches=[1e6]", "loading.hold_stretches.0"),
-    ("material.shear_modulus=true", "material.shear_modulus"),
-    ("loading.hold_stretches=[2.0, false]", "loading.hold_stretches"),
-    ("material.scatter={relative_std: 5}", "material.scatter.relative_std"),
-])
+@pytest.mark.parametrize(
+    "setting, key",
+    [
+        ("loading.stop_before_end=30", "loading.stop_before_end"),
+        ("loading.hold_stretches=[1e6]", "loading.hold_stretches.0"),
+        ("material.shear_modulus=true", "material.shear_modulus"),
+        ("loading.hold_stretches=[2.0, false]", "loading.hold_stretches"),
+        ("material.scatter={relative_std: 5}", "material.scatter.relative_std"),
+    ],
+)
 def test_nonsense_values_are_refused(setting, key, work, capsys):
     code, text = _run(["validate", TINY_STRIP, "--set", setting], capsys)
     assert code == 2
@@ -433,8 +464,9 @@ def test_nonsense_values_are_refused(setting, key, work, capsys):
 
 def test_a_sweep_point_that_sets_a_key_twice(work, capsys):
     sweep = work / "s.yaml"
-    sweep.write_text(f"base: {TINY_STRIP}\npoints:\n"
-                     f"  - {{mesh.size_band: 0.5, mesh: {{size_band: 0.4}}}}\n")
+    sweep.write_text(
+        f"base: {TINY_STRIP}\npoints:\n  - {{mesh.size_band: 0.5, mesh: {{size_band: 0.4}}}}\n"
+    )
     code, text = _run(["sweep", sweep, "--dry-run"], capsys)
     line = _one_error(text)
     assert code == 2 and "point 1: mesh.size_band and mesh both set mesh.size_band" in line
@@ -449,8 +481,17 @@ def test_defaults_print_a_valid_case():
 
 
 def test_hold_G_beyond_any_stretch(work, capsys):
-    code, text = _run(["effective", TINY_STRIP, "--set", "loading.hold_G=[1000]",
-                       "--set", "loading.hold_stretches=null"], capsys)
+    code, text = _run(
+        [
+            "effective",
+            TINY_STRIP,
+            "--set",
+            "loading.hold_G=[1000]",
+            "--set",
+            "loading.hold_stretches=null",
+        ],
+        capsys,
+    )
     assert code == 2 and "loading.hold_G: G = 1000 r Wc needs a stretch above 20" in text
 
 
@@ -465,8 +506,9 @@ def test_a_run_stopped_before_any_checkpoint_is_not_told_to_resume(work, capsys,
 
     monkeypatch.setattr(runner, "run_level", full)
     out = work / "out"
-    code, text = _run(["run", TINY_STRIP, "--out", out, *_tiny(work, "output.fields=false")],
-                      capsys)
+    code, text = _run(
+        ["run", TINY_STRIP, "--out", out, *_tiny(work, "output.fields=false")], capsys
+    )
     line = _one_error(text)
     assert code == 4 and "No space left on device" in line and "nothing to resume" in line
     summary = json.loads((out / "summary.json").read_text())
@@ -476,7 +518,8 @@ def test_a_run_stopped_before_any_checkpoint_is_not_told_to_resume(work, capsys,
         raise errors.DamagedResults("checkpoint.h5: the checkpoint is damaged")
 
     monkeypatch.setattr(runner, "run_level", damaged)
-    code, text = _run(["run", TINY_STRIP, "--resume", out,
-                       *_tiny(work, "output.fields=false")], capsys)
+    code, text = _run(
+        ["run", TINY_STRIP, "--resume", out, *_tiny(work, "output.fields=false")], capsys
+    )
     assert code == 2 and "--resume" not in _one_error(text).split("stopped during")[1]
     assert json.loads((out / "summary.json").read_text())["resume_command"] is None

@@ -22,8 +22,17 @@ PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 @pytest.fixture(scope="module")
 def strip_run(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("plot_strip")
-    code = main(["run", str(CASES / "tiny_strip.yaml"), "--out", str(out / "res"), "--quiet",
-                 "--set", f"mesh.cache_dir={out / 'meshes'}"])
+    code = main(
+        [
+            "run",
+            str(CASES / "tiny_strip.yaml"),
+            "--out",
+            str(out / "res"),
+            "--quiet",
+            "--set",
+            f"mesh.cache_dir={out / 'meshes'}",
+        ]
+    )
     assert code == 0
     return out / "res"
 
@@ -72,8 +81,11 @@ def test_times_select_snapshots_in_every_level_that_has_them(strip_run, tmp_path
     assert main(["plot", str(strip_run), "--out", str(out), "--times", "4"]) == 0
     snapshots = sorted(p.name for p in out.glob("fields_*.png"))
     # Every level of the tiny strip runs past t = 4 and writes fields every 2.
-    assert snapshots == ["fields_level_00_t4.png", "fields_level_01_t4.png",
-                         "fields_level_02_t4.png"]
+    assert snapshots == [
+        "fields_level_00_t4.png",
+        "fields_level_01_t4.png",
+        "fields_level_02_t4.png",
+    ]
 
 
 def test_a_time_no_level_reached_is_an_error(strip_run, tmp_path, capsys):
@@ -103,11 +115,14 @@ def test_folder_without_summary(tmp_path, capsys):
     assert f"{tmp_path / 'summary.json'}: missing" in err
 
 
-@pytest.mark.parametrize("content, message", [
-    (None, "not valid JSON"),  # truncated
-    ('{"levels": [{"stretch": 2.0}]}', "levels: missing or without stretch"),
-    ('[1, 2]', "not a softfoam summary"),
-])
+@pytest.mark.parametrize(
+    "content, message",
+    [
+        (None, "not valid JSON"),  # truncated
+        ('{"levels": [{"stretch": 2.0}]}', "levels: missing or without stretch"),
+        ("[1, 2]", "not a softfoam summary"),
+    ],
+)
 def test_corrupt_summary(strip_copy, capsys, content, message):
     path = strip_copy / "summary.json"
     if content is None:
@@ -119,11 +134,14 @@ def test_corrupt_summary(strip_copy, capsys, content, message):
     assert len(err.strip().splitlines()) == 1
 
 
-@pytest.mark.parametrize("name, message", [
-    ("fields.h5", "not a readable HDF5 file"),
-    ("fields.xdmf", "not valid XDMF"),
-    ("history.csv", "corrupt or truncated"),
-])
+@pytest.mark.parametrize(
+    "name, message",
+    [
+        ("fields.h5", "not a readable HDF5 file"),
+        ("fields.xdmf", "not valid XDMF"),
+        ("history.csv", "corrupt or truncated"),
+    ],
+)
 def test_truncated_level_file(strip_copy, capsys, name, message):
     path = strip_copy / "level_01" / name
     data = path.read_bytes()
@@ -144,18 +162,35 @@ def test_run_without_fields_still_plots_the_measurements(strip_copy):
     for xdmf in strip_copy.glob("level_*/fields.*"):
         xdmf.unlink()
     assert main(["plot", str(strip_copy)]) == 0
-    assert sorted(p.name for p in (strip_copy / "figures").iterdir()) == ["G_v.png",
-                                                                          "crack_tip.png"]
+    assert sorted(p.name for p in (strip_copy / "figures").iterdir()) == [
+        "G_v.png",
+        "crack_tip.png",
+    ]
 
 
 def test_scene_figures_are_redrawn_from_the_summary(tmp_path, capsys):
     stretch = [1.0 + 0.1 * i for i in range(20)]
-    summary = {"scene": "uniaxial", "status": "done", "figures": [
-        {"file": "stress_stretch.png", "title": "uniaxial", "x_label": "stretch",
-         "y_label": "nominal stress", "series": [
-             {"label": "loading", "x": stretch, "y": [s - 1 / s**2 for s in stretch]},
-             {"label": "unloading", "x": stretch, "y": [0.8 * (s - 1 / s**2) for s in stretch],
-              "style": "--"}]}]}
+    summary = {
+        "scene": "uniaxial",
+        "status": "done",
+        "figures": [
+            {
+                "file": "stress_stretch.png",
+                "title": "uniaxial",
+                "x_label": "stretch",
+                "y_label": "nominal stress",
+                "series": [
+                    {"label": "loading", "x": stretch, "y": [s - 1 / s**2 for s in stretch]},
+                    {
+                        "label": "unloading",
+                        "x": stretch,
+                        "y": [0.8 * (s - 1 / s**2) for s in stretch],
+                        "style": "--",
+                    },
+                ],
+            }
+        ],
+    }
     (tmp_path / "summary.json").write_text(json.dumps(summary))
     assert main(["plot", str(tmp_path)]) == 0
     assert_sensible_png(tmp_path / "figures" / "stress_stretch.png")
@@ -169,9 +204,22 @@ def test_lattice_figures(tmp_path):
     from softfoam_app.io.plots import plot_results
 
     res = tmp_path / "res"
-    assert main(["run", str(CASES / "tiny_honeycomb.yaml"), "--out", str(res), "--quiet",
-                 "--set", f"mesh.cache_dir={tmp_path / 'meshes'}",
-                 "--set", "loading.hold_stretches=[3.6]"]) == 0
+    assert (
+        main(
+            [
+                "run",
+                str(CASES / "tiny_honeycomb.yaml"),
+                "--out",
+                str(res),
+                "--quiet",
+                "--set",
+                f"mesh.cache_dir={tmp_path / 'meshes'}",
+                "--set",
+                "loading.hold_stretches=[3.6]",
+            ]
+        )
+        == 0
+    )
     paths = plot_results(res)
     names = [p.name for p in paths]
     assert names[:2] == ["G_v.png", "crack_tip.png"]
@@ -182,8 +230,19 @@ def test_lattice_figures(tmp_path):
 
 def test_a_uniaxial_scene_gets_its_stress_stretch_curves_back(tmp_path):
     res = tmp_path / "res"
-    assert main(["run", str(Path(__file__).parents[2] / "cases" / "dn_gel_uniaxial.yaml"),
-                 "--out", str(res), "--set", "second_network_moduli=[0.5, 0.05]"]) == 0
+    assert (
+        main(
+            [
+                "run",
+                str(Path(__file__).parents[2] / "cases" / "dn_gel_uniaxial.yaml"),
+                "--out",
+                str(res),
+                "--set",
+                "second_network_moduli=[0.5, 0.05]",
+            ]
+        )
+        == 0
+    )
     assert main(["plot", str(res), "--out", str(tmp_path / "figs")]) == 0
     stored = json.loads((res / "summary.json").read_text())["figures"]
     names = sorted(p.name for p in (tmp_path / "figs").iterdir())

@@ -22,15 +22,22 @@ SOLVER = ["solver.time_scheme=bdf2", "solver.error_tolerance=0.01"]
 
 
 def _command(tmp: Path, *extra: str) -> list[str]:
-    return [sys.executable, "-m", "softfoam_app.cli", "run", str(CASE),
-            "--set", f"mesh.cache_dir={tmp / 'meshes'}",
-            *[a for key in SOLVER for a in ("--set", key)], *extra]
+    return [
+        sys.executable,
+        "-m",
+        "softfoam_app.cli",
+        "run",
+        str(CASE),
+        "--set",
+        f"mesh.cache_dir={tmp / 'meshes'}",
+        *[a for key in SOLVER for a in ("--set", key)],
+        *extra,
+    ]
 
 
 def _interrupted(tmp: Path, out: Path, sig: int) -> subprocess.CompletedProcess:
     """Start a run and send sig once its second level has started and run a while."""
-    proc = subprocess.Popen(_command(tmp, "--out", str(out)), stderr=subprocess.PIPE,
-                            text=True)
+    proc = subprocess.Popen(_command(tmp, "--out", str(out)), stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 300
     while not (out / "level_01" / "fields.xdmf").exists():
         assert proc.poll() is None, proc.stderr.read()
@@ -46,8 +53,9 @@ def _interrupted(tmp: Path, out: Path, sig: int) -> subprocess.CompletedProcess:
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("restart")
-    proc = subprocess.run(_command(tmp, "--out", str(tmp / "ref")), capture_output=True,
-                          text=True, timeout=600)
+    proc = subprocess.run(
+        _command(tmp, "--out", str(tmp / "ref")), capture_output=True, text=True, timeout=600
+    )
     assert proc.returncode == 0, proc.stderr
     return tmp, json.loads((tmp / "ref" / "summary.json").read_text())
 
@@ -75,8 +83,9 @@ def test_stopped_and_resumed_run_matches_uninterrupted(reference, sig):
         assert f["functions/w/values"].shape[0] == f["functions/w/keys"].shape[0] > 0
     assert 0 < state["t"] < ref["levels"][1]["end_time"]
 
-    resumed = subprocess.run(_command(tmp, "--resume", str(out)), capture_output=True,
-                             text=True, timeout=600)
+    resumed = subprocess.run(
+        _command(tmp, "--resume", str(out)), capture_output=True, text=True, timeout=600
+    )
     assert resumed.returncode == 0, resumed.stderr
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "done"
@@ -98,8 +107,9 @@ def test_stopped_and_resumed_run_matches_uninterrupted(reference, sig):
     assert int(steps[:, 2].sum()) == solver["accepted_steps"] == len(history) - 1
     assert int((steps[:, 2] == 0).sum()) == solver["rejected_steps"]
     assert int(steps[:, 4].sum()) == solver["newton_iterations"]
-    np.testing.assert_allclose(steps[steps[:, 2] == 1, 0] + steps[steps[:, 2] == 1, 1],
-                               history[1:, 0], rtol=1e-12)  # accepted steps end at history's t
+    np.testing.assert_allclose(
+        steps[steps[:, 2] == 1, 0] + steps[steps[:, 2] == 1, 1], history[1:, 0], rtol=1e-12
+    )  # accepted steps end at history's t
     # One time series, nothing written twice or lost, every dataset readable.
     times = _xdmf_times(out / "level_01" / "fields.xdmf")
     assert times == _xdmf_times(tmp / "ref" / "level_01" / "fields.xdmf")
@@ -114,7 +124,10 @@ def test_resume_refuses_another_case_before_meshing(reference):
     tmp, _ = reference
     proc = subprocess.run(
         _command(tmp, "--resume", str(tmp / "ref"), "--set", "loading.ramp_time=0.7"),
-        capture_output=True, text=True, timeout=120)
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 2
     assert "loading.ramp_time" in proc.stderr and "differs" in proc.stderr
 
@@ -122,16 +135,21 @@ def test_resume_refuses_another_case_before_meshing(reference):
 def test_resume_of_a_finished_run_does_nothing(reference):
     tmp, ref = reference
     before = (tmp / "ref" / "summary.json").read_text()
-    proc = subprocess.run(_command(tmp, "--resume", str(tmp / "ref")), capture_output=True,
-                          text=True, timeout=120)
+    proc = subprocess.run(
+        _command(tmp, "--resume", str(tmp / "ref")), capture_output=True, text=True, timeout=120
+    )
     assert proc.returncode == 0, proc.stderr
     assert "complete already" in proc.stderr
     assert (tmp / "ref" / "summary.json").read_text() == before
 
 
 def test_resume_of_a_folder_without_a_run(tmp_path):
-    proc = subprocess.run(_command(tmp_path, "--resume", str(tmp_path / "nothing")),
-                          capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        _command(tmp_path, "--resume", str(tmp_path / "nothing")),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 2
     assert "not a results folder" in proc.stderr
 
@@ -150,19 +168,27 @@ def test_levels_appended_to_a_finished_run_run_alone(reference):
     levels = "loading.hold_stretches=[1.8,2.3,2.6,2.8]"
     case = load_case(str(CASE), [f"mesh.cache_dir={tmp / 'meshes'}", *SOLVER, levels])
     assert restart.only_levels_added(out, case)
-    assert not restart.only_levels_added(tmp / "ref", load_case(
-        str(CASE), [f"mesh.cache_dir={tmp / 'meshes'}", *SOLVER]))
-    proc = subprocess.run(_command(tmp, "--resume", str(out), "--set", levels),
-                          capture_output=True, text=True, timeout=600)
+    assert not restart.only_levels_added(
+        tmp / "ref", load_case(str(CASE), [f"mesh.cache_dir={tmp / 'meshes'}", *SOLVER])
+    )
+    proc = subprocess.run(
+        _command(tmp, "--resume", str(out), "--set", levels),
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert proc.returncode == 0, proc.stderr
     assert "running the 1 added" in proc.stderr
     summary = json.loads((out / "summary.json").read_text())
     assert summary["levels"][:3] == ref["levels"]
     assert summary["case"]["loading"]["hold_stretches"] == [1.8, 2.3, 2.6, 2.8]
     assert summary["fit"]["levels_used"] == [*ref["fit"]["levels_used"], 2.8]
-    alone = subprocess.run(_command(tmp, "--out", str(tmp / "alone"),
-                                    "--set", "loading.hold_stretches=[2.8]"),
-                           capture_output=True, text=True, timeout=600)
+    alone = subprocess.run(
+        _command(tmp, "--out", str(tmp / "alone"), "--set", "loading.hold_stretches=[2.8]"),
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert alone.returncode == 0, alone.stderr
     single = json.loads((tmp / "alone" / "summary.json").read_text())["levels"][0]
     added = summary["levels"][3]
@@ -173,13 +199,20 @@ def test_levels_appended_to_a_finished_run_run_alone(reference):
             assert added[key] == pytest.approx(single[key], rel=1e-9), key
 
 
-@pytest.mark.parametrize("levels, why", [
-    ("loading.hold_stretches=[1.8,2.6,2.3,2.8]", "only be appended"),
-    ("loading.hold_stretches=[1.8,2.3]", "only be appended"),
-])
+@pytest.mark.parametrize(
+    "levels, why",
+    [
+        ("loading.hold_stretches=[1.8,2.6,2.3,2.8]", "only be appended"),
+        ("loading.hold_stretches=[1.8,2.3]", "only be appended"),
+    ],
+)
 def test_resume_refuses_changed_hold_levels(reference, levels, why):
     tmp, _ = reference
-    proc = subprocess.run(_command(tmp, "--resume", str(tmp / "ref"), "--set", levels),
-                          capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        _command(tmp, "--resume", str(tmp / "ref"), "--set", levels),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 2, proc.stderr
     assert why in proc.stderr

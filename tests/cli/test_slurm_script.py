@@ -35,16 +35,25 @@ def _stand_ins(tmp_path: Path) -> dict:
     for name, text in scripts.items():
         (bin_dir / name).write_text(text)
         (bin_dir / name).chmod(0o755)
-    env = {**os.environ, "PATH": f"{bin_dir}:{Path(sys.executable).parent}:{os.environ['PATH']}",
-           "SLURM_NTASKS": "2", "SLURM_JOB_ID": "4711", "OUT": "out", "MESHES": "meshes",
-           "CASE": "case.yaml", "IMAGE": "softfoam.sif"}
+    env = {
+        **os.environ,
+        "PATH": f"{bin_dir}:{Path(sys.executable).parent}:{os.environ['PATH']}",
+        "SLURM_NTASKS": "2",
+        "SLURM_JOB_ID": "4711",
+        "OUT": "out",
+        "MESHES": "meshes",
+        "CASE": "case.yaml",
+        "IMAGE": "softfoam.sif",
+    }
     env.pop("LAUNCH", None)
     return env
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(not (Path(sys.prefix) / "bin" / "mpiexec").exists(),
-                    reason="no mpiexec in this venv (the mpich wheel puts one there)")
+@pytest.mark.skipif(
+    not (Path(sys.prefix) / "bin" / "mpiexec").exists(),
+    reason="no mpiexec in this venv (the mpich wheel puts one there)",
+)
 def test_a_time_limit_signal_requeues_and_the_next_start_resumes(tmp_path):
     case = yaml.safe_load((ROOT / "tests" / "cases" / "tiny_strip.yaml").read_text())
     case["loading"]["hold_stretches"] = [1.8, 2.3]
@@ -52,8 +61,14 @@ def test_a_time_limit_signal_requeues_and_the_next_start_resumes(tmp_path):
     env = _stand_ins(tmp_path)
     summary = tmp_path / "out" / "summary.json"
 
-    job = subprocess.Popen(["bash", str(SCRIPT)], cwd=tmp_path, env=env,
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    job = subprocess.Popen(
+        ["bash", str(SCRIPT)],
+        cwd=tmp_path,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline and job.poll() is None:  # until level 0 is done
         try:
@@ -72,8 +87,9 @@ def test_a_time_limit_signal_requeues_and_the_next_start_resumes(tmp_path):
     assert stopped["status"] == "interrupted" and len(stopped["levels"]) == 1
     assert list((tmp_path / "meshes").glob("*.msh")), "the mesh cache is not MESHES"
 
-    again = subprocess.run(["bash", str(SCRIPT)], cwd=tmp_path, env=env,
-                           capture_output=True, text=True, timeout=600)
+    again = subprocess.run(
+        ["bash", str(SCRIPT)], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600
+    )
     assert again.returncode == 0, again.stdout + again.stderr
     done = json.loads(summary.read_text())
     assert done["status"] == "done" and len(done["levels"]) == 2 and done["ranks"] == 2

@@ -36,8 +36,9 @@ def work(tmp_path, monkeypatch):
 def _sweep_file(work: Path, spec: dict, name: str = "study") -> Path:
     path = work / "sweeps" / f"{name}.yaml"
     spec = {"base": "../cases/base.yaml", **spec}
-    path.write_text(yaml.safe_dump({k: v for k, v in spec.items() if v is not None},
-                                   sort_keys=False))  # base: None leaves base out
+    path.write_text(
+        yaml.safe_dump({k: v for k, v in spec.items() if v is not None}, sort_keys=False)
+    )  # base: None leaves base out
     return path
 
 
@@ -62,9 +63,11 @@ class FakeRun:
         folder.mkdir(parents=True, exist_ok=True)
         viscosity = case.material.viscosity
         summary = {
-            "case": case.model_dump(mode="json"), "status": self.status,
+            "case": case.model_dump(mode="json"),
+            "status": self.status,
             "gamma_0": 2.0 + 1000 * viscosity + case.mesh.size_band,
-            "gamma_0_stderr": 0.01, "gamma_bulk_analytic": 2.0268,
+            "gamma_0_stderr": 0.01,
+            "gamma_bulk_analytic": 2.0268,
             "levels": [{"status": "arrested"}, {"status": "steady"}, {"status": "steady"}],
             "wall_seconds": {"total": 1.5},
         }
@@ -99,24 +102,42 @@ VISCOSITY = {"material.viscosity": [1.0e-4, 2.0e-4]}
 BAD_SWEEPS = {
     "unknown-key": ({"vary": VISCOSITY, "varry": 1}, "varry: unknown key"),
     "unknown-key-suggests": ({"vary": VISCOSITY, "gruop": "x"}, "did you mean 'group'?"),
-    "both-vary-and-points": ({"vary": VISCOSITY, "points": [{"material.viscosity": 1e-4}]},
-                             "vary, points: give exactly one"),
+    "both-vary-and-points": (
+        {"vary": VISCOSITY, "points": [{"material.viscosity": 1e-4}]},
+        "vary, points: give exactly one",
+    ),
     "neither-vary-nor-points": ({}, "vary, points: give exactly one"),
     "vary-not-a-list": ({"vary": {"material.viscosity": 1e-4}}, "vary.material.viscosity: "),
     "vary-empty-list": ({"vary": {"material.viscosity": []}}, "vary.material.viscosity: "),
-    "not-a-dotted-key": ({"vary": {"material..viscosity": [1]}},
-                         "vary.material..viscosity: not a dotted key"),
+    "not-a-dotted-key": (
+        {"vary": {"material..viscosity": [1]}},
+        "vary.material..viscosity: not a dotted key",
+    ),
     "vary-repeats": ({"vary": {"material.viscosity": [1e-4, 1e-4]}}, "repeats a value"),
-    "points-repeat": ({"points": [{"mesh.size_band": 0.5}, {"mesh.size_band": 0.5}]},
-                      "point 2: repeats point 1"),
-    "x-not-varied": ({"vary": VISCOSITY, "x": "mesh.size_band"},
-                     "x: mesh.size_band is not a varied key"),
-    "group-is-x": ({"vary": {**VISCOSITY, "mesh.size_band": [0.5]},
-                    "x": "mesh.size_band", "group": "mesh.size_band"}, "group: "),
-    "set-and-vary": ({"vary": VISCOSITY, "set": {"material": {"viscosity": 1}}},
-                     "set.material: material.viscosity is varied by the sweep"),
-    "missing-base": ({"base": "../cases/nothing.yaml", "vary": VISCOSITY},
-                     "cannot read the base case file"),
+    "points-repeat": (
+        {"points": [{"mesh.size_band": 0.5}, {"mesh.size_band": 0.5}]},
+        "point 2: repeats point 1",
+    ),
+    "x-not-varied": (
+        {"vary": VISCOSITY, "x": "mesh.size_band"},
+        "x: mesh.size_band is not a varied key",
+    ),
+    "group-is-x": (
+        {
+            "vary": {**VISCOSITY, "mesh.size_band": [0.5]},
+            "x": "mesh.size_band",
+            "group": "mesh.size_band",
+        },
+        "group: ",
+    ),
+    "set-and-vary": (
+        {"vary": VISCOSITY, "set": {"material": {"viscosity": 1}}},
+        "set.material: material.viscosity is varied by the sweep",
+    ),
+    "missing-base": (
+        {"base": "../cases/nothing.yaml", "vary": VISCOSITY},
+        "cannot read the base case file",
+    ),
     "missing-base-key": ({"base": None, "vary": VISCOSITY}, "base: required key is missing"),
 }
 
@@ -132,17 +153,26 @@ def test_bad_sweep_file_names_file_and_key(bad, work, capsys):
 
 
 def test_bad_point_names_the_point_and_key_before_anything_runs(work, capsys, fake):
-    path = _sweep_file(work, {"points": [{"material.shear_modulus": 0.3},
-                                         {"material.shear_modulus": -1},
-                                         {"material.colour": "red"}]})
+    path = _sweep_file(
+        work,
+        {
+            "points": [
+                {"material.shear_modulus": 0.3},
+                {"material.shear_modulus": -1},
+                {"material.colour": "red"},
+            ]
+        },
+    )
     lines = _rejected(["sweep", str(path)], work, capsys)
     assert fake.calls == []
     assert len(lines) == 2, lines  # every bad point, each on its own line
-    assert lines[0].startswith(f"softfoam: error: {path}: point 2 (material.shear_modulus=-1): "
-                               "material.shear_modulus: "), lines
+    assert lines[0].startswith(
+        f"softfoam: error: {path}: point 2 (material.shear_modulus=-1): material.shear_modulus: "
+    ), lines
     assert lines[0].endswith("(got -1)")
-    assert lines[1].startswith(f"softfoam: error: {path}: point 3 (material.colour=red): "
-                               "material.colour: unknown key"), lines
+    assert lines[1].startswith(
+        f"softfoam: error: {path}: point 3 (material.colour=red): material.colour: unknown key"
+    ), lines
 
 
 def test_a_cross_check_failing_at_one_point_only(work, capsys):
@@ -170,8 +200,10 @@ def test_yaml_syntax_error_in_the_sweep_file(work, capsys):
 
 # ---------------------------------------------------------------------------- points
 def test_slugs_are_readable_stable_and_safe():
-    assert (slug({"geometry.ligament_length": 4.2, "geometry.kind": "square"})
-            == "geometry.ligament_length=4.2,geometry.kind=square")
+    assert (
+        slug({"geometry.ligament_length": 4.2, "geometry.kind": "square"})
+        == "geometry.ligament_length=4.2,geometry.kind=square"
+    )
     assert slug({"material.viscosity": 1e-05}) == "material.viscosity=1e-05"
     assert slug({"loading.hold_stretches": [1.8, 1.9]}) == "loading.hold_stretches=1.8_1.9"
     assert slug({"output.fields": False, "name": None}) == "output.fields=false,name=null"
@@ -184,9 +216,13 @@ def test_slugs_are_readable_stable_and_safe():
 
 
 def test_vary_is_a_cartesian_product_in_the_order_written(work):
-    path = _sweep_file(work, {"set": {"output.fields": False},
-                              "vary": {"mesh.size_band": [0.5, 0.25],
-                                       "material.viscosity": [1e-4, 2e-4]}})
+    path = _sweep_file(
+        work,
+        {
+            "set": {"output.fields": False},
+            "vary": {"mesh.size_band": [0.5, 0.25], "material.viscosity": [1e-4, 2e-4]},
+        },
+    )
     sweep = load_sweep(path, ["loading.max_time=50"])
     assert [p.name for p in sweep.points] == [
         "mesh.size_band=0.5,material.viscosity=0.0001",
@@ -211,9 +247,14 @@ def _table(out: Path) -> tuple[dict, list[dict]]:
 
 
 def test_points_run_then_are_reused(work, fake, capsys):
-    path = _sweep_file(work, {"vary": {"material.viscosity": [1e-4, 2e-4],
-                                       "mesh.size_band": [0.5, 0.25]},
-                              "x": "material.viscosity", "group": "mesh.size_band"})
+    path = _sweep_file(
+        work,
+        {
+            "vary": {"material.viscosity": [1e-4, 2e-4], "mesh.size_band": [0.5, 0.25]},
+            "x": "material.viscosity",
+            "group": "mesh.size_band",
+        },
+    )
     out = work / "results" / "sweeps" / "study"
     assert main(["sweep", str(path), "--quiet"]) == 0
     assert len(fake.calls) == 4
@@ -225,9 +266,18 @@ def test_points_run_then_are_reused(work, fake, capsys):
     assert first["gamma_0"] == pytest.approx(2.6) and first["steady_levels"] == 2
     assert first["folder"] == "points/material.viscosity=0.0001,mesh.size_band=0.5"
     assert (out / first["folder"] / "summary.json").exists()
-    assert list(rows[0]) == ["point", "material.viscosity", "mesh.size_band", "gamma_0",
-                             "gamma_0_stderr", "status", "steady_levels", "wall_seconds",
-                             "folder", "message"]
+    assert list(rows[0]) == [
+        "point",
+        "material.viscosity",
+        "mesh.size_band",
+        "gamma_0",
+        "gamma_0_stderr",
+        "status",
+        "steady_levels",
+        "wall_seconds",
+        "folder",
+        "message",
+    ]
     assert [float(r["gamma_0"]) for r in rows] == pytest.approx([2.6, 2.35, 2.7, 2.45])
     assert rows[3]["folder"] == "points/material.viscosity=0.0002,mesh.size_band=0.25"
     assert (out / "sweep.png").read_bytes().startswith(b"\x89PNG")
@@ -255,7 +305,8 @@ def test_a_failed_point_is_recorded_and_the_sweep_goes_on(work, monkeypatch, cap
     assert [r["status"] for r in rows] == ["done", "failed", "done"]
     assert "mesh generation failed" in rows[1]["message"] and rows[1]["gamma_0"] == ""
     assert "point 2/3 mesh.size_band=0.25: failed: mesh generation failed" in (
-        capsys.readouterr().err)
+        capsys.readouterr().err
+    )
     # Fixed: only the failed point runs again.
     fixed = FakeRun()
     monkeypatch.setattr(runner, "run_case", fixed)
@@ -296,18 +347,29 @@ def test_a_folder_of_another_case_is_an_error(work, fake, capsys):
     lines = _rejected(["sweep", str(path), "--set", "material.viscosity=5e-5"], work, capsys)
     assert len(fake.calls) == 2
     assert len(lines) == 2
-    assert "points/mesh.size_band=0.5 holds a run of another case (material.viscosity is " \
-           "0.0001 there, 5e-05 here); choose another out" in lines[0]
+    assert (
+        "points/mesh.size_band=0.5 holds a run of another case (material.viscosity is "
+        "0.0001 there, 5e-05 here); choose another out" in lines[0]
+    )
     # Another out is a fresh sweep.
-    assert main(["sweep", str(path), "--set", "material.viscosity=5e-5", "--out", "other",
-                 "--quiet"]) == 0
+    assert (
+        main(["sweep", str(path), "--set", "material.viscosity=5e-5", "--out", "other", "--quiet"])
+        == 0
+    )
     assert len(fake.calls) == 4 and (work / "other" / "sweep.csv").exists()
 
 
 def test_points_list_and_dry_run(work, fake, capsys):
-    path = _sweep_file(work, {"points": [{"mesh.size_band": 0.5},
-                                         {"mesh.size_band": 0.25, "material.viscosity": 2e-4}],
-                              "out": "sweeps_out/{name}"})
+    path = _sweep_file(
+        work,
+        {
+            "points": [
+                {"mesh.size_band": 0.5},
+                {"mesh.size_band": 0.25, "material.viscosity": 2e-4},
+            ],
+            "out": "sweeps_out/{name}",
+        },
+    )
     before = _tree(work)
     assert main(["sweep", str(path), "--dry-run"]) == 0
     assert _tree(work) == before and fake.calls == []
@@ -327,12 +389,19 @@ def test_points_list_and_dry_run(work, fake, capsys):
 @pytest.mark.slow
 def test_two_real_points_of_the_tiny_strip(tmp_path):
     sweep = tmp_path / "visc.yaml"
-    sweep.write_text(yaml.safe_dump({
-        "base": str(TINY),
-        "set": {"output.fields": False, "mesh.cache_dir": str(tmp_path / "meshes"),
-                "loading.hold_stretches": [2.3, 2.6]},
-        "vary": {"material.viscosity": [1.0e-4, 2.0e-4]},
-    }))
+    sweep.write_text(
+        yaml.safe_dump(
+            {
+                "base": str(TINY),
+                "set": {
+                    "output.fields": False,
+                    "mesh.cache_dir": str(tmp_path / "meshes"),
+                    "loading.hold_stretches": [2.3, 2.6],
+                },
+                "vary": {"material.viscosity": [1.0e-4, 2.0e-4]},
+            }
+        )
+    )
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "softfoam_app.cli", "sweep", str(sweep), "--out", str(out)]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
@@ -408,11 +477,13 @@ class FakeLevelsRun(FakeRun):
             done = json.loads((folder / "summary.json").read_text())["levels"]
         summary = super().__call__(case, out, comm, resume, command)
         stretches = case.loading.hold_stretches
-        summary["levels"] = done + [{"stretch": s, "status": "steady"}
-                                    for s in stretches[len(done):]]
+        summary["levels"] = done + [
+            {"stretch": s, "status": "steady"} for s in stretches[len(done) :]
+        ]
         (folder / "summary.json").write_text(json.dumps(summary))
         (folder / "case.resolved.yaml").write_text(
-            yaml.safe_dump(case.model_dump(mode="json"), sort_keys=False))
+            yaml.safe_dump(case.model_dump(mode="json"), sort_keys=False)
+        )
         return summary
 
 

@@ -8,9 +8,11 @@ import re
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-WORDS = re.compile(r"session [0-9]|session-[0-9]|_session[0-9]|issue [0-9]|this session|"
-                   r"earlier session|_s1[0-9]|\bround [0-9]|\brounds? of (development )?work",
-                   re.IGNORECASE)
+WORDS = re.compile(
+    r"session [0-9]|session-[0-9]|_session[0-9]|issue [0-9]|this session|"
+    r"earlier session|_s1[0-9]|\bround [0-9]|\brounds? of (development )?work",
+    re.IGNORECASE,
+)
 SUFFIXES = {".md", ".yaml", ".yml", ".json", ".txt", ".csv", ".py", ".toml", ".cff"}
 
 
@@ -37,7 +39,11 @@ def test_no_round_of_work_in_text_or_paths():
 
 
 def test_no_page_depends_on_a_file_outside_the_repository():
-    hits = [f"{path.relative_to(ROOT)}:{n}" for path in _files() if path.suffix == ".md"
-            for n, line in enumerate(path.read_text().splitlines(), 1)
-            if "../shared" in line or "MODEL.md" in line]
+    hits = [
+        f"{path.relative_to(ROOT)}:{n}"
+        for path in _files()
+        if path.suffix == ".md"
+        for n, line in enumerate(path.read_text().splitlines(), 1)
+        if "../shared" in line or "MODEL.md" in line
+    ]
     assert not hits, hits

@@ -24,12 +24,15 @@ PAGES = [ROOT / "README.md", ROOT / "docs" / "getting_started.md"]
 
 # form -> what holds it (a file that must exist, and a text it must contain)
 HELD_BY = {
-    "setup": (".ci/run", "make test"),          # make test runs ./setup.sh first
+    "setup": (".ci/run", "make test"),  # make test runs ./setup.sh first
     "make test": (".ci/run", "make test"),
     "make docs": (".ci/run", "make docs"),
     "make run": ("Makefile", "softfoam run cases/honeycomb_zigzag.yaml"),
     "run": ("tests/cli/test_end_to_end.py", '"run"'),
-    "mpiexec run": ("tests/mpi/test_serial_vs_parallel.py", "def test_lattice_ruptures_match_serial"),
+    "mpiexec run": (
+        "tests/mpi/test_serial_vs_parallel.py",
+        "def test_lattice_ruptures_match_serial",
+    ),
     "report": ("tests/cli/test_end_to_end.py", "def test_report_prints_the_level_table"),
     "plot": ("tests/cli/test_plot.py", "plot"),
     "validate": ("tests/cli/test_shipped_files.py", "load_case"),
@@ -85,8 +88,10 @@ def test_the_pages_have_commands():
 @pytest.mark.parametrize("page,command", ALL, ids=[f"{p}: {c[:60]}" for p, c in ALL])
 def test_every_command_is_covered(page, command):
     kind, _ = form(command)
-    assert kind in HELD_BY, (f"{page}: no test holds `{command}`: add a rule to "
-                             "tests/docs/test_readme_commands.py (or a test that runs it)")
+    assert kind in HELD_BY, (
+        f"{page}: no test holds `{command}`: add a rule to "
+        "tests/docs/test_readme_commands.py (or a test that runs it)"
+    )
     path, text = HELD_BY[kind]
     assert text in (ROOT / path).read_text(), f"{path} no longer holds `{command}` ({text!r})"
 
@@ -96,7 +101,7 @@ def _quick(args: list[str], tmp_path: Path) -> list[str]:
     sub, rest = args[0], args[1:]
     if sub in ("run", "validate"):
         keep, skip = [], False
-        for word in rest:       # --out and --resume do not apply to validate
+        for word in rest:  # --out and --resume do not apply to validate
             if skip:
                 skip = False
                 continue
@@ -107,8 +112,13 @@ def _quick(args: list[str], tmp_path: Path) -> list[str]:
                 keep.append(word)
         return ["validate", *keep]
     if sub == "sweep":
-        return ["sweep", *[w for w in rest if w != "--dry-run"], "--dry-run",
-                "--out", str(tmp_path / "sweep")]
+        return [
+            "sweep",
+            *[w for w in rest if w != "--dry-run"],
+            "--dry-run",
+            "--out",
+            str(tmp_path / "sweep"),
+        ]
     return []
 
 

@@ -26,13 +26,20 @@ MARKERS = {"top": 3, "right": 2, "precrack": 6, "symmetry": 5, "left": 4}
 
 
 def case_data(geometry: dict, cache: Path) -> dict:
-    return {"geometry": geometry, "mesh": {**MESH, "cache_dir": str(cache)}, "material": {},
-            "loading": {}, "solver": {}, "output": {}}
+    return {
+        "geometry": geometry,
+        "mesh": {**MESH, "cache_dir": str(cache)},
+        "material": {},
+        "loading": {},
+        "solver": {},
+        "output": {},
+    }
 
 
 def external(path, cache: Path, **geometry) -> dict:
-    return case_data({"kind": "mesh_file", "path": str(path), **STRIP, "markers": MARKERS,
-                      **geometry}, cache)
+    return case_data(
+        {"kind": "mesh_file", "path": str(path), **STRIP, "markers": MARKERS, **geometry}, cache
+    )
 
 
 def write_generated(path: Path, case) -> None:
@@ -94,8 +101,9 @@ def test_full_model_with_its_embedded_crack_line(tmp_path):
     bulk = case_from_dict(case_data({"kind": "bulk_strip", **full}, tmp_path / "meshes"))
     write_generated(tmp_path / "full.msh", bulk)
     markers = {"bottom": 1, "right": 2, "top": 3, "left": 4, "precrack": 6}
-    case = case_from_dict(external(tmp_path / "full.msh", tmp_path / "meshes",
-                                   half_model=False, markers=markers))
+    case = case_from_dict(
+        external(tmp_path / "full.msh", tmp_path / "meshes", half_model=False, markers=markers)
+    )
     cells, tags, coords = _signature(build_domain(case))
     ref_cells, ref_tags, ref_coords = _signature(build_domain(bulk))
     assert cells == ref_cells and tags == ref_tags and set(tags) == {1, 2, 3, 4, 6}
@@ -126,18 +134,25 @@ def test_relative_path_is_relative_to_the_case_file(files, tmp_path):
     assert case_from_dict(case.model_dump(mode="json")) == case  # the resolved case reloads
 
 
-@pytest.mark.parametrize("change, message", [
-    ({"path": "nowhere/strip.msh"}, "geometry.path: no such mesh file"),
-    ({"path": "SELF.yaml"}, "geometry.path: meshio reads no format with the extension"),
-    ({"markers": {"top": 3, "right": 2, "precrack": 6}},
-     "geometry.markers: missing symmetry in markers"),
-    ({"half_model": False}, "geometry.markers: missing bottom in markers (a full model"),
-    ({"markers": {**MARKERS, "crack_line": 7}},
-     "geometry.markers: unknown marker name(s) 'crack_line'"),
-    ({"markers": {**MARKERS, "left": 3}}, "geometry.markers: tag 3 is given to top and left"),
-    ({"solid": False}, "geometry.solid: only solid strips for now"),
-    ({"precrack_length": 25.0}, "geometry.precrack_length"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"path": "nowhere/strip.msh"}, "geometry.path: no such mesh file"),
+        ({"path": "SELF.yaml"}, "geometry.path: meshio reads no format with the extension"),
+        (
+            {"markers": {"top": 3, "right": 2, "precrack": 6}},
+            "geometry.markers: missing symmetry in markers",
+        ),
+        ({"half_model": False}, "geometry.markers: missing bottom in markers (a full model"),
+        (
+            {"markers": {**MARKERS, "crack_line": 7}},
+            "geometry.markers: unknown marker name(s) 'crack_line'",
+        ),
+        ({"markers": {**MARKERS, "left": 3}}, "geometry.markers: tag 3 is given to top and left"),
+        ({"solid": False}, "geometry.solid: only solid strips for now"),
+        ({"precrack_length": 25.0}, "geometry.precrack_length"),
+    ],
+)
 def test_bad_case_is_rejected_before_meshing(files, tmp_path, change, message):
     folder, _ = files
     path = folder / "strip.vtu"
@@ -153,16 +168,23 @@ def test_bad_case_is_rejected_before_meshing(files, tmp_path, change, message):
     assert not (tmp_path / "meshes").exists()
 
 
-@pytest.mark.parametrize("change, message", [
-    ({"markers": {**MARKERS, "precrack": 7}},
-     "geometry.markers.precrack: no line cell of {file} has tag 7 in 'gmsh:physical' "
-     "(tags present on lines: [2, 3, 4, 5, 6])"),
-    ({"cell_data": "tags"}, "geometry.cell_data: {file} has no cell data 'tags'"),
-    ({"height": 10.0}, "geometry.length, geometry.height and geometry.half_model say"),
-    ({"half_model": False, "markers": {**MARKERS, "bottom": 9}},
-     "geometry.markers.bottom: no line cell"),
-    ({"precrack_length": 5.0}, "geometry.markers.precrack: the pre-crack lines of {file}"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (
+            {"markers": {**MARKERS, "precrack": 7}},
+            "geometry.markers.precrack: no line cell of {file} has tag 7 in 'gmsh:physical' "
+            "(tags present on lines: [2, 3, 4, 5, 6])",
+        ),
+        ({"cell_data": "tags"}, "geometry.cell_data: {file} has no cell data 'tags'"),
+        ({"height": 10.0}, "geometry.length, geometry.height and geometry.half_model say"),
+        (
+            {"half_model": False, "markers": {**MARKERS, "bottom": 9}},
+            "geometry.markers.bottom: no line cell",
+        ),
+        ({"precrack_length": 5.0}, "geometry.markers.precrack: the pre-crack lines of {file}"),
+    ],
+)
 def test_file_that_does_not_match_its_case_is_rejected(files, tmp_path, change, message):
     folder, _ = files
     path = folder / "strip.vtu"
@@ -178,14 +200,29 @@ def test_quadrilaterals_are_rejected_naming_the_file_and_the_types(tmp_path):
     x, y = np.meshgrid(np.linspace(0, 20, 5), np.linspace(0, 4, 3))
     points = np.column_stack([x.ravel(), y.ravel()])
     index = np.arange(15).reshape(3, 5)
-    quads = np.column_stack([index[:-1, :-1].ravel(), index[:-1, 1:].ravel(),
-                             index[1:, 1:].ravel(), index[1:, :-1].ravel()])
+    quads = np.column_stack(
+        [
+            index[:-1, :-1].ravel(),
+            index[:-1, 1:].ravel(),
+            index[1:, 1:].ravel(),
+            index[1:, :-1].ravel(),
+        ]
+    )
     lines = np.column_stack([index[-1, :-1], index[-1, 1:]])
     path = tmp_path / "quads.msh"
-    meshio.write(path, meshio.Mesh(points, [("quad", quads), ("line", lines)], cell_data={
-        "gmsh:physical": [np.ones(len(quads), int), np.full(len(lines), 3)],
-        "gmsh:geometrical": [np.ones(len(quads), int), np.full(len(lines), 3)]}),
-        file_format="gmsh22", binary=False)
+    meshio.write(
+        path,
+        meshio.Mesh(
+            points,
+            [("quad", quads), ("line", lines)],
+            cell_data={
+                "gmsh:physical": [np.ones(len(quads), int), np.full(len(lines), 3)],
+                "gmsh:geometrical": [np.ones(len(quads), int), np.full(len(lines), 3)],
+            },
+        ),
+        file_format="gmsh22",
+        binary=False,
+    )
     case = case_from_dict(external(path, tmp_path / "meshes"))
     with pytest.raises(MeshError) as err:
         build_domain(case)
@@ -199,14 +236,19 @@ def test_run_on_the_external_mesh_is_the_bulk_strip_run(files, tmp_path):
     from softfoam_app.runner import run_case
 
     folder, _ = files
-    overrides = ["loading.hold_stretches=[2.6]", "loading.max_time=20", "output.fields=false",
-                 f"mesh.cache_dir={tmp_path / 'meshes'}"]
-    geometry = {"kind": "mesh_file", "path": str(folder / "strip.vtu"), **STRIP,
-                "markers": MARKERS}
+    overrides = [
+        "loading.hold_stretches=[2.6]",
+        "loading.max_time=20",
+        "output.fields=false",
+        f"mesh.cache_dir={tmp_path / 'meshes'}",
+    ]
+    geometry = {"kind": "mesh_file", "path": str(folder / "strip.vtu"), **STRIP, "markers": MARKERS}
     bulk = run_case(load_case(TINY, overrides), str(tmp_path / "bulk"))
     ext = run_case(load_case(TINY, [*overrides, f"geometry={geometry}"]), str(tmp_path / "ext"))
-    histories = [np.loadtxt(tmp_path / run / "level_00" / "history.csv", delimiter=",",
-                            skiprows=1) for run in ("bulk", "ext")]
+    histories = [
+        np.loadtxt(tmp_path / run / "level_00" / "history.csv", delimiter=",", skiprows=1)
+        for run in ("bulk", "ext")
+    ]
     np.testing.assert_array_equal(*histories)
     assert ext["effective_energy"]["method"] == "closed form"
     assert ext["effective_energy"]["W_eff"] == bulk["effective_energy"]["W_eff"]

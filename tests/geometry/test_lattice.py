@@ -13,10 +13,24 @@ from softfoam_app.geometry import lattice, lattice_layout
 
 
 def lattice_case(kind, **geometry):
-    geometry = {"kind": kind, "half_model": kind in ("honeycomb_zigzag", "square"),
-                "cells_x": 3, "cells_y": 1, "precrack_cells": 1, **geometry}
-    return case_from_dict({"geometry": geometry, "mesh": {"band_half_height": 1.0},
-                           "material": {}, "loading": {}, "solver": {}, "output": {}})
+    geometry = {
+        "kind": kind,
+        "half_model": kind in ("honeycomb_zigzag", "square"),
+        "cells_x": 3,
+        "cells_y": 1,
+        "precrack_cells": 1,
+        **geometry,
+    }
+    return case_from_dict(
+        {
+            "geometry": geometry,
+            "mesh": {"band_half_height": 1.0},
+            "material": {},
+            "loading": {},
+            "solver": {},
+            "output": {},
+        }
+    )
 
 
 @pytest.mark.parametrize("kind", ["honeycomb_zigzag", "honeycomb_armchair"])
@@ -84,8 +98,10 @@ def test_strip_area_and_markers(kind):
     try:
         lattice.generate(gmsh, geo, case.mesh)
         meshed = mesh_area(gmsh)
-        groups = {gmsh.model.getPhysicalName(d, t): len(gmsh.model.getEntitiesForPhysicalGroup(d, t))
-                  for d, t in gmsh.model.getPhysicalGroups(1)}
+        groups = {
+            gmsh.model.getPhysicalName(d, t): len(gmsh.model.getEntitiesForPhysicalGroup(d, t))
+            for d, t in gmsh.model.getPhysicalGroups(1)
+        }
     finally:
         gmsh.finalize()
     lay = lattice_layout.layout(geo, warn_fillet=False)
@@ -103,9 +119,12 @@ def test_ligaments_crossing_the_crack_line_per_length():
     for kind in ("honeycomb_zigzag", "honeycomb_armchair"):
         case = lattice_case(kind, cells_x=20, half_model=False)
         lay = lattice_layout.layout(case.geometry, warn_fillet=False)
-        crossing = [g for g in lay.ligaments
-                    if (g.start[1] < 0 < g.end[1] or g.end[1] < 0 < g.start[1])
-                    and 0 <= g.midpoint[0] < case.geometry.length]
+        crossing = [
+            g
+            for g in lay.ligaments
+            if (g.start[1] < 0 < g.end[1] or g.end[1] < 0 < g.start[1])
+            and 0 <= g.midpoint[0] < case.geometry.length
+        ]
         counts[kind] = len(crossing) / case.geometry.length
     ratio = counts["honeycomb_armchair"] / counts["honeycomb_zigzag"]
     assert ratio == pytest.approx(2 / math.sqrt(3), rel=0.03)

@@ -22,17 +22,24 @@ def block_curve(case, rows, columns, stretches):
         data = dolfinx_gmsh.model_to_mesh(gmsh.model, MPI.COMM_SELF, 0, gdim=2)
     finally:
         gmsh.finalize()
-    return effective_energy_curve(data.mesh, data.facet_tags, lattice_layout.MARKERS,
-                                  case.material, stretches, size)
+    return effective_energy_curve(
+        data.mesh, data.facet_tags, lattice_layout.MARKERS, case.material, stretches, size
+    )
 
 
 @pytest.mark.parametrize("kind", ["honeycomb_zigzag", "square45"])
 def test_mirror_cell_equals_a_block_of_cells(kind):
     """Four by two cells, meshed on their own, store the same energy per area (1 %)."""
-    case = case_from_dict({
-        "geometry": {"kind": kind, "half_model": False, "volume_fraction": 0.2},
-        "mesh": {"band_half_height": 1.0, "elements_across_far": 3.0}, "material": {"scatter": {"relative_std": 0.0}},
-        "loading": {}, "solver": {}, "output": {}})
+    case = case_from_dict(
+        {
+            "geometry": {"kind": kind, "half_model": False, "volume_fraction": 0.2},
+            "mesh": {"band_half_height": 1.0, "elements_across_far": 3.0},
+            "material": {"scatter": {"relative_std": 0.0}},
+            "loading": {},
+            "solver": {},
+            "output": {},
+        }
+    )
     stretches = [1.3, 2.0]
     cell = block_curve(case, 1, 1, stretches)
     block = block_curve(case, 2, 4, stretches)

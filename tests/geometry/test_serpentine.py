@@ -12,15 +12,24 @@ from softfoam_app.geometry import serpentine, serpentine_layout
 
 
 def serpentine_case(**geometry):
-    geometry = {"kind": "serpentine", "cells_x": 3, "cells_y": 1, "precrack_cells": 1,
-                **geometry}
-    return case_from_dict({"geometry": geometry, "mesh": {"band_half_height": 2.0},
-                           "material": {}, "loading": {}, "solver": {}, "output": {}})
+    geometry = {"kind": "serpentine", "cells_x": 3, "cells_y": 1, "precrack_cells": 1, **geometry}
+    return case_from_dict(
+        {
+            "geometry": geometry,
+            "mesh": {"band_half_height": 2.0},
+            "material": {},
+            "loading": {},
+            "solver": {},
+            "output": {},
+        }
+    )
 
 
 def curve_groups(gmsh) -> dict[str, list[int]]:
-    return {gmsh.model.getPhysicalName(d, t): list(gmsh.model.getEntitiesForPhysicalGroup(d, t))
-            for d, t in gmsh.model.getPhysicalGroups(1)}
+    return {
+        gmsh.model.getPhysicalName(d, t): list(gmsh.model.getEntitiesForPhysicalGroup(d, t))
+        for d, t in gmsh.model.getPhysicalGroups(1)
+    }
 
 
 def total_length(gmsh, curves) -> float:
@@ -39,8 +48,9 @@ def test_mirror_cell_area_matches_volume_fraction(folds, volume_fraction):
     finally:
         gmsh.finalize()
     assert (width, height) == (18.8, 18.8)
-    assert serpentine_layout.layout(case.geometry).volume_fraction == pytest.approx(volume_fraction,
-                                                                             rel=1e-9)
+    assert serpentine_layout.layout(case.geometry).volume_fraction == pytest.approx(
+        volume_fraction, rel=1e-9
+    )
     exact = volume_fraction * width * height
     assert cad == pytest.approx(exact, rel=1e-6)
     assert meshed == pytest.approx(exact, rel=0.01)
@@ -68,13 +78,13 @@ def test_strip_area_and_markers(half_model):
     # Every edge crosses each ligament there at the apex wall of its middle fold, t wide.
     assert lengths["top"] == pytest.approx(geo.cells_x * t, rel=1e-9)
     assert lengths["left"] == pytest.approx(lengths["right"], rel=1e-9)
-    assert lengths["left"] == pytest.approx((1 if half_model else 2) * geo.cells_y * t,
-                                            rel=1e-9)
+    assert lengths["left"] == pytest.approx((1 if half_model else 2) * geo.cells_y * t, rel=1e-9)
     assert lengths["precrack"] == pytest.approx(geo.precrack_cells * t, rel=1e-9)
     if half_model:
         assert "bottom" not in groups
-        assert lengths["symmetry"] == pytest.approx((geo.cells_x - geo.precrack_cells) * t,
-                                                    rel=1e-9)
+        assert lengths["symmetry"] == pytest.approx(
+            (geo.cells_x - geo.precrack_cells) * t, rel=1e-9
+        )
     else:
         assert "symmetry" not in groups
         assert lengths["bottom"] == pytest.approx(geo.cells_x * t, rel=1e-9)
@@ -94,7 +104,9 @@ def test_volume_fraction_grows_with_the_width(folds):
     assert offset == pytest.approx(serpentine_layout.MIN_FOLD_OFFSET * t)
     target = 0.5 * (fractions[0] + fractions[-1])
     w = serpentine_layout.solve_width(a, t, folds, target, 1.0)
-    assert serpentine_layout.volume_fraction(a, t, folds, w, 1.0) == pytest.approx(target, rel=1e-12)
+    assert serpentine_layout.volume_fraction(a, t, folds, w, 1.0) == pytest.approx(
+        target, rel=1e-12
+    )
 
 
 def test_half_model_is_symmetric_about_the_crack_line():
@@ -122,9 +134,10 @@ def test_rupture_segments_lie_in_the_walls():
     assert np.allclose(positions, [(9.4, 0.0), (28.2, 0.0)])
     gmsh = gmsh_session()
     try:
-        lay = serpentine_layout.layout(geo, window=(0.0, -geo.height / 2, geo.length, geo.height / 2))
-        surfaces = serpentine._solid(gmsh, lay, 0.0, -geo.height / 2, geo.length,
-                                     geo.height / 2)
+        lay = serpentine_layout.layout(
+            geo, window=(0.0, -geo.height / 2, geo.length, geo.height / 2)
+        )
+        surfaces = serpentine._solid(gmsh, lay, 0.0, -geo.height / 2, geo.length, geo.height / 2)
         for seg in segments:
             for f in (0.0, 0.5, 1.0):
                 x = seg.start[0] + f * (seg.end[0] - seg.start[0])
@@ -134,14 +147,17 @@ def test_rupture_segments_lie_in_the_walls():
         gmsh.finalize()
 
 
-@pytest.mark.parametrize("geometry, key, words", [
-    ({"volume_fraction": 0.97}, "geometry.volume_fraction", "out of reach"),
-    ({"volume_fraction": 0.1}, "geometry.volume_fraction", "out of reach"),
-    ({"volume_fraction": 0.75, "folds": 7}, "geometry.volume_fraction", "out of reach"),
-    ({"folds": 4}, "geometry.folds", "must be odd"),
-    ({"fillet_radius": 5.0, "volume_fraction": 0.3}, "geometry.fillet_radius", "does not fit"),
-    ({"precrack_cells": 3}, "geometry.precrack_cells", "smaller than"),
-])
+@pytest.mark.parametrize(
+    "geometry, key, words",
+    [
+        ({"volume_fraction": 0.97}, "geometry.volume_fraction", "out of reach"),
+        ({"volume_fraction": 0.1}, "geometry.volume_fraction", "out of reach"),
+        ({"volume_fraction": 0.75, "folds": 7}, "geometry.volume_fraction", "out of reach"),
+        ({"folds": 4}, "geometry.folds", "must be odd"),
+        ({"fillet_radius": 5.0, "volume_fraction": 0.3}, "geometry.fillet_radius", "does not fit"),
+        ({"precrack_cells": 3}, "geometry.precrack_cells", "smaller than"),
+    ],
+)
 def test_bad_geometry_names_the_key(geometry, key, words):
     with pytest.raises(CaseError, match=rf"{key}: .*{words}"):
         serpentine_case(**geometry)
@@ -153,11 +169,22 @@ def test_rupture_tracker_on_a_serpentine_strip(tmp_path):
     from softfoam_app.measure.ruptures import RuptureTracker
     from softfoam_app.models.foam import FoamModel
 
-    case = case_from_dict({
-        "geometry": {"kind": "serpentine", "cells_x": 3, "cells_y": 1, "precrack_cells": 1,
-                     "volume_fraction": 0.75},
-        "mesh": {"band_half_height": 2.5, "transition": 3.0, "cache_dir": str(tmp_path)},
-        "material": {}, "loading": {}, "solver": {}, "output": {}})
+    case = case_from_dict(
+        {
+            "geometry": {
+                "kind": "serpentine",
+                "cells_x": 3,
+                "cells_y": 1,
+                "precrack_cells": 1,
+                "volume_fraction": 0.75,
+            },
+            "mesh": {"band_half_height": 2.5, "transition": 3.0, "cache_dir": str(tmp_path)},
+            "material": {},
+            "loading": {},
+            "solver": {},
+            "output": {},
+        }
+    )
     model = FoamModel(build_domain(case), case)
     lay = serpentine_layout.layout(case.geometry)
     tracker = RuptureTracker(model, threshold=0.5, band=case.mesh.band_half_height)

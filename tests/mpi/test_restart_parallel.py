@@ -63,8 +63,7 @@ def test_signal_on_one_rank_stops_all_and_resume_matches(shared_tmp, monkeypatch
         assert level["v"] == pytest.approx(expected["v"], rel=1e-9)
     if world.rank == 0:
         a = np.loadtxt(out / "level_00" / "history.csv", delimiter=",", skiprows=1)
-        b = np.loadtxt(shared_tmp / "ref" / "level_00" / "history.csv", delimiter=",",
-                       skiprows=1)
+        b = np.loadtxt(shared_tmp / "ref" / "level_00" / "history.csv", delimiter=",", skiprows=1)
         np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12)
     world.Barrier()
 
@@ -79,9 +78,16 @@ def test_checkpoint_reads_back_on_another_number_of_ranks(shared_tmp):
 
     def mixed(comm, degree_u=2):
         msh = mesh.create_unit_square(comm, 6, 5)
-        W = fem.functionspace(msh, mixed_element([
-            element("Lagrange", "triangle", degree_u, shape=(2,)),
-            element("Lagrange", "triangle", 1), element("Lagrange", "triangle", 1)]))
+        W = fem.functionspace(
+            msh,
+            mixed_element(
+                [
+                    element("Lagrange", "triangle", degree_u, shape=(2,)),
+                    element("Lagrange", "triangle", 1),
+                    element("Lagrange", "triangle", 1),
+                ]
+            ),
+        )
         return fem.Function(W)
 
     world = MPI.COMM_WORLD
@@ -112,7 +118,6 @@ def test_checkpoint_reads_back_on_another_number_of_ranks(shared_tmp):
     np.testing.assert_allclose(again.x.array, expected, rtol=0, atol=1e-14)
     with pytest.raises(SoftfoamError, match="does not match"):
         checkpoint.load(path, {"w": mixed(world, degree_u=1)}, world)
-
 
 
 def test_checkpoint_without_an_optional_field(tmp_path):

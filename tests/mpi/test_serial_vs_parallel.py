@@ -26,11 +26,20 @@ def _run(comm, folder: Path):
     from softfoam_app.case.loading import load_case
     from softfoam_app.runner import run_case
 
-    case = load_case(CASE, ["loading.hold_stretches=[1.8, 2.6]", "output.fields=false",
-                            f"mesh.cache_dir={folder / 'meshes'}"])
+    case = load_case(
+        CASE,
+        [
+            "loading.hold_stretches=[1.8, 2.6]",
+            "output.fields=false",
+            f"mesh.cache_dir={folder / 'meshes'}",
+        ],
+    )
     summary = run_case(case, str(folder / "out"), comm)
-    history = np.loadtxt(folder / "out" / "level_01" / "history.csv", delimiter=",",
-                         skiprows=1) if comm.rank == 0 else None
+    history = (
+        np.loadtxt(folder / "out" / "level_01" / "history.csv", delimiter=",", skiprows=1)
+        if comm.rank == 0
+        else None
+    )
     return summary, history
 
 
@@ -50,7 +59,8 @@ def test_parallel_run_matches_serial(shared_tmp):
         np.testing.assert_allclose(hist_par, hist_ser, rtol=1e-6, atol=1e-8)
         assert parallel["levels"][1]["v"] == pytest.approx(serial["levels"][1]["v"], rel=1e-6)
         assert parallel["levels"][1]["G_released"] == pytest.approx(
-            serial["levels"][1]["G_released"], rel=1e-6)
+            serial["levels"][1]["G_released"], rel=1e-6
+        )
     world.Barrier()
 
 
@@ -63,8 +73,14 @@ def test_lattice_ruptures_match_serial(shared_tmp):
     world = MPI.COMM_WORLD
 
     def run(comm, folder):
-        case = load_case(lattice_case, ["loading.hold_stretches=[3.6]", "output.fields=false",
-                                        f"mesh.cache_dir={folder / 'meshes'}"])
+        case = load_case(
+            lattice_case,
+            [
+                "loading.hold_stretches=[3.6]",
+                "output.fields=false",
+                f"mesh.cache_dir={folder / 'meshes'}",
+            ],
+        )
         return run_case(case, str(folder / "out"), comm)
 
     parallel = run(world, shared_tmp / "lattice_world")
@@ -76,8 +92,8 @@ def test_lattice_ruptures_match_serial(shared_tmp):
         ev_ser = serial["levels"][0]["ruptures"]
         assert len(ev_par) == len(ev_ser) >= 4
         assert [e["ligament"] for e in ev_par] == [e["ligament"] for e in ev_ser]
-        np.testing.assert_allclose([e["t"] for e in ev_par], [e["t"] for e in ev_ser],
-                                   rtol=1e-6)
-        assert parallel["levels"][0]["W_eff"] == pytest.approx(serial["levels"][0]["W_eff"],
-                                                               rel=1e-8)
+        np.testing.assert_allclose([e["t"] for e in ev_par], [e["t"] for e in ev_ser], rtol=1e-6)
+        assert parallel["levels"][0]["W_eff"] == pytest.approx(
+            serial["levels"][0]["W_eff"], rel=1e-8
+        )
     world.Barrier()

@@ -14,8 +14,12 @@ import pytest
 from softfoam_app.cli import main
 from softfoam_app.scenes.neck import CASE, equal_area_stress
 
-COARSE = ["geometry.cell_size=0.25", "loading.max_stretch=1.85",
-          "loading.step=0.01", "loading.snapshots=[1.5]"]
+COARSE = [
+    "geometry.cell_size=0.25",
+    "loading.max_stretch=1.85",
+    "loading.step=0.01",
+    "loading.snapshots=[1.5]",
+]
 
 
 def test_equal_area_stress_of_a_cubic():
@@ -71,14 +75,14 @@ def test_the_neck_nucleates_and_propagates(necked):
     # this coarse mesh each cell that transforms is a small jump)
     assert summary["plateau_stress_spread"] < 0.25 * (rule["peak_stress"] - rule["trough_stress"])
     assert summary["front_length_per_stretch"] == pytest.approx(
-        summary["front_length_per_stretch_expected"], rel=0.1)
+        summary["front_length_per_stretch_expected"], rel=0.1
+    )
     for name in ("stress_stretch.png", "transformed.png", "neck.png"):
         assert (out / name).stat().st_size > 1000
 
 
 def test_bad_neck_input_is_refused(tmp_path):
     with pytest.raises(ValueError, match="snapshots"):
-        CASE.model_validate({"scene": "neck", "loading": {"max_stretch": 1.5,
-                                                          "snapshots": [1.7]}})
+        CASE.model_validate({"scene": "neck", "loading": {"max_stretch": 1.5, "snapshots": [1.7]}})
     with pytest.raises(ValueError, match="fewer than 2 cells"):
         CASE.model_validate({"scene": "neck", "geometry": {"width": 1.0, "cell_size": 0.8}})

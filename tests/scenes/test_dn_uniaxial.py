@@ -102,15 +102,18 @@ def test_damage_step_and_ufl_agree():
         d = law.damage(xs, 0.2, 0.6, shape)
         assert d[0] == 1.0 and d[-1] == 0.0 and np.all(np.diff(d) <= 0)
         inner = np.linspace(0.21, 0.59, 17)
-        numeric = (law.damage(inner + 1e-7, 0.2, 0.6, shape)
-                   - law.damage(inner - 1e-7, 0.2, 0.6, shape)) / 2e-7
+        numeric = (
+            law.damage(inner + 1e-7, 0.2, 0.6, shape) - law.damage(inner - 1e-7, 0.2, 0.6, shape)
+        ) / 2e-7
         assert np.allclose(law.damage_slope(inner, 0.2, 0.6, shape), numeric, atol=1e-6)
         assert np.all(law.damage_slope(np.array([0.1, 0.7]), 0.2, 0.6, shape) == 0.0)
         for x in (0.1, 0.3, 0.5, 0.7):
             assert float(law.damage(ufl.as_ufl(x), 0.2, 0.6, shape)) == pytest.approx(
-                float(law.damage(x, 0.2, 0.6, shape)))
+                float(law.damage(x, 0.2, 0.6, shape))
+            )
             assert float(law.damage_slope(ufl.as_ufl(x), 0.2, 0.6, shape)) == pytest.approx(
-                float(law.damage_slope(x, 0.2, 0.6, shape)))
+                float(law.damage_slope(x, 0.2, 0.6, shape))
+            )
 
 
 def test_pressure_laws():
@@ -120,14 +123,16 @@ def test_pressure_laws():
     material = DNGel()
     p = -g * ((1 - phi) ** 4 + material.compliance_floor) / phi**2 * (J - 1)
     h = 1e-7
-    assert (material.pressure(J, p + h, phi) - material.pressure(J, p - h, phi)) / (2 * h) \
-        == pytest.approx(0.0, abs=1e-6)
+    assert (material.pressure(J, p + h, phi) - material.pressure(J, p - h, phi)) / (
+        2 * h
+    ) == pytest.approx(0.0, abs=1e-6)
     assert law.degradation(0.0) == 1.0 and law.degradation(1.0) == 0.0
     assert law.pressure_term(J, 5.0, 1.0) == pytest.approx(-25.0 / (2 * 1e-6))  # floored
     finite = DNGel(pressure_law="finite_bulk", bulk_modulus=100.0)
     p = -g * 100.0 * (J - 1)
-    assert (finite.pressure(J, p + h, phi) - finite.pressure(J, p - h, phi)) / (2 * h) \
-        == pytest.approx(0.0, abs=1e-6)
+    assert (finite.pressure(J, p + h, phi) - finite.pressure(J, p - h, phi)) / (
+        2 * h
+    ) == pytest.approx(0.0, abs=1e-6)
 
 
 @pytest.mark.parametrize("material", [{"kind": "dn_gel"}, {}, None])
@@ -177,24 +182,27 @@ def test_ufl_stress_is_ufl_diff_at_frozen_damage():
     I1 = float(np.sum(F * F))
     for history in (0.0, 0.9 * material.damage_final_value):
         assert float(material.history_damage(ufl.as_ufl(I1), history)) == pytest.approx(
-            float(material.history_damage(I1, history)))
+            float(material.history_damage(I1, history))
+        )
 
 
 @pytest.mark.parametrize("shape", ["linear", "cubic", "quintic"])
 @pytest.mark.parametrize("ratio", [1.5, 3.0])
 def test_calibration_holds_for_every_step(shape, ratio):
     for mu2 in (FIG_5_8[0], FIG_5_8[-1]):
-        material = DNGel(second_network_modulus=mu2, damage_shape=shape,
-                         damage_final_ratio=ratio)
-        peak = law.uniaxial_peak(1.0, *material.yeoh, material.damage_onset_value,
-                                 material.damage_final_value, shape)
+        material = DNGel(second_network_modulus=mu2, damage_shape=shape, damage_final_ratio=ratio)
+        peak = law.uniaxial_peak(
+            1.0, *material.yeoh, material.damage_onset_value, material.damage_final_value, shape
+        )
         assert peak[0] == pytest.approx(0.75, rel=1e-9)
 
 
 def test_impossible_yield_is_a_case_error():
     with pytest.raises(CaseError, match="material.second_network_modulus: no dmg onset"):
-        case_from_dict({"scene": "uniaxial", "material": {"second_network_modulus": 50.0}},
-                       "c.yaml")
-    case = case_from_dict({"scene": "uniaxial",
-                           "material": {"second_network_modulus": 50.0, "damage_onset": 0.1}})
+        case_from_dict(
+            {"scene": "uniaxial", "material": {"second_network_modulus": 50.0}}, "c.yaml"
+        )
+    case = case_from_dict(
+        {"scene": "uniaxial", "material": {"second_network_modulus": 50.0, "damage_onset": 0.1}}
+    )
     assert case.material.damage_onset_value == 0.1  # given: no calibration

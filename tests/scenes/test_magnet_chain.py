@@ -23,7 +23,7 @@ ALPHA = 0.57
 
 
 def s(x, alpha=ALPHA):
-    return (x - 0.5) ** -4 + alpha * (x - x ** -2)
+    return (x - 0.5) ** -4 + alpha * (x - x**-2)
 
 
 def energy(x, alpha=ALPHA):  # U(lambda) = int_1^lambda s, by quadrature: independent of the scene
@@ -31,7 +31,7 @@ def energy(x, alpha=ALPHA):  # U(lambda) = int_1^lambda s, by quadrature: indepe
 
 
 def trough(alpha=ALPHA):
-    return brentq(lambda x: -4 * (x - 0.5) ** -5 + alpha * (1 + 2 * x ** -3), 1.0 + 1e-9, 50.0)
+    return brentq(lambda x: -4 * (x - 0.5) ** -5 + alpha * (1 + 2 * x**-3), 1.0 + 1e-9, 50.0)
 
 
 def reopen(alpha=ALPHA):  # the rising root of s = 16: one open cell back at contact force
@@ -39,8 +39,13 @@ def reopen(alpha=ALPHA):  # the rising root of s = 16: one open cell back at con
 
 
 def case(cells, **loading):
-    return CASE.model_validate({"scene": "magnet_chain", "chain": {"cells": cells},
-                                "loading": {"max_stretch": 30.0, "steps": 1500, **loading}})
+    return CASE.model_validate(
+        {
+            "scene": "magnet_chain",
+            "chain": {"cells": cells},
+            "loading": {"max_stretch": 30.0, "steps": 1500, **loading},
+        }
+    )
 
 
 def test_cell_law_trough_and_peak():
@@ -76,10 +81,12 @@ def test_jump_stretches_troughs_and_loop_area(cells):
         assert event["stress"] == pytest.approx(s(lam_m), rel=1e-9)
         assert event["stress_after"] == pytest.approx(s((m * lam_m - 1) / (m - 1)), rel=1e-8)
     # loop area = the stored energy dropped at every jump (no external work at fixed Lambda)
-    released = sum(m * energy(lam_star) - (m + 1) * energy((m * lam_star + 1) / (m + 1))
-                   for m in range(1, n))
-    released += sum(m * energy(lam_m) - (m - 1) * energy((m * lam_m - 1) / (m - 1))
-                    for m in range(2, n + 1))
+    released = sum(
+        m * energy(lam_star) - (m + 1) * energy((m * lam_star + 1) / (m + 1)) for m in range(1, n)
+    )
+    released += sum(
+        m * energy(lam_m) - (m - 1) * energy((m * lam_m - 1) / (m - 1)) for m in range(2, n + 1)
+    )
     released /= n
     stretch, stress = path["stretch"], path["stress"]
     loop = float(np.sum(0.5 * (stress[1:] + stress[:-1]) * np.diff(stretch)))
@@ -91,8 +98,13 @@ def test_jump_stretches_troughs_and_loop_area(cells):
 
 
 def test_scatter_opens_the_weakest_first_and_peaks_rise():
-    case_ = CASE.model_validate({"scene": "magnet_chain", "chain": {
-        "cells": 12, "strength_scatter": 0.2, "seed": 3}, "loading": {"steps": 400}})
+    case_ = CASE.model_validate(
+        {
+            "scene": "magnet_chain",
+            "chain": {"cells": 12, "strength_scatter": 0.2, "seed": 3},
+            "loading": {"steps": 400},
+        }
+    )
     path = equilibrium_path(case_.chain, case_.loading)
     peaks = [e["stress"] for e in path["opens"]]
     assert peaks == sorted(peaks) and len(peaks) == 12  # the rising plateau of the source

@@ -41,7 +41,7 @@ def tooth_mean(curve, h, fit=0.01):
     peaks = [i for i in range(1, len(x)) if y[i] == pytest.approx(eq_3_2(h), rel=1e-12)]
     last = peaks[-1]
     assert x[last] == pytest.approx(onset + (len(peaks) - 1) * increment, rel=1e-12)
-    xs, ys = x[peaks[0]:last + 1], y[peaks[0]:last + 1]
+    xs, ys = x[peaks[0] : last + 1], y[peaks[0] : last + 1]
     return float(np.sum(0.5 * (ys[1:] + ys[:-1]) * np.diff(xs)) / (xs[-1] - xs[0])), len(peaks)
 
 
@@ -53,8 +53,11 @@ def test_stage_i_and_peak_follow_eq_3_1_and_3_2(ratio):
     assert x[1] == pytest.approx(1 + F_STAR / K, rel=1e-12)
     assert y[1] / (x[1] - 1) == pytest.approx(K / h + 3 * MU, rel=1e-12)  # rule of mixtures
     assert y[1] == pytest.approx(eq_3_2(h), rel=1e-12)
-    stage_ii = [s for s, stretch in zip(y, x) if stretch <= curve["stage_ii_end_stretch"]] \
-        if ratio != "2:3" else y
+    stage_ii = (
+        [s for s, stretch in zip(y, x) if stretch <= curve["stage_ii_end_stretch"]]
+        if ratio != "2:3"
+        else y
+    )
     assert max(stage_ii) == pytest.approx(eq_3_2(h), rel=1e-12)  # never above the peak
     assert curve["peak_stress_kpa"] == pytest.approx(eq_3_2(h) * 1e-3, rel=1e-12)
 
@@ -87,7 +90,7 @@ def test_sliding_stress_follows_from_the_fit():
 
 
 def _tape_stretch(s):
-    return brentq(lambda x: MU * (x - x ** -2) - s, 1.0, s / MU + 2.0, xtol=1e-15)
+    return brentq(lambda x: MU * (x - x**-2) - s, 1.0, s / MU + 2.0, xtol=1e-15)
 
 
 def test_stage_iii_against_a_quadrature_of_the_full_slip_cell():
@@ -99,8 +102,9 @@ def test_stage_iii_against_a_quadrature_of_the_full_slip_cell():
     assert curve["islands"] == islands
     island = 0.05 / islands
     # full slip: mesh force f(X) grows from the island end, d f / d x = tau, x deformed
-    f_max = brentq(lambda f: quad(lambda x: 1 / (1 + tau * x / K), 0, f / tau)[0]
-                   - island / 2, 1.0, F_STAR)
+    f_max = brentq(
+        lambda f: quad(lambda x: 1 / (1 + tau * x / K), 0, f / tau)[0] - island / 2, 1.0, F_STAR
+    )
     assert curve["island_peak_force"] == pytest.approx(f_max, rel=1e-9)
     x, y = np.asarray(curve["stretch"]), np.asarray(curve["stress"])
     checked = 0
@@ -108,15 +112,21 @@ def test_stage_iii_against_a_quadrature_of_the_full_slip_cell():
     for s, stretch in zip(y[-40:], x[-40:]):
         force = s * h
         a = f_max / tau
-        under = quad(lambda xx: 1 / _tape_stretch((force - tau * (a - xx)) / h), 0, a,
-                     epsabs=1e-14, epsrel=1e-12)[0]
+        under = quad(
+            lambda xx: 1 / _tape_stretch((force - tau * (a - xx)) / h),
+            0,
+            a,
+            epsabs=1e-14,
+            epsrel=1e-12,
+        )[0]
         gap = _tape_stretch(s)
         expected = (a + gap * (island / 2 - under)) / (island / 2)
         assert stretch == pytest.approx(expected, rel=1e-8)
         checked += 1
     assert checked == 40
     assert y[-1] == pytest.approx(0.26e6) and curve["gap_stretch_at_failure"] == pytest.approx(
-        _tape_stretch(0.26e6), rel=1e-10)
+        _tape_stretch(0.26e6), rel=1e-10
+    )
     assert np.all(np.diff(x[-40:]) > 0)
 
 

@@ -3,7 +3,6 @@ dolfinx's own PETSc assembly, and the kernels' compiler flags keep NaN visible.
 
 tests/mpi/test_assembly_parallel.py runs the same checks on 2 ranks."""
 
-
 import numpy as np
 from conftest import (
     TINY_STRIP,
@@ -28,9 +27,22 @@ def test_assembly_benchmark_runs_and_compares(tmp_path):
     import json
 
     from benchmarks import assembly as bench
+
     out = tmp_path / "assembly.json"
-    assert bench.main([str(TINY_STRIP), "--set", f"mesh.cache_dir={tmp_path / 'meshes'}",
-                       "--repeat", "2", "--out", str(out)]) == 0
+    assert (
+        bench.main(
+            [
+                str(TINY_STRIP),
+                "--set",
+                f"mesh.cache_dir={tmp_path / 'meshes'}",
+                "--repeat",
+                "2",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     result = json.loads(out.read_text())
     assert len(result["rows"]) == 8
     assert all(r["median_ms"] > 0 for r in result["rows"])
@@ -52,8 +64,7 @@ def test_block_jacobian_free_block_equals_full(tmp_path):
     mechanics = np.setdiff1d(np.arange(full.getSize()[0]), phi).astype(PETSc.IntType)
 
     def block(A, rows, cols):
-        return A.createSubMatrix(PETSc.IS().createGeneral(rows),
-                                 PETSc.IS().createGeneral(cols))
+        return A.createSubMatrix(PETSc.IS().createGeneral(rows), PETSc.IS().createGeneral(cols))
 
     for free, solved, held in (("mechanics", mechanics, phi), ("phi", phi, mechanics)):
         B = fem_petsc.assemble_matrix(fem.form(model.block_jacobian(free)), bcs=model.bcs)

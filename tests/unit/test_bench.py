@@ -8,19 +8,39 @@ from benchmarks import bench
 
 
 def _row(name, scene, elements, resolution, wall, gamma_0, **extra):
-    row = {"name": name, "scene": scene, "elements": elements, "resolution": resolution,
-           "wall_seconds": wall, "gamma_0": gamma_0, "gamma_0_stderr": None,
-           "gamma_bulk_analytic": 2.0268, "dofs": int(1000 / resolution**2),
-           "peak_memory_mb": 200.0 / resolution, "cells": 10, "accepted_steps": 100,
-           "rejected_steps": 1, "newton_iterations": 400, "newton_per_step": 4.0,
-           "linear_iterations": 400, "levels_fitted": 3}
+    row = {
+        "name": name,
+        "scene": scene,
+        "elements": elements,
+        "resolution": resolution,
+        "wall_seconds": wall,
+        "gamma_0": gamma_0,
+        "gamma_0_stderr": None,
+        "gamma_bulk_analytic": 2.0268,
+        "dofs": int(1000 / resolution**2),
+        "peak_memory_mb": 200.0 / resolution,
+        "cells": 10,
+        "accepted_steps": 100,
+        "rejected_steps": 1,
+        "newton_iterations": 400,
+        "newton_per_step": 4.0,
+        "linear_iterations": 400,
+        "levels_fitted": 3,
+    }
     row.update(extra)
     return row
 
 
 def test_pareto_front_keeps_only_undominated_points_sorted_by_cost():
-    points = [(10.0, 0.30), (20.0, 0.10), (15.0, 0.35), (40.0, 0.02), (30.0, 0.10),
-              (5.0, float("nan")), (50.0, 0.02)]
+    points = [
+        (10.0, 0.30),
+        (20.0, 0.10),
+        (15.0, 0.35),
+        (40.0, 0.02),
+        (30.0, 0.10),
+        (5.0, float("nan")),
+        (50.0, 0.02),
+    ]
     # (15, .35) is beaten by (10, .30); (30, .10) by (20, .10); (50, .02) by (40, .02);
     # the NaN point is never on the front.
     assert bench.pareto_front(points) == [0, 1, 3]
@@ -61,7 +81,11 @@ def test_errors_ratios_and_front_per_scene():
     assert by["honeycomb_P1P1_n3"]["wall_seconds_ratio"] == pytest.approx(3.0)
     # Front: the 0.35 P2P1 run is slower and less accurate than P1P1 at 0.25.
     assert {r["name"] for r in rows if r["pareto"]} == {
-        "bulk_P1P1_h0.5", "bulk_P2P1_h0.5", "bulk_P1P1_h0.25", "honeycomb_P1P1_n2"}
+        "bulk_P1P1_h0.5",
+        "bulk_P2P1_h0.5",
+        "bulk_P1P1_h0.25",
+        "honeycomb_P1P1_n2",
+    }
     table = bench.format_table(rows)
     assert table.count("\n") == len(rows) + 1
     line = next(l for l in table.splitlines() if "bulk_P2P1_h0.35" in l)
@@ -106,9 +130,10 @@ SNESSolve            727 1.0 3.3457e+01 1.0 3.55e+07 1.0 0.0e+00 0.0e+00 0.0e+00
 
 
 def test_baseline_is_monolithic_p1p1_and_configurations_name_the_strategy():
-    rows = [_row("bulk_P1P1_staggered_h0.7", "bulk", "P1P1", 0.7, 50.0, 2.5,
-                 strategy="staggered"),
-            _row("bulk_P1P1_h0.5", "bulk", "P1P1", 0.5, 10.0, 2.6)]
+    rows = [
+        _row("bulk_P1P1_staggered_h0.7", "bulk", "P1P1", 0.7, 50.0, 2.5, strategy="staggered"),
+        _row("bulk_P1P1_h0.5", "bulk", "P1P1", 0.5, 10.0, 2.6),
+    ]
     bench.analyse(rows)
     assert rows[0]["baseline"] == "bulk_P1P1_h0.5"
     assert rows[0]["wall_seconds_ratio"] == pytest.approx(5.0)

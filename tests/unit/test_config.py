@@ -17,8 +17,14 @@ from softfoam_app.cli import main
 from softfoam_app.errors import CaseError
 from softfoam_app.io import results
 
-MINIMAL = {"geometry": {"kind": "bulk_strip"}, "mesh": {}, "material": {}, "loading": {},
-           "solver": {}, "output": {}}
+MINIMAL = {
+    "geometry": {"kind": "bulk_strip"},
+    "mesh": {},
+    "material": {},
+    "loading": {},
+    "solver": {},
+    "output": {},
+}
 
 
 def _reverse(data):
@@ -42,8 +48,9 @@ def _assert_every_default(model: type[BaseModel], dumped: dict, where: str = "")
         if isinstance(ann, type) and issubclass(ann, BaseModel):
             count += _assert_every_default(ann, dumped[name], f"{key}.")
         else:
-            default = TypeAdapter(ann).dump_python(field.get_default(call_default_factory=True),
-                                                   mode="json")
+            default = TypeAdapter(ann).dump_python(
+                field.get_default(call_default_factory=True), mode="json"
+            )
             assert dumped[name] == default, f"{key}: {dumped[name]!r} != default {default!r}"
             count += 1
     return count
@@ -80,8 +87,11 @@ def test_set_hold_stretches(tmp_path, capsys):
     assert main(["validate", str(path), "--set", "loading.hold_stretches=[1.9,2.0]"]) == 0
     # Several --set, nested, and one that creates a section the file leaves out.
     data = {k: v for k, v in MINIMAL.items() if k != "solver"}
-    case = case_from_dict(copy.deepcopy(data), "c.yaml",
-                          ["solver.rtol=1e-8", "material.scatter.seed=7", "mesh.size_band=0.25"])
+    case = case_from_dict(
+        copy.deepcopy(data),
+        "c.yaml",
+        ["solver.rtol=1e-8", "material.scatter.seed=7", "mesh.size_band=0.25"],
+    )
     assert case.solver.rtol == 1e-8 and case.material.scatter.seed == 7
     assert case.mesh.size_band == 0.25
 
@@ -99,18 +109,21 @@ def test_mesh_key_stable_across_key_order():
     assert a.mesh_key() == case_from_dict(copy.deepcopy(MINIMAL)).mesh_key()
 
 
-@pytest.mark.parametrize("override, changes", [
-    ("mesh.size_band=0.25", True),
-    ("mesh.size_far=8", True),
-    ("mesh.transition=5", True),
-    ("geometry.length=80", True),
-    ("geometry.half_model=false", True),
-    ("mesh.cache_dir=elsewhere", False),
-    ("material.shear_modulus=0.5", False),
-    ("loading.hold_stretches=[1.9]", False),
-    ("solver.elements=P2P1", False),
-    ("output.directory=x", False),
-])
+@pytest.mark.parametrize(
+    "override, changes",
+    [
+        ("mesh.size_band=0.25", True),
+        ("mesh.size_far=8", True),
+        ("mesh.transition=5", True),
+        ("geometry.length=80", True),
+        ("geometry.half_model=false", True),
+        ("mesh.cache_dir=elsewhere", False),
+        ("material.shear_modulus=0.5", False),
+        ("loading.hold_stretches=[1.9]", False),
+        ("solver.elements=P2P1", False),
+        ("output.directory=x", False),
+    ],
+)
 def test_mesh_key_changes_only_with_the_mesh(override, changes):
     base = case_from_dict(copy.deepcopy(MINIMAL)).mesh_key()
     other = case_from_dict(copy.deepcopy(MINIMAL), "<case>", [override]).mesh_key()

@@ -93,8 +93,9 @@ def test_neo_hookean_reference_is_zero(msh):
 @pytest.mark.parametrize("p", P_CASES)
 @pytest.mark.parametrize("phi", [0.0, 0.55, 1.0])
 def test_pressure_term(msh, F, p, phi):
-    got = value(msh, foam.pressure_term(const(msh, F), const(msh, p), const(msh, phi),
-                                        const(msh, K)))
+    got = value(
+        msh, foam.pressure_term(const(msh, F), const(msh, p), const(msh, phi), const(msh, K))
+    )
     assert got == pytest.approx(pressure_np(F, p, phi), rel=1e-12, abs=1e-14)
 
 
@@ -117,7 +118,8 @@ def test_pressure_stationarity(msh, F, phi):
     assert abs(value(msh, ufl.diff(foam.pressure_term(Fc, pv, phic, Kc), pv))) < 1e-12
     # Eliminating p leaves +g^2 K/2 (J-1)^2 in the energy.
     assert pressure_np(F, p_star, phi) == pytest.approx(
-        g_np(phi) ** 2 * K / 2 * (J - 1) ** 2, rel=1e-12)
+        g_np(phi) ** 2 * K / 2 * (J - 1) ** 2, rel=1e-12
+    )
 
 
 @pytest.mark.parametrize("phi", PHI_CASES)
@@ -145,10 +147,19 @@ def test_crack_energy_gradient_term(msh):
 @pytest.mark.parametrize("p", [-0.7, 0.31])
 @pytest.mark.parametrize("phi", [0.0, 0.55, 0.93, 1.0])
 def test_free_energy(msh, F, p, phi):
-    got = value(msh, foam.free_energy(const(msh, F), const(msh, p), const(msh, phi),
-                                      const(msh, MU), const(msh, K), const(msh, WC),
-                                      const(msh, KAPPA)))
-    expected = (g_np(phi) * ws0_np(F) + (1 - g_np(phi)) * WC + pressure_np(F, p, phi))
+    got = value(
+        msh,
+        foam.free_energy(
+            const(msh, F),
+            const(msh, p),
+            const(msh, phi),
+            const(msh, MU),
+            const(msh, K),
+            const(msh, WC),
+            const(msh, KAPPA),
+        ),
+    )
+    expected = g_np(phi) * ws0_np(F) + (1 - g_np(phi)) * WC + pressure_np(F, p, phi)
     assert got == pytest.approx(expected, rel=1e-12, abs=1e-14)
 
 
@@ -157,7 +168,6 @@ def test_strain_energy_eliminated_pressure(msh):
     F, phi = F_CASES[2], 0.7
     J = np.linalg.det(F)
     p_star = -g_np(phi) * K * (J - 1)
-    got = value(msh, foam.strain_energy(const(msh, F), const(msh, p_star), const(msh, phi),
-                                        MU, K))
+    got = value(msh, foam.strain_energy(const(msh, F), const(msh, p_star), const(msh, phi), MU, K))
     expected = g_np(phi) * ws0_np(F) + g_np(phi) ** 2 * K / 2 * (J - 1) ** 2
     assert got == pytest.approx(expected, rel=1e-12)

@@ -11,8 +11,16 @@ from softfoam_app.runner import hold_levels
 
 
 def bulk(loading):
-    return case_from_dict({"geometry": {"kind": "bulk_strip"}, "mesh": {}, "material": {},
-                           "loading": loading, "solver": {}, "output": {}})
+    return case_from_dict(
+        {
+            "geometry": {"kind": "bulk_strip"},
+            "mesh": {},
+            "material": {},
+            "loading": loading,
+            "solver": {},
+            "output": {},
+        }
+    )
 
 
 def test_stretches_solved_from_G_reproduce_it():
@@ -28,12 +36,15 @@ def test_stretches_pass_through():
     assert hold_levels(bulk({"hold_stretches": [1.8, 2.0]})) == ([1.8, 2.0], None)
 
 
-@pytest.mark.parametrize("loading, message", [
-    ({"hold_G": [2.0], "hold_stretches": [1.8]}, "loading.hold_G: give either hold_G or"),
-    ({"hold_stretches": None}, "loading.hold_stretches: give the hold levels"),
-    ({"hold_G": [2.0, 2.0]}, "loading.hold_G: hold_G .* repeats a value"),
-    ({"hold_G": [-1.0]}, "loading.hold_G.0: Input should be greater than 0"),
-])
+@pytest.mark.parametrize(
+    "loading, message",
+    [
+        ({"hold_G": [2.0], "hold_stretches": [1.8]}, "loading.hold_G: give either hold_G or"),
+        ({"hold_stretches": None}, "loading.hold_stretches: give the hold levels"),
+        ({"hold_G": [2.0, 2.0]}, "loading.hold_G: hold_G .* repeats a value"),
+        ({"hold_G": [-1.0]}, "loading.hold_G.0: Input should be greater than 0"),
+    ],
+)
 def test_bad_hold_levels(loading, message):
     with pytest.raises(CaseError, match=message):
         bulk(loading)

@@ -14,8 +14,9 @@ from softfoam_app.models.foam import FoamModel
 
 @pytest.fixture(scope="module", params=["P1P1", "P2P1"])
 def model(request, tmp_path_factory):
-    case = tiny_strip(tmp_path_factory.mktemp("meshes"), {"elements": request.param},
-                      loading={}, output={})
+    case = tiny_strip(
+        tmp_path_factory.mktemp("meshes"), {"elements": request.param}, loading={}, output={}
+    )
     m = FoamModel(build_domain(case), case)
     m.dt.value = 0.05
     return m
@@ -24,9 +25,14 @@ def model(request, tmp_path_factory):
 def smooth_state(model):
     """u small but finite strain, p ~ O(1), phi in (0.3, 1); w_old a different state."""
     w, w_old = model.w, model.w_old
-    w.sub(0).interpolate(lambda x: np.vstack([
-        0.15 * np.sin(0.7 * x[0] + 0.3) * (0.5 + x[1]),
-        0.25 * x[1] + 0.1 * np.cos(0.9 * x[0] - 0.4 * x[1])]))
+    w.sub(0).interpolate(
+        lambda x: np.vstack(
+            [
+                0.15 * np.sin(0.7 * x[0] + 0.3) * (0.5 + x[1]),
+                0.25 * x[1] + 0.1 * np.cos(0.9 * x[0] - 0.4 * x[1]),
+            ]
+        )
+    )
     w.sub(1).interpolate(lambda x: 0.4 + 0.3 * np.sin(x[0] + 2 * x[1]))
     w.sub(2).interpolate(lambda x: 0.65 + 0.3 * np.sin(0.8 * x[0]) * np.cos(1.1 * x[1]))
     w.x.scatter_forward()
@@ -73,7 +79,10 @@ def test_jacobian_matches_finite_differences(model):
     fd = (r_plus - r_minus) / (2 * eps)
 
     rel = np.linalg.norm(jd - fd) / np.linalg.norm(fd)
-    print(f"{model.case.solver.elements}: {model.num_dofs()} dofs, rel = {rel:.2e}, |fd| = {np.linalg.norm(fd):.3g}")
+    size = np.linalg.norm(fd)
+    print(
+        f"{model.case.solver.elements}: {model.num_dofs()} dofs, rel = {rel:.2e}, |fd| = {size:.3g}"
+    )
     assert rel < 1e-5, rel
     # Not vacuous: the residual changes along d, and a 1e-4 error in J is caught.
     assert np.linalg.norm(fd) > 1.0

@@ -17,9 +17,17 @@ PACKAGE = Path(__file__).resolve().parents[2] / "softfoam_app"
 
 LAYERS = [
     # pure maths and the basics: no schema, no mesh, no solver
-    ("base", ["softfoam_app", "softfoam_app.errors", "softfoam_app.log",
-              "softfoam_app.materials", "softfoam_app.geometry.lattice_layout",
-              "softfoam_app.geometry.serpentine_layout"]),
+    (
+        "base",
+        [
+            "softfoam_app",
+            "softfoam_app.errors",
+            "softfoam_app.log",
+            "softfoam_app.materials",
+            "softfoam_app.geometry.lattice_layout",
+            "softfoam_app.geometry.serpentine_layout",
+        ],
+    ),
     ("case", ["softfoam_app.case"]),
     ("geometry", ["softfoam_app.geometry"]),
     ("models", ["softfoam_app.models"]),
@@ -89,8 +97,15 @@ def internal(target: str) -> str | None:
 def top_level_graph() -> dict[str, set[str]]:
     graph = {}
     for name, path in MODULES.items():
-        graph[name] = {t for t in (internal(m) for m, local, _ in imports(path)
-                                   if m.startswith("softfoam_app") and not local) if t}
+        graph[name] = {
+            t
+            for t in (
+                internal(m)
+                for m, local, _ in imports(path)
+                if m.startswith("softfoam_app") and not local
+            )
+            if t
+        }
         # importing a submodule imports its package first
         parent = name.rpartition(".")[0]
         if parent in MODULES:
@@ -102,8 +117,11 @@ def top_level_graph() -> dict[str, set[str]]:
 def heavy_closure(graph) -> set[str]:
     """The package modules that import a heavy dependency at their top level, directly or
     through other package modules."""
-    heavy = {name for name, path in MODULES.items()
-             if any(m.split(".")[0] in HEAVY for m, local, _ in imports(path) if not local)}
+    heavy = {
+        name
+        for name, path in MODULES.items()
+        if any(m.split(".")[0] in HEAVY for m, local, _ in imports(path) if not local)
+    }
     changed = True
     while changed:
         changed = False
@@ -125,9 +143,11 @@ def test_no_module_imports_a_higher_layer():
         for target, _, line in imports(path):
             target = internal(target) if target.startswith("softfoam_app") else None
             if target and target != "softfoam_app" and layer_of(target) > layer_of(name):
-                upward.append(f"{path.relative_to(PACKAGE.parent)}:{line}: {name} "
-                              f"({LAYERS[layer_of(name)][0]}) imports {target} "
-                              f"({LAYERS[layer_of(target)][0]})")
+                upward.append(
+                    f"{path.relative_to(PACKAGE.parent)}:{line}: {name} "
+                    f"({LAYERS[layer_of(name)][0]}) imports {target} "
+                    f"({LAYERS[layer_of(target)][0]})"
+                )
     assert not upward, "\n".join(upward)
 
 
@@ -136,8 +156,11 @@ def test_no_import_circles():
     a circle all the same."""
     graph = {}
     for name, path in MODULES.items():
-        graph[name] = {t for t in (internal(m) for m, _, _ in imports(path)
-                                   if m.startswith("softfoam_app")) if t} - {name, "softfoam_app"}
+        graph[name] = {
+            t
+            for t in (internal(m) for m, _, _ in imports(path) if m.startswith("softfoam_app"))
+            if t
+        } - {name, "softfoam_app"}
     state, stack, circles = {}, [], []
 
     def walk(node):
@@ -145,7 +168,7 @@ def test_no_import_circles():
         stack.append(node)
         for nxt in sorted(graph[node]):
             if state.get(nxt) == "open":
-                circles.append(" -> ".join(stack[stack.index(nxt):] + [nxt]))
+                circles.append(" -> ".join(stack[stack.index(nxt) :] + [nxt]))
             elif nxt not in state:
                 walk(nxt)
         stack.pop()
@@ -169,13 +192,17 @@ def test_function_local_imports_are_of_heavy_dependencies_only():
             package_module = internal(target) if target.startswith("softfoam_app") else None
             if target.split(".")[0] in HEAVY or (package_module and package_module in heavy):
                 continue
-            light.append(f"{path.relative_to(PACKAGE.parent)}:{line}: import of {target} inside "
-                         f"a function (move it to the top of the module)")
+            light.append(
+                f"{path.relative_to(PACKAGE.parent)}:{line}: import of {target} inside "
+                f"a function (move it to the top of the module)"
+            )
     assert not light, "\n".join(light)
 
 
-@pytest.mark.parametrize("folder", ["case", "geometry", "models", "solve", "measure", "io",
-                                    "studies", "scenes", "materials"])
+@pytest.mark.parametrize(
+    "folder",
+    ["case", "geometry", "models", "solve", "measure", "io", "studies", "scenes", "materials"],
+)
 def test_folders_of_the_data_path_exist(folder):
     """The developer guide's folder list is the package's."""
     assert (PACKAGE / folder / "__init__.py").is_file()
@@ -187,6 +214,11 @@ def test_the_developer_guide_draws_this_plan():
     positions = [guide.find(f"`{name}`") for name, _ in LAYERS]
     assert all(p >= 0 for p in positions), [n for (n, _), p in zip(LAYERS, positions) if p < 0]
     assert positions == sorted(positions), "the guide lists the layers out of order"
-    missing = [m for m in MODULES if m != "softfoam_app" and f"`{m.removeprefix('softfoam_app.')}`"
-               not in guide and not m.endswith("__main__")]
+    missing = [
+        m
+        for m in MODULES
+        if m != "softfoam_app"
+        and f"`{m.removeprefix('softfoam_app.')}`" not in guide
+        and not m.endswith("__main__")
+    ]
     assert not missing, f"docs/developer.md does not name: {missing}"

@@ -37,8 +37,10 @@ def test_arrest_detection():
 
 
 def test_fracture_energy_fit_recovers_line_and_skips_arrested_levels():
-    levels = [{"stretch": s, "status": "steady", "v": v, "G": 2.0 + 0.5 * v, "band_energy": 2.0}
-              for s, v in ((1.8, 1.0), (1.9, 2.0), (2.0, 4.0))]
+    levels = [
+        {"stretch": s, "status": "steady", "v": v, "G": 2.0 + 0.5 * v, "band_energy": 2.0}
+        for s, v in ((1.8, 1.0), (1.9, 2.0), (2.0, 4.0))
+    ]
     levels.append({"stretch": 1.5, "status": "arrested", "G": 1.0})
     fit = crack.fracture_energy_fit(levels)
     assert fit["status"] == "ok"
@@ -129,13 +131,29 @@ def test_report_lists_the_unsteady_levels():
     from softfoam_app.measure.report import format_summary
 
     solver = {"accepted_steps": 10, "rejected_steps": 0, "newton_per_accepted_step": 2.0}
-    levels = [{"stretch": s, "G": 1.0, "status": "steady", "v": 1.0, "wall_seconds": 1.0,
-               "solver": solver, "velocity_fit": {"speed_change": c}}
-              for s, c in ((1.5, 0.709), (1.6, 0.98), (1.7, None))]
-    summary = {"levels": levels, "fit": {"status": "ok", "levels_used": [1.5, 1.6, 1.7]},
-               "gamma_0": 2.0, "gamma_0_stderr": 0.01, "slope": 0.5,
-               "mesh": {"cells": 1, "dofs": 1}, "ranks": 1,
-               "wall_seconds": {"total": 3.0}, "status": "done"}
+    levels = [
+        {
+            "stretch": s,
+            "G": 1.0,
+            "status": "steady",
+            "v": 1.0,
+            "wall_seconds": 1.0,
+            "solver": solver,
+            "velocity_fit": {"speed_change": c},
+        }
+        for s, c in ((1.5, 0.709), (1.6, 0.98), (1.7, None))
+    ]
+    summary = {
+        "levels": levels,
+        "fit": {"status": "ok", "levels_used": [1.5, 1.6, 1.7]},
+        "gamma_0": 2.0,
+        "gamma_0_stderr": 0.01,
+        "slope": 0.5,
+        "mesh": {"cells": 1, "dofs": 1},
+        "ranks": 1,
+        "wall_seconds": {"total": 3.0},
+        "status": "done",
+    }
     text = format_summary(summary)
     assert "   0.709" in text and "   0.980" in text
     flagged = [line for line in text.splitlines() if "has not settled" in line]

@@ -49,8 +49,9 @@ def test_every_schema_field_appears():
     for kind in (*GEOMETRY_KINDS, *MATERIAL_KINDS):
         assert f"`{kind}`" in text, kind
     # A sample of the columns: type, default, range, docstring.
-    assert ("| `mesh.size_band` | number | `0.5` | > 0 | Element size in the band along the "
-            "crack path") in text
+    assert (
+        "| `mesh.size_band` | number | `0.5` | > 0 | Element size in the band along the crack path"
+    ) in text
     assert "| `geometry.cells_x` | integer | `12` | >= 2, <= 400 |" in text
     assert "| `geometry.path` | string | required |" in text
 

@@ -26,7 +26,7 @@ def test_same_seed_same_values_any_order_or_subset():
     np.testing.assert_allclose(RandomField(7, 1.0, 256)(x[:2, sub]), a[sub], **same)
     # One point at a time (as a rank owning a single vertex would see it).
     for i in sub[:5]:
-        np.testing.assert_allclose(RandomField(7, 1.0, 256)(x[:, i:i + 1]), a[i:i + 1], **same)
+        np.testing.assert_allclose(RandomField(7, 1.0, 256)(x[:, i : i + 1]), a[i : i + 1], **same)
 
 
 def test_streams_and_seeds_differ():
@@ -81,5 +81,5 @@ def test_bitwise_same_values_for_one_point():
     x = points(200, 30.0)
     field = RandomField(7, 1.0, 256)
     a = field(x)
-    single = np.array([field(x[:, i:i + 1])[0] for i in range(x.shape[1])])
+    single = np.array([field(x[:, i : i + 1])[0] for i in range(x.shape[1])])
     np.testing.assert_array_equal(single, a)

@@ -14,8 +14,12 @@ CASE = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
 def _history(v: float = 0.5):
     t = np.linspace(0.0, 30.0, 61)
     tip = 4.0 + v * t
-    return {"t": list(t), "tip": list(tip), "crack_energy": list(2.1 * (tip - 4.0)),
-            "strain_energy": list(np.ones_like(t))}
+    return {
+        "t": list(t),
+        "tip": list(tip),
+        "crack_energy": list(2.1 * (tip - 4.0)),
+        "strain_energy": list(np.ones_like(t)),
+    }
 
 
 def test_a_steady_crack_is_fitted():
@@ -35,11 +39,15 @@ def test_a_level_the_solver_could_not_finish_is_reported_not_fitted():
 def test_resume_hint_of_a_run_and_of_a_sweep_point():
     from softfoam_app.runner import resume_hint
 
-    assert resume_hint("softfoam run cases/a.yaml", "results/a") == \
-        "softfoam run cases/a.yaml --resume results/a"
+    assert (
+        resume_hint("softfoam run cases/a.yaml", "results/a")
+        == "softfoam run cases/a.yaml --resume results/a"
+    )
     # softfoam sweep has no --resume: run again, it resumes the stopped point itself
-    assert resume_hint("softfoam sweep sweeps/s.yaml", "results/sweeps/s/points/p") == \
-        "softfoam sweep sweeps/s.yaml"
+    assert (
+        resume_hint("softfoam sweep sweeps/s.yaml", "results/sweeps/s/points/p")
+        == "softfoam sweep sweeps/s.yaml"
+    )
 
 
 def test_a_crack_that_stopped_beyond_the_steady_window_is_fitted():
@@ -68,7 +76,7 @@ def test_arrest_status_asks_whether_the_window_was_crossed():
     tracker.ligaments = [(float(x), 0.0, 0, 1) for x in range(1, int(geo.length))]
     inside = [k for k, (x, *_) in enumerate(tracker.ligaments) if x <= end]
     tracker.ruptured = np.zeros(len(tracker.ligaments), dtype=bool)
-    tracker.ruptured[:inside[-1]] = True  # the window's last ligament still whole
+    tracker.ruptured[: inside[-1]] = True  # the window's last ligament still whole
     assert arrest_status(case, tracker, tracker.tip()) == "arrested"
     tracker.ruptured[inside[-1]] = True  # every one broken, stopped beyond the window
     assert arrest_status(case, tracker, tracker.tip()) == "arrested_past_window"

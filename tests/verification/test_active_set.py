@@ -31,8 +31,9 @@ def symbolic_factorisations() -> int:
 def test_fixed_pattern_takes_the_same_iterations(tmp_path, strategy):
     runs = {}
     for active_set in ("reduced", "fixed_pattern"):
-        case = tiny_strip(tmp_path, {"strategy": strategy, "active_set": active_set,
-                                    "staggered_tolerance": 1e-9})
+        case = tiny_strip(
+            tmp_path, {"strategy": strategy, "active_set": active_set, "staggered_tolerance": 1e-9}
+        )
         _, integrator, history = fixed_steps(case, f"as_{strategy}_{active_set}_")
         runs[active_set] = (integrator.stats, history)
     (reduced, phi_reduced), (fixed, phi_fixed) = runs["reduced"], runs["fixed_pattern"]
@@ -46,8 +47,10 @@ def test_fixed_pattern_takes_the_same_iterations(tmp_path, strategy):
         # A held half often starts within a few times atol of convergence: the two
         # linear systems' round-off then decides whether one more iteration is needed
         # (108 against 103 here), not the step.
-        assert abs(fixed.newton_iterations - reduced.newton_iterations) \
+        assert (
+            abs(fixed.newton_iterations - reduced.newton_iterations)
             <= 0.1 * reduced.newton_iterations
+        )
 
 
 def test_fixed_pattern_analyses_the_matrix_once(tmp_path):
@@ -57,8 +60,10 @@ def test_fixed_pattern_analyses_the_matrix_once(tmp_path):
         before = symbolic_factorisations()
         case = tiny_strip(tmp_path, {"active_set": active_set})
         model, integrator, _ = fixed_steps(case, f"as_count_{active_set}_")
-        counts[active_set] = (symbolic_factorisations() - before,
-                              integrator.stats.newton_iterations)
+        counts[active_set] = (
+            symbolic_factorisations() - before,
+            integrator.stats.newton_iterations,
+        )
         # bound dofs were eliminated: the pre-crack's phi has equal bounds throughout
         assert np.count_nonzero(integrator.lower.array == integrator.upper.array) > 0
     symbolic, newton = counts["reduced"]
@@ -102,8 +107,14 @@ def test_lagged_lu_refactorises_when_gmres_slows_down(tmp_path):
     followed by a fresh factorisation, so there are more of them than at the default."""
     counts = {}
     for limit in (1, 8):
-        case = tiny_strip(tmp_path, {"active_set": "fixed_pattern", "linear_solver": "lagged_lu",
-                                    "lagged_lu_iterations": limit})
+        case = tiny_strip(
+            tmp_path,
+            {
+                "active_set": "fixed_pattern",
+                "linear_solver": "lagged_lu",
+                "lagged_lu_iterations": limit,
+            },
+        )
         _, integrator, _ = fixed_steps(case, f"lag_limit{limit}_")
         counts[limit] = integrator.stats.as_dict()["lu_factorisations"]
     assert counts[1] > counts[8] >= 1

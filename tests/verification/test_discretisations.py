@@ -42,16 +42,27 @@ OPTIONS = {
 
 
 def intact_case(cache_dir, solver):
-    return case_from_dict({
-        "geometry": {"kind": "bulk_strip", "height": 4, "length": 6, "precrack_length": 2,
-                     "half_model": False},
-        "mesh": {"size_band": 1, "size_far": 2, "band_half_height": 1,
-                 "cache_dir": str(cache_dir)},
-        "material": {"viscosity": 0.0, "scatter": {"relative_std": 0.0}},
-        "loading": {"hold_stretches": [STRETCH], "ramp_time": 1.0},
-        "solver": solver,
-        "output": {"fields": False},
-    })
+    return case_from_dict(
+        {
+            "geometry": {
+                "kind": "bulk_strip",
+                "height": 4,
+                "length": 6,
+                "precrack_length": 2,
+                "half_model": False,
+            },
+            "mesh": {
+                "size_band": 1,
+                "size_far": 2,
+                "band_half_height": 1,
+                "cache_dir": str(cache_dir),
+            },
+            "material": {"viscosity": 0.0, "scatter": {"relative_std": 0.0}},
+            "loading": {"hold_stretches": [STRETCH], "ramp_time": 1.0},
+            "solver": solver,
+            "output": {"fields": False},
+        }
+    )
 
 
 def solve_intact(case, prefix):
@@ -135,9 +146,20 @@ END_TO_END = {
 
 
 def run_tiny(out: Path, sets: list[str]) -> dict:
-    cmd = [sys.executable, "-m", "softfoam_app.cli", "run", str(CASE), "--out", str(out),
-           "--quiet", "--set", f"mesh.cache_dir={out.parent / 'meshes'}",
-           "--set", "output.fields=false"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "softfoam_app.cli",
+        "run",
+        str(CASE),
+        "--out",
+        str(out),
+        "--quiet",
+        "--set",
+        f"mesh.cache_dir={out.parent / 'meshes'}",
+        "--set",
+        "output.fields=false",
+    ]
     for s in sets:
         cmd += ["--set", s]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=900)

@@ -47,9 +47,14 @@ def _random_state(model, seed=3, amplitude=0.04):
     u = fem.Function(V)
     rng = np.random.default_rng(seed)
     a = rng.normal(size=6)
-    u.interpolate(lambda x: np.vstack([
-        amplitude * (a[0] * x[0] + a[1] * np.sin(x[1]) + a[2] * x[0] * x[1] / 10),
-        amplitude * (a[3] * x[1] + a[4] * np.cos(x[0]) + a[5] * x[1] ** 2 / 10)]))
+    u.interpolate(
+        lambda x: np.vstack(
+            [
+                amplitude * (a[0] * x[0] + a[1] * np.sin(x[1]) + a[2] * x[0] * x[1] / 10),
+                amplitude * (a[3] * x[1] + a[4] * np.cos(x[0]) + a[5] * x[1] ** 2 / 10),
+            ]
+        )
+    )
     model.w.x.array[np.asarray(dofs)] = u.x.array
     phi = rng.uniform(0.0, 0.9, size=model.phi_dofs.size)
     model.w.x.array[model.phi_dofs] = phi
@@ -122,17 +127,25 @@ def test_first_network_term_is_dmg_times_its_stress(tmp_path):
     T0 = fem.functionspace(model.mesh, ("DG", 0, (2, 2)))
     u = ufl.split(model.w)[0]
     F_cell = fem.Function(T0)
-    F_cell.interpolate(fem.Expression(ufl.Identity(2) + ufl.grad(u),
-                                      T0.element.interpolation_points))
+    F_cell.interpolate(
+        fem.Expression(ufl.Identity(2) + ufl.grad(u), T0.element.interpolation_points)
+    )
     F = F_cell.x.array.reshape(-1, 2, 2)
     I1 = (F**2).sum(axis=(1, 2)) + 1
     # Histories below (loading) and above (unloading) the current I1 - 3, cell by cell.
     factor = np.random.default_rng(5).choice([0.5, 1.5], size=I1.size)
     model.xi.x.array[:] = factor * np.clip(I1 - 3, 0, None)
-    d = law.damage(np.maximum(model.xi.x.array, I1 - 3), mat.damage_onset_value,
-                   mat.damage_final_value, mat.damage_shape)
-    loading = (I1 - 3 > model.xi.x.array) & (I1 - 3 > mat.damage_onset_value) \
+    d = law.damage(
+        np.maximum(model.xi.x.array, I1 - 3),
+        mat.damage_onset_value,
+        mat.damage_final_value,
+        mat.damage_shape,
+    )
+    loading = (
+        (I1 - 3 > model.xi.x.array)
+        & (I1 - 3 > mat.damage_onset_value)
         & (I1 - 3 < mat.damage_final_value)
+    )
     assert ((d > 0) & (d < 1)).sum() > 5 and loading.sum() > 5
     S1 = fem.Function(T0)
     F_inv_T = np.linalg.inv(F).transpose(0, 2, 1)
@@ -147,14 +160,17 @@ def test_first_network_term_is_dmg_times_its_stress(tmp_path):
     F2 = ufl.Identity(2) + ufl.grad(u)
     I1u = ufl.inner(F2, F2) + 1
     mu1 = mat.first_network_modulus
-    wrong = ufl.derivative(mat.history_damage(I1u, model.xi)
-                           * (law.first_network_energy(I1u, mu1) - mu1 * ufl.ln(ufl.det(F2))) * dx,
-                           model.w, test)
+    wrong = ufl.derivative(
+        mat.history_damage(I1u, model.xi)
+        * (law.first_network_energy(I1u, mu1) - mu1 * ufl.ln(ufl.det(F2)))
+        * dx,
+        model.w,
+        test,
+    )
     assert np.abs(_assemble(wrong) - got).max() > 1e-3 * np.abs(got).max()
     # Where the 2nd network is broken (phi = 1, g = 0) the 1st network carries nothing.
     model.w.x.array[model.phi_dofs] = 1.0
-    assert np.abs(_assemble(ufl.inner(model.first_network_stress, ufl.grad(v)) * dx)).max() \
-        < 1e-14
+    assert np.abs(_assemble(ufl.inner(model.first_network_stress, ufl.grad(v)) * dx)).max() < 1e-14
     assert V0.dofmap.index_map.size_local == F.shape[0]
 
 
@@ -176,15 +192,20 @@ def test_without_first_network_it_is_a_second_network_phase_field_model(tmp_path
     x = ufl.inner(F2, F2) - 2
     g = 1 - 3 * phi**2 + 2 * phi**3
     J = ufl.det(F2)
-    energy = (g * (mu2 / 2 * (x + mat.yeoh_c2 * x**2 + mat.yeoh_c3 * x**3) - mu2 * ufl.ln(J))
-              + (1 - g) * Wc
-              + kappa / 2 * ufl.inner(ufl.grad(phi), ufl.grad(phi))
-              - p * g * (J - 1) - phi**2 * p**2 / (2 * ((1 - phi) ** 4 + mat.compliance_floor)))
+    energy = (
+        g * (mu2 / 2 * (x + mat.yeoh_c2 * x**2 + mat.yeoh_c3 * x**3) - mu2 * ufl.ln(J))
+        + (1 - g) * Wc
+        + kappa / 2 * ufl.inner(ufl.grad(phi), ufl.grad(phi))
+        - p * g * (J - 1)
+        - phi**2 * p**2 / (2 * ((1 - phi) ** 4 + mat.compliance_floor))
+    )
     dx = ufl.dx(model.mesh, metadata={"quadrature_degree": 4})
     dxv = ufl.dx(model.mesh, metadata={"quadrature_rule": "vertex", "quadrature_degree": 1})
-    reference = (ufl.derivative(energy * dx, model.w, ufl.TestFunction(model.W))
-                 + mat.viscosity / 2 * ufl.inner(ufl.grad(u - u_old) / model.dt, ufl.grad(v)) * dx
-                 + (phi - phi_old) / (mat.mobility * model.dt) * psi * dxv)
+    reference = (
+        ufl.derivative(energy * dx, model.w, ufl.TestFunction(model.W))
+        + mat.viscosity / 2 * ufl.inner(ufl.grad(u - u_old) / model.dt, ufl.grad(v)) * dx
+        + (phi - phi_old) / (mat.mobility * model.dt) * psi * dxv
+    )
     expected, got = _assemble(reference), _assemble(model.residual)
     np.testing.assert_allclose(got, expected, atol=1e-9 * np.abs(expected).max())
 
@@ -194,8 +215,9 @@ def test_pressure_stabilisation_adds_the_brezzi_pitkaranta_term(tmp_path):
     derivative of -alpha h^2 / (2 (mu1 + mu2)) |Grad p|^2, and nothing else changes."""
     base = tiny_case(tmp_path)
     alpha = 0.3
-    stabilised = base.model_copy(update={"solver": base.solver.model_copy(
-        update={"pressure_stabilisation": alpha})})
+    stabilised = base.model_copy(
+        update={"solver": base.solver.model_copy(update={"pressure_stabilisation": alpha})}
+    )
     plain, model = (DNGelModel(build_domain(c), c) for c in (base, stabilised))
     for m in (plain, model):
         _random_state(m)
@@ -215,9 +237,12 @@ def test_resumed_level_matches_uninterrupted(tmp_path):
     from softfoam_app.runner import LevelControl, run_level
 
     case = tiny_case(tmp_path)
-    case = case.model_copy(update={
-        "loading": case.loading.model_copy(update={"max_time": 4.0}),
-        "output": case.output.model_copy(update={"fields": True, "field_interval": 1.5})})
+    case = case.model_copy(
+        update={
+            "loading": case.loading.model_copy(update={"max_time": 4.0}),
+            "output": case.output.model_copy(update={"fields": True, "field_interval": 1.5}),
+        }
+    )
     model = DNGelModel(build_domain(case), case)
     integrator = TimeIntegrator(model, prefix="dn_restart_")
     w_eff = strip_loading(case.material, [STRETCH])["W_eff"][0]
@@ -234,8 +259,9 @@ def test_resumed_level_matches_uninterrupted(tmp_path):
     assert 0 < state["t"] < reference["end_time"]
     (cut_dir / restart.CHECKPOINT).write_bytes(checkpoint.read_bytes())
     model.xi.x.array[:] = -1.0  # the checkpoint must bring the history back
-    resumed = run_level(model, integrator, STRETCH, cut_dir, w_eff,
-                        control=LevelControl(resume=True))
+    resumed = run_level(
+        model, integrator, STRETCH, cut_dir, w_eff, control=LevelControl(resume=True)
+    )
     assert resumed["resumed_from"]["t"] == state["t"]
     np.testing.assert_allclose(model.w.x.array, ref_w, rtol=1e-10, atol=1e-12)
     np.testing.assert_array_equal(model.xi.x.array, ref_xi)
@@ -247,9 +273,21 @@ def test_tiny_dn_case_end_to_end(tmp_path):
     from softfoam_app.cli import main
 
     out = tmp_path / "run"
-    rc = main(["run", str(CASE), "--out", str(out), "--quiet",
-               "--set", f"mesh.cache_dir={tmp_path / 'meshes'}",
-               "--set", "loading.hold_stretches=[1.25]", "--set", "loading.max_time=6.0"])
+    rc = main(
+        [
+            "run",
+            str(CASE),
+            "--out",
+            str(out),
+            "--quiet",
+            "--set",
+            f"mesh.cache_dir={tmp_path / 'meshes'}",
+            "--set",
+            "loading.hold_stretches=[1.25]",
+            "--set",
+            "loading.max_time=6.0",
+        ]
+    )
     assert rc == 0
     summary = json.loads((out / "summary.json").read_text())
     assert summary["case"]["material"]["kind"] == "dn_gel"
@@ -276,7 +314,8 @@ def test_loading_work_is_the_integral_of_the_stress():
     lam = 1.1
     x = lam**2 + lam**-2 - 2
     assert curve["W_eff"][0] == pytest.approx(
-        law.elastic_energy(x + 3, 1.0, mat.first_network_modulus, *mat.yeoh), rel=1e-6)
+        law.elastic_energy(x + 3, 1.0, mat.first_network_modulus, *mat.yeoh), rel=1e-6
+    )
     # Past the onset the loading work exceeds the stored energy by the dissipation.
     assert curve["W_eff"][-1] > curve["stored_energy"][-1] + 1e-3
     assert curve["far_field_damage"][0] == 1.0 and curve["far_field_damage"][-1] == 0.0
@@ -294,7 +333,8 @@ def test_power_fit_recovers_a_known_power():
     # W_hys of the law is mu1/2 (xi_on + xi_f)/2 for the symmetric cubic step (uniaxial.md).
     mat = DNGel(second_network_modulus=0.05)
     assert hysteresis_energy(mat) == pytest.approx(
-        0.5 * (mat.damage_onset_value + mat.damage_final_value) / 2, rel=1e-9)
+        0.5 * (mat.damage_onset_value + mat.damage_final_value) / 2, rel=1e-9
+    )
 
 
 def test_steady_state_fit_sets_aside_levels_whose_crack_slowed(tmp_path):
@@ -312,16 +352,28 @@ def test_steady_state_fit_sets_aside_levels_whose_crack_slowed(tmp_path):
         tip = np.where(t <= turn, tip, 66.5 + slow * v * (t - turn))
         folder = tmp_path / f"level_{k:02d}"
         folder.mkdir()
-        np.savetxt(folder / "history.csv", np.column_stack([t, tip]), delimiter=",",
-                   header="t,tip", comments="")
+        np.savetxt(
+            folder / "history.csv",
+            np.column_stack([t, tip]),
+            delimiter=",",
+            header="t,tip",
+            comments="",
+        )
         vel = crack_velocity(t, tip, window)
         vel.pop("speed_change")  # as in summaries written before it was recorded
-        levels.append({"G": G, "v": vel["v"], "status": "steady", "velocity_fit": vel,
-                       "stretch": 1.1 + k, "folder": folder.name})
+        levels.append(
+            {
+                "G": G,
+                "v": vel["v"],
+                "status": "steady",
+                "velocity_fit": vel,
+                "stretch": 1.1 + k,
+                "folder": folder.name,
+            }
+        )
     levels.append({"G": 2.5, "status": "arrested", "stretch": 1.0})
     fit = steady_state_fit({"levels": levels}, tmp_path)
-    assert [lv["status"] for lv in fit["levels"]] == ["steady", "steady", "not_steady",
-                                                      "arrested"]
+    assert [lv["status"] for lv in fit["levels"]] == ["steady", "steady", "not_steady", "arrested"]
     assert fit["levels"][2]["speed_change"] == pytest.approx(0.5, rel=1e-6)
     assert fit["gamma_0"] == pytest.approx(2.0, rel=1e-9)  # the line through the other two
     everything = steady_state_fit({"levels": levels}, tmp_path, tolerance=np.inf)

@@ -40,8 +40,12 @@ BLOCK_STRETCHES = [1.5, 2.0]
 
 def edge_tags(msh, width, height):
     """Facet tags of the straight edges of [0, width] x [0, height], found by coordinates."""
-    where = {"left": lambda x: np.isclose(x[0], 0.0), "right": lambda x: np.isclose(x[0], width),
-             "bottom": lambda x: np.isclose(x[1], 0.0), "top": lambda x: np.isclose(x[1], height)}
+    where = {
+        "left": lambda x: np.isclose(x[0], 0.0),
+        "right": lambda x: np.isclose(x[0], width),
+        "bottom": lambda x: np.isclose(x[1], 0.0),
+        "top": lambda x: np.isclose(x[1], height),
+    }
     fdim = msh.topology.dim - 1
     found = [(dmesh.locate_entities_boundary(msh, fdim, f), MARKERS[k]) for k, f in where.items()]
     facets = np.concatenate([f for f, _ in found])
@@ -92,12 +96,16 @@ def _mirror_block(gmsh):
     for mx in (False, True):
         for my in (False, True):
             cells.append(triangles + sum(p.shape[0] for p in points))
-            points.append(np.column_stack([2 * A - x[:, 0] if mx else x[:, 0],
-                                           2 * B - x[:, 1] if my else x[:, 1]]))
+            points.append(
+                np.column_stack(
+                    [2 * A - x[:, 0] if mx else x[:, 0], 2 * B - x[:, 1] if my else x[:, 1]]
+                )
+            )
     points, cells = np.vstack(points), np.vstack(cells)
     # Nodes on the mirror lines appear twice; merge them.
-    _, first, inverse = np.unique(np.round(points, 10), axis=0, return_index=True,
-                                  return_inverse=True)
+    _, first, inverse = np.unique(
+        np.round(points, 10), axis=0, return_index=True, return_inverse=True
+    )
     return points[first], inverse.reshape(-1)[cells]
 
 
@@ -128,8 +136,9 @@ def porous_meshes(comm):
 def porous():
     cell_mesh, cell_tags, block_mesh, block_tags = porous_meshes(MPI.COMM_WORLD)
     cell = effective_energy_curve(cell_mesh, cell_tags, MARKERS, MATERIAL, CURVE, (A, B))
-    block = effective_energy_curve(block_mesh, block_tags, MARKERS, MATERIAL,
-                                   BLOCK_STRETCHES, (2 * A, 2 * B))
+    block = effective_energy_curve(
+        block_mesh, block_tags, MARKERS, MATERIAL, BLOCK_STRETCHES, (2 * A, 2 * B)
+    )
     return {"cell": cell, "block": block, "mesh": cell_mesh, "tags": cell_tags}
 
 
@@ -141,11 +150,19 @@ def at(curve, stretch, key):
 @pytest.mark.parametrize("elements", ["P1P1", "P2P1"])
 def test_rectangle_matches_closed_form(elements):
     width, height = 2.0, 3.0
-    msh = dmesh.create_rectangle(MPI.COMM_WORLD, [[0.0, 0.0], [width, height]], [4, 6],
-                                 dmesh.CellType.triangle)
+    msh = dmesh.create_rectangle(
+        MPI.COMM_WORLD, [[0.0, 0.0], [width, height]], [4, 6], dmesh.CellType.triangle
+    )
     stretches = [1.2, 1.5, 2.0, 3.0]
-    result = effective_energy_curve(msh, edge_tags(msh, width, height), MARKERS, MATERIAL,
-                                    stretches[::-1], (width, height), elements=elements)
+    result = effective_energy_curve(
+        msh,
+        edge_tags(msh, width, height),
+        MARKERS,
+        MATERIAL,
+        stretches[::-1],
+        (width, height),
+        elements=elements,
+    )
     assert result["stretch"] == stretches
     for i, s in enumerate(stretches):
         exact = uniaxial_state(s, MU, K)
@@ -214,8 +231,16 @@ def test_right_edge_free_of_net_force(porous):
 
 def test_failed_steps_are_halved(porous):
     """Newton limited to 3 iterations cannot take 1 -> 2 at once; halved steps reach it."""
-    result = effective_energy_curve(porous["mesh"], porous["tags"], MARKERS, MATERIAL, [2.0],
-                                    (A, B), max_step=10.0, petsc_options={"snes_max_it": 3})
+    result = effective_energy_curve(
+        porous["mesh"],
+        porous["tags"],
+        MARKERS,
+        MATERIAL,
+        [2.0],
+        (A, B),
+        max_step=10.0,
+        petsc_options={"snes_max_it": 3},
+    )
     assert result["statistics"]["halved_steps"] > 0
     assert result["W_eff"][0] == pytest.approx(at(porous["cell"], 2.0, "W_eff"), rel=1e-9)
 
@@ -231,8 +256,9 @@ def test_same_on_every_rank_and_as_serial():
     assert result["statistics"]["ranks"] == world.size
     if world.rank == 0:
         serial_mesh, serial_tags, _, _ = porous_meshes(MPI.COMM_SELF)
-        serial = effective_energy_curve(serial_mesh, serial_tags, MARKERS, MATERIAL,
-                                        stretches, (A, B))
+        serial = effective_energy_curve(
+            serial_mesh, serial_tags, MARKERS, MATERIAL, stretches, (A, B)
+        )
         for key in ("W_eff", "nominal_stress", "lateral_stretch"):
             np.testing.assert_allclose(result[key], serial[key], rtol=1e-8)
     world.Barrier()

@@ -99,14 +99,24 @@ def test_indicator_on_manufactured_pressures():
     # Nodal +-1 on alternate grid lines: the P1 gradient flips from element to element.
     spacing = 1 / 16
     checker = _unit_square_pressure(
-        lambda x: np.cos(np.pi * np.rint(x[0] / spacing))
-        * np.cos(np.pi * np.rint(x[1] / spacing)))
+        lambda x: np.cos(np.pi * np.rint(x[0] / spacing)) * np.cos(np.pi * np.rint(x[1] / spacing))
+    )
     both = _unit_square_pressure(
-        lambda x: np.sin(2 * x[0]) + 0.5 * np.cos(np.pi * np.rint(x[0] / spacing))
-        * np.cos(np.pi * np.rint(x[1] / spacing)))
+        lambda x: (
+            np.sin(2 * x[0])
+            + 0.5
+            * np.cos(np.pi * np.rint(x[0] / spacing))
+            * np.cos(np.pi * np.rint(x[1] / spacing))
+        )
+    )
     faint = _unit_square_pressure(
-        lambda x: np.sin(2 * x[0]) + 0.05 * np.cos(np.pi * np.rint(x[0] / spacing))
-        * np.cos(np.pi * np.rint(x[1] / spacing)))
+        lambda x: (
+            np.sin(2 * x[0])
+            + 0.05
+            * np.cos(np.pi * np.rint(x[0] / spacing))
+            * np.cos(np.pi * np.rint(x[1] / spacing))
+        )
+    )
     constant = _unit_square_pressure(lambda x: 3.0 + 0 * x[0])
     # Measured: 0.018, 1.70, 1.70, 1.35 (a 5 % checkerboard still reads above the bound 1).
     assert smooth < 0.05
@@ -121,8 +131,11 @@ def test_indicator_on_manufactured_pressures():
 def test_checkerboard_p1p1_flagged_mini_not(tmp_path):
     """On a tiny strip (h = 1 r) at K/mu = 1000: P1P1 above the bound, MINI below."""
     values = {}
-    for name, solver in (("P1P1", {}), ("MINI", {"elements": "MINI"}),
-                         ("stabilised", {"pressure_stabilisation": 0.5})):
+    for name, solver in (
+        ("P1P1", {}),
+        ("MINI", {"elements": "MINI"}),
+        ("stabilised", {"pressure_stabilisation": 0.5}),
+    ):
         case = tiny_strip(tmp_path, {**solver, "on_failure": "warn"})
         _, integrator = advance(case, f"fail_cb_{name}_", steps=3)
         values[name] = integrator.stats.max_pressure_oscillation
@@ -141,9 +154,23 @@ def test_cli_level_reports_the_failure(tmp_path):
     """End to end: the level stops as solver_failed with the reason in summary.json."""
     case = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
     out = tmp_path / "res"
-    cmd = [sys.executable, "-m", "softfoam_app.cli", "run", str(case), "--out", str(out),
-           "--set", f"mesh.cache_dir={tmp_path / 'meshes'}", "--set", "output.fields=false",
-           "--set", "loading.hold_stretches=[2.3]", "--set", "solver.irreversibility=false"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "softfoam_app.cli",
+        "run",
+        str(case),
+        "--out",
+        str(out),
+        "--set",
+        f"mesh.cache_dir={tmp_path / 'meshes'}",
+        "--set",
+        "output.fields=false",
+        "--set",
+        "loading.hold_stretches=[2.3]",
+        "--set",
+        "solver.irreversibility=false",
+    ]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert proc.returncode != 0, proc.stderr  # the run is incomplete: a non-zero exit
     assert "irreversibility broken" in proc.stderr

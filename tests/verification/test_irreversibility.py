@@ -18,11 +18,11 @@ from softfoam_app.solve.integrator import TimeIntegrator
 STEPS = 12
 
 
-
-
 @pytest.mark.parametrize("elements", ["P1P1", "P2P1"])
 def test_phase_field_never_increases(tmp_path, elements):
-    case = tiny_strip(tmp_path, {"elements": elements}, loading={"hold_stretches": [STRETCH], "ramp_time": 0.05})
+    case = tiny_strip(
+        tmp_path, {"elements": elements}, loading={"hold_stretches": [STRETCH], "ramp_time": 0.05}
+    )
     model = FoamModel(build_domain(case), case)
     integrator = TimeIntegrator(model, prefix=f"irrev_{elements}_")
     model.initial_state()

@@ -44,18 +44,26 @@ def profile_energy(h, quadrature=None, bounded=True):
     phi.interpolate(lambda x: 1.0 - np.exp(-x[0]))
     dx_bulk = ufl.dx(msh, metadata=quadrature) if quadrature else ufl.dx(msh)
     Wc = kappa = 1.0
-    energy = ((1 - foam.degradation(phi)) * Wc * dx_bulk
-              + kappa / 2 * ufl.inner(ufl.grad(phi), ufl.grad(phi)) * ufl.dx(msh))
+    energy = (1 - foam.degradation(phi)) * Wc * dx_bulk + kappa / 2 * ufl.inner(
+        ufl.grad(phi), ufl.grad(phi)
+    ) * ufl.dx(msh)
     residual = ufl.derivative(energy, phi)
     left = dmesh.locate_entities_boundary(msh, 0, lambda x: np.isclose(x[0], 0.0))
     bc = fem.dirichletbc(0.0, fem.locate_dofs_topological(V, 0, left), V)
-    options = {"snes_type": "vinewtonrsls" if bounded else "newtonls",
-               "snes_linesearch_type": "basic" if bounded else "bt",
-               "snes_rtol": 1e-14, "snes_atol": 1e-12, "snes_stol": 0, "snes_max_it": 60,
-               "ksp_type": "preonly", "pc_type": "lu"}
+    options = {
+        "snes_type": "vinewtonrsls" if bounded else "newtonls",
+        "snes_linesearch_type": "basic" if bounded else "bt",
+        "snes_rtol": 1e-14,
+        "snes_atol": 1e-12,
+        "snes_stol": 0,
+        "snes_max_it": 60,
+        "ksp_type": "preonly",
+        "pc_type": "lu",
+    }
     prefix = f"profile_{n}_{int(bounded)}_{abs(hash(str(quadrature)))}_"
-    problem = fem_petsc.NonlinearProblem(residual, phi, bcs=[bc], petsc_options_prefix=prefix,
-                                         petsc_options=options)
+    problem = fem_petsc.NonlinearProblem(
+        residual, phi, bcs=[bc], petsc_options_prefix=prefix, petsc_options=options
+    )
     if bounded:
         lower, upper = problem.x.duplicate(), problem.x.duplicate()
         lower.set(0.0)
@@ -76,7 +84,8 @@ def test_bulk_value():
     assert closed_form.bulk_fracture_energy(1.0, 1.0) == pytest.approx(GAMMA_BULK, abs=5e-5)
     # It scales as sqrt(kappa Wc).
     assert closed_form.bulk_fracture_energy(4.0, 9.0) == pytest.approx(
-        6 * closed_form.bulk_fracture_energy(1.0, 1.0), rel=1e-12)
+        6 * closed_form.bulk_fracture_energy(1.0, 1.0), rel=1e-12
+    )
 
 
 @pytest.mark.parametrize("h", sorted(QUOTED, reverse=True))

@@ -15,11 +15,22 @@ from softfoam_app.models.foam import FoamModel
 @pytest.fixture(scope="module")
 def zigzag(tmp_path_factory):
     cache = tmp_path_factory.mktemp("meshes")
-    case = case_from_dict({
-        "geometry": {"kind": "honeycomb_zigzag", "cells_x": 4, "cells_y": 1,
-                     "precrack_cells": 1, "volume_fraction": 0.15},
-        "mesh": {"band_half_height": 1.5, "cache_dir": str(cache)},
-        "material": {}, "loading": {}, "solver": {}, "output": {}})
+    case = case_from_dict(
+        {
+            "geometry": {
+                "kind": "honeycomb_zigzag",
+                "cells_x": 4,
+                "cells_y": 1,
+                "precrack_cells": 1,
+                "volume_fraction": 0.15,
+            },
+            "mesh": {"band_half_height": 1.5, "cache_dir": str(cache)},
+            "material": {},
+            "loading": {},
+            "solver": {},
+            "output": {},
+        }
+    )
     model = FoamModel(build_domain(case), case)
     return model
 
@@ -68,6 +79,11 @@ def test_half_the_thickness_is_not_a_rupture(zigzag):
 
 
 def test_front_events_keep_only_advances():
-    events = [{"t": 0.0, "x": 5.0}, {"t": 1.0, "x": 3.0}, {"t": 2.0, "x": 8.0},
-              {"t": 3.0, "x": 7.0}, {"t": 4.0, "x": 9.0}]
+    events = [
+        {"t": 0.0, "x": 5.0},
+        {"t": 1.0, "x": 3.0},
+        {"t": 2.0, "x": 8.0},
+        {"t": 3.0, "x": 7.0},
+        {"t": 4.0, "x": 9.0},
+    ]
     assert [e["x"] for e in front_events(events)] == [5.0, 8.0, 9.0]

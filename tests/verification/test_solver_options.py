@@ -30,9 +30,14 @@ def test_case_petsc_options_override_the_defaults(tmp_path):
 def test_sub_solver_options_reach_the_block_preconditioner(tmp_path, active_set):
     """A block preconditioner's sub_ options in solver.petsc_options reach its
     sub-solvers, also after the reduced system of a later step was set up afresh."""
-    options = {"ksp_type": "gmres", "ksp_rtol": 1e-10, "pc_type": "bjacobi",
-               "sub_ksp_type": "preonly", "sub_pc_type": "lu",
-               "sub_pc_factor_mat_solver_type": "petsc"}
+    options = {
+        "ksp_type": "gmres",
+        "ksp_rtol": 1e-10,
+        "pc_type": "bjacobi",
+        "sub_ksp_type": "preonly",
+        "sub_pc_type": "lu",
+        "sub_pc_factor_mat_solver_type": "petsc",
+    }
     case = tiny_strip(tmp_path, {"active_set": active_set, "petsc_options": options})
     # the second step's reduced system is set up afresh
     _, integrator, _ = fixed_steps(case, f"opts_sub_{active_set}_", steps=2)

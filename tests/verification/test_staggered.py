@@ -23,7 +23,8 @@ def test_staggered_matches_monolithic(tmp_path):
     mono_model, mono, phi_mono = fixed_steps(tiny_strip(tmp_path, {}), "stag_mono_")
     tol = 1e-9
     stag_model, stag, phi_stag = fixed_steps(
-        tiny_strip(tmp_path, {"strategy": "staggered", "staggered_tolerance": tol}), "stag_alt_")
+        tiny_strip(tmp_path, {"strategy": "staggered", "staggered_tolerance": tol}), "stag_alt_"
+    )
     drops = [float((phi_mono[0] - h).max()) for h in phi_mono]
     assert drops[-1] > 1e-3  # the damage moved: the comparison is not vacuous
     for k, (a, b) in enumerate(zip(phi_mono, phi_stag)):
@@ -41,8 +42,9 @@ def test_staggered_matches_monolithic(tmp_path):
 
 @pytest.mark.mpi
 def test_too_few_alternations_are_reported(tmp_path):
-    case = tiny_strip(tmp_path, {"strategy": "staggered", "staggered_max_iterations": 1,
-                                "on_failure": "warn"})
+    case = tiny_strip(
+        tmp_path, {"strategy": "staggered", "staggered_max_iterations": 1, "on_failure": "warn"}
+    )
     model = FoamModel(build_domain(case), case)
     integrator = TimeIntegrator(model, prefix="stag_few_")
     model.initial_state()
@@ -50,8 +52,10 @@ def test_too_few_alternations_are_reported(tmp_path):
     for _ in range(4):
         t, _ = integrator.advance(t, STRETCH, 10.0)
     stats = integrator.stats.as_dict()
-    assert stats["alternate_iterations"] == stats["accepted_steps"] + \
-        stats["rejected_steps"] - stats["rejected_not_converged"]
+    assert (
+        stats["alternate_iterations"]
+        == stats["accepted_steps"] + stats["rejected_steps"] - stats["rejected_not_converged"]
+    )
     assert stats["staggered_unconverged_steps"] > 0
     failure = stats["failures"]["staggered_unconverged"]
     assert failure["count"] == stats["staggered_unconverged_steps"]
@@ -76,8 +80,7 @@ def test_staggered_intact_uniaxial_is_exact(tmp_path):
 
     case = intact_case(tmp_path, {"strategy": "staggered"})
     model, integrator = solve_intact(case, "stag_intact_")
-    exact = closed_form.uniaxial_state(1.5, case.material.shear_modulus,
-                                       case.material.bulk_modulus)
+    exact = closed_form.uniaxial_state(1.5, case.material.shear_modulus, case.material.bulk_modulus)
     energy = model.assemble_scalar(model.strain_energy_form)
     area = case.geometry.length * case.geometry.height
     assert energy / area == pytest.approx(exact["energy_density"], rel=1e-7)
@@ -100,8 +103,7 @@ def test_linear_predictor_starts_from_the_last_rate(tmp_path):
     """solver.predictor linear: Newton starts at w_n + dt (w_n - w_n-1)/dt_n, constant at
     w_n; both converge to the same states, the linear one in fewer Newton iterations."""
     lin_model, lin = _advance(tiny_strip(tmp_path, {}), "pred_lin_")
-    const_model, const = _advance(tiny_strip(tmp_path, {"predictor": "constant"}),
-                                  "pred_const_")
+    const_model, const = _advance(tiny_strip(tmp_path, {"predictor": "constant"}), "pred_const_")
     # The guess it builds is exactly the extrapolation of the last accepted step.
     w_n = lin_model.w.x.array.copy()
     lin_model.w_old.x.array[:] = w_n
@@ -116,5 +118,7 @@ def test_linear_predictor_starts_from_the_last_rate(tmp_path):
     phi_lin, phi_const = w_n[lin_model.phi_dofs], before[const_model.phi_dofs]
     assert float(phi_const.min()) < 0.9  # the crack moved
     assert np.abs(phi_lin - phi_const).max() < 1e-3  # 2e-5 measured
-    assert lin.stats.newton_iterations / lin.stats.accepted \
+    assert (
+        lin.stats.newton_iterations / lin.stats.accepted
         < const.stats.newton_iterations / const.stats.accepted
+    )

@@ -27,8 +27,12 @@ GAMMA_BULK = 2.0268
 # The time-stepping level the speeds are checked at (BDF2, small damage steps: its crack
 # speed is within about 1 % of the time-converged one; docs/steady_state.md).
 TS_STRETCH = 2.3
-TS_SOLVER = ["solver.time_scheme=bdf2", "solver.damage_increment=0.03", "solver.dt_max=0.1",
-             "solver.target_iterations=4"]
+TS_SOLVER = [
+    "solver.time_scheme=bdf2",
+    "solver.damage_increment=0.03",
+    "solver.dt_max=0.1",
+    "solver.target_iterations=4",
+]
 
 
 def steady_case(tmp_path, *overrides):
@@ -45,9 +49,16 @@ def time_stepped(cache):
     """One time-stepping level on the same mesh (the steady section removed)."""
     from softfoam_app.runner import run_case
 
-    case = steady_case(cache, "steady=null", f"loading.hold_stretches=[{TS_STRETCH}]",
-                       "loading.ramp_time=0.5", "loading.max_time=200",
-                       "loading.stop_before_end=4", "loading.arrest_time=20", *TS_SOLVER)
+    case = steady_case(
+        cache,
+        "steady=null",
+        f"loading.hold_stretches=[{TS_STRETCH}]",
+        "loading.ramp_time=0.5",
+        "loading.max_time=200",
+        "loading.stop_before_end=4",
+        "loading.arrest_time=20",
+        *TS_SOLVER,
+    )
     summary = run_case(case, str(cache / "ts"), progress=False)
     level = summary["levels"][0]
     assert level["status"] == "steady", level
@@ -121,8 +132,9 @@ def _case_dict(**changes):
 
 
 def test_lattice_is_rejected_before_meshing():
-    data = _case_dict(geometry={"kind": "honeycomb_zigzag", "ligament_length": 4.2,
-                                "cells_x": 6, "cells_y": 4})
+    data = _case_dict(
+        geometry={"kind": "honeycomb_zigzag", "ligament_length": 4.2, "cells_x": 6, "cells_y": 4}
+    )
     with pytest.raises(CaseError, match="no steady state in the tip's frame"):
         case_from_dict(data, "lattice.yaml")
 
@@ -139,8 +151,18 @@ def test_scatter_and_modes_are_checked():
 @pytest.mark.slow
 def test_cli_run_writes_the_summary(tmp_path):
     out = tmp_path / "res"
-    cmd = [sys.executable, "-m", "softfoam_app.cli", "run", str(CASE), "--out", str(out),
-           "--quiet", "--set", f"mesh.cache_dir={tmp_path / 'meshes'}"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "softfoam_app.cli",
+        "run",
+        str(CASE),
+        "--out",
+        str(out),
+        "--quiet",
+        "--set",
+        f"mesh.cache_dir={tmp_path / 'meshes'}",
+    ]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr
     summary = json.loads((out / "summary.json").read_text())
@@ -154,9 +176,22 @@ def test_cli_run_writes_the_summary(tmp_path):
 
 @pytest.mark.slow
 def test_cli_reports_a_missing_steady_state_in_one_line(tmp_path):
-    cmd = [sys.executable, "-m", "softfoam_app.cli", "run", str(CASE), "--quiet",
-           "--out", str(tmp_path / "res"), "--set", f"mesh.cache_dir={tmp_path / 'meshes'}",
-           "--set", "steady.speeds=null", "--set", "steady.hold_G=[1.5]"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "softfoam_app.cli",
+        "run",
+        str(CASE),
+        "--quiet",
+        "--out",
+        str(tmp_path / "res"),
+        "--set",
+        f"mesh.cache_dir={tmp_path / 'meshes'}",
+        "--set",
+        "steady.speeds=null",
+        "--set",
+        "steady.hold_G=[1.5]",
+    ]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 2
     lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]

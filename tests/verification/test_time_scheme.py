@@ -61,9 +61,12 @@ def test_euler_is_first_and_bdf2_second_order(tmp_path):
     fine, errors = {}, {}
     for scheme in ("euler", "bdf2"):
         fine[scheme], _ = phi_at_T(tmp_path, scheme, uniform(96), f"ts_{scheme}_ref_")
-        errors[scheme] = [np.abs(phi_at_T(tmp_path, scheme, uniform(n),
-                                          f"ts_{scheme}_{n}_")[0] - fine[scheme]).max()
-                          for n in (6, 12, 24)]
+        errors[scheme] = [
+            np.abs(
+                phi_at_T(tmp_path, scheme, uniform(n), f"ts_{scheme}_{n}_")[0] - fine[scheme]
+            ).max()
+            for n in (6, 12, 24)
+        ]
     # The damage moved by far more than the errors compared: the test is not vacuous.
     start = tiny_strip(tmp_path, {})
     model = FoamModel(build_domain(start), start)
@@ -82,8 +85,10 @@ def test_euler_is_first_and_bdf2_second_order(tmp_path):
 
 def test_bdf2_keeps_its_order_with_varying_steps(tmp_path):
     fine, _ = phi_at_T(tmp_path, "bdf2", uniform(96), "ts_var_ref_")
-    errors = [np.abs(phi_at_T(tmp_path, "bdf2", alternating(n), f"ts_var_{n}_")[0]
-                     - fine).max() for n in (6, 12, 24)]
+    errors = [
+        np.abs(phi_at_T(tmp_path, "bdf2", alternating(n), f"ts_var_{n}_")[0] - fine).max()
+        for n in (6, 12, 24)
+    ]
     for coarse, finer in zip(errors, errors[1:]):
         assert 3.0 < coarse / finer < 5.5
 
@@ -107,8 +112,9 @@ def test_error_tolerance_sizes_the_steps(tmp_path):
     tolerance = 1e-3
     worst = {}
     for name, value in (("on", tolerance), ("measuring", 1e6)):
-        case = tiny_strip(tmp_path, {"target_iterations": 10, "damage_increment": 0.5,
-                                    "error_tolerance": value})
+        case = tiny_strip(
+            tmp_path, {"target_iterations": 10, "damage_increment": 0.5, "error_tolerance": value}
+        )
         model = FoamModel(build_domain(case), case)
         integrator = TimeIntegrator(model, prefix=f"ts_adapt_{name}_")
         model.initial_state()

@@ -27,14 +27,21 @@ WIDTH, HEIGHT = 2.0, 3.0
 class Uniaxial:
     def __init__(self, degrees, top_loaded=True):
         comm = MPI.COMM_WORLD
-        msh = dmesh.create_rectangle(comm, [[0.0, 0.0], [WIDTH, HEIGHT]], [4, 5],
-                                     dmesh.CellType.triangle, diagonal=dmesh.DiagonalType.crossed)
+        msh = dmesh.create_rectangle(
+            comm,
+            [[0.0, 0.0], [WIDTH, HEIGHT]],
+            [4, 5],
+            dmesh.CellType.triangle,
+            diagonal=dmesh.DiagonalType.crossed,
+        )
         self.mesh = msh
         cell = msh.basix_cell()
-        element = basix.ufl.mixed_element([
-            basix.ufl.element("Lagrange", cell, degrees[0], shape=(2,)),
-            basix.ufl.element("Lagrange", cell, degrees[1]),
-        ])
+        element = basix.ufl.mixed_element(
+            [
+                basix.ufl.element("Lagrange", cell, degrees[0], shape=(2,)),
+                basix.ufl.element("Lagrange", cell, degrees[1]),
+            ]
+        )
         W = fem.functionspace(msh, element)
         self.W = W
         self.w = fem.Function(W)
@@ -57,16 +64,29 @@ class Uniaxial:
         top = dmesh.locate_entities_boundary(msh, fdim, lambda x: np.isclose(x[1], HEIGHT))
         zero = fem.Constant(msh, 0.0)
         self.top_uy = fem.Constant(msh, 0.0)
-        bcs = [fem.dirichletbc(zero, fem.locate_dofs_topological(ux, fdim, left), ux),
-               fem.dirichletbc(zero, fem.locate_dofs_topological(uy, fdim, bottom), uy)]
+        bcs = [
+            fem.dirichletbc(zero, fem.locate_dofs_topological(ux, fdim, left), ux),
+            fem.dirichletbc(zero, fem.locate_dofs_topological(uy, fdim, bottom), uy),
+        ]
         if top_loaded:
             bcs.append(fem.dirichletbc(self.top_uy, fem.locate_dofs_topological(uy, fdim, top), uy))
         self.problem = fem_petsc.NonlinearProblem(
-            residual, self.w, bcs=bcs, petsc_options_prefix=f"uniaxial{id(self)}_",
-            petsc_options={"snes_type": "newtonls", "snes_linesearch_type": "bt",
-                           "snes_rtol": 1e-14, "snes_atol": 1e-13, "snes_stol": 0,
-                           "snes_max_it": 30, "ksp_type": "preonly", "pc_type": "lu",
-                           "pc_factor_mat_solver_type": "mumps"})
+            residual,
+            self.w,
+            bcs=bcs,
+            petsc_options_prefix=f"uniaxial{id(self)}_",
+            petsc_options={
+                "snes_type": "newtonls",
+                "snes_linesearch_type": "bt",
+                "snes_rtol": 1e-14,
+                "snes_atol": 1e-13,
+                "snes_stol": 0,
+                "snes_max_it": 30,
+                "ksp_type": "preonly",
+                "pc_type": "lu",
+                "pc_factor_mat_solver_type": "mumps",
+            },
+        )
 
         # Reaction at the top: the residual in the direction v = (0, y/H) (zero on the
         # bottom, e_y on the top) is the total vertical force on the top edge.
@@ -106,7 +126,8 @@ def solved(request):
             area = WIDTH * HEIGHT
             coords, u = prob.displacement()
             results[match[0]] = {
-                "coords": coords, "u": u,
+                "coords": coords,
+                "u": u,
                 "p_mean": prob.total(prob.p_form) / area,
                 "P_yy_mean": prob.total(prob.P_form) / area,
                 "reaction": prob.total(prob.reaction_form),
@@ -137,6 +158,7 @@ def test_uniaxial_against_closed_form(solved, stretch):
 
 def test_closed_form_is_consistent():
     """uniaxial_state is stationary in lx (s_xx = 0) and s_yy = dW/dly (numpy, independent)."""
+
     def W(lx, ly):
         return MU / 2 * (lx**2 + ly**2 - 2) + K / 2 * (lx * ly - 1) ** 2
 
@@ -145,7 +167,8 @@ def test_closed_form_is_consistent():
         lx, h = st["lateral_stretch"], 1e-6
         assert abs(W(lx + h, s) - W(lx - h, s)) / (2 * h) < 1e-6
         assert (W(lx, s + h) - W(lx, s - h)) / (2 * h) == pytest.approx(
-            st["nominal_stress"], rel=1e-7)
+            st["nominal_stress"], rel=1e-7
+        )
         assert st["energy_density"] == pytest.approx(W(lx, s), rel=1e-14)
         assert st["pressure"] == pytest.approx(-K * (lx * s - 1), rel=1e-14)
     # Energy at stretch 1 is not zero (the source's prestressed reference).

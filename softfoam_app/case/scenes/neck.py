@@ -25,11 +25,15 @@ class NeckGeometry(Section):
         for key in ("width", "length"):
             cells = getattr(self, key) / self.cell_size
             if cells < 2:
-                raise ValueError(f"cell_size {self.cell_size} leaves fewer than 2 cells "
-                                 f"across {key} {getattr(self, key)}")
+                raise ValueError(
+                    f"cell_size {self.cell_size} leaves fewer than 2 cells "
+                    f"across {key} {getattr(self, key)}"
+                )
             if cells > 2000:
-                raise ValueError(f"cell_size {self.cell_size} gives {cells:.0f} cells along "
-                                 f"{key}: more than 2000 (this scene runs on one rank)")
+                raise ValueError(
+                    f"cell_size {self.cell_size} gives {cells:.0f} cells along "
+                    f"{key}: more than 2000 (this scene runs on one rank)"
+                )
         return self
 
 
@@ -46,7 +50,11 @@ class NeckLoading(Section):
     min_step: Positive = 1.0e-7
     """Smallest stretch increment before the run stops and reports it."""
     snapshots: Annotated[list[Annotated[float, Field(gt=1)]], Field(max_length=8)] = [
-        1.3, 1.5, 1.7, 1.9]
+        1.3,
+        1.5,
+        1.7,
+        1.9,
+    ]
     """Overall stretches at which the dmg map of the strip is drawn (neck.png)."""
 
     @model_validator(mode="after")

@@ -54,5 +54,4 @@ class CASE(Section):
 
     def material_of(self, mu2: float) -> DNGel:
         """The material of one curve: material with only mu2 replaced (validated again)."""
-        return DNGel.model_validate({**self.material.model_dump(),
-                                     "second_network_modulus": mu2})
+        return DNGel.model_validate({**self.material.model_dump(), "second_network_modulus": mu2})
