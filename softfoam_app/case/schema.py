@@ -248,7 +248,7 @@ class Case(Section):
     solver: Solver
     output: Output
     steady: Steady | None = None
-    """A steady-state scene (softfoam_app/steady): the crack solved in its own frame at
+    """A steady-state scene (softfoam_app/steady.py): the crack solved in its own frame at
     given speeds or G; the loading levels are then not run. null: time stepping."""
 
     @model_validator(mode="after")
