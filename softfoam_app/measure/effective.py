@@ -424,7 +424,14 @@ def effective_energies(case: Case, comm: MPI.Comm) -> dict:
         (width, height),
         elements=case.solver.elements,
     )
-    return {"method": "mirror cell", "mesh": str(cell.mesh_file), **curve}
+    cells = cell.mesh.topology.index_map(cell.mesh.topology.dim).size_global
+    return {
+        "method": "mirror cell",
+        "mesh": str(cell.mesh_file),
+        "cells": cells,
+        "cell_size": [width, height],
+        **curve,
+    }
 
 
 def mirror_rectangle(geometry) -> tuple[float, float, float, float]:

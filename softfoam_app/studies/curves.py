@@ -25,12 +25,11 @@ from pathlib import Path
 import numpy as np
 from mpi4py import MPI
 
-from softfoam_app.case.geometry import is_lattice
 from softfoam_app.case.schema import Case
 from softfoam_app.geometry.cache import build_domain
 from softfoam_app.io import results
 from softfoam_app.materials.closed_form import uniaxial_state
-from softfoam_app.measure.effective import mirror_rectangle
+from softfoam_app.measure.effective import effective_energies_at, mirror_rectangle
 
 # Stretch steps of the one-sided difference for the initial modulus.
 MODULUS_STEP = 1e-3
@@ -55,32 +54,12 @@ def stress_stretch(case: Case, stretches, comm: MPI.Comm = MPI.COMM_WORLD) -> di
     h = MODULUS_STEP
     start = [1.0, 1.0 + h, 1.0 + 2 * h]
     targets = sorted({float(s) for s in stretches} | set(start))
-    if not is_lattice(case.geometry.kind):
-        states = [uniaxial_state(s, mu, K) for s in targets]
-        curve = {
-            "stretch": targets,
-            "W_eff": [st["energy_density"] for st in states],
-            "nominal_stress": [st["nominal_stress"] for st in states],
-            "lateral_stretch": [st["lateral_stretch"] for st in states],
-        }
-        method, mesh_info = "closed form", None
-    else:
-        from softfoam_app.measure.effective import effective_energy_curve
-
-        cell = build_domain(case, comm, part="cell")
-        _, _, width, height = mirror_rectangle(case.geometry)
-        curve = effective_energy_curve(
-            cell.mesh,
-            cell.facet_tags,
-            cell.markers,
-            mat,
-            targets,
-            (width, height),
-            elements=case.solver.elements,
-        )
-        cells = cell.mesh.topology.index_map(cell.mesh.topology.dim).size_global
-        method = "mirror cell"
-        mesh_info = {"file": str(cell.mesh_file), "cells": cells, "cell_size": [width, height]}
+    curve = effective_energies_at(case, targets, comm)
+    method = curve["method"]
+    mesh_info = None
+    if method == "mirror cell":
+        mesh_info = {key: curve[key] for key in ("cells", "cell_size")}
+        mesh_info = {"file": curve["mesh"], **mesh_info}
     stretch = np.asarray(curve["stretch"])
     stress = np.asarray(curve["nominal_stress"])
     solid = np.array([uniaxial_state(s, mu, K)["nominal_stress"] for s in stretch])
