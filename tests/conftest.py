@@ -72,6 +72,60 @@ def fixed_steps(case, prefix, steps=STEPS):
     return model, integrator, history
 
 
+# The intact strip in homogeneous tension (tests/verification: discretisations, staggered).
+INTACT_STRETCH = 1.5
+INTACT_STEPS = 6
+
+
+def intact_case(cache_dir, solver):
+    """A 6 x 4 r strip whose phase field solve_intact holds at 1: homogeneous tension."""
+    return case_from_dict(
+        {
+            "geometry": {
+                "kind": "bulk_strip",
+                "height": 4,
+                "length": 6,
+                "precrack_length": 2,
+                "half_model": False,
+            },
+            "mesh": {
+                "size_band": 1,
+                "size_far": 2,
+                "band_half_height": 1,
+                "cache_dir": str(cache_dir),
+            },
+            "material": {"viscosity": 0.0, "scatter": {"relative_std": 0.0}},
+            # the ramp alone runs: stop_before_end below the crack path only to be a valid case
+            "loading": {
+                "hold_stretches": [INTACT_STRETCH],
+                "ramp_time": 1.0,
+                "stop_before_end": 1.0,
+            },
+            "solver": solver,
+            "output": {"fields": False},
+        }
+    )
+
+
+def solve_intact(case, prefix):
+    """INTACT_STEPS steps through the ramp to INTACT_STRETCH with phi = 1 everywhere."""
+    from softfoam_app.geometry.cache import build_domain
+    from softfoam_app.models.foam import FoamModel
+    from softfoam_app.solve.integrator import TimeIntegrator
+
+    model = FoamModel(build_domain(case), case)
+    integrator = TimeIntegrator(model, prefix=prefix)
+    model.initial_state()
+    model.w.x.array[model.phi_dofs] = 1.0  # intact, pre-crack included: g = 1, g' = 0
+    model.w.x.scatter_forward()
+    dt = case.loading.ramp_time / INTACT_STEPS
+    for k in range(INTACT_STEPS):
+        model.w_old.x.array[:] = model.w.x.array
+        converged, _ = integrator.step(k * dt, dt, INTACT_STRETCH)
+        assert converged, k
+    return model, integrator
+
+
 def gmsh_session():
     """gmsh initialised, quiet, with an empty model; the caller finalises it."""
     import gmsh

@@ -20,14 +20,13 @@ from pathlib import Path
 
 import pytest
 import ufl
+from conftest import intact_case, solve_intact
 from dolfinx import fem
 
 import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
-from softfoam_app.case.loading import case_from_dict
 from softfoam_app.geometry.cache import build_domain
 from softfoam_app.materials import closed_form
 from softfoam_app.models.foam import FoamModel
-from softfoam_app.solve.integrator import TimeIntegrator
 
 STRETCH = 1.5
 STEPS = 6
@@ -39,44 +38,6 @@ OPTIONS = {
     "P1P1_stabilised": {"elements": "P1P1", "pressure_stabilisation": 0.5},
     "P1_compressible": {"elements": "P1_compressible"},
 }
-
-
-def intact_case(cache_dir, solver):
-    return case_from_dict(
-        {
-            "geometry": {
-                "kind": "bulk_strip",
-                "height": 4,
-                "length": 6,
-                "precrack_length": 2,
-                "half_model": False,
-            },
-            "mesh": {
-                "size_band": 1,
-                "size_far": 2,
-                "band_half_height": 1,
-                "cache_dir": str(cache_dir),
-            },
-            "material": {"viscosity": 0.0, "scatter": {"relative_std": 0.0}},
-            "loading": {"hold_stretches": [STRETCH], "ramp_time": 1.0},
-            "solver": solver,
-            "output": {"fields": False},
-        }
-    )
-
-
-def solve_intact(case, prefix):
-    model = FoamModel(build_domain(case), case)
-    integrator = TimeIntegrator(model, prefix=prefix)
-    model.initial_state()
-    model.w.x.array[model.phi_dofs] = 1.0  # intact, pre-crack included: g = 1, g' = 0
-    model.w.x.scatter_forward()
-    dt = case.loading.ramp_time / STEPS
-    for k in range(STEPS):
-        model.w_old.x.array[:] = model.w.x.array
-        converged, _ = integrator.step(k * dt, dt, STRETCH)
-        assert converged, k
-    return model, integrator
 
 
 @pytest.mark.mpi

@@ -10,7 +10,7 @@ The tests marked mpi pass under `mpiexec -n 2 python -m mpi4py -m pytest -m mpi 
 
 import numpy as np
 import pytest
-from conftest import STEPS, STRETCH, fixed_steps, tiny_strip
+from conftest import STEPS, STRETCH, fixed_steps, intact_case, solve_intact, tiny_strip
 
 import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
 from softfoam_app.geometry.cache import build_domain
@@ -74,7 +74,6 @@ def test_too_few_alternations_are_reported(tmp_path):
 
 @pytest.mark.mpi
 def test_staggered_intact_uniaxial_is_exact(tmp_path):
-    from test_discretisations import intact_case, solve_intact
 
     from softfoam_app.materials import closed_form
 
