@@ -23,6 +23,7 @@ import numpy as np
 from mpi4py import MPI
 
 from softfoam_app.errors import DamagedResults, EnvironmentFailure, SoftfoamError, from_os_error
+from softfoam_app.io.results import remove_quietly
 
 # Coordinates are rounded to this before matching (they are computed from the same mesh
 # file either way, so they agree to the last bits; the rounding only guards the last bit).
@@ -111,18 +112,11 @@ def _write(path: Path, gathered: dict, state: dict) -> None:
                 group["values"] = values
         os.replace(tmp, path)
     except OSError as exc:
-        _remove(tmp)
+        remove_quietly(tmp)
         raise from_os_error(exc, f"cannot write the checkpoint {path}") from None
     except BaseException:
-        _remove(tmp)
+        remove_quietly(tmp)
         raise
-
-
-def _remove(path: Path) -> None:
-    try:
-        path.unlink(missing_ok=True)
-    except OSError:
-        pass
 
 
 def readable(path: Path) -> str | None:

@@ -87,11 +87,12 @@ def write_text_atomic(path: Path, text: str) -> None:
             os.fsync(stream.fileno())
         os.replace(tmp, path)
     except OSError as exc:
-        _remove_quietly(tmp)
+        remove_quietly(tmp)
         raise from_os_error(exc, f"cannot write {path}") from None
 
 
-def _remove_quietly(path: Path) -> None:
+def remove_quietly(path: Path) -> None:
+    """Remove a file if it is there; a failure to remove it is not an error here."""
     try:
         path.unlink(missing_ok=True)
     except OSError:
@@ -185,7 +186,7 @@ def locked_folder(
         # Ours alone now: temporary files there are a killed run's, never to be renamed.
         for pattern in ("*.tmp", "level_[0-9]*/*.tmp", "points/*/*.tmp", "figures/*.tmp.png"):
             for tmp in path.glob(pattern):
-                _remove_quietly(tmp)
+                remove_quietly(tmp)
 
     _collective(comm, take)
     try:
@@ -268,7 +269,7 @@ def _write_columns(path: Path, columns: dict[str, list[float]]) -> None:
         np.savetxt(tmp, data, delimiter=",", header=",".join(names), comments="")
         os.replace(tmp, path)
     except OSError as exc:
-        _remove_quietly(tmp)
+        remove_quietly(tmp)
         raise from_os_error(exc, f"cannot write {path}") from None
 
 
