@@ -8,6 +8,7 @@ only from the package.
 from __future__ import annotations
 
 import gc
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -25,6 +26,16 @@ TINY_STRIP = CASES / "tiny_strip.yaml"
 STRETCH = 2.5
 DT = 0.05
 STEPS = 6
+
+
+def softfoam(*args) -> list[str]:
+    """The argv of `softfoam ARGS...` in a fresh interpreter of this environment."""
+    return [sys.executable, "-m", "softfoam_app.cli", *map(str, args)]
+
+
+def set_args(*settings: str) -> list[str]:
+    """--set KEY=VALUE for each setting."""
+    return [a for s in settings for a in ("--set", s)]
 
 
 def tiny_strip(cache_dir, solver=None, *, material=None, loading=None, output=None):

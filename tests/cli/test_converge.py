@@ -7,10 +7,10 @@ sizes, and runs only the hold levels appended to the list.
 
 import json
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from conftest import set_args, softfoam
 
 CASE = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
 SIZES = ["1.0", "0.7071068", "0.5"]
@@ -18,23 +18,19 @@ SIZES = ["1.0", "0.7071068", "0.5"]
 
 def _converge(tmp: Path, *levels: float) -> subprocess.CompletedProcess:
     return subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "softfoam_app.cli",
+        softfoam(
             "converge",
-            str(CASE),
+            CASE,
             "--sizes",
             *SIZES,
             "--out",
-            str(tmp / "study"),
-            "--set",
-            f"mesh.cache_dir={tmp / 'meshes'}",
-            "--set",
-            f"loading.hold_stretches=[{','.join(map(str, levels))}]",
-            "--set",
-            "output.fields=false",
-        ],
+            tmp / "study",
+            *set_args(
+                f"mesh.cache_dir={tmp / 'meshes'}",
+                f"loading.hold_stretches=[{','.join(map(str, levels))}]",
+                "output.fields=false",
+            ),
+        ),
         capture_output=True,
         text=True,
         timeout=900,

@@ -2,12 +2,12 @@
 
 import json
 import subprocess
-import sys
 from pathlib import Path
 
 import h5py
 import pytest
 import yaml
+from conftest import set_args, softfoam
 
 CASE = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
 
@@ -15,17 +15,7 @@ CASE = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
 @pytest.fixture(scope="module")
 def finished_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("run")
-    cmd = [
-        sys.executable,
-        "-m",
-        "softfoam_app.cli",
-        "run",
-        str(CASE),
-        "--out",
-        str(out / "res"),
-        "--set",
-        f"mesh.cache_dir={out / 'meshes'}",
-    ]
+    cmd = softfoam("run", CASE, "--out", out / "res", *set_args(f"mesh.cache_dir={out / 'meshes'}"))
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr
     return out, proc

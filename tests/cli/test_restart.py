@@ -7,13 +7,13 @@ second hold level runs.
 import json
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import h5py
 import numpy as np
 import pytest
+from conftest import set_args, softfoam
 
 CASE = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
 # BDF2 and the local-error control carry the most state across a restart: the last
@@ -22,17 +22,7 @@ SOLVER = ["solver.time_scheme=bdf2", "solver.error_tolerance=0.01"]
 
 
 def _command(tmp: Path, *extra: str) -> list[str]:
-    return [
-        sys.executable,
-        "-m",
-        "softfoam_app.cli",
-        "run",
-        str(CASE),
-        "--set",
-        f"mesh.cache_dir={tmp / 'meshes'}",
-        *[a for key in SOLVER for a in ("--set", key)],
-        *extra,
-    ]
+    return softfoam("run", CASE, *set_args(f"mesh.cache_dir={tmp / 'meshes'}", *SOLVER), *extra)
 
 
 def _interrupted(tmp: Path, out: Path, sig: int) -> subprocess.CompletedProcess:

@@ -15,12 +15,11 @@ The tests marked mpi pass under `mpiexec -n 2 python -m mpi4py -m pytest -m mpi 
 
 import json
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 import ufl
-from conftest import intact_case, solve_intact
+from conftest import intact_case, set_args, softfoam, solve_intact
 from dolfinx import fem
 
 import softfoam_app  # noqa: F401  (imports dolfinx_solver, where present, before dolfinx)
@@ -107,22 +106,10 @@ END_TO_END = {
 
 
 def run_tiny(out: Path, sets: list[str]) -> dict:
-    cmd = [
-        sys.executable,
-        "-m",
-        "softfoam_app.cli",
-        "run",
-        str(CASE),
-        "--out",
-        str(out),
-        "--quiet",
-        "--set",
-        f"mesh.cache_dir={out.parent / 'meshes'}",
-        "--set",
-        "output.fields=false",
-    ]
-    for s in sets:
-        cmd += ["--set", s]
+    cache = f"mesh.cache_dir={out.parent / 'meshes'}"
+    cmd = softfoam(
+        "run", CASE, "--out", out, "--quiet", *set_args(cache, "output.fields=false", *sets)
+    )
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
     assert proc.returncode == 0, proc.stderr
     return json.loads((out / "summary.json").read_text())

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import ufl
+from conftest import set_args
 from dolfinx import fem
 from dolfinx.fem import petsc as fem_petsc
 
@@ -273,21 +274,12 @@ def test_tiny_dn_case_end_to_end(tmp_path):
     from softfoam_app.cli import main
 
     out = tmp_path / "run"
-    rc = main(
-        [
-            "run",
-            str(CASE),
-            "--out",
-            str(out),
-            "--quiet",
-            "--set",
-            f"mesh.cache_dir={tmp_path / 'meshes'}",
-            "--set",
-            "loading.hold_stretches=[1.25]",
-            "--set",
-            "loading.max_time=6.0",
-        ]
+    sets = set_args(
+        f"mesh.cache_dir={tmp_path / 'meshes'}",
+        "loading.hold_stretches=[1.25]",
+        "loading.max_time=6.0",
     )
+    rc = main(["run", str(CASE), "--out", str(out), "--quiet", *sets])
     assert rc == 0
     summary = json.loads((out / "summary.json").read_text())
     assert summary["case"]["material"]["kind"] == "dn_gel"

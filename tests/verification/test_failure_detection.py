@@ -13,12 +13,11 @@ The tests marked mpi pass under `mpiexec -n 2 python -m mpi4py -m pytest -m mpi 
 
 import json
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import STRETCH, tiny_strip
+from conftest import STRETCH, set_args, softfoam, tiny_strip
 from dolfinx import fem
 from dolfinx import mesh as dmesh
 from mpi4py import MPI
@@ -154,23 +153,13 @@ def test_cli_level_reports_the_failure(tmp_path):
     """End to end: the level stops as solver_failed with the reason in summary.json."""
     case = Path(__file__).parents[1] / "cases" / "tiny_strip.yaml"
     out = tmp_path / "res"
-    cmd = [
-        sys.executable,
-        "-m",
-        "softfoam_app.cli",
-        "run",
-        str(case),
-        "--out",
-        str(out),
-        "--set",
+    sets = set_args(
         f"mesh.cache_dir={tmp_path / 'meshes'}",
-        "--set",
         "output.fields=false",
-        "--set",
         "loading.hold_stretches=[2.3]",
-        "--set",
         "solver.irreversibility=false",
-    ]
+    )
+    cmd = softfoam("run", case, "--out", out, *sets)
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert proc.returncode != 0, proc.stderr  # the run is incomplete: a non-zero exit
     assert "irreversibility broken" in proc.stderr

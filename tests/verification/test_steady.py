@@ -13,10 +13,10 @@ and the cases that have no steady state stop with one clear message.
 
 import json
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from conftest import set_args, softfoam
 
 import softfoam_app  # noqa: F401  (dolfinx_solver before dolfinx)
 from softfoam_app.case.loading import case_from_dict, load_case
@@ -151,18 +151,9 @@ def test_scatter_and_modes_are_checked():
 @pytest.mark.slow
 def test_cli_run_writes_the_summary(tmp_path):
     out = tmp_path / "res"
-    cmd = [
-        sys.executable,
-        "-m",
-        "softfoam_app.cli",
-        "run",
-        str(CASE),
-        "--out",
-        str(out),
-        "--quiet",
-        "--set",
-        f"mesh.cache_dir={tmp_path / 'meshes'}",
-    ]
+    cmd = softfoam(
+        "run", CASE, "--out", out, "--quiet", *set_args(f"mesh.cache_dir={tmp_path / 'meshes'}")
+    )
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr
     summary = json.loads((out / "summary.json").read_text())
@@ -176,22 +167,10 @@ def test_cli_run_writes_the_summary(tmp_path):
 
 @pytest.mark.slow
 def test_cli_reports_a_missing_steady_state_in_one_line(tmp_path):
-    cmd = [
-        sys.executable,
-        "-m",
-        "softfoam_app.cli",
-        "run",
-        str(CASE),
-        "--quiet",
-        "--out",
-        str(tmp_path / "res"),
-        "--set",
-        f"mesh.cache_dir={tmp_path / 'meshes'}",
-        "--set",
-        "steady.speeds=null",
-        "--set",
-        "steady.hold_G=[1.5]",
-    ]
+    sets = set_args(
+        f"mesh.cache_dir={tmp_path / 'meshes'}", "steady.speeds=null", "steady.hold_G=[1.5]"
+    )
+    cmd = softfoam("run", CASE, "--quiet", "--out", tmp_path / "res", *sets)
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 2
     lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
