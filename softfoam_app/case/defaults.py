@@ -1,6 +1,13 @@
-"""`softfoam defaults`: every key of a fracture case with its default, as commented YAML."""
+"""`softfoam defaults`: every key of a fracture case with its default, as commented YAML.
+
+An optional section whose default is null (steady) is printed as null, with its keys and
+their defaults commented out underneath: uncommented, they give the section's defaults.
+"""
 
 from __future__ import annotations
+
+import types
+import typing
 
 import yaml
 from pydantic import BaseModel
@@ -24,7 +31,23 @@ def describe_defaults(model: type[BaseModel] = Case, indent: int = 0) -> str:
             lines.append(f"{pad}{name}:{comment}")
             lines.append(describe_defaults(sub, indent + 1))
             continue
+        optional = _optional_section(info.annotation)
+        if optional is not None and info.get_default() is None:
+            lines.append(f"{pad}{name}: null{comment}")
+            for line in describe_defaults(optional, indent + 1).splitlines():
+                lines.append(f"{pad}# {line[len(pad) :]}")
+            continue
         value = yaml.safe_dump(info.get_default(), default_flow_style=True)
         value = value.strip().removesuffix("...").strip()
         lines.append(f"{pad}{name}: {value}{comment}")
     return "\n".join(lines)
+
+
+def _optional_section(annotation) -> type[BaseModel] | None:
+    """X of an annotation X | None where X is a section, else None."""
+    if typing.get_origin(annotation) not in (typing.Union, types.UnionType):
+        return None
+    members = [a for a in typing.get_args(annotation) if a is not type(None)]
+    if len(members) == 1 and isinstance(members[0], type) and issubclass(members[0], BaseModel):
+        return members[0]
+    return None

@@ -480,6 +480,19 @@ def test_defaults_print_a_valid_case():
     assert case.loading.hold_stretches == [1.8, 1.9, 2.0]
 
 
+def test_defaults_list_the_steady_keys_commented_out():
+    from softfoam_app.case.steady import Steady
+
+    text = describe_defaults()
+    assert yaml.safe_load(text)["steady"] is None
+    lines = text.splitlines()
+    start = next(k for k, line in enumerate(lines) if line.startswith("steady: null"))
+    commented = [line[2:] for line in lines[start + 1 :] if line.startswith("# ")]
+    section = yaml.safe_load("\n".join(commented))
+    assert list(section) == list(Steady.model_fields)
+    assert section["tip_level"] == Steady.model_fields["tip_level"].default
+
+
 def test_hold_G_beyond_any_stretch(work, capsys):
     code, text = _run(
         [
