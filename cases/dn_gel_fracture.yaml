@@ -1,7 +1,9 @@
 # Double-network gel (Eqs. 5.6-5.10) in the pure-shear fracture test: half strip
 # H = 100 r, 150 r long, mu2 = 0.05, Wc = mu1; hold levels as G, below the far-field dmg
-# onset (G = 10.9 here). Cost here: about 15 min on one core (6.5k dofs). A small, coarse
-# default (size_band 1 r): not a converged answer; full size: cases/paper/dn_gel_fracture.yaml.
+# onset (G = 10.9 here). Cost here: about 7 min on one core (6.5k dofs). A small, coarse
+# default (size_band 1 r): its crack speeds move by 2-4 % with the step sequence and some
+# levels arrest, so it gives no reproducible Gamma_0 (docs/examples/dn_gel.md); full
+# size: cases/paper/dn_gel_fracture.yaml.
 # Page: docs/examples/dn_gel.md (details: docs/dn_gel/fracture.md).
 name: dn_gel_fracture
 geometry:
@@ -28,7 +30,7 @@ material:
   viscosity: 0.1           # eta m = 0.1: damps the snap of each cell through dmg's softening
   pressure_law: degrading  # (5.10): incompressible where intact (docs/theory/dn_gel.md)
 loading:
-  hold_G: [7.0, 7.5, 8.0]  # r Wc; stretches solved from the loading work (summary.json)
+  hold_G: [8.5, 9.25]      # r Wc (both run); stretches solved from the loading work
   hold_stretches: null
   ramp_time: 1.0
   max_time: 200.0

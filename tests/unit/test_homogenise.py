@@ -113,14 +113,11 @@ def test_quadratic_lateral_term_is_convex_in_r(bulk_fit):
     assert np.argmin(W) == np.argmin(np.abs(r))
 
 
-def test_lateral_stiffness_of_a_rectangle_is_the_closed_form():
+def tagged_rectangle(width=2.0, height=3.0):
+    """A rectangle of bulk solid as a mirror cell: mesh, edge tags and their markers."""
     from dolfinx import mesh as dmesh
     from mpi4py import MPI
 
-    from softfoam_app.case.material import Foam
-    from softfoam_app.measure.effective import effective_energy_curve
-
-    width, height = 2.0, 3.0
     msh = dmesh.create_rectangle(
         MPI.COMM_WORLD, [[0.0, 0.0], [width, height]], [2, 3], dmesh.CellType.triangle
     )
@@ -135,38 +132,28 @@ def test_lateral_stiffness_of_a_rectangle_is_the_closed_form():
     facets = np.concatenate([f for f, _ in found])
     values = np.concatenate([np.full(f.size, v, dtype=np.int32) for f, v in found])
     order = np.argsort(facets)
-    tags = dmesh.meshtags(msh, 1, facets[order], values[order])
+    return msh, dmesh.meshtags(msh, 1, facets[order], values[order]), markers
+
+
+def test_lateral_stiffness_of_a_rectangle_is_the_closed_form():
+    from softfoam_app.case.material import Foam
+    from softfoam_app.measure.effective import effective_energy_curve
+
+    msh, tags, markers = tagged_rectangle()
     material = Foam()
     stretches = [1.0, 1.5, 2.0]
     result = effective_energy_curve(
-        msh, tags, markers, material, stretches, (width, height), with_lateral_stiffness=True
+        msh, tags, markers, material, stretches, (2.0, 3.0), with_lateral_stiffness=True
     )
     expected = [material.shear_modulus + material.bulk_modulus * s**2 for s in stretches]
     np.testing.assert_allclose(result["lateral_stiffness"], expected, rtol=1e-6)
 
 
 def test_lateral_states_of_a_rectangle_are_the_closed_form():
-    from dolfinx import mesh as dmesh
-    from mpi4py import MPI
-
     from softfoam_app.case.material import Foam
     from softfoam_app.measure.effective import effective_energy_curve
 
-    msh = dmesh.create_rectangle(
-        MPI.COMM_WORLD, [[0.0, 0.0], [2.0, 3.0]], [2, 3], dmesh.CellType.triangle
-    )
-    where = {
-        "left": lambda x: np.isclose(x[0], 0.0),
-        "right": lambda x: np.isclose(x[0], 2.0),
-        "bottom": lambda x: np.isclose(x[1], 0.0),
-        "top": lambda x: np.isclose(x[1], 3.0),
-    }
-    markers = {name: k + 1 for k, name in enumerate(where)}
-    found = [(dmesh.locate_entities_boundary(msh, 1, f), markers[k]) for k, f in where.items()]
-    facets = np.concatenate([f for f, _ in found])
-    values = np.concatenate([np.full(f.size, v, dtype=np.int32) for f, v in found])
-    order = np.argsort(facets)
-    tags = dmesh.meshtags(msh, 1, facets[order], values[order])
+    msh, tags, markers = tagged_rectangle()
     result = effective_energy_curve(
         msh, tags, markers, Foam(), [1.0, 2.0], (2.0, 3.0), lateral_offsets=(-0.2, 0.1, 0.3)
     )
