@@ -28,10 +28,12 @@ class Steady(Section):
     strip's length. Material streams from x = L (intact, phi = 1) towards x = 0."""
     tip_level: Fraction = 0.5
     """phi at the pinned tip node (the tip is this level set of phi on the crack line)."""
-    streamwise: Literal["galerkin", "supg"] = "galerkin"
+    streamwise: Literal["galerkin", "supg"] = "supg"
     """Discretisation of the streamwise (advective) phase-kinetics term v/m dphi/dx.
-    galerkin: plain Galerkin, stable while the cell Peclet number v h / (2 m kappa) is
-    below 1 (it is reported); supg: streamline-upwind Petrov-Galerkin on top."""
+    supg (default): streamline-upwind Petrov-Galerkin, which gives time stepping's G(v)
+    on the same mesh within 0.4-1.4 % at h = 0.5 r and 0.01 % at h = 0.25 r; galerkin:
+    plain Galerkin (stable while the cell Peclet number v h / (2 m kappa), reported, is
+    below 1), 1.1-3.9 % below time stepping at h = 0.5 r (docs/steady_state.md)."""
     irreversibility: bool = False
     """true: phi never grows along a streamline (dphi/dx >= 0 here), each node's phase
     equation (1/m) dphi/dt + <dPi/dphi>_+ = 0 with <.>_+ smoothed (see

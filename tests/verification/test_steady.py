@@ -74,20 +74,27 @@ def steady_points(cache, time_stepped):
 
 
 @pytest.mark.slow
-def test_G_at_the_time_stepped_speed(time_stepped, steady_points):
+def test_G_at_the_time_stepped_speed(cache, time_stepped, steady_points):
+    from softfoam_app.steady import solve_points
+
     point = steady_points[round(time_stepped["v"], 6)]
-    # Measured 2026-12-21: steady 1.1 % below time stepping at v = 0.589 (3.9 % at 2.44);
-    # the 0.5 % of the brief is not met (docs/steady_state.md, "Against time stepping").
-    assert point["G"] == pytest.approx(time_stepped["G"], rel=0.02)
-    assert point["G"] < time_stepped["G"]
+    # Measured 2026-12-22 (h = 0.5 r): SUPG 0.42 % below time stepping at v = 0.589;
+    # plain Galerkin 1.10 % below (it loses part of the tip's streamwise dissipation;
+    # docs/steady_state.md, "Against time stepping").
+    assert point["G"] == pytest.approx(time_stepped["G"], rel=0.005)
+    case = steady_case(cache, f"steady.speeds=[{time_stepped['v']}]", "steady.streamwise=galerkin")
+    (galerkin,) = solve_points(case)["points"]
+    assert galerkin["G"] < point["G"] < time_stepped["G"]
+    assert galerkin["G"] == pytest.approx(time_stepped["G"], rel=0.02)
 
 
 @pytest.mark.slow
 def test_energy_balance(steady_points):
     for point in steady_points.values():
         assert point["ahead_column_energy"] == pytest.approx(point["G"], rel=2e-3)
-        # wake energy + dissipation / v: 0.5 % at v = 0.01, 1.4 % at 0.59, 3.8 % at 2.44
-        assert point["G_balance"] == pytest.approx(point["G"], rel=0.01 + 0.012 * point["v"])
+        # wake energy + dissipation / v (SUPG): 0.48 % above G at v = 0.01, 0.78 % at
+        # 0.59, 1.35 % at 2.44 (Galerkin: 0.5, 1.4, 3.8 %)
+        assert point["G_balance"] == pytest.approx(point["G"], rel=0.007 + 0.003 * point["v"])
 
 
 @pytest.mark.slow
