@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 import ufl
-from dolfinx import fem
+from dolfinx import fem, la
 from mpi4py import MPI
 
 from softfoam_app.materials import foam
@@ -41,6 +41,25 @@ from softfoam_app.models.kernels import JIT_OPTIONS
 
 # The smoothing of <dW/dphi>_+ in SUPG's strong residual (an energy density, Wc).
 SUPG_SMOOTHING = 1e-4
+
+
+def facet_gradient_jump(f):
+    """The facet part of the distributional gradient of a field f that jumps across
+    facets (du/dx of P1 u): Grad f = (cellwise gradient) - jump(f) n delta_F with
+    jump(f) n = f+ (x) n+ + f- (x) n-, n+/- each cell's outward normal."""
+    n = ufl.FacetNormal(f.ufl_domain())
+    return ufl.outer(f("+"), n("+")) + ufl.outer(f("-"), n("-"))
+
+
+def viscous_pairing(u, w, dx):
+    """<Grad(du/dx), Grad w> with Grad(du/dx) taken in the distributional sense: its
+    cellwise part (zero for P1 u) and its facet part paired with the average of Grad w.
+    On a 1D uniform mesh this is time stepping's P1 viscous term with the nodal rates
+    -v du/dx averaged from the two cells; without the facet part P1 loses the viscous
+    dissipation altogether (docs/steady_state.md)."""
+    f = u.dx(0)
+    cells = ufl.inner(ufl.grad(f), ufl.grad(w)) * dx
+    return cells - ufl.inner(facet_gradient_jump(f), ufl.avg(ufl.grad(w))) * ufl.dS
 
 
 class SteadyModel:
@@ -72,10 +91,7 @@ class SteadyModel:
         energy = base.energy_density * dx
         static = ufl.derivative(energy, self.w, ufl.TestFunction(self.W))
         # The terms linear in v, per unit v (their sum is d residual / d v for Galerkin).
-        streamwise = (
-            -(1 / m) * phi.dx(0) * psi * dx
-            - eta / 2 * ufl.inner(ufl.grad(u.dx(0)), ufl.grad(vt)) * dx
-        )
+        streamwise = -(1 / m) * phi.dx(0) * psi * dx - eta / 2 * viscous_pairing(u, vt, dx)
         eps = fem.Constant(msh, case.steady.broken_stiffness)
         static = static + (
             eps * base.mu * (1 - degradation(phi)) * ufl.inner(ufl.grad(u), ufl.grad(vt)) * dx
@@ -213,6 +229,16 @@ class SteadyModel:
             return ufl.conditional(ufl.And(ufl.gt(x, a), ufl.lt(x, b)), bump, 0.0)
 
         base = self.base
+        V1 = fem.functionspace(self.mesh, ("Lagrange", 1, (2,)))
+        self.rate_nodal = fem.Function(V1)
+        zeta = ufl.TestFunction(V1)
+        self._rate_load = fem.form(ufl.inner(u.dx(0), zeta) * dx, jit_options=JIT_OPTIONS)
+        lumped = fem.assemble_vector(
+            fem.form(ufl.inner(ufl.as_vector((1.0, 1.0)), zeta) * dx, jit_options=JIT_OPTIONS)
+        )
+        lumped.scatter_reverse(la.InsertMode.add)
+        lumped.scatter_forward()
+        self._lumped_mass = lumped.array.copy()
         total = base.strain_density + base.crack_density
         forms = {
             "wake_crack": base.crack_density * window(*steady.wake_window) * dx,
@@ -220,7 +246,8 @@ class SteadyModel:
             "ahead_total": total * window(*steady.ahead_window) * dx,
             # dissipation rates per unit v^2: kinetics (1/m) (dphi/dx)^2, viscous
             "kinetic_dissipation": (1 / m) * phi.dx(0) ** 2 * dx,
-            "viscous_dissipation": eta / 2 * ufl.inner(ufl.grad(u.dx(0)), ufl.grad(u.dx(0))) * dx,
+            # <Grad(du/dx), Grad P(du/dx)>, P the lumped projection onto P1 (the nodal rates)
+            "viscous_dissipation": eta / 2 * viscous_pairing(u, self.rate_nodal, dx),
             # irreversibility: where phi grows downstream (healing in time)
             "healing": ufl.conditional(ufl.lt(phi.dx(0), 0.0), -phi.dx(0), 0.0) * dx,
             "damage_slope": ufl.conditional(ufl.gt(phi.dx(0), 0.0), phi.dx(0), 0.0) * dx,
@@ -232,6 +259,10 @@ class SteadyModel:
 
     def measure(self) -> dict:
         comm = self.mesh.comm
+        load = fem.assemble_vector(self._rate_load)
+        load.scatter_reverse(la.InsertMode.add)
+        load.scatter_forward()
+        self.rate_nodal.x.array[:] = load.array / self._lumped_mass
         vals = {
             k: comm.allreduce(fem.assemble_scalar(f), op=MPI.SUM) for k, f in self.forms.items()
         }

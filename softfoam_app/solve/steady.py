@@ -74,6 +74,10 @@ class BorderedNewton:
         self.upper[model.base.phi_owned] = 1.0
         self.free = np.ones(n_owned, dtype=bool)
         self.A.setOption(PETSc.Mat.Option.KEEP_NONZERO_PATTERN, True)
+        # Fix A's pattern to the whole Jacobian's (the rate part's facet couplings too):
+        # A holds the static part first, and its assembly would squeeze out the rest.
+        fem_petsc.assemble_matrix(self.A, model.jacobian)
+        self.A.assemble()
         self.start_row = self.A.getOwnershipRange()[0]
         self.phi_rows = model.base.phi_owned
         self.mask = self.b.duplicate()
