@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from mpi4py import MPI
 
@@ -10,7 +11,7 @@ from softfoam_app.geometry import lattice, lattice_layout
 from softfoam_app.measure.effective import effective_energy_curve
 
 
-def block_curve(case, rows, columns, stretches):
+def block_curve(case, rows, columns, stretches, elements="P1P1"):
     import gmsh
     from dolfinx.io import gmsh as dolfinx_gmsh
 
@@ -23,7 +24,7 @@ def block_curve(case, rows, columns, stretches):
     finally:
         gmsh.finalize()
     return effective_energy_curve(
-        data.mesh, data.facet_tags, lattice_layout.MARKERS, case.material, stretches, size
+        data.mesh, data.facet_tags, lattice_layout.MARKERS, case.material, stretches, size, elements
     )
 
 
@@ -50,3 +51,30 @@ def test_mirror_cell_equals_a_block_of_cells(kind):
 
     bulk = uniaxial_state(2.0, 0.2, 200.0)["energy_density"]
     assert 0 < cell["W_eff"][1] < 0.2 * bulk
+
+
+def test_quadratic_walls_give_the_modulus_at_the_shipped_elements_across():
+    """The 9 % zigzag honeycomb's small-strain modulus (the slope of the nominal stress over
+    stretches 1.01-1.04): with P2 walls at the shipped 1.5 elements across it is within
+    5 % of P2 walls at 3 across (1.5 %; 0.5 % from the converged value), and with P1 walls
+    at 1.5 across it is 1.2 times too stiff (1.39; benchmarks/wall_discretisation.py,
+    docs/theory/reduced_strip.md)."""
+
+    def modulus(elements, across):
+        case = case_from_dict(
+            {
+                "geometry": {"kind": "honeycomb_zigzag", "half_model": False},
+                "mesh": {"elements_across": across, "elements_across_far": across},
+                "material": {"scatter": {"relative_std": 0.0}},
+                "loading": {},
+                "solver": {},
+                "output": {},
+            }
+        )
+        stretches = [1.01, 1.02, 1.03, 1.04]
+        curve = block_curve(case, 1, 1, stretches, elements)
+        return np.polyfit(curve["stretch"], curve["nominal_stress"], 1)[0]
+
+    reference = modulus("P2P1", 3.0)
+    assert modulus("P2P1", 1.5) == pytest.approx(reference, rel=0.05)
+    assert modulus("P1P1", 1.5) > 1.2 * reference
