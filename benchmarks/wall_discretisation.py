@@ -191,7 +191,9 @@ def compare(rows: list[dict], refs: dict) -> None:
             if quantity in row and quantity in refs:
                 row[f"{quantity}_ratio"] = row[quantity] / refs[quantity][1]
         row["W_eff_error"] = {
-            s: w / refs[f"W_eff {s}"][1] - 1 for s, w in row["W_eff_large"].items()
+            s: w / refs[f"W_eff {s}"][1] - 1
+            for s, w in row["W_eff_large"].items()
+            if f"W_eff {s}" in refs
         }
 
 

@@ -56,9 +56,9 @@ def test_mirror_cell_equals_a_block_of_cells(kind):
 def test_quadratic_walls_give_the_modulus_at_the_shipped_elements_across():
     """The 9 % zigzag honeycomb's small-strain modulus (the slope of the nominal stress over
     stretches 1.01-1.04): with P2 walls at the shipped 1.5 elements across it is within
-    5 % of P2 walls at 3 across (1.5 %; 0.5 % from the converged value), and with P1 walls
-    at 1.5 across it is 1.2 times too stiff (1.39; benchmarks/wall_discretisation.py,
-    docs/theory/reduced_strip.md)."""
+    5 % of P2 walls at 3 across (1.5 % here, 2 % from the converged value), and with P1
+    walls at 1.5 across it is more than 1.2 times too stiff (1.39 here;
+    benchmarks/wall_discretisation.py, docs/theory/reduced_strip.md)."""
 
     def modulus(elements, across):
         case = case_from_dict(
