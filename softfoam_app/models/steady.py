@@ -9,8 +9,9 @@ terms become streamwise derivatives:
 
 The elastic and crack parts are the time-stepping model's (FoamModel.energy_density, the
 same ufl.derivative of one energy). With P1 displacements du/dx is constant in each cell,
-so the viscous term vanishes there (it stays for P2P1); eta = 1e-4 makes it a small
-part of the dissipation anyway (docs/steady_state.md).
+so Grad(du/dx) lives on the facets: viscous_pairing keeps that part (without it the
+steady model loses the viscous dissipation that time stepping has, 1 % of G at
+h = 0.125 r; docs/steady_state.md).
 
 Irreversibility (phi never grows in time) reads dphi/dx >= 0 in this frame (material
 streams from intact x = L to broken x = 0). By default it is not imposed but measured
@@ -33,6 +34,7 @@ import numpy as np
 import ufl
 from dolfinx import fem, la
 from mpi4py import MPI
+from ufl.domain import extract_unique_domain
 
 from softfoam_app.materials import foam
 from softfoam_app.materials.foam import degradation
@@ -47,7 +49,7 @@ def facet_gradient_jump(f):
     """The facet part of the distributional gradient of a field f that jumps across
     facets (du/dx of P1 u): Grad f = (cellwise gradient) - jump(f) n delta_F with
     jump(f) n = f+ (x) n+ + f- (x) n-, n+/- each cell's outward normal."""
-    n = ufl.FacetNormal(f.ufl_domain())
+    n = ufl.FacetNormal(extract_unique_domain(f))
     return ufl.outer(f("+"), n("+")) + ufl.outer(f("-"), n("-"))
 
 
