@@ -31,9 +31,9 @@ class Steady(Section):
     streamwise: Literal["galerkin", "supg"] = "supg"
     """Discretisation of the streamwise (advective) phase-kinetics term v/m dphi/dx.
     supg (default): streamline-upwind Petrov-Galerkin, which gives time stepping's G(v)
-    on the same mesh within 0.4-1.4 % at h = 0.5 r and 0.01 % at h = 0.25 r; galerkin:
+    on the same mesh within 0.3 % at h = 0.125 r (0.4-1.5 % at h = 0.5 r); galerkin:
     plain Galerkin (stable while the cell Peclet number v h / (2 m kappa), reported, is
-    below 1), 1.1-3.9 % below time stepping at h = 0.5 r (docs/steady_state.md)."""
+    below 1), 1-4 % below time stepping at h = 0.5 r (docs/steady_state.md)."""
     irreversibility: bool = False
     """true: phi never grows along a streamline (dphi/dx >= 0 here), each node's phase
     equation (1/m) dphi/dt + <dPi/dphi>_+ = 0 with <.>_+ smoothed (see
