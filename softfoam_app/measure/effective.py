@@ -18,9 +18,9 @@ form the undeformed state carries the source's small prestress, so W_eff(1) and 
 nominal stress at stretch 1 are of order mu^2/K, not zero (README, choices made).
 
 Each requested stretch is reached by load continuation from stretch 1 (steps of at most
-max_step, a failed step halved); at every stretch c is found by a secant iteration on the
-horizontal reaction, each evaluation a Newton solve warm-started from a linear
-extrapolation of the previous two solutions.
+max_step, MAX_STEP by default, a failed step halved); at every stretch c is found by a
+secant iteration on the horizontal reaction, each evaluation a Newton solve warm-started
+from a linear extrapolation of the previous two solutions.
 """
 
 from __future__ import annotations
@@ -69,6 +69,12 @@ MAX_SECANT_ITERATIONS = 30
 MIN_STEP = 1e-4
 
 _prefixes = itertools.count()
+
+
+# The load-continuation step of the mirror cell. 0.25 gives the same W_eff at the shipped
+# P1P1 cells but stops at stretch 1.73 on the 5 % zigzag with P2P1 walls at 3 elements
+# across; 0.1 reaches stretch 3 there with W_eff equal to 0.025's (2026-12-22).
+MAX_STEP = 0.1
 
 
 class MirrorCell:
@@ -335,7 +341,7 @@ def effective_energy_curve(
     stretches,
     cell_size: tuple[float, float],
     elements: str = "P1P1",
-    max_step: float = 0.25,
+    max_step: float = MAX_STEP,
     petsc_options: dict | None = None,
     with_lateral_stiffness: bool = False,
     lateral_offsets=(),

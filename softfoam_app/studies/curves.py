@@ -29,7 +29,7 @@ from softfoam_app.case.schema import Case
 from softfoam_app.geometry.cache import build_domain
 from softfoam_app.io import results
 from softfoam_app.materials.closed_form import uniaxial_state
-from softfoam_app.measure.effective import effective_energies_at, mirror_rectangle
+from softfoam_app.measure.effective import MAX_STEP, effective_energies_at, mirror_rectangle
 
 # Stretch steps of the one-sided difference for the initial modulus.
 MODULUS_STEP = 1e-3
@@ -121,7 +121,7 @@ def peak_driving_energy(case: Case, stretches, comm: MPI.Comm = MPI.COMM_WORLD) 
     V0 = fem.functionspace(cell_domain.mesh, ("DG", 0))
     expression = fem.Expression(drive, V0.element.interpolation_points)
     values = fem.Function(V0)
-    balancer = Balancer(cell, max_step=0.25)
+    balancer = Balancer(cell, max_step=MAX_STEP)
     balancer.start()
     out = {"stretch": [], "peak": [], "W_eff": []}
     for target in sorted({float(s) for s in stretches}):
