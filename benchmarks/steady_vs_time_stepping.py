@@ -79,7 +79,6 @@ def main() -> None:
     work = Path(args.work or "results/steady_vs_time_stepping")
     rows = []
     for h in args.sizes:
-        t = time.perf_counter()
         summary = time_stepped(args, h, work / f"ts_h{h:g}")
         ts_seconds = sum(lv.get("wall_seconds", 0.0) for lv in summary["levels"])
         levels = [lv for lv in summary["levels"] if lv.get("status") == "steady"]

@@ -65,8 +65,8 @@ DISCRETISATIONS = [
 REFERENCES = ["P2P1:6"]  # the first that reaches a quantity is its reference
 SMALL = [1.01, 1.02, 1.03, 1.04]
 INITIAL = [1.0, 1.0 + INITIAL_STEP, 1.0 + 2 * INITIAL_STEP]  # softfoam curve's initial modulus
-# The largest continuation step. Not effective_energy_curve's 0.25: the 5 % cell has more
-# than one solution near stretch 1.5, and steps of 0.25 can land on one whose W_eff is
+# The largest continuation step, below effective.MAX_STEP (0.1): the 5 % cell has more
+# than one solution near stretch 1.5, and steps of 0.25 could land on one whose W_eff is
 # 1.7 % higher (or stop before stretch 3 on the finer meshes).
 MAX_STEP = 0.05
 LARGE = [1.5, 2.0, 2.5, 3.0]
