@@ -133,6 +133,11 @@ def _parser() -> argparse.ArgumentParser:
     curve.add_argument(
         "--out", help="folder for curve.json and curve.png (default: results/NAME_curve)"
     )
+    curve.add_argument(
+        "--no-reference",
+        action="store_true",
+        help="skip the converged cell (P2P1 walls) the curve is compared with",
+    )
     curve.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
     sub.add_parser("defaults", help="print every case key with its default and meaning")
     plot = sub.add_parser("plot", help="PNG figures of a results folder (from its files alone)")
@@ -290,7 +295,7 @@ def _command(args) -> int:
     if args.command == "curve":
         from softfoam_app.studies.curves import write_curve
 
-        print(write_curve(case, args.stretches, args.out))
+        print(write_curve(case, args.stretches, args.out, reference=not args.no_reference))
         return 0
     if args.command == "effective":
         from softfoam_app.measure.effective import effective_table

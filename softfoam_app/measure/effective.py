@@ -345,6 +345,7 @@ def effective_energy_curve(
     petsc_options: dict | None = None,
     with_lateral_stiffness: bool = False,
     lateral_offsets=(),
+    partial: bool = False,
 ) -> dict:
     """W_eff, nominal stress and lateral stretch of a mirror cell at the given stretches.
 
@@ -360,7 +361,9 @@ def effective_energy_curve(
     with_lateral_stiffness also lateral_stiffness (d2W_eff/dlx2 at the balanced state, by
     central differences in c of 1e-4 a: the data that tell a fitted continuum's lateral
     minima from its maxima, measure.homogenise); with lateral_offsets also lateral_states
-    (per stretch, lateral_states' [r, W_eff] pairs: the cell off its free path).
+    (per stretch, lateral_states' [r, W_eff] pairs: the cell off its free path). With
+    partial, a stretch the continuation cannot reach ends the curve there instead of
+    raising: "failure" then holds the solver's message.
     """
     targets = sorted({float(s) for s in stretches})
     if not targets:
@@ -388,7 +391,13 @@ def effective_energy_curve(
     if len(lateral_offsets):
         out["lateral_states"] = []
     for target in targets:
-        balancer.advance_to(target)
+        try:
+            balancer.advance_to(target)
+        except SolverError as error:
+            if not partial:
+                raise
+            out["failure"] = str(error)
+            break
         stretch, c, _ = balancer.history[-1]
         for key, value in zip(
             keys,
@@ -419,7 +428,7 @@ def effective_energy_curve(
     return cell.comm.bcast(out, root=0)
 
 
-def effective_energies(case: Case, comm: MPI.Comm) -> dict:
+def effective_energies(case: Case, comm: MPI.Comm, partial: bool = False) -> dict:
     """W_eff at every hold stretch: plane-strain uniaxial tension of the uncracked structure.
 
     The loading work of the material law where the model has a loading path (a damaging
@@ -455,6 +464,7 @@ def effective_energies(case: Case, comm: MPI.Comm) -> dict:
         stretches,
         (width, height),
         elements=case.solver.elements,
+        partial=partial,
     )
     cells = cell.mesh.topology.index_map(cell.mesh.topology.dim).size_global
     return {
@@ -473,12 +483,14 @@ def mirror_rectangle(geometry) -> tuple[float, float, float, float]:
     return lattice_layout.mirror_cell(geometry.kind, geometry.ligament_length)
 
 
-def effective_energies_at(case: Case, stretches, comm: MPI.Comm = MPI.COMM_WORLD) -> dict:
+def effective_energies_at(
+    case: Case, stretches, comm: MPI.Comm = MPI.COMM_WORLD, partial: bool = False
+) -> dict:
     """effective_energies at other stretches than the case's hold levels."""
     load = case.loading.model_copy(
         update={"hold_stretches": sorted(set(stretches)), "hold_G": None}
     )
-    return effective_energies(case.model_copy(update={"loading": load}), comm)
+    return effective_energies(case.model_copy(update={"loading": load}), comm, partial)
 
 
 def stretches_for_G(

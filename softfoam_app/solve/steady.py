@@ -155,15 +155,24 @@ class BorderedNewton:
     def _jacobian(self) -> None:
         m = self.model
         self.A.zeroEntries()
+        if not m.irreversible:
+            # one assembly of the whole Jacobian (the split below is for the mask)
+            fem_petsc.assemble_matrix(self.A, m.jacobian, bcs=m.bcs, diag=1.0)
+            self.A.assemble()
+            self._finish_jacobian()
+            return
         fem_petsc.assemble_matrix(self.A, m.static_jacobian, bcs=m.bcs, diag=1.0)
         self.A.assemble()
-        if m.irreversible:
-            self.mask.getArray()[:] = self.driven
-            self.A.diagonalScale(L=self.mask)
+        self.mask.getArray()[:] = self.driven
+        self.A.diagonalScale(L=self.mask)
         self.B.zeroEntries()
         fem_petsc.assemble_matrix(self.B, m.rate_jacobian, bcs=m.bcs, diag=0.0)
         self.B.assemble()
         self.A.axpy(1.0, self.B, structure=PETSc.Mat.Structure.SUBSET_NONZERO_PATTERN)
+        self._finish_jacobian()
+
+    def _finish_jacobian(self) -> None:
+        """Hold the active bounds and hand A to the solver."""
         active = np.nonzero(~self.free)[0].astype(PETSc.IntType) + self.start_row
         self.A.zeroRowsColumns(active, diag=1.0)
         self.ksp.setOperators(self.A)

@@ -33,6 +33,29 @@ from softfoam_app.measure.effective import MAX_STEP, effective_energies_at, mirr
 
 # Stretch steps of the one-sided difference for the initial modulus.
 MODULUS_STEP = 1e-3
+# The converged cell a structure's curve is compared with: Taylor-Hood (P2P1) walls at
+# this many elements across a wall, or twice the case's if that is more. Against P2P1 at 6
+# across it is within 0.5 % in the initial modulus and 0.2 % in W_eff on the honeycombs
+# of docs/theory/reduced_strip.md ("The walls' discretisation").
+REFERENCE_ELEMENTS = "P2P1"
+REFERENCE_ACROSS = 3.0
+
+
+def reference_case(case: Case) -> Case:
+    """The case with its mirror cell meshed and solved as the converged reference."""
+    across = max(REFERENCE_ACROSS, 2 * case.mesh.elements_across_far)
+    mesh = case.mesh.model_copy(update={"elements_across": across, "elements_across_far": across})
+    solver = case.solver.model_copy(
+        update={"elements": REFERENCE_ELEMENTS, "pressure_stabilisation": 0.0}
+    )
+    return case.model_copy(update={"mesh": mesh, "solver": solver})
+
+
+def _relative(values, reference) -> list[float | None]:
+    """(values - reference) / |reference|, None where the reference is 0 (stretch 1)."""
+    values, reference = np.asarray(values, float), np.asarray(reference, float)
+    nonzero = np.abs(reference) > 1e-12 * np.abs(reference).max()
+    return [float((v - r) / abs(r)) if ok else None for v, r, ok in zip(values, reference, nonzero)]
 
 
 def one_sided_slope(values, step: float) -> float:
@@ -41,20 +64,28 @@ def one_sided_slope(values, step: float) -> float:
     return (-3 * v0 + 4 * v1 - v2) / (2 * step)
 
 
-def stress_stretch(case: Case, stretches, comm: MPI.Comm = MPI.COMM_WORLD) -> dict:
+def stress_stretch(
+    case: Case,
+    stretches,
+    comm: MPI.Comm = MPI.COMM_WORLD,
+    reference: bool = False,
+    partial: bool = False,
+) -> dict:
     """Nominal stress, W_eff and lateral stretch of the uncracked structure at the stretches.
 
     Returns lists sorted by stretch (with 1, 1 + h, 1 + 2h added for the initial modulus,
     h = MODULUS_STEP), the tangent modulus ds/dstretch (finite differences on the points
     given), the solid's nominal stress at the same stretches, both initial moduli and
-    their ratio, and the mesh and solver statistics of the mirror cell.
+    their ratio, and the mesh and solver statistics of the mirror cell. With reference
+    (a mirror cell only), also "convergence": the same curve on the converged cell of
+    reference_case and the relative distance of the case's from it at every stretch.
     """
     mat = case.material
     mu, K = mat.shear_modulus, mat.bulk_modulus
     h = MODULUS_STEP
     start = [1.0, 1.0 + h, 1.0 + 2 * h]
     targets = sorted({float(s) for s in stretches} | set(start))
-    curve = effective_energies_at(case, targets, comm)
+    curve = effective_energies_at(case, targets, comm, partial)
     method = curve["method"]
     mesh_info = None
     if method == "mirror cell":
@@ -86,6 +117,38 @@ def stress_stretch(case: Case, stretches, comm: MPI.Comm = MPI.COMM_WORLD) -> di
         out["mesh"] = mesh_info
     if "statistics" in curve:
         out["statistics"] = curve["statistics"]
+    if "failure" in curve:
+        out["failure"] = curve["failure"]
+    if method != "mirror cell":
+        out["convergence"] = {"method": method, "exact": method == "closed form"}
+    elif reference:
+        ref_case = reference_case(case)
+        # the finer cell may not reach every stretch: compared as far as it goes
+        ref = stress_stretch(ref_case, stretches, comm, partial=True)
+        n = len(ref["stretch"])
+        stress = stress[:n]
+        out["convergence"] = {
+            "reference": {
+                "elements": ref_case.solver.elements,
+                "elements_across": ref_case.mesh.elements_across_far,
+                "cells": ref["mesh"]["cells"],
+            },
+            "reference_nominal_stress": ref["nominal_stress"],
+            "reference_W_eff": ref["W_eff"],
+            "reference_initial_modulus": ref["initial_modulus"],
+            # at stretch 1 (None) the stress is the prestress of the source's energy
+            "nominal_stress_error": _relative(stress[1:], ref["nominal_stress"][1:]),
+            # W_eff(1) is that prestress's energy, not 0: W_eff is measured from it
+            "W_eff_error": _relative(
+                np.asarray(out["W_eff"][:n]) - out["W_eff"][0],
+                np.asarray(ref["W_eff"]) - ref["W_eff"][0],
+            ),
+            "initial_modulus_error": float(modulus / ref["initial_modulus"] - 1),
+            "reference_reached": ref["stretch"][-1],
+        }
+        if "failure" in ref:
+            out["convergence"]["reference_failure"] = ref["failure"]
+        out["convergence"]["nominal_stress_error"].insert(0, None)
     return out
 
 
@@ -147,13 +210,19 @@ def onset_stretch(curve: dict) -> float | None:
 
 
 def write_curve(
-    case: Case, stretches=None, out: str | None = None, comm: MPI.Comm = MPI.COMM_WORLD
+    case: Case,
+    stretches=None,
+    out: str | None = None,
+    comm: MPI.Comm = MPI.COMM_WORLD,
+    reference: bool = True,
 ) -> str:
-    """`softfoam curve`: the stress-stretch scene; writes curve.json and curve.png."""
+    """`softfoam curve`: the stress-stretch scene; writes curve.json and curve.png. A
+    structure's curve is compared with the converged cell's (reference_case) unless
+    reference is False."""
 
     if stretches is None:
         stretches = [round(1.0 + 0.05 * k, 4) for k in range(1, 61)]
-    curve = stress_stretch(case, stretches, comm)
+    curve = stress_stretch(case, stretches, comm, reference=reference)
     folder = Path(out or f"results/{case.name}_curve")
     if comm.rank == 0:
         folder.mkdir(parents=True, exist_ok=True)
@@ -184,9 +253,34 @@ def write_curve(
     lines = [
         f"{case.name}: {curve['method']}; initial modulus {curve['initial_modulus']:.4g} Wc"
         f" = {curve['modulus_ratio']:.3g} x the solid's ({curve['solid_initial_modulus']:.4g})",
-        f"{'stretch':>8} {'s/Wc':>11} {'ds/dstretch':>12}",
     ]
-    for x, y, m in zip(curve["stretch"], curve["nominal_stress"], curve["tangent_modulus"]):
-        lines.append(f"{x:8.3f} {y:11.4g} {m:12.4g}")
+    conv = curve.get("convergence", {})
+    errors = conv.get("W_eff_error")
+    if errors is not None:
+        ref = conv["reference"]
+        worst = int(np.nanargmax([abs(e) if e is not None else np.nan for e in errors]))
+        lines.append(
+            f"distance from a converged cell ({ref['elements']}, "
+            f"{ref['elements_across']:g} elements across a wall): initial modulus "
+            f"{100 * conv['initial_modulus_error']:+.1f} %, W_eff up to "
+            f"{100 * errors[worst]:+.2f} % (at stretch {curve['stretch'][worst]:g})"
+        )
+        if "reference_failure" in conv:
+            lines.append(
+                f"the converged cell stops at stretch {conv['reference_reached']:g} "
+                f"({conv['reference_failure']}): no comparison beyond it"
+            )
+    elif conv.get("exact"):
+        lines.append("closed form: exact")
+    header = f"{'stretch':>8} {'s/Wc':>11} {'ds/dstretch':>12}"
+    lines.append(header + (f" {'W_eff vs conv.':>15}" if errors is not None else ""))
+    for k, (x, y, m) in enumerate(
+        zip(curve["stretch"], curve["nominal_stress"], curve["tangent_modulus"])
+    ):
+        row = f"{x:8.3f} {y:11.4g} {m:12.4g}"
+        if errors is not None:
+            error = errors[k] if k < len(errors) else None
+            row += f" {100 * error:+14.2f}%" if error is not None else f" {'-':>15}"
+        lines.append(row)
     lines.append(f"written: {folder / 'curve.json'}, {folder / 'curve.png'}")
     return "\n".join(lines)

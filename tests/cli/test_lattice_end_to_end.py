@@ -99,6 +99,19 @@ def test_curve_scene(tmp_path):
     stress = curve["nominal_stress"]
     assert all(b > a for a, b in zip(stress, stress[1:]))
     assert all(m > 0 for m in curve["tangent_modulus"])
+    # Compared with the converged cell (P2P1 walls at 3 across): P1 walls at one element
+    # across are too stiff in bending, the more so at small strains, where the walls bend.
+    conv = curve["convergence"]
+    assert conv["reference"] == {
+        "elements": "P2P1",
+        "elements_across": 3.0,
+        "cells": conv["reference"]["cells"],
+    }
+    assert conv["reference"]["cells"] > curve["mesh"]["cells"]
+    assert conv["initial_modulus_error"] > 0.05
+    at = {s: e for s, e in zip(curve["stretch"], conv["W_eff_error"])}
+    assert conv["initial_modulus_error"] > at[1.2] > at[3.0] > 0
+    assert conv["W_eff_error"][0] is None and conv["nominal_stress_error"][0] is None
 
 
 def test_curve_of_the_solid_is_the_closed_form(tmp_path):
@@ -107,6 +120,7 @@ def test_curve_of_the_solid_is_the_closed_form(tmp_path):
     assert main(["curve", str(bulk), "--stretches", "1.5", "--out", str(out)]) == 0
     curve = json.loads((out / "curve.json").read_text())
     assert curve["method"] == "closed form"
+    assert curve["convergence"] == {"method": "closed form", "exact": True}
     assert curve["modulus_ratio"] == pytest.approx(1.0, rel=1e-9)
     # Plane-strain incompressible neo-Hookean: initial modulus 4 mu (K/mu = 1000: 3.99).
     assert curve["solid_initial_modulus"] == pytest.approx(4 * 0.2, rel=0.01)
