@@ -28,6 +28,7 @@ from softfoam_app.io.results import results_dir
 from softfoam_app.measure import crack
 from softfoam_app.measure.crack import front_events
 from softfoam_app.measure.effective import effective_energies_at, hold_levels
+from softfoam_app.measure.homogenise import fit_for_case
 from softfoam_app.measure.ruptures import RuptureTracker
 from softfoam_app.measure.solid_fraction import lattice_report
 from softfoam_app.models import StripModel, make_model
@@ -341,13 +342,24 @@ def _run_case(
             log.info(f"{folder}: this run is complete already; nothing to resume")
         return previous
     results.prepare_folder(folder, case.model_dump(mode="json"), comm, fresh=not resume)
+    t0 = time.perf_counter()
+    stretches, from_G = hold_levels(case, comm)
+    continuum = None
+    if getattr(case.geometry, "reduced", False):  # refused before meshing if it misses
+        continuum = fit_for_case(case, stretches, comm)
+        errors = continuum.errors["uniaxial"]
+        log.info(
+            f"continuum beyond {case.geometry.resolved_rows} resolved row(s): "
+            f"{len(continuum.law.knots)} knots to stretch {max(continuum.stretches):.3g}, "
+            + ", ".join(f"{k} {100 * v:.2g} %" for k, v in errors.items())
+        )
+    mesh_start = time.perf_counter()
     domain = build_domain(case, comm)
     log.info(
         f"mesh {domain.mesh_file} ({'generated' if domain.generated else 'cached'}, "
         f"{domain.seconds:.1f} s)"
     )
-    t0 = time.perf_counter()
-    stretches, from_G = hold_levels(case, comm)
+    t0 += time.perf_counter() - mesh_start
     if previous:
         restart.check_levels(folder, previous, stretches)
         if len(previous["levels"]) and len(stretches) > len(previous["levels"]):
@@ -360,7 +372,7 @@ def _run_case(
     log.info(
         f"W_eff ({effective['method']}): " + ", ".join(f"{s:g}: {w:.4g}" for s, w in w_eff.items())
     )
-    model = make_model(domain, case)
+    model = make_model(domain, case, continuum.law if continuum else None)
     tracker = None
     if is_lattice(case.geometry.kind):
         tracker = RuptureTracker(model, case.loading.tip_threshold, case.mesh.band_half_height)
@@ -389,6 +401,8 @@ def _run_case(
         summary["resumes"] = previous["resumes"]
     if tracker:
         summary["lattice"] = lattice_report(case, model)
+    if continuum:
+        summary["continuum"] = {"resolved_rows": case.geometry.resolved_rows, **continuum.summary()}
     log.info(f"{model.num_cells()} cells, {model.num_dofs()} dofs on {comm.size} rank(s)")
     if from_G:
         summary["hold_levels_from_G"] = from_G

@@ -9,7 +9,7 @@ from typing import Annotated, Literal
 from pydantic import Field, field_validator, model_validator
 
 from softfoam_app.case.fields import Folder, Fraction, NonNegative, Positive, Section
-from softfoam_app.geometry.lattice_layout import cell_size, strip_height
+from softfoam_app.geometry.lattice_layout import cell_size, resolved_rows_problem, strip_height
 from softfoam_app.geometry.serpentine_layout import check_fillet, solve_width
 
 
@@ -42,6 +42,33 @@ LATTICE_KINDS = ("honeycomb_zigzag", "honeycomb_armchair", "triangle", "square",
 
 # Lattices whose crack line is a mirror line of the structure (a half model is exact).
 SYMMETRIC_CRACK_LINE = ("honeycomb_zigzag", "square")
+# Lattices with a six-fold axis: their small-strain elasticity is isotropic, which the
+# reduced strip's continuum takes for its shear modulus (measure/homogenise.py).
+SIX_FOLD = ("honeycomb_zigzag", "honeycomb_armchair", "triangle")
+
+
+class Continuum(Section):
+    """The homogenised continuum of a reduced strip (geometry.resolved_rows): how it is
+    fitted to the structure's mirror cell (docs/theory/reduced_strip.md)."""
+
+    tolerance: Annotated[float, Field(gt=0, le=0.1)] = 0.005
+    """Largest relative error of the fitted W_eff, nominal stress, lateral stretch and
+    lateral stiffness at the measured stretches the fit leaves out; a fit that misses it
+    is refused before meshing."""
+    stretch_step: Annotated[float, Field(gt=0, le=0.2)] = 0.025
+    """Stretch step of the mirror-cell curve the continuum is fitted to (from stretch 1)."""
+    max_stretch: Annotated[float, Field(gt=1)] | None = None
+    """Largest stretch of that curve; null: 1.2 times the largest hold stretch. Beyond it
+    the law continues smoothly (its Taylor expansion), untested against the cell."""
+    shear_modulus: Positive | None = None
+    """The continuum's shear modulus g (W gains g/2 q, q = C12^2/(C11 C22)); no shear path
+    of the cell is measured. null: the isotropic small-strain estimate E/(2 (1 + nu)) from
+    the cell's curve, times shear_factor."""
+    shear_factor: Annotated[float, Field(ge=1, le=100)] = 1.0
+    """Multiplies the small-strain estimate when shear_modulus is null."""
+    offset_degree: Annotated[int, Field(ge=2, le=8)] = 2
+    """Degree of the polynomial in r = ln(lateral stretch / free lateral stretch) fitted to
+    the cell held off its free lateral stretch; 2: the lateral stiffness only (convex)."""
 
 
 class Lattice(Section):
@@ -71,6 +98,13 @@ class Lattice(Section):
     half_model: bool = True
     """Model the upper half with u_y = 0 on the crack line; only where the crack line is a
     mirror line (honeycomb_zigzag, square)."""
+    resolved_rows: int | None = None
+    """Reduced strip: resolve the lattice in this many cell rows on each side of the crack
+    line and stand a homogenised continuum of the same structure (fitted to its mirror
+    cell, section continuum) beyond them, up to cells_y rows; null resolves every row.
+    Honeycombs and the triangle lattice only."""
+    continuum: Continuum = Continuum()
+    """The reduced strip's continuum fit (used only with resolved_rows)."""
 
     @model_validator(mode="after")
     def _consistent(self) -> Lattice:
@@ -79,6 +113,22 @@ class Lattice(Section):
                 f"precrack_cells ({self.precrack_cells}) must be smaller than "
                 f"cells_x ({self.cells_x})"
             )
+        if self.resolved_rows is not None:
+            problem = resolved_rows_problem(self.resolved_rows, self.cells_y)
+            if problem:
+                raise ValueError(problem.removeprefix("geometry.resolved_rows: "))
+            if self.kind not in SIX_FOLD:
+                raise ValueError(
+                    f"resolved_rows: the reduced strip's continuum takes its shear modulus "
+                    f"from the small-strain isotropy of lattices with a six-fold axis "
+                    f"({', '.join(SIX_FOLD)}); {self.kind} has none: leave resolved_rows "
+                    f"out (resolve the whole strip)"
+                )
+        elif "continuum" in self.model_fields_set:
+            raise ValueError(
+                "continuum: fit settings without geometry.resolved_rows (a reduced strip) "
+                "are never used; give resolved_rows or leave continuum out"
+            )
         if self.half_model and self.kind not in SYMMETRIC_CRACK_LINE:
             raise ValueError(
                 f"half_model: the crack line of {self.kind} is not a mirror line of the "
@@ -86,6 +136,11 @@ class Lattice(Section):
                 f"{', '.join(SYMMETRIC_CRACK_LINE)})"
             )
         return self
+
+    @property
+    def reduced(self) -> bool:
+        """A reduced strip: the lattice resolved in fewer rows than the strip has."""
+        return self.resolved_rows is not None and self.resolved_rows < self.cells_y
 
     @property
     def _cell(self) -> tuple[float, float]:

@@ -27,6 +27,7 @@ from softfoam_app.case.geometry import Geometry, MeshSpec
 from softfoam_app.case.material import Material
 from softfoam_app.case.steady import Steady
 from softfoam_app.case.steady import check_case as check_steady_case
+from softfoam_app.geometry.lattice_layout import band_height
 
 MAX_STRETCH = 20.0
 """Largest hold stretch: far beyond any foam or gel (they break below about 10)."""
@@ -257,6 +258,8 @@ class Case(Section):
             self._dn_gel_checks()
         if self.steady is not None:
             check_steady_case(self)
+        if getattr(self.geometry, "reduced", False):
+            self._reduced_strip_checks()
         # An external mesh is not refined by the mesh section: its band does not apply.
         if (
             self.geometry.kind != "mesh_file"
@@ -284,6 +287,23 @@ class Case(Section):
                 f"mesh.max_cells if this machine has the memory"
             )
         return self
+
+    def _reduced_strip_checks(self) -> None:
+        """What a reduced strip (geometry.resolved_rows) needs of the other sections."""
+        geo = self.geometry
+        if self.material.kind != "foam":
+            raise ValueError(
+                f"geometry.resolved_rows: the reduced strip's continuum stands for an intact "
+                f"foam structure; material.kind {self.material.kind!r} is not one (leave "
+                f"resolved_rows out)"
+            )
+        edge = band_height(geo.kind, geo.ligament_length, geo.resolved_rows)
+        if self.mesh.band_half_height >= edge:
+            raise ValueError(
+                f"mesh.band_half_height ({self.mesh.band_half_height:g}) reaches the edge of "
+                f"the resolved band (y = {edge:.4g} for geometry.resolved_rows = "
+                f"{geo.resolved_rows}): resolve more rows or narrow the refined band"
+            )
 
     def _field_interval_checks(self) -> None:
         interval, dt_min = self.output.field_interval, self.solver.dt_min
@@ -317,7 +337,8 @@ class Case(Section):
     def mesh_key(self) -> str:
         """A stable hash of what determines the mesh (geometry and mesh sections)."""
         payload = {
-            "geometry": self.geometry.model_dump(mode="json"),
+            # The continuum's fit settings do not change the mesh.
+            "geometry": self.geometry.model_dump(mode="json", exclude={"continuum"}),
             "mesh": self.mesh.model_dump(mode="json", exclude={"cache_dir", "max_cells"}),
             "degree": 1,
             # Bump when a generator draws or meshes differently, to retire cached meshes.

@@ -36,6 +36,7 @@ class Domain:
     mesh_file: Path
     generated: bool
     seconds: float
+    cell_tags: object = None
 
 
 def _generate_file(case: Case, path: Path, part: str) -> None:
@@ -129,4 +130,12 @@ def build_domain(case: Case, comm: MPI.Comm = MPI.COMM_WORLD, part: str = "strip
         raise MeshError(error)
     data = _read(path, comm)
     markers = GENERATORS[case.geometry.kind].MARKERS
-    return Domain(data.mesh, data.facet_tags, markers, path, generated, time.perf_counter() - start)
+    return Domain(
+        data.mesh,
+        data.facet_tags,
+        markers,
+        path,
+        generated,
+        time.perf_counter() - start,
+        data.cell_tags,
+    )

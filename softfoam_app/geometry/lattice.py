@@ -19,9 +19,13 @@ import math
 
 from softfoam_app.case.geometry import Lattice, MeshSpec
 from softfoam_app.geometry.lattice_layout import (
+    CONTINUUM_TAG,
     MARKERS,
+    SOLID_TAG,
     Layout,
     Pore,
+    band_height,
+    cell_size,
     element_sizes,
     layout,
     mirror_cell,
@@ -106,19 +110,118 @@ def _size_field(gmsh, h_in: float, h_out: float, band: float, transition: float,
     gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
     gmsh.option.setNumber("Mesh.MeshSizeFromCurvature", 0)
     gmsh.option.setNumber("Mesh.Algorithm", 6)
+    return box
 
 
 def generate(gmsh, geometry: Lattice, mesh: MeshSpec) -> None:
-    """Draw and mesh the lattice strip in the current gmsh model (rank 0 only)."""
+    """Draw and mesh the lattice strip in the current gmsh model (rank 0 only).
+
+    A reduced strip (geometry.resolved_rows below cells_y) resolves the lattice only for
+    |y| <= band_height(resolved_rows), a mirror line that the walls cross at right angles,
+    and is a solid rectangle beyond it (cell tag CONTINUUM_TAG), fragmented with the band
+    so that they share nodes: each wall is cut to a point where it meets the rectangle.
+    """
     lay = layout(geometry)
-    surfaces = _solid(gmsh, lay, 0.0, lay.bottom, geometry.length, lay.top)
-    mesh_strip(gmsh, surfaces, lay, geometry, mesh, 1e-6 * geometry.ligament_length)
+    tol = 1e-6 * geometry.ligament_length
+    if not geometry.reduced:
+        surfaces = _solid(gmsh, lay, 0.0, lay.bottom, geometry.length, lay.top)
+        mesh_strip(gmsh, surfaces, lay, geometry, mesh, tol)
+        return
+    edge = band_height(geometry.kind, geometry.ligament_length, geometry.resolved_rows)
+    low = lay.bottom if geometry.half_model else -edge
+    band = _solid(
+        gmsh,
+        layout(geometry, window=(0.0, low, geometry.length, edge)),
+        0.0,
+        low,
+        geometry.length,
+        edge,
+    )
+    band = _taper_wall_ends(gmsh, band, edge, geometry.length, lay.thickness, tol)
+    occ = gmsh.model.occ
+    blocks = [occ.addRectangle(0.0, edge, 0, geometry.length, lay.top - edge)]
+    if not geometry.half_model:
+        blocks.append(occ.addRectangle(0.0, lay.bottom, 0, geometry.length, low - lay.bottom))
+    out, _ = occ.fragment([(2, s) for s in band], [(2, b) for b in blocks])
+    occ.synchronize()
+    surfaces = [tag for dim, tag in out if dim == 2]
+    mesh_strip(gmsh, surfaces, lay, geometry, mesh, tol, continuum_edge=edge)
 
 
-def mesh_strip(gmsh, surfaces, lay, geometry, mesh: MeshSpec, tol: float) -> None:
+def _is_continuum(gmsh, surface: int, edge: float, tol: float) -> bool:
+    _, y0, _, _, y1, _ = gmsh.model.getBoundingBox(2, surface)
+    return y0 >= edge - tol or y1 <= -edge + tol
+
+
+def continuum_size(geometry, mesh: MeshSpec) -> float:
+    """Element size of a reduced strip's continuum: the cell width along the crack line (the
+    walls' tips on the band edge are that far apart, and one element edge spans each gap,
+    straight as the mirror line it stands for)."""
+    return cell_size(geometry.kind, geometry.ligament_length)[0]
+
+
+def _continuum_sizes(gmsh, band_field: int, band, h_continuum: float):
+    """Sizes of a reduced strip: the band's field inside the band, h_continuum (about a
+    cell) throughout the continuum: a homogenised solid carries nothing finer than its
+    cell, and a finer mesh would resolve the point loads of the walls' tips."""
+    field = gmsh.model.mesh.field
+    curves = sorted(
+        {abs(t) for _, t in gmsh.model.getBoundary([(2, s) for s in band], oriented=False)}
+    )
+    inside = field.add("Restrict")
+    field.setNumber(inside, "InField", band_field)
+    field.setNumbers(inside, "SurfacesList", band)
+    field.setNumbers(inside, "CurvesList", curves)
+    # Not on the continuum's own edges between the walls' tips (their ends are band points).
+    field.setNumber(inside, "IncludeBoundary", 0)
+    coarse = field.add("MathEval")
+    field.setString(coarse, "F", repr(float(h_continuum)))
+    smallest = field.add("Min")
+    field.setNumbers(smallest, "FieldsList", [inside, coarse])
+    field.setAsBackgroundMesh(smallest)
+
+
+def _taper_wall_ends(gmsh, surfaces, edge: float, length: float, depth: float, tol: float):
+    """Cut the band's walls where they cross y = +-edge to a point on it (over depth), so
+    that each wall meets the continuum at one node: a wall end shared over its width would
+    impose the wall's own lateral stretch on the continuum there. Returns the surfaces."""
+    occ = gmsh.model.occ
+    tools = []
+    for dim, tag in gmsh.model.getBoundary([(2, s) for s in surfaces], oriented=False):
+        x0, y0, _, x1, y1, _ = gmsh.model.getBoundingBox(1, abs(tag))
+        if abs(y1 - y0) > tol or abs(abs(y0) - edge) > tol:
+            continue
+        y, inward = y0, (-1.0 if y0 > 0 else 1.0)
+        tip = 0.0 if x0 < tol else length if x1 > length - tol else (x0 + x1) / 2
+        for corner in (x0, x1):
+            if abs(corner - tip) < tol:
+                continue
+            # A triangle whose edge runs along the line tip -> (corner, y + inward depth),
+            # extended past both ends, and which covers the corner's side of it.
+            dx, dy = corner - tip, inward * depth
+            points = [
+                (tip - 0.5 * dx, y - 0.5 * dy),
+                (corner + 0.5 * dx, y + 1.5 * dy),
+                (corner + 1.5 * dx, y - 0.5 * dy),
+            ]
+            loop = [occ.addPoint(px, py, 0) for px, py in points]
+            lines = [occ.addLine(loop[k], loop[(k + 1) % 3]) for k in range(3)]
+            tools.append((2, occ.addPlaneSurface([occ.addCurveLoop(lines)])))
+    if not tools:
+        return surfaces
+    out, _ = occ.cut([(2, s) for s in surfaces], tools)
+    occ.synchronize()
+    return [tag for dim, tag in out if dim == 2]
+
+
+def mesh_strip(
+    gmsh, surfaces, lay, geometry, mesh: MeshSpec, tol: float, continuum_edge: float | None = None
+) -> None:
     """Mark and mesh a drawn strip of solid (lattice or serpentine): pre-crack, edges, sizes.
 
     lay needs bottom, top and thickness; geometry length, precrack_length and half_model.
+    continuum_edge: a reduced strip's band edge; the surfaces beyond it are the continuum
+    (cell tag CONTINUUM_TAG, meshed from the walls' size at the edge to mesh.size_far).
     """
     L, a = geometry.length, geometry.precrack_length
     occ = gmsh.model.occ
@@ -137,12 +240,19 @@ def mesh_strip(gmsh, surfaces, lay, geometry, mesh: MeshSpec, tol: float) -> Non
                     embedded.append(tag)
     groups = _classify(gmsh, surfaces, 0.0, lay.bottom, L, lay.top, a, geometry.half_model, tol)
     groups["precrack"] += embedded
-    gmsh.model.addPhysicalGroup(2, surfaces, 1, name="solid")
+    continuum = []
+    if continuum_edge is not None:
+        continuum = [s for s in surfaces if _is_continuum(gmsh, s, continuum_edge, tol)]
+        gmsh.model.addPhysicalGroup(2, continuum, CONTINUUM_TAG, name="continuum")
+    band = [s for s in surfaces if s not in continuum]
+    gmsh.model.addPhysicalGroup(2, band, SOLID_TAG, name="solid")
     for name, tags in groups.items():
         if tags:
             gmsh.model.addPhysicalGroup(1, tags, MARKERS[name], name=name)
     h_in, h_out = element_sizes(lay, mesh)
-    _size_field(gmsh, h_in, h_out, mesh.band_half_height, mesh.transition, 0.0, L)
+    band_field = _size_field(gmsh, h_in, h_out, mesh.band_half_height, mesh.transition, 0.0, L)
+    if continuum_edge is not None:
+        _continuum_sizes(gmsh, band_field, band, continuum_size(geometry, mesh))
     gmsh.model.mesh.generate(2)
 
 

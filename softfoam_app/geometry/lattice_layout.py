@@ -30,6 +30,8 @@ class Segment:
 
 
 MARKERS = {"bottom": 1, "right": 2, "top": 3, "left": 4, "symmetry": 5, "precrack": 6}
+# Cell tags: the resolved structure, and a reduced strip's homogenised continuum.
+SOLID_TAG, CONTINUUM_TAG = 1, 2
 
 
 @dataclass(frozen=True)

@@ -1,140 +1,221 @@
-"""The homogenised continuum of a structured strip: one isotropic plane-strain law, written once.
+"""The homogenised continuum of a structured strip: the structure's own cell energy about
+its free uniaxial path, tabulated and interpolated. Written once for numpy and UFL.
 
-    W(F) = sum_(i, j) k_ij a^i b^j,    a = I2 / J - 2 >= 0,    b = J - 1,
+With C = F2^T F2 the in-plane right Cauchy-Green tensor of the plane-strain F = diag(F2, 1),
+in the lattice's axes (y the loading direction, x along the crack line):
 
-with I2 = F2:F2 the in-plane first invariant of the plane-strain F = diag(F2, 1) and
-J = det F2: a polynomial in the in-plane distortion a (zero exactly when the in-plane
-stretches are equal) and the area change b (docs/theory/reduced_strip.md). The terms are
-given as (i, j) exponent pairs with i + j >= 1, so W(I) = 0. The family holds the intact
-chapter-2 solid with the pressure eliminated exactly,
+    W(C) = w(s) + P(r; s) + g/2 q,
+    s = sqrt(C22),  t = sqrt(C11),  r = ln(t / l(s)),  q = C12^2 / (C11 C22),
 
-    mu/2 (I2 - 2) + K/2 (J - 1)^2 = mu/2 (a + a b + 2 b) + K/2 b^2,
+where, measured on the structure's mirror cell in plane-strain tension along y
+(measure.effective, measure.homogenise):
 
-and, through the linear term in b, the same small prestress at F = I as the structure it
-stands for. energy() takes numbers, numpy arrays or UFL expressions alike.
+- w(s) is W_eff on the free uniaxial path (zero lateral force), its slope w'(s) the
+  nominal stress, and l(s) the lateral stretch there;
+- P(r; s) = sum_{j=2..m} a_j(s) r^j is the cell's energy with its lateral stretch held off
+  the free one, t = l(s) exp(r) (P has no linear term: the path is balanced; 2 a_2 = k l^2
+  with k the lateral stiffness d2W_eff/dlx2);
+- g is a shear modulus (q is the square of the cosine of the angle between the deformed
+  material axes, q = gamma^2 for a small shear gamma).
 
-The uniaxial path is the mirror cell's: plane-strain tension with stretch ly along y, the
-lateral stretch lx free (zero lateral nominal stress, dW/dlx = 0).
+On the path (r = 0, q = 0) the energy, nominal stress and lateral stretch are the cell's;
+off it, the cell's own biaxial energy as fitted. The law is frame-indifferent (a function
+of C) and keeps the lattice's mirror symmetries (x -> -x flips C12 only).
+
+w and l are piecewise cubic Hermite functions of s on the fit's knots (C1): w with the
+measured stress as its slopes, l with monotone (Fritsch-Carlson) slopes, which keep it
+between its neighbouring knot values (positive); the a_j likewise. Below the first knot and
+above the last, w continues as its quadratic Taylor polynomial there and l, a_j as their
+tangent lines. Outside the offsets measured, [r_lo, r_hi], P continues as its quadratic
+Taylor polynomial at the nearer end, with a curvature of at least that at r = 0, so the
+law stays convex in r. All of it C1.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-NEWTON_TOL = 1e-13
-NEWTON_MAX = 50
+LAW = (
+    "W = w(s) + sum_j a_j(s) r^j + g/2 q, s = sqrt(C22), t = sqrt(C11), r = ln(t/l(s)), "
+    "q = C12^2/(C11 C22) (plane strain; w, l, a_j cubic Hermite in s)"
+)
 
 
-def bulk_solid(mu: float, K: float) -> dict[tuple[int, int], float]:
-    """The coefficients of the intact chapter-2 solid (pressure eliminated)."""
-    return {(1, 0): mu / 2, (1, 1): mu / 2, (0, 1): mu, (0, 2): K / 2}
+def hermite_pieces(x, y, m, extend_quadratic: bool) -> list[np.ndarray]:
+    """Power-form pieces (coefficients of 1, d, d^2, d^3) of the cubic Hermite interpolant
+    of (x, y, slopes m): one below x[0] (d = s - x[0]), one per interval (d = s - x[i]),
+    one above x[-1] (d = s - x[-1]), the outer two the quadratic Taylor polynomial at the
+    end (extend_quadratic) or its tangent line."""
+    x, y, m = (np.asarray(v, dtype=float) for v in (x, y, m))
+    pieces = []
+    for i in range(len(x) - 1):
+        h = x[i + 1] - x[i]
+        chord = (y[i + 1] - y[i]) / h
+        a2 = (3 * chord - 2 * m[i] - m[i + 1]) / h
+        a3 = (m[i] + m[i + 1] - 2 * chord) / h**2
+        pieces.append(np.array([y[i], m[i], a2, a3]))
+    first, last = pieces[0], pieces[-1]
+    h = x[-1] - x[-2]
+    low = first[2] if extend_quadratic else 0.0
+    high = (last[2] + 3 * last[3] * h) if extend_quadratic else 0.0
+    return [
+        np.array([y[0], m[0], low, 0.0]),
+        *pieces,
+        np.array([y[-1], m[-1], high, 0.0]),
+    ]
 
 
-def energy(a, b, coefficients: dict[tuple[int, int], float]):
-    """W of the distortion a = I2/J - 2 and the area change b = J - 1."""
-    total = 0
-    for (i, j), k in coefficients.items():
-        total = total + k * a**i * b**j
-    return total
+def _poly(c, d):
+    return c[0] + d * (c[1] + d * (c[2] + d * c[3]))
 
 
-def invariants(F2):
-    """(a, b) of a UFL in-plane deformation gradient F2."""
-    import ufl
+@dataclass(frozen=True)
+class CellLaw:
+    """The fitted law: its knots in s and, at each, the cell's W_eff, nominal stress,
+    lateral stretch (with its slopes) and the coefficients a_2..a_m of P (with slopes)."""
 
-    J = ufl.det(F2)
-    return ufl.inner(F2, F2) / J - 2, J - 1
+    knots: tuple[float, ...]
+    energy: tuple[float, ...]
+    stress: tuple[float, ...]
+    lateral: tuple[float, ...]
+    lateral_slope: tuple[float, ...]
+    offsets: tuple[tuple[float, ...], ...]  # per knot: a_2 .. a_m
+    offset_slopes: tuple[tuple[float, ...], ...]
+    offset_range: tuple[float, float]
+    shear_modulus: float
 
+    def __post_init__(self):
+        n = len(self.knots)
+        if n < 2:
+            raise ValueError(f"a cell law needs at least 2 knots, got {n}")
+        names = ("energy", "stress", "lateral", "lateral_slope", "offsets", "offset_slopes")
+        if any(len(getattr(self, name)) != n for name in names):
+            raise ValueError("a cell law's knot data differ in length")
+        if np.any(np.diff(self.knots) <= 0):
+            raise ValueError("a cell law's knots must increase")
+        lo, hi = self.offset_range
+        if not lo < 0 < hi:
+            raise ValueError(f"a cell law's offset range must contain 0, got {lo}, {hi}")
 
-def density(F2, coefficients: dict[tuple[int, int], float]):
-    """W of a UFL in-plane deformation gradient F2 (plane strain, F33 = 1)."""
-    return energy(*invariants(F2), coefficients)
+    @property
+    def degree(self) -> int:
+        return len(self.offsets[0]) + 1
 
+    def pieces(self) -> dict[str, list[np.ndarray]]:
+        """The Hermite pieces of w, l and each a_j (hermite_pieces)."""
+        a, da = np.asarray(self.offsets), np.asarray(self.offset_slopes)
+        out = {
+            "w": hermite_pieces(self.knots, self.energy, self.stress, True),
+            "l": hermite_pieces(self.knots, self.lateral, self.lateral_slope, False),
+        }
+        for j in range(a.shape[1]):
+            out[f"a{j + 2}"] = hermite_pieces(self.knots, a[:, j], da[:, j], False)
+        return out
 
-def _power(x, n: int, order: int):
-    """The order-th derivative of x^n (0 where order > n)."""
-    if order > n:
-        return np.zeros_like(x)
-    factor = 1.0
-    for q in range(order):
-        factor *= n - q
-    return factor * x ** (n - order)
+    def _origins(self) -> np.ndarray:
+        return np.array([self.knots[0], *self.knots])
 
+    # ------------------------------------------------------------------ numpy
+    def functions(self, s, order: int = 0) -> dict[str, np.ndarray]:
+        """w, l and the a_j (or their order-th derivatives in s, order <= 2) at s."""
+        s = np.asarray(s, dtype=float)
+        index = np.searchsorted(np.asarray(self.knots), s, side="right")
+        d = s - self._origins()[index]
+        out = {}
+        for name, pieces in self.pieces().items():
+            c0, c1, c2, c3 = np.moveaxis(np.asarray(pieces)[index], -1, 0)
+            if order == 0:
+                out[name] = c0 + d * (c1 + d * (c2 + d * c3))
+            elif order == 1:
+                out[name] = c1 + d * (2 * c2 + 3 * d * c3)
+            elif order == 2:
+                out[name] = 2 * c2 + 6 * d * c3
+            else:
+                raise ValueError(f"order must be 0, 1 or 2, got {order}")
+        return out
 
-def partials(lx, ly, coefficients) -> dict[str, np.ndarray]:
-    """W, dW/dlx, dW/dly, d2W/dlx2 at F = diag(lx, ly, 1) (numpy arrays)."""
-    lx, ly = np.asarray(lx, dtype=float), np.asarray(ly, dtype=float)
-    a = lx / ly + ly / lx - 2
-    b = lx * ly - 1
-    a_x, a_y, a_xx = 1 / ly - ly / lx**2, 1 / lx - lx / ly**2, 2 * ly / lx**3
-    b_x, b_y = ly, lx
-    W = Wa = Wb = Waa = Wab = Wbb = 0.0
-    for (i, j), k in coefficients.items():
-        W = W + k * _power(a, i, 0) * _power(b, j, 0)
-        Wa = Wa + k * _power(a, i, 1) * _power(b, j, 0)
-        Wb = Wb + k * _power(a, i, 0) * _power(b, j, 1)
-        Waa = Waa + k * _power(a, i, 2) * _power(b, j, 0)
-        Wab = Wab + k * _power(a, i, 1) * _power(b, j, 1)
-        Wbb = Wbb + k * _power(a, i, 0) * _power(b, j, 2)
-    return {
-        "W": W + 0 * a,
-        "W_lx": Wa * a_x + Wb * b_x,
-        "W_ly": Wa * a_y + Wb * b_y,
-        "W_lxlx": Waa * a_x**2 + 2 * Wab * a_x * b_x + Wbb * b_x**2 + Wa * a_xx,
-    }
+    def _offset_energy(self, r, a, ops):
+        """P(r) from the coefficients a = [a_2, ...] (numpy or UFL through ops)."""
+        lo, hi = self.offset_range
 
+        def P(x, k):  # k-th derivative of the polynomial at x
+            total = 0
+            for j, aj in enumerate(a, start=2):
+                if j >= k:
+                    factor = float(np.prod(range(j - k + 1, j + 1)))
+                    total = total + factor * aj * x ** (j - k)
+            return total
 
-def lateral_equilibrium(stretch, coefficients, guess) -> np.ndarray:
-    """The lateral stretch with dW/dlx = 0 at each stretch, by Newton from guess.
+        if len(a) == 1:  # quadratic: convex in r everywhere, no ends needed
+            return a[0] * r**2
+        floor = 2 * a[0]  # the curvature at r = 0
+        ends = []
+        for end in (lo, hi):
+            curvature = ops["max"](P(end, 2), floor)
+            ends.append(P(end, 0) + P(end, 1) * (r - end) + curvature / 2 * (r - end) ** 2)
+        inside = P(r, 0)
+        return ops["where"](r < lo, ends[0], ops["where"](r > hi, ends[1], inside))
 
-    NaN where Newton fails, leaves lx > 0 or lands on a maximum (d2W/dlx2 <= 0).
-    """
-    ly = np.asarray(stretch, dtype=float)
-    lx = np.array(guess, dtype=float, copy=True)
-    with np.errstate(all="ignore"):
-        for _ in range(NEWTON_MAX):
-            q = partials(lx, ly, coefficients)
-            step = q["W_lx"] / q["W_lxlx"]
-            lx = lx - step
-            if np.all(np.abs(step) <= NEWTON_TOL * np.abs(lx)):
-                break
-        q = partials(lx, ly, coefficients)
-        bad = (
-            ~np.isfinite(lx)
-            | (lx <= 0)
-            | ~(q["W_lxlx"] > 0)
-            | ~(np.abs(q["W_lx"]) <= 1e-10 * (np.abs(q["W_ly"]) + np.abs(q["W_lxlx"])))
-        )
-    lx[bad] = np.nan
-    return lx
+    def energy_at(self, t, s) -> np.ndarray:
+        """W at F = diag(t, s) (numpy)."""
+        f = self.functions(s)
+        r = np.log(np.asarray(t, dtype=float) / f["l"])
+        a = [f[f"a{j}"] for j in range(2, self.degree + 1)]
+        ops = {"max": np.maximum, "where": np.where}
+        return f["w"] + self._offset_energy(r, a, ops)
 
+    def path(self, stretches) -> dict[str, np.ndarray]:
+        """The law's own free uniaxial path: lateral stretch, W and nominal stress."""
+        s = np.asarray(stretches, dtype=float)
+        f, df = self.functions(s), self.functions(s, 1)
+        return {"stretch": s, "lateral_stretch": f["l"], "W": f["w"], "nominal_stress": df["w"]}
 
-def uniaxial_path(
-    stretches, coefficients, guess=None, max_step: float = 0.02
-) -> dict[str, np.ndarray]:
-    """Lateral stretch, W and nominal stress s_yy = dW/dly on the free uniaxial path.
+    def small_strain_moduli(self) -> dict[str, float]:
+        """The orthotropic moduli C11, C12, C22 of the law about the first knot."""
+        s0 = self.knots[0]
+        f, df, d2f = self.functions(s0), self.functions(s0, 1), self.functions(s0, 2)
+        lateral = float(f["l"])
+        C11 = float(2 * f["a2"]) / lateral**2
+        C12 = float(-df["l"]) * C11
+        return {"C11": C11, "C12": C12, "C22": float(d2f["w"]) + C12**2 / C11}
 
-    Without a guess the path is followed by continuation from stretch 1 (lx = 1 there), in
-    steps of at most max_step, so the state found is the one connected to the undeformed
-    state (NaN from where it is lost); with a guess (a lateral stretch per stretch) Newton
-    starts from it.
-    """
-    ly = np.asarray(stretches, dtype=float)
-    if guess is None:
-        lx = np.full_like(ly, np.nan)
-        current_s, current_lx = 1.0, 1.0
-        for k in np.argsort(ly):
-            n = max(1, int(np.ceil(abs(ly[k] - current_s) / max_step)))
-            for s in np.linspace(current_s, ly[k], n + 1)[1:]:
-                current_lx = float(
-                    lateral_equilibrium(np.array([s]), coefficients, np.array([current_lx]))[0]
-                )
-                if not np.isfinite(current_lx):
-                    break
-            if not np.isfinite(current_lx):
-                break  # the path is lost: this stretch and every larger one stay NaN
-            current_s, lx[k] = ly[k], current_lx
-    else:
-        lx = lateral_equilibrium(ly, coefficients, guess)
-    q = partials(lx, ly, coefficients)
-    return {"stretch": ly, "lateral_stretch": lx, "W": q["W"], "nominal_stress": q["W_ly"]}
+    # ------------------------------------------------------------------ UFL
+    def density(self, F2):
+        """W of a UFL in-plane deformation gradient F2 (plane strain, F33 = 1)."""
+        import ufl
+
+        C = F2.T * F2
+        s, t = ufl.sqrt(C[1, 1]), ufl.sqrt(C[0, 0])
+        q = C[0, 1] ** 2 / (C[0, 0] * C[1, 1])
+        pieces = self.pieces()
+        origins = self._origins()
+        ops = {"max": ufl.max_value, "where": ufl.conditional}
+
+        def piece(index):
+            d = s - float(origins[index])
+            value = {name: _poly(p[index], d) for name, p in pieces.items()}
+            r = ufl.ln(t / value["l"])
+            a = [value[f"a{j}"] for j in range(2, self.degree + 1)]
+            return value["w"] + self._offset_energy(r, a, ops)
+
+        expression = piece(len(origins) - 1)
+        for index in range(len(origins) - 2, -1, -1):
+            expression = ufl.conditional(
+                ufl.lt(s, float(origins[index + 1])), piece(index), expression
+            )
+        return expression + self.shear_modulus / 2 * q
+
+    def summary(self) -> dict:
+        return {
+            "law": LAW,
+            "knots": list(self.knots),
+            "W_eff": list(self.energy),
+            "nominal_stress": list(self.stress),
+            "lateral_stretch": list(self.lateral),
+            "offset_coefficients": [list(a) for a in self.offsets],
+            "offset_range": list(self.offset_range),
+            "shear_modulus": self.shear_modulus,
+            "small_strain_moduli": self.small_strain_moduli(),
+        }

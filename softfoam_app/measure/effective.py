@@ -307,6 +307,26 @@ def lateral_stiffness(cell: MirrorCell, stretch: float, c: float, delta: float) 
     return (reactions[0] - reactions[1]) / (2 * delta) * cell.width / cell.height
 
 
+def lateral_states(cell: MirrorCell, stretch: float, c: float, offsets) -> list[list[float]]:
+    """W_eff of the cell at the top stretch with its lateral stretch moved off the balanced
+    one lx to lx exp(r), for each offset r: [r, W_eff] pairs, sorted by r, the balanced
+    state (r = 0) included. Each side is followed outwards from the balanced state in cell.w
+    and stops at the first offset the cell does not converge at (the walls meet, or the
+    cell buckles); the cell's state and right-edge displacement are restored."""
+    state = cell.w.x.array.copy()
+    lx = (cell.width + c) / cell.width
+    rows = [[0.0, cell.energy_density()]]
+    for side in (1.0, -1.0):
+        cell.w.x.array[:] = state
+        for r in sorted((float(o) for o in offsets if o * side > 0), key=abs):
+            if not cell.solve(stretch, (lx * math.exp(r) - 1.0) * cell.width):
+                break
+            rows.append([r, cell.energy_density()])
+    cell.w.x.array[:] = state
+    cell.right_displacement.value = c
+    return sorted(rows)
+
+
 def effective_energy_curve(
     mesh,
     facet_tags,
@@ -318,6 +338,7 @@ def effective_energy_curve(
     max_step: float = 0.25,
     petsc_options: dict | None = None,
     with_lateral_stiffness: bool = False,
+    lateral_offsets=(),
 ) -> dict:
     """W_eff, nominal stress and lateral stretch of a mirror cell at the given stretches.
 
@@ -332,7 +353,8 @@ def effective_energy_curve(
     remaining net force on the right edge), and the solver statistics; with
     with_lateral_stiffness also lateral_stiffness (d2W_eff/dlx2 at the balanced state, by
     central differences in c of 1e-4 a: the data that tell a fitted continuum's lateral
-    minima from its maxima, measure.homogenise).
+    minima from its maxima, measure.homogenise); with lateral_offsets also lateral_states
+    (per stretch, lateral_states' [r, W_eff] pairs: the cell off its free path).
     """
     targets = sorted({float(s) for s in stretches})
     if not targets:
@@ -357,6 +379,8 @@ def effective_energy_curve(
     out = {key: [] for key in keys}
     if with_lateral_stiffness:
         out["lateral_stiffness"] = []
+    if len(lateral_offsets):
+        out["lateral_states"] = []
     for target in targets:
         balancer.advance_to(target)
         stretch, c, _ = balancer.history[-1]
@@ -375,6 +399,8 @@ def effective_energy_curve(
             out["lateral_stiffness"].append(
                 float(lateral_stiffness(cell, stretch, c, 1e-4 * cell.width))
             )
+        if len(lateral_offsets):
+            out["lateral_states"].append(lateral_states(cell, stretch, c, lateral_offsets))
     out["statistics"] = {
         "solves": cell.solves,
         "newton_iterations": cell.newton_iterations,

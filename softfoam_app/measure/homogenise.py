@@ -1,269 +1,317 @@
-"""The homogenised continuum of a structure, fitted to its mirror cell's W_eff path.
+"""The homogenised continuum of a structure, fitted to its mirror cell.
 
 The reduced fracture strip (docs/theory/reduced_strip.md) resolves the lattice only in a
 band along the crack line; beyond it stands the continuum of materials.continuum,
 
-    W(F) = sum_(i, j) k_ij a^i b^j,    a = I2/J - 2 (in-plane distortion),  b = J - 1,
+    W(C) = w(s) + sum_{j=2..m} a_j(s) r^j + g/2 q,    r = ln(t / l(s)),
 
-whose coefficients are fitted here to what measure.effective measures on the structure's
-mirror cell in plane-strain uniaxial tension, free to shrink sideways: at each stretch the
-energy W_eff, the nominal stress and the lateral stretch.
+fitted to what measure.effective measures on the structure's mirror cell in plane-strain
+tension along y, at stretches s from 1 on a uniform grid:
 
-The fit in two steps:
+- on the free uniaxial path (zero lateral force): W_eff and the nominal stress (w and its
+  slope) and the lateral stretch (l);
+- off it: W_eff with the lateral stretch held at l(s) exp(r) for a set of offsets r
+  (LATERAL_OFFSETS, as far as the cell converges), to which the a_j are fitted by linear
+  least squares at each stretch.
 
-1. Linear least squares. At the cell's own states F = diag(lx, ly, 1), W, dW/dly and
-   dW/dlx are linear in the coefficients: match W to W_eff, dW/dly to the nominal stress
-   and dW/dlx to 0 (the lateral stress the cell does not carry). A law of the family
-   that holds the data is recovered exactly.
-2. Nonlinear least squares (scipy) on the law's own uniaxial path: for each trial the
-   lateral stretch is solved from dW/dlx = 0, then W, stress and lateral stretch compared
-   with the cell's. The errors reported are those of the law's own path, followed by
-   continuation from stretch 1, not of step 1.
+The knots in s are a subset of the measured stretches, chosen greedily: starting from every
+eighth, the measured stretch where the law misses the cell most (relative to the
+tolerance) becomes a knot, until the law is within the tolerance at every measured stretch
+that is not a knot. Those left-out stretches are where the fit errors are measured:
 
-Fit errors per path (only "uniaxial" today): the largest relative error of W over the
-error range (default: every fitted stretch > 1 beyond the last one where W_eff <= 0, as the
-prestress can make it just above 1), the largest relative error of the
-nominal stress there, and the largest absolute error of the lateral stretch. A fit whose
-W error exceeds the tolerance, that is laterally unstable at the cell's states
-(d2W/dlx2 <= 0), whose own path is lost (no lateral equilibrium) or whose stress falls
-with the stretch is refused with a FitError that says what to change.
+- uniaxial: W_eff and the nominal stress, relative errors floored at 1 % of the curve's
+  largest value (near stretch 1 both are of order mu^2/K, and a relative error means
+  nothing there), and the lateral stretch, relative;
+- lateral: W_eff off the path, relative to the cell's value, floored the same way.
+
+The shear modulus g (no shear path is measured): the small-strain one of an in-plane
+isotropic solid with the law's Young's modulus E and Poisson's ratio nu, g = E/(2 (1 + nu)),
+exact at small strains for lattices with a six-fold axis (the honeycombs and the triangle
+lattice, whose linear elasticity is isotropic), times a factor (geometry.continuum), or
+given outright.
+
+A fit is refused (FitError, a CaseError that says what to change) when the cell's curve is
+too coarse for the tolerance (more than half its points would be knots), when the cell's
+lateral stiffness is not positive, when the law's stress falls with the stretch anywhere in
+the range, or when g is not positive.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from softfoam_app.errors import CaseError
-from softfoam_app.materials import continuum
+from softfoam_app.materials.continuum import CellLaw
 
 DEFAULT_TOLERANCE = 0.005
-# Weight of the zero-lateral-stress rows in the linear step, relative to the stress rows.
-LATERAL_WEIGHT = 1.0
+# Where the greedy knot selection starts: every START_SPACING-th measured stretch.
+START_SPACING = 8
+# The relative floor of the W_eff and stress errors (a fraction of the largest value).
+ERROR_FLOOR = 0.01
+# ln(t / l(s)) offsets of the lateral stretch at which the cell is measured off its path,
+# and the degree m of the polynomial P(r) fitted to them.
+LATERAL_OFFSETS = (
+    -0.8,
+    -0.6,
+    -0.45,
+    -0.3,
+    -0.2,
+    -0.1,
+    -0.05,
+    0.05,
+    0.1,
+    0.2,
+    0.3,
+    0.45,
+    0.6,
+    0.8,
+    1.0,
+    1.25,
+    1.5,
+)
+DEFAULT_OFFSET_DEGREE = 2
+QUANTITIES = ("W_eff", "nominal_stress", "lateral_stretch", "lateral_states")
+# What the tolerance holds (the path that defines W_eff); the lateral states are reported.
+HELD = ("W_eff", "nominal_stress", "lateral_stretch")
 
 
 class FitError(CaseError):
     """The continuum cannot stand for the structure within the tolerance asked for."""
 
 
-def terms_of_degree(degree: int) -> tuple[tuple[int, int], ...]:
-    """Every (i, j) with 1 <= i + j <= degree: the full polynomial of that degree."""
-    if degree < 2:
-        raise ValueError(f"degree must be >= 2 (a shear and a bulk modulus), got {degree}")
-    return tuple((i, n - i) for n in range(1, degree + 1) for i in range(n, -1, -1))
-
-
 @dataclass(frozen=True)
 class ContinuumFit:
     """A fitted continuum law, the data it was fitted to and its errors per path."""
 
-    coefficients: dict[tuple[int, int], float]
+    law: CellLaw
     stretches: tuple[float, ...]
-    error_range: tuple[float, float]
     errors: dict[str, dict[str, float]]
     tolerance: float
-    statistics: dict = field(default_factory=dict)
-
-    @property
-    def shear_modulus(self) -> float:
-        """Initial in-plane shear modulus about F = I (the a-term: W = 2 mu eps_dev^2)."""
-        k = self.coefficients
-        return 2 * (k.get((1, 0), 0.0))
-
-    def path(self, stretches) -> dict[str, np.ndarray]:
-        """The law's own free uniaxial path (continuation from stretch 1)."""
-        return continuum.uniaxial_path(stretches, self.coefficients)
 
     def summary(self) -> dict:
         """What summary.json records: the law, its parameters and the fit errors per path."""
         return {
-            "law": "sum k_ij a^i b^j, a = I2/J - 2, b = J - 1 (plane strain)",
-            "coefficients": [[i, j, k] for (i, j), k in self.coefficients.items()],
+            **self.law.summary(),
             "stretch_range": [min(self.stretches), max(self.stretches)],
-            "error_range": list(self.error_range),
-            "fitted_points": len(self.stretches),
+            "measured_points": len(self.stretches),
+            "knot_count": len(self.law.knots),
             "tolerance": self.tolerance,
             "errors": self.errors,
-            "statistics": dict(self.statistics),
         }
 
 
-def _curve_arrays(curve: dict):
-    s = np.asarray(curve["stretch"], dtype=float)
-    W = np.asarray(curve["W_eff"], dtype=float)
-    sigma = np.asarray(curve["nominal_stress"], dtype=float)
-    lx = np.asarray(curve["lateral_stretch"], dtype=float)
-    if not (len(s) == len(W) == len(sigma) == len(lx)):
-        raise ValueError(
-            "curve: stretch, W_eff, nominal_stress and lateral_stretch differ in length"
-        )
-    if not all(np.all(np.isfinite(v)) for v in (s, W, sigma, lx)):
+def curve_arrays(curve: dict) -> dict:
+    """The curve's stretch, W_eff, nominal stress, lateral stretch and lateral states
+    (a list of [r, W_eff] arrays), checked."""
+    keys = ("stretch", "W_eff", "nominal_stress", "lateral_stretch", "lateral_states")
+    missing = [key for key in keys if key not in curve]
+    if missing:
+        raise ValueError(f"curve: missing {', '.join(missing)}")
+    data = {key: np.asarray(curve[key], dtype=float) for key in keys[:4]}
+    data["lateral_states"] = [np.asarray(rows, dtype=float) for rows in curve["lateral_states"]]
+    if len({len(v) for v in data.values()}) != 1:
+        raise ValueError(f"curve: {', '.join(keys)} differ in length")
+    if not all(np.all(np.isfinite(data[k])) for k in keys[:4]):
         raise ValueError("curve: non-finite values")
-    return s, W, sigma, lx
+    if np.any(np.diff(data["stretch"]) <= 0):
+        raise ValueError("curve: stretches must increase")
+    return data
 
 
-def _design(lx, ly, terms):
-    """Columns of W, dW/dly, dW/dlx at the given states, one per term (linear in k)."""
-    cols = [continuum.partials(lx, ly, {term: 1.0}) for term in terms]
-    return tuple(np.column_stack([q[key] for q in cols]) for key in ("W", "W_ly", "W_lx", "W_lxlx"))
+def offset_range(data) -> tuple[float, float]:
+    """The offsets r measured at every stretch (the law's P is polynomial inside)."""
+    lo = max(rows[:, 0].min() for rows in data["lateral_states"])
+    hi = min(rows[:, 0].max() for rows in data["lateral_states"])
+    if not lo < 0 < hi:
+        raise FitError(
+            "the structure's cell could not be held off its free lateral stretch on both "
+            "sides at every stretch; resolve the whole strip (leave geometry.resolved_rows out)"
+        )
+    return float(lo), float(hi)
 
 
-def path_errors(coefficients, curve: dict, error_range=None) -> dict[str, float]:
-    """Errors of a law's own uniaxial path against a curve, over error_range (the module
-    docstring); NaN where the law's path is lost."""
-    s, W, sigma, lx = _curve_arrays(curve)
-    model = continuum.uniaxial_path(s, coefficients)
-    lo, hi = error_range or (np.nextafter(1.0, 2.0), np.inf)
-    inside = (s >= lo) & (s <= hi)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        errors = {
-            "W_eff": float(np.max(np.abs(model["W"][inside] - W[inside]) / np.abs(W[inside]))),
-            "nominal_stress": float(
-                np.max(
-                    np.abs(model["nominal_stress"][inside] - sigma[inside]) / np.abs(sigma[inside])
-                )
-            ),
-            "lateral_stretch": float(np.max(np.abs(model["lateral_stretch"][inside] - lx[inside]))),
-        }
-    if "lateral_stiffness" in curve:
-        k = np.asarray(curve["lateral_stiffness"], dtype=float)[inside]
-        own = continuum.partials(model["lateral_stretch"][inside], s[inside], coefficients)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            errors["lateral_stiffness"] = float(np.max(np.abs(own["W_lxlx"] - k) / np.abs(k)))
+def offset_coefficients(data, bounds, degree: int) -> np.ndarray:
+    """a_2..a_m at every measured stretch: least squares of P(r) = W(r) - W(0)."""
+    lo, hi = bounds
+    out = []
+    for rows in data["lateral_states"]:
+        keep = (rows[:, 0] >= lo - 1e-12) & (rows[:, 0] <= hi + 1e-12)
+        r, W = rows[keep, 0], rows[keep, 1]
+        base = W[np.argmin(np.abs(r))]
+        A = np.column_stack([r**j for j in range(2, degree + 1)])
+        out.append(np.linalg.lstsq(A, W - base, rcond=None)[0])
+    return np.asarray(out)
+
+
+def _slopes(x, y):
+    from scipy.interpolate import PchipInterpolator
+
+    return PchipInterpolator(x, y, axis=0).derivative()(x)
+
+
+def _law(data, coefficients, knots, bounds, shear_modulus: float) -> CellLaw:
+    s = data["stretch"][knots]
+    lateral = data["lateral_stretch"][knots]
+    a = coefficients[knots]
+    return CellLaw(
+        knots=tuple(float(v) for v in s),
+        energy=tuple(float(v) for v in data["W_eff"][knots]),
+        stress=tuple(float(v) for v in data["nominal_stress"][knots]),
+        lateral=tuple(float(v) for v in lateral),
+        lateral_slope=tuple(float(v) for v in _slopes(s, lateral)),
+        offsets=tuple(tuple(float(v) for v in row) for row in a),
+        offset_slopes=tuple(tuple(float(v) for v in row) for row in _slopes(s, a)),
+        offset_range=bounds,
+        shear_modulus=float(shear_modulus),
+    )
+
+
+def pointwise_errors(law: CellLaw, data: dict) -> dict[str, np.ndarray]:
+    """The law's errors at every measured stretch (the module docstring's measures)."""
+    s = data["stretch"]
+    floor = ERROR_FLOOR * np.max(np.abs(data["W_eff"]))
+    model = {
+        "W_eff": law.functions(s)["w"],
+        "nominal_stress": law.functions(s, 1)["w"],
+        "lateral_stretch": law.functions(s)["l"],
+    }
+    errors = {}
+    for key, value in model.items():
+        measured = data[key]
+        scale = np.abs(measured)
+        if key != "lateral_stretch":
+            scale = np.maximum(scale, ERROR_FLOOR * np.max(scale))
+        errors[key] = np.abs(value - measured) / scale
+    lo, hi = law.offset_range
+    lateral = []
+    for stretch, l_cell, rows in zip(s, data["lateral_stretch"], data["lateral_states"]):
+        keep = (rows[:, 0] >= lo - 1e-12) & (rows[:, 0] <= hi + 1e-12)
+        t = l_cell * np.exp(rows[keep, 0])
+        W = law.energy_at(t, np.full(t.shape, stretch))
+        lateral.append(np.max(np.abs(W - rows[keep, 1]) / np.maximum(np.abs(rows[keep, 1]), floor)))
+    errors["lateral_states"] = np.asarray(lateral)
     return errors
 
 
 def fit_continuum(
     curve: dict,
-    degree: int = 3,
     tolerance: float = DEFAULT_TOLERANCE,
-    error_range: tuple[float, float] | None = None,
-    terms: tuple[tuple[int, int], ...] | None = None,
-    refine: bool = False,
+    shear_modulus: float | None = None,
+    shear_factor: float = 1.0,
+    offset_degree: int = DEFAULT_OFFSET_DEGREE,
 ) -> ContinuumFit:
-    """Fit the continuum law to a W_eff curve (effective_energy_curve's or a closed form's).
-
-    curve: stretch, W_eff, nominal_stress and lateral_stretch lists (stretch 1 included,
-    W_eff > 0 inside the error range); degree: the polynomial's total degree (terms, if
-    given, replaces it: (i, j) exponent pairs); tolerance: the largest relative error of
-    W_eff allowed on the law's own path inside error_range (default: every stretch > 1).
-    """
-    from scipy.optimize import least_squares
-
-    terms = tuple(terms) if terms is not None else terms_of_degree(degree)
+    """Fit the cell law to a mirror cell's curve (effective_energy_curve's with
+    lateral_offsets, or a closed form's): stretch from 1 upwards, W_eff, nominal_stress,
+    lateral_stretch and lateral_states at each. shear_modulus: g, or None for the
+    isotropic small-strain estimate of the module docstring times shear_factor."""
     if not tolerance > 0:
         raise ValueError(f"tolerance must be positive, got {tolerance}")
-    s, W, sigma, lx = _curve_arrays(curve)
-    if len(s) < 3:
-        raise ValueError(f"curve: at least 3 stretches needed for a fit, got {len(s)}")
-    if not np.any(np.isclose(s, 1.0)):
-        raise ValueError("curve: stretch 1 (the undeformed state) must be among the points")
-    if error_range is None:
-        # Every stretch > 1 from where W_eff stays positive (just above stretch 1 the
-        # source's prestress can keep it below zero, and a relative error means nothing).
-        order = np.argsort(s)
-        nonpositive = [k for k in order if s[k] > 1.0 and W[k] <= 0]
-        above = s[(s > 1.0) & (s > (s[nonpositive[-1]] if nonpositive else 1.0))]
-        if not len(above):
-            raise ValueError("curve: W_eff is positive at no stretch > 1")
-        error_range = (float(above.min()), float(s.max()))
-    lo, hi = (float(v) for v in error_range)
-    inside = (s >= lo) & (s <= hi)
-    if not np.any(inside) or np.any(W[inside] <= 0):
-        raise ValueError(
-            f"curve: W_eff must be positive at every stretch in [{lo}, {hi}] and there must be one"
-        )
-    # Relative errors of W and stress, floored so that the state at stretch 1 (both of
-    # order mu^2/K there) does not dominate.
-    w_scale = np.maximum(np.abs(W), 1e-2 * np.max(np.abs(W)))
-    s_scale = np.maximum(np.abs(sigma), 1e-2 * np.max(np.abs(sigma)))
-
-    AW, Asy, Asx, Axx = _design(lx, s, terms)
-    rows = [AW / w_scale[:, None], Asy / s_scale[:, None], LATERAL_WEIGHT * Asx / s_scale[:, None]]
-    rhs = [W / w_scale, sigma / s_scale, np.zeros_like(s)]
-    stiffness = curve.get("lateral_stiffness")
-    if stiffness is not None:
-        # The cell's measured d2W/dlx2: it fixes the sign of the lateral stiffness.
-        stiffness = np.asarray(stiffness, dtype=float)
-        k_scale = np.maximum(np.abs(stiffness), 1e-2 * np.max(np.abs(stiffness)))
-        rows.append(Axx / k_scale[:, None])
-        rhs.append(stiffness / k_scale)
-    A, rhs = np.vstack(rows), np.concatenate(rhs)
-    col = np.linalg.norm(A, axis=0)
-    col[col == 0] = 1.0
-    x0 = np.linalg.lstsq(A / col, rhs, rcond=None)[0] / col
-
-    def law(x):
-        return dict(zip(terms, (float(v) for v in x)))
-
-    coefficients, evaluations, refined = law(x0), 0, False
-    if refine:
-
-        def residual(x):
-            model = continuum.uniaxial_path(s, law(x), guess=lx)
-            out = np.concatenate(
-                [
-                    (model["W"] - W) / w_scale,
-                    (model["nominal_stress"] - sigma) / s_scale,
-                    (model["lateral_stretch"] - lx),
-                ]
-            )
-            return np.where(np.isfinite(out), out, 1e3)
-
-        x_scale = np.maximum(np.abs(x0), 1e-6 * np.max(np.abs(x0)))
-        result = least_squares(residual, x0, x_scale=x_scale, max_nfev=50 * len(terms))
-        evaluations = int(result.nfev)
-        # Keep the refinement only where it improves the law's own path (continuation
-        # from stretch 1), not just the residual about the cell's states.
-        before = path_errors(coefficients, curve, (lo, hi))["W_eff"]
-        after = path_errors(law(result.x), curve, (lo, hi))["W_eff"]
-        if np.isfinite(after) and (not np.isfinite(before) or after < before):
-            coefficients, refined = law(result.x), True
-
-    # The cell's states must be lateral minima of the law, not maxima or saddles: the fit
-    # matches W, the stress and a zero lateral stress there, but not the sign of the
-    # lateral stiffness d2W/dlx2.
-    unstable = continuum.partials(lx, s, coefficients)["W_lxlx"] <= 0
+    data = curve_arrays(curve)
+    s = data["stretch"]
+    if len(s) < 2 * START_SPACING + 1:
+        raise ValueError(f"curve: at least {2 * START_SPACING + 1} stretches, got {len(s)}")
+    if not np.isclose(s[0], 1.0):
+        raise ValueError(f"curve: must start at stretch 1 (the undeformed state), not {s[0]}")
+    bounds = offset_range(data)
+    coefficients = offset_coefficients(data, bounds, offset_degree)
+    unstable = coefficients[:, 0] <= 0
     if np.any(unstable):
         raise FitError(
-            f"the fitted continuum is laterally unstable (d2W/dlx2 <= 0) at "
-            f"{int(unstable.sum())} of the cell's {len(s)} states (stretches "
-            f"{s[unstable].min():.4g}-{s[unstable].max():.4g}): this law cannot hold this "
-            f"structure's lateral contraction there; fit another degree (now {len(terms)} "
-            f"terms) or a narrower stretch range"
+            f"the structure's cell is laterally unstable (d2W_eff/dlx2 <= 0) at stretch "
+            f"{s[unstable].min():.4g}: no continuum of this kind can stand for it there; "
+            f"resolve the whole strip (leave geometry.resolved_rows out)"
         )
-    model = continuum.uniaxial_path(s, coefficients)
-    lost = ~np.isfinite(model["lateral_stretch"])
-    if np.any(lost):
+    knots = sorted(set(range(0, len(s), START_SPACING)) | {len(s) - 1})
+    while True:
+        law = _law(data, coefficients, knots, bounds, 1.0)
+        errors = pointwise_errors(law, data)
+        worst = np.max([errors[key] for key in HELD], axis=0) / tolerance
+        worst[knots] = 0.0
+        if worst.max() <= 1.0:
+            break
+        if 2 * (len(knots) + 1) > len(s):
+            key = max(HELD, key=lambda q: np.max(np.delete(errors[q], knots)))
+            raise FitError(
+                f"the continuum misses the cell's {key} by "
+                f"{100 * np.max(np.delete(errors[key], knots)):.3g} % with {len(knots)} of the "
+                f"{len(s)} measured stretches as knots (tolerance {100 * tolerance:.3g} %): "
+                f"measure the cell on a finer grid (continuum.stretch_step) or loosen "
+                f"continuum.tolerance"
+            )
+        knots = sorted(set(knots) | {int(np.argmax(worst))})
+    if shear_modulus is None:
+        moduli = law.small_strain_moduli()
+        young = moduli["C22"] - moduli["C12"] ** 2 / moduli["C11"]
+        poisson = moduli["C12"] / moduli["C11"]
+        shear_modulus = shear_factor * young / (2 * (1 + poisson))
+    if not shear_modulus > 0:
         raise FitError(
-            f"the fitted continuum loses lateral equilibrium on the uniaxial path "
-            f"at stretch {s[lost].min():.4g}; fit another degree (now "
-            f"{len(terms)} terms) or a narrower stretch range"
+            f"the continuum's shear modulus is {shear_modulus:.4g} (from the cell's small-strain "
+            f"Young's modulus and Poisson's ratio): the cell's curve near stretch 1 is not that "
+            f"of a stable isotropic solid; measure it on a finer grid (continuum.stretch_step) "
+            f"or give geometry.continuum.shear_modulus"
         )
-    rising = np.diff(model["nominal_stress"][np.argsort(s)])
-    if np.any(rising <= 0):
+    law = _law(data, coefficients, knots, bounds, shear_modulus)
+    fine = np.linspace(s[0], s[-1], 20 * len(s))
+    falling = law.functions(fine, 2)["w"] <= 0
+    if np.any(falling):
         raise FitError(
-            "the fitted continuum's nominal stress falls with the stretch on the "
-            "uniaxial path (unstable); fit a lower degree or a narrower range"
+            f"the continuum's nominal stress falls with the stretch at "
+            f"{fine[falling].min():.4g} (unstable): measure the cell on a finer grid "
+            f"(continuum.stretch_step) or end the range lower (continuum.max_stretch)"
         )
-    if not coefficients.get((1, 0), 0.0) > 0:
-        raise FitError(
-            "the fitted continuum has no positive initial shear modulus (coefficient of a^1 b^0)"
-        )
-    errors = {"uniaxial": path_errors(coefficients, curve, (lo, hi))}
-    if not errors["uniaxial"]["W_eff"] <= tolerance:
-        raise FitError(
-            f"the fitted continuum misses W_eff by "
-            f"{100 * errors['uniaxial']['W_eff']:.3g} % on the uniaxial path "
-            f"over stretches {lo:.4g}-{hi:.4g} (tolerance {100 * tolerance:.3g} "
-            f"%); raise the degree (now {len(terms)} terms) or narrow the range"
-        )
+    left_out = np.setdiff1d(np.arange(len(s)), knots)
+    errors = pointwise_errors(law, data)
+    summary = {key: float(np.max(errors[key][left_out])) for key in QUANTITIES}
     return ContinuumFit(
-        coefficients=coefficients,
+        law=law,
         stretches=tuple(float(v) for v in s),
-        error_range=(float(lo), float(hi)),
-        errors=errors,
+        errors={
+            "uniaxial": {k: summary[k] for k in ("W_eff", "nominal_stress", "lateral_stretch")},
+            "lateral": {"W_eff": summary["lateral_states"]},
+        },
         tolerance=float(tolerance),
-        statistics={"evaluations": evaluations, "refined": refined, "terms": len(terms)},
     )
+
+
+def fit_for_case(case, stretches, comm) -> ContinuumFit:
+    """The continuum of a reduced strip's case (geometry.continuum), fitted before the strip
+    is meshed: the mirror cell's curve from stretch 1 in steps of continuum.stretch_step
+    to continuum.max_stretch (default 1.2 x the largest of the hold stretches given)."""
+    from softfoam_app.geometry.cache import build_domain
+    from softfoam_app.measure.effective import effective_energy_curve, mirror_rectangle
+
+    settings = case.geometry.continuum
+    top = settings.max_stretch or 1.2 * max(stretches)
+    if settings.max_stretch is not None and settings.max_stretch < max(stretches):
+        raise FitError(
+            f"geometry.continuum.max_stretch ({settings.max_stretch:g}) is below the largest "
+            f"hold stretch ({max(stretches):.4g}): the continuum would be fitted short of the "
+            f"strip's own far field; raise it or leave it out"
+        )
+    count = max(2 * START_SPACING, int(np.ceil((top - 1.0) / settings.stretch_step)))
+    grid = 1.0 + (top - 1.0) * np.arange(count + 1) / count
+    cell = build_domain(case, comm, part="cell")
+    _, _, width, height = mirror_rectangle(case.geometry)
+    curve = effective_energy_curve(
+        cell.mesh,
+        cell.facet_tags,
+        cell.markers,
+        case.material,
+        grid,
+        (width, height),
+        elements=case.solver.elements,
+        lateral_offsets=LATERAL_OFFSETS,
+    )
+    try:
+        return fit_continuum(
+            curve,
+            settings.tolerance,
+            settings.shear_modulus,
+            settings.shear_factor,
+            settings.offset_degree,
+        )
+    except FitError as exc:
+        raise FitError(f"geometry.continuum: {exc}") from None

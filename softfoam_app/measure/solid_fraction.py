@@ -17,8 +17,12 @@ def lattice_report(case: Case, model: FoamModel) -> dict:
         area = model.assemble_scalar(fem.form(fem.Constant(model.mesh, 1.0) * ufl.dx(model.mesh)))
         return serpentine_layout.report(geo, case.mesh, area)
     lay = lattice_layout.layout(geo, warn_fillet=False)
-    area = model.assemble_scalar(fem.form(fem.Constant(model.mesh, 1.0) * ufl.dx(model.mesh)))
+    resolved = model.resolved if model.resolved is not None else fem.Constant(model.mesh, 1.0)
+    area = model.assemble_scalar(fem.form(resolved * ufl.dx(model.mesh)))
     strip = geo.length * (lay.top - lay.bottom)
+    if model.resolved is not None:  # a reduced strip: the fraction of its resolved band
+        edge = lattice_layout.band_height(geo.kind, geo.ligament_length, geo.resolved_rows)
+        strip = geo.length * (edge - (lay.bottom if geo.half_model else -edge))
     h_in, h_out = lattice_layout.element_sizes(lay, case.mesh)
     return {
         "wall_thickness": lay.thickness,

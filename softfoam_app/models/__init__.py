@@ -18,8 +18,11 @@ def model_class(case) -> type[StripModel]:
     return MODELS[case.material.kind]
 
 
-def make_model(domain, case) -> StripModel:
-    """The phase-field model of the case's material on domain."""
+def make_model(domain, case, continuum=None) -> StripModel:
+    """The phase-field model of the case's material on domain; continuum: a reduced
+    strip's fitted law (measure.homogenise), foam only."""
+    if continuum is not None:
+        return FoamModel(domain, case, continuum)
     return model_class(case)(domain, case)
 
 

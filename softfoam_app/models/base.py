@@ -96,6 +96,11 @@ class StripModel(ABC):
     analytic_is_bulk, loading_path, level_extras and add_summary_extras.
     """
 
+    resolved = None
+    """A reduced strip's indicator (DG0: 1 in the resolved lattice, 0 in the continuum);
+    None on every other strip."""
+    resolved_viscosity = 1.0
+    """The continuum's viscosity as a fraction of the solid's (set with resolved)."""
     analytic_is_bulk = True
     """bulk_fracture_energy is this model's own Gamma_0 on a bulk strip: the runner reports
     the fitted Gamma_0's error against it."""
@@ -193,8 +198,13 @@ class StripModel(ABC):
         a, c, dt = self.bdf_a, self.bdf_c, self.dt
         u_rate = (a * (u - u_old) - c * dt * rates[self.fields["u"]]) / dt
         phi_rate = (a * (phi - phi_old) - c * dt * rates[self.fields["phi"]]) / dt
-        residual += eta / 2 * ufl.inner(ufl.grad(u_rate), ufl.grad(v)) * dx
-        residual += phi_rate / mobility * psi * dx_vertex
+        # A reduced strip's continuum (resolved = 0 there) has no phase field and the
+        # viscosity of its structure's solid only (resolved_viscosity, the volume fraction).
+        resolved, solid = self.resolved, self.resolved_viscosity
+        viscous = eta if resolved is None else eta * (resolved + (1 - resolved) * solid)
+        kinetics = 1 / mobility if resolved is None else resolved / mobility
+        residual += viscous / 2 * ufl.inner(ufl.grad(u_rate), ufl.grad(v)) * dx
+        residual += phi_rate * kinetics * psi * dx_vertex
         self.residual = residual
         self.jacobian = ufl.derivative(residual, self.w, ufl.TrialFunction(self.W))
         # Assembled after every accepted step: with the Newton system's kernel flags the
@@ -231,6 +241,45 @@ class StripModel(ABC):
             self.mesh, metadata={"quadrature_degree": 2}
         )
         return ufl.derivative(residual, self.w, masked(trial)) + held
+
+    def _continuum(self) -> None:
+        """Set resolved: 1 on the domain's SOLID_TAG cells, 0 on its CONTINUUM_TAG ones."""
+        from softfoam_app.geometry.lattice_layout import CONTINUUM_TAG
+
+        tags = self.domain.cell_tags
+        if tags is None:
+            raise ValueError("a reduced strip's mesh needs its cell tags")
+        V0 = fem.functionspace(self.mesh, ("DG", 0))
+        self.resolved = fem.Function(V0, name="resolved")
+        self.resolved.x.array[:] = 1.0
+        self.resolved.x.array[V0.dofmap.list[tags.find(CONTINUUM_TAG), 0]] = 0.0
+        self.resolved.x.scatter_forward()
+        self.resolved_viscosity = self.case.geometry.volume_fraction
+
+    def hold_continuum_dofs(self) -> list:
+        """Dirichlet conditions on the phi (and p) dofs at the continuum's own nodes (those
+        no lattice cell on any rank touches): phi held at the initial phase, p at 0; neither
+        enters the continuum's energy."""
+        from dolfinx import la
+
+        V0 = self.resolved.function_space
+        lattice = self.resolved.x.array[V0.dofmap.list[:, 0]] > 0.5
+        held = [("phi", self.case.material.initial_phase)]
+        if self.fields.get("p") is not None:
+            held.append(("p", 0.0))
+        bcs = []
+        for name, value in held:
+            sub = self.W.sub(self.fields[name])
+            V, parent = sub.collapse()
+            touched = fem.Function(V)
+            touched.x.array[np.unique(V.dofmap.list[lattice])] = 1.0
+            touched.x.scatter_reverse(la.InsertMode.add)
+            touched.x.scatter_forward()
+            candidates = np.unique(V.dofmap.list[~lattice])
+            own = candidates[touched.x.array[candidates] == 0.0]
+            dofs = np.asarray(parent, dtype=np.int32).reshape(-1)[own]
+            bcs.append(fem.dirichletbc(fem.Constant(self.mesh, value), dofs, sub))
+        return bcs
 
     # ------------------------------------------------------------------ state
     def set_time(self, t: float, stretch: float) -> None:

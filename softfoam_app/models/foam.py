@@ -25,7 +25,14 @@ class FoamModel(StripModel):
     def bulk_fracture_energy() -> float:
         return closed_form.bulk_fracture_energy(1.0, 1.0)
 
-    def __init__(self, domain: Domain, case: Case):
+    def __init__(self, domain: Domain, case: Case, continuum=None):
+        """continuum: a reduced strip's law (materials.continuum.PathLaw) for the cells
+        beyond its resolved band; required exactly when case.geometry is reduced."""
+        reduced = bool(getattr(case.geometry, "reduced", False))
+        if reduced != (continuum is not None):
+            raise ValueError(
+                "FoamModel: a reduced strip needs its continuum law, and only it takes one"
+            )
         self.case = case
         self.domain = domain
         msh = domain.mesh
@@ -39,6 +46,8 @@ class FoamModel(StripModel):
         if deg_p:
             subs.insert(1, basix.ufl.element("Lagrange", cell, deg_p))
         self._state(subs)
+        if reduced:
+            self._continuum()
 
         # Material fields: 1 % scatter of mu and of the intrinsic fracture energy.
         self.mu = self._scatter(name="mu")
@@ -66,6 +75,11 @@ class FoamModel(StripModel):
                 stabilisation = foam.pressure_stabilisation(
                     self.pressure, fem.Constant(msh, alpha), ufl.CellDiameter(msh), self.mu
                 )
+        if reduced:
+            chi = self.resolved
+            self.strain_density = chi * self.strain_density + (1 - chi) * continuum.density(F2)
+            self.crack_density = chi * self.crack_density
+            stabilisation = chi * stabilisation
         self.energy_density = self.strain_density + self.crack_density + stabilisation
 
         degree = case.solver.quadrature_degree
@@ -78,6 +92,8 @@ class FoamModel(StripModel):
 
         self._index_fields()
         self.bcs = self._boundary_conditions()
+        if reduced:
+            self.bcs += self.hold_continuum_dofs()
 
     # ------------------------------------------------------------------ state
     def initial_state(self) -> None:

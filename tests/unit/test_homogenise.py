@@ -1,137 +1,112 @@
 """The homogenised continuum of the reduced strip (materials.continuum, measure.homogenise).
 
-- The law's derivatives are those of its energy (finite differences), and its UFL density
-  is the same energy (assembled over a unit square at a homogeneous F).
+- The law's partial derivatives are those of its energy (finite differences), and its UFL
+  density is the same energy, shear term included (assembled at a homogeneous F).
 - The mirror cell's lateral stiffness (measure.effective.lateral_stiffness) of a full
-  rectangle is the bulk solid's mu + K stretch^2, and a fit given it still recovers the
-  solid.
-- Fitted to the bulk solid's closed-form uniaxial curve the fit recovers the solid's own
-  coefficients (mu/2 (a + a b + 2 b) + K/2 b^2) and every other term vanishes.
-- Fitted to the tiny honeycomb's mirror cell up to stretch 2 (degree 4), the law's own
-  uniaxial path, followed by continuation from stretch 1, holds W_eff within 0.5 % over
-  stretches 1.2-2 (checked here against the cell's numbers, not the fit's own report).
-- A fit that misses (degree 4 to stretch 2.6: a few per cent), and one whose law is
-  laterally unstable at the cell's states (degree 4 to stretch 1.6), are refused with what
-  to change.
+  rectangle is the bulk solid's mu + K stretch^2.
+- Fitted to the bulk solid's closed-form uniaxial curve, the law's own path holds W_eff,
+  the stress and the lateral stretch at stretches the fit left out, and its small-strain
+  moduli are the solid's (C11 = mu + K, nu -> 1 for K >> mu).
+- Fitted to the shipped zigzag honeycomb's mirror cell (9 %, stretches 1-3.4), the law
+  holds every measured quantity within the 0.5 % tolerance at the stretches it left out
+  (checked here against the cell's numbers, not the fit's own report).
+- Refused with what to change: a curve too coarse for its tolerance, a cell that is
+  laterally unstable, a continuum fitted short of the strip's hold stretches.
 """
 
 from __future__ import annotations
 
-import json
+from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import tiny_honeycomb
 
-from softfoam_app.materials import continuum
+from softfoam_app.case.loading import load_case
 from softfoam_app.materials.closed_form import uniaxial_state
-from softfoam_app.measure.homogenise import FitError, fit_continuum, terms_of_degree
+from softfoam_app.measure.homogenise import FitError, fit_continuum, fit_for_case
 
 MU, K = 0.2, 200.0
-KEYS = ("stretch", "W_eff", "nominal_stress", "lateral_stretch")
+SHIPPED = Path(__file__).resolve().parents[2] / "cases"
 
 
 def closed_form_curve(stretches):
     states = [uniaxial_state(s, MU, K) for s in stretches]
-    return {
-        "stretch": list(stretches),
-        **{
-            key: [st[name] for st in states]
-            for key, name in (
-                ("W_eff", "energy_density"),
-                ("nominal_stress", "nominal_stress"),
-                ("lateral_stretch", "lateral_stretch"),
-            )
-        },
-    }
+    curve = {"stretch": list(stretches)}
+    for key, name in (
+        ("W_eff", "energy_density"),
+        ("nominal_stress", "nominal_stress"),
+        ("lateral_stretch", "lateral_stretch"),
+    ):
+        curve[key] = [st[name] for st in states]
+    curve["lateral_stiffness"] = list(MU + K * np.asarray(stretches) ** 2)
+    return curve
 
 
 @pytest.fixture(scope="module")
-def honeycomb_cell(tmp_path_factory):
-    """The tiny honeycomb's mirror cell, stretches 1-3.6 in steps of 0.05 (about 1 s)."""
-    from softfoam_app.measure.effective import effective_energies_at
-
-    case = tiny_honeycomb(tmp_path_factory.mktemp("meshes"))
-    curve = effective_energies_at(case, list(np.round(np.arange(1.0, 3.601, 0.05), 6)))
-    return {key: np.asarray(curve[key]) for key in KEYS}
+def bulk_fit():
+    return fit_continuum(closed_form_curve(1.0 + 0.025 * np.arange(81)))
 
 
-def up_to(curve, top):
-    keep = curve["stretch"] <= top + 1e-9
-    return {key: list(curve[key][keep]) for key in KEYS}
+@pytest.fixture(scope="module")
+def zigzag_curve(tmp_path_factory):
+    """The shipped honeycomb's mirror cell, stretches 1-3.4 in steps of 0.025 (about 1 s)."""
+    from mpi4py import MPI
 
+    from softfoam_app.geometry.cache import build_domain
+    from softfoam_app.measure.effective import effective_energy_curve, mirror_rectangle
 
-def test_partials_are_derivatives_of_the_energy():
-    rng = np.random.default_rng(3)
-    coefficients = {term: float(rng.normal()) for term in terms_of_degree(3)}
-    lx, ly, h = rng.uniform(0.5, 1.5, 20), rng.uniform(0.8, 2.5, 20), 1e-6
-
-    def W(x, y):
-        return continuum.energy(x / y + y / x - 2, x * y - 1, coefficients)
-
-    q = continuum.partials(lx, ly, coefficients)
-    np.testing.assert_allclose(q["W"], W(lx, ly), rtol=1e-13)
-    np.testing.assert_allclose(
-        q["W_lx"], (W(lx + h, ly) - W(lx - h, ly)) / (2 * h), rtol=1e-6, atol=1e-8
+    case = load_case(
+        SHIPPED / "honeycomb_zigzag.yaml", [f"mesh.cache_dir={tmp_path_factory.mktemp('m')}"]
     )
-    np.testing.assert_allclose(
-        q["W_ly"], (W(lx, ly + h) - W(lx, ly - h)) / (2 * h), rtol=1e-6, atol=1e-8
-    )
-    h = 1e-4
-    np.testing.assert_allclose(
-        q["W_lxlx"], (W(lx + h, ly) - 2 * W(lx, ly) + W(lx - h, ly)) / h**2, rtol=1e-5, atol=1e-5
+    cell = build_domain(case, MPI.COMM_WORLD, part="cell")
+    _, _, width, height = mirror_rectangle(case.geometry)
+    grid = 1.0 + 0.025 * np.arange(97)
+    return effective_energy_curve(
+        cell.mesh,
+        cell.facet_tags,
+        cell.markers,
+        case.material,
+        grid,
+        (width, height),
+        with_lateral_stiffness=True,
     )
 
 
-@pytest.mark.parametrize("degree", [2, 3])
-def test_recovers_the_bulk_solid(degree):
-    curve = closed_form_curve(np.linspace(1.0, 3.0, 21))
-    fit = fit_continuum(curve, degree=degree)
-    expected = continuum.bulk_solid(MU, K)
-    assert fit.coefficients[(1, 0)] == pytest.approx(MU / 2, rel=1e-9)
-    assert fit.coefficients[(0, 2)] == pytest.approx(K / 2, rel=1e-9)
-    # Every term to within 1e-9 of W at the largest stretch, on the states it was fitted to
-    # (b = J - 1 stays of order mu/K here, so a b^3 coefficient is weakly determined).
-    lx, ly = np.asarray(curve["lateral_stretch"]), np.asarray(curve["stretch"])
-    a, b = lx / ly + ly / lx - 2, lx * ly - 1
-    for (i, j), k in fit.coefficients.items():
-        size = np.max(np.abs(a**i * b**j))
-        assert abs(k - expected.get((i, j), 0.0)) * size <= 1e-9 * max(curve["W_eff"]), (i, j)
-    assert fit.errors["uniaxial"]["W_eff"] < 1e-10
-    assert fit.errors["uniaxial"]["lateral_stretch"] < 1e-12
-    assert fit.shear_modulus == pytest.approx(MU)
+def test_partials_are_derivatives_of_the_energy(bulk_fit):
+    law = bulk_fit.law
+    t, s, h = np.array([0.5, 0.9, 0.7]), np.array([1.3, 2.2, 0.95]), 1e-6
+    q = law.partials(t, s)
+    np.testing.assert_allclose(
+        q["W_t"],
+        (law.partials(t + h, s)["W"] - law.partials(t - h, s)["W"]) / (2 * h),
+        rtol=1e-5,
+        atol=1e-9,
+    )
+    np.testing.assert_allclose(
+        q["W_s"],
+        (law.partials(t, s + h)["W"] - law.partials(t, s - h)["W"]) / (2 * h),
+        rtol=1e-5,
+        atol=1e-9,
+    )
 
 
-def test_tiny_honeycomb_within_half_a_percent(honeycomb_cell):
-    curve = up_to(honeycomb_cell, 2.0)
-    fit = fit_continuum(curve, degree=4, error_range=(1.2, 2.0))
-    s = np.asarray(curve["stretch"])
-    own = fit.path(s)  # continuation from stretch 1, independent of the fit's report
-    inside = s >= 1.2 - 1e-9
-    relative = np.abs(own["W"] - curve["W_eff"]) / np.asarray(curve["W_eff"])
-    assert relative[inside].max() <= 0.005
-    assert relative[inside].max() == pytest.approx(fit.errors["uniaxial"]["W_eff"])
-    assert np.abs(own["lateral_stretch"] - curve["lateral_stretch"])[inside].max() < 2e-3
-    json.dumps(fit.summary())  # summary.json can record it
+def test_ufl_density_is_the_numpy_energy(bulk_fit):
+    import ufl
+    from dolfinx import fem
+    from dolfinx import mesh as dmesh
+    from mpi4py import MPI
 
-
-def test_a_fit_that_misses_is_refused(honeycomb_cell):
-    # Degree 4 to stretch 2.6: a stable law whose own path misses W_eff by a few per cent.
-    with pytest.raises(FitError, match=r"misses W_eff by [0-9.]+ %.*raise the degree"):
-        fit_continuum(up_to(honeycomb_cell, 2.6), degree=4, error_range=(1.2, 2.6))
-
-
-def test_a_laterally_unstable_fit_is_refused(honeycomb_cell):
-    # Degree 4 on the tiny honeycomb up to 1.6 matches W and the stress, but the cell's
-    # states are not lateral minima of the law (d2W/dlx2 <= 0 at most of them).
-    with pytest.raises(FitError, match="laterally unstable"):
-        fit_continuum(up_to(honeycomb_cell, 1.6), degree=4, error_range=(1.2, 1.6))
-
-
-def test_curve_without_the_undeformed_state_is_refused():
-    curve = closed_form_curve([1.1, 1.5, 2.0, 2.5])
-    with pytest.raises(ValueError, match="stretch 1"):
-        fit_continuum(curve)
+    law = bulk_fit.law
+    F = np.array([[0.7, 0.2], [0.1, 1.8]])
+    C = F.T @ F
+    t, s = np.sqrt(C[0, 0]), np.sqrt(C[1, 1])
+    expected = float(law.partials(t, s)["W"]) + law.shear_modulus / 2 * C[0, 1] ** 2 / (
+        C[0, 0] * C[1, 1]
+    )
+    msh = dmesh.create_unit_square(MPI.COMM_WORLD, 2, 2)
+    form = fem.form(law.density(ufl.as_matrix(F.tolist())) * ufl.dx(msh))
+    total = MPI.COMM_WORLD.allreduce(fem.assemble_scalar(form), op=MPI.SUM)
+    assert total == pytest.approx(expected, rel=1e-12)
 
 
 def test_lateral_stiffness_of_a_rectangle_is_the_closed_form():
@@ -158,35 +133,67 @@ def test_lateral_stiffness_of_a_rectangle_is_the_closed_form():
     order = np.argsort(facets)
     tags = dmesh.meshtags(msh, 1, facets[order], values[order])
     material = Foam()
-    mu, k = material.shear_modulus, material.bulk_modulus
     stretches = [1.0, 1.5, 2.0]
     result = effective_energy_curve(
         msh, tags, markers, material, stretches, (width, height), with_lateral_stiffness=True
     )
-    expected = [mu + k * s**2 for s in stretches]
+    expected = [material.shear_modulus + material.bulk_modulus * s**2 for s in stretches]
     np.testing.assert_allclose(result["lateral_stiffness"], expected, rtol=1e-6)
 
 
-def test_fit_with_the_lateral_stiffness_recovers_the_bulk_solid():
-    s = np.linspace(1.0, 3.0, 21)
-    curve = closed_form_curve(s)
-    curve["lateral_stiffness"] = list(MU + K * s**2)
-    fit = fit_continuum(curve, degree=2)
-    assert fit.coefficients[(1, 0)] == pytest.approx(MU / 2, rel=1e-9)
-    assert fit.coefficients[(0, 2)] == pytest.approx(K / 2, rel=1e-9)
-    assert fit.errors["uniaxial"]["lateral_stiffness"] < 1e-10
+def test_bulk_solid_path_and_moduli(bulk_fit):
+    law = bulk_fit.law
+    left_out = [s for s in 1.0 + 0.0125 * np.arange(1, 160, 2)]
+    exact = closed_form_curve(left_out)
+    path = law.path(left_out)
+    np.testing.assert_allclose(path["W"], exact["W_eff"], rtol=2e-3, atol=1e-6)
+    np.testing.assert_allclose(path["nominal_stress"], exact["nominal_stress"], rtol=5e-3)
+    np.testing.assert_allclose(path["lateral_stretch"], exact["lateral_stretch"], rtol=1e-3)
+    moduli = law.small_strain_moduli()
+    assert moduli["C11"] == pytest.approx(MU + K, rel=1e-9)
+    # nu = K / (mu + K) = 0.999; the end slope of the lateral stretch is one-sided.
+    assert moduli["C12"] / moduli["C11"] == pytest.approx(K / (MU + K), abs=5e-3)
 
 
-def test_ufl_density_is_the_numpy_energy():
-    import ufl
-    from dolfinx import fem
-    from dolfinx import mesh as dmesh
-    from mpi4py import MPI
+def test_zigzag_honeycomb_within_tolerance(zigzag_curve):
+    fit = fit_continuum(zigzag_curve, tolerance=0.005)
+    law = fit.law
+    s = np.asarray(zigzag_curve["stretch"])
+    left_out = ~np.isin(s, law.knots)
+    assert left_out.sum() > len(s) / 2
+    f = law.functions(s[left_out])
+    W = np.asarray(zigzag_curve["W_eff"])
+    floor = 0.01 * np.abs(W).max()
+    assert np.max(np.abs(f["w"] - W[left_out]) / np.maximum(np.abs(W[left_out]), floor)) < 0.005
+    for key, name in (("lateral_stretch", "l"), ("lateral_stiffness", "k")):
+        measured = np.asarray(zigzag_curve[key])[left_out]
+        assert np.max(np.abs(f[name] - measured) / measured) < 0.005, key
+    # The cell shrinks sideways to 0.16 at stretch 3: the law does too.
+    assert float(law.path([3.0])["lateral_stretch"][0]) == pytest.approx(0.159, abs=0.002)
 
-    coefficients = {(1, 0): 0.1, (0, 1): 0.2, (1, 1): 0.1, (0, 2): 100.0, (2, 1): -0.3}
-    lx, ly = 0.8, 1.7
-    msh = dmesh.create_unit_square(MPI.COMM_WORLD, 2, 2)
-    F2 = ufl.as_matrix([[lx, 0.0], [0.0, ly]])
-    area = fem.assemble_scalar(fem.form(continuum.density(F2, coefficients) * ufl.dx(msh)))
-    total = MPI.COMM_WORLD.allreduce(area, op=MPI.SUM)
-    assert total == pytest.approx(float(continuum.partials(lx, ly, coefficients)["W"]), rel=1e-12)
+
+def test_a_curve_too_coarse_is_refused(zigzag_curve):
+    coarse = {key: zigzag_curve[key][::4] for key in zigzag_curve if key != "statistics"}
+    with pytest.raises(FitError, match="finer grid"):
+        fit_continuum(coarse, tolerance=1e-4)
+
+
+def test_a_laterally_unstable_cell_is_refused():
+    curve = closed_form_curve(1.0 + 0.025 * np.arange(41))
+    curve["lateral_stiffness"][20] = -1.0
+    with pytest.raises(FitError, match="laterally unstable .* at stretch 1.5"):
+        fit_continuum(curve)
+
+
+def test_a_continuum_short_of_the_hold_stretches_is_refused(tmp_path):
+    case = load_case(
+        SHIPPED / "honeycomb_zigzag.yaml",
+        [
+            f"mesh.cache_dir={tmp_path}",
+            "geometry.cells_y=4",
+            "geometry.resolved_rows=2",
+            "geometry.continuum.max_stretch=2.5",
+        ],
+    )
+    with pytest.raises(FitError, match=r"geometry.continuum.max_stretch \(2.5\)"):
+        fit_for_case(case, case.loading.hold_stretches, None)
