@@ -27,8 +27,7 @@ that is not a knot. Those left-out stretches are where the fit errors are measur
 The shear modulus g (no shear path is measured): the small-strain one of an in-plane
 isotropic solid with the law's Young's modulus E and Poisson's ratio nu, g = E/(2 (1 + nu)),
 exact at small strains for lattices with a six-fold axis (the honeycombs and the triangle
-lattice, whose linear elasticity is isotropic), times a factor (geometry.continuum), or
-given outright.
+lattice, whose linear elasticity is isotropic), times a factor, or given outright.
 
 A fit is refused (FitError, a CaseError that says what to change) when the cell's curve is
 too coarse for the tolerance (more than half its points would be knots), when the cell's
@@ -127,7 +126,7 @@ def offset_range(data) -> tuple[float, float]:
     if not lo < 0 < hi:
         raise FitError(
             "the structure's cell could not be held off its free lateral stretch on both "
-            "sides at every stretch; resolve the whole strip (leave geometry.resolved_rows out)"
+            "sides at every stretch; resolve the whole strip"
         )
     return float(lo), float(hi)
 
@@ -221,7 +220,7 @@ def fit_continuum(
         raise FitError(
             f"the structure's cell is laterally unstable (d2W_eff/dlx2 <= 0) at stretch "
             f"{s[unstable].min():.4g}: no continuum of this kind can stand for it there; "
-            f"resolve the whole strip (leave geometry.resolved_rows out)"
+            f"resolve the whole strip"
         )
     knots = sorted(set(range(0, len(s), START_SPACING)) | {len(s) - 1})
     while True:
@@ -237,8 +236,7 @@ def fit_continuum(
                 f"the continuum misses the cell's {key} by "
                 f"{100 * np.max(np.delete(errors[key], knots)):.3g} % with {len(knots)} of the "
                 f"{len(s)} measured stretches as knots (tolerance {100 * tolerance:.3g} %): "
-                f"measure the cell on a finer grid (continuum.stretch_step) or loosen "
-                f"continuum.tolerance"
+                f"measure the cell on a finer stretch grid or loosen the tolerance"
             )
         knots = sorted(set(knots) | {int(np.argmax(worst))})
     if shear_modulus is None:
@@ -250,8 +248,8 @@ def fit_continuum(
         raise FitError(
             f"the continuum's shear modulus is {shear_modulus:.4g} (from the cell's small-strain "
             f"Young's modulus and Poisson's ratio): the cell's curve near stretch 1 is not that "
-            f"of a stable isotropic solid; measure it on a finer grid (continuum.stretch_step) "
-            f"or give geometry.continuum.shear_modulus"
+            f"of a stable isotropic solid; measure it on a finer stretch grid or give the "
+            f"shear modulus"
         )
     law = _law(data, coefficients, knots, bounds, shear_modulus)
     fine = np.linspace(s[0], s[-1], 20 * len(s))
@@ -260,7 +258,7 @@ def fit_continuum(
         raise FitError(
             f"the continuum's nominal stress falls with the stretch at "
             f"{fine[falling].min():.4g} (unstable): measure the cell on a finer grid "
-            f"(continuum.stretch_step) or end the range lower (continuum.max_stretch)"
+            f"or end the range lower"
         )
     left_out = np.setdiff1d(np.arange(len(s)), knots)
     errors = pointwise_errors(law, data)

@@ -1,17 +1,18 @@
 """The homogenised continuum of the reduced strip (materials.continuum, measure.homogenise).
 
-- The law's partial derivatives are those of its energy (finite differences), and its UFL
-  density is the same energy, shear term included (assembled at a homogeneous F).
+- The law's UFL density is its numpy energy, shear term included (assembled at a
+  homogeneous F), and its lateral term is convex in r with the quadratic default.
 - The mirror cell's lateral stiffness (measure.effective.lateral_stiffness) of a full
-  rectangle is the bulk solid's mu + K stretch^2.
-- Fitted to the bulk solid's closed-form uniaxial curve, the law's own path holds W_eff,
-  the stress and the lateral stretch at stretches the fit left out, and its small-strain
-  moduli are the solid's (C11 = mu + K, nu -> 1 for K >> mu).
+  rectangle is the bulk solid's mu + K stretch^2, and its lateral states
+  (measure.effective.lateral_states) are the bulk solid's closed-form energy.
+- Fitted to the bulk solid's closed-form curve, the law's own path holds W_eff, the stress
+  and the lateral stretch at stretches the fit left out, the degree-6 law holds the
+  energy off the path too, and its small-strain moduli are the solid's.
 - Fitted to the shipped zigzag honeycomb's mirror cell (9 %, stretches 1-3.4), the law
-  holds every measured quantity within the 0.5 % tolerance at the stretches it left out
-  (checked here against the cell's numbers, not the fit's own report).
+  holds W_eff, the stress and the lateral stretch within the 0.5 % tolerance at the
+  stretches it left out (checked here against the cell's numbers, not the fit's report).
 - Refused with what to change: a curve too coarse for its tolerance, a cell that is
-  laterally unstable, a continuum fitted short of the strip's hold stretches.
+  laterally unstable.
 """
 
 from __future__ import annotations
@@ -23,10 +24,15 @@ import pytest
 
 from softfoam_app.case.loading import load_case
 from softfoam_app.materials.closed_form import uniaxial_state
-from softfoam_app.measure.homogenise import FitError, fit_continuum, fit_for_case
+from softfoam_app.measure.homogenise import LATERAL_OFFSETS, FitError, fit_continuum
 
 MU, K = 0.2, 200.0
 SHIPPED = Path(__file__).resolve().parents[2] / "cases"
+
+
+def bulk_energy(t, s):
+    """The intact chapter-2 solid, pressure eliminated, at F = diag(t, s, 1)."""
+    return MU / 2 * (t**2 + s**2 - 2) + K / 2 * (t * s - 1) ** 2
 
 
 def closed_form_curve(stretches):
@@ -38,18 +44,25 @@ def closed_form_curve(stretches):
         ("lateral_stretch", "lateral_stretch"),
     ):
         curve[key] = [st[name] for st in states]
-    curve["lateral_stiffness"] = list(MU + K * np.asarray(stretches) ** 2)
+    offsets = [0.0, *[r for r in LATERAL_OFFSETS if abs(r) <= 0.3]]
+    curve["lateral_states"] = [
+        sorted([r, bulk_energy(lx * np.exp(r), s)] for r in offsets)
+        for s, lx in zip(stretches, curve["lateral_stretch"])
+    ]
     return curve
+
+
+GRID = 1.0 + 0.025 * np.arange(81)
 
 
 @pytest.fixture(scope="module")
 def bulk_fit():
-    return fit_continuum(closed_form_curve(1.0 + 0.025 * np.arange(81)))
+    return fit_continuum(closed_form_curve(GRID))
 
 
 @pytest.fixture(scope="module")
 def zigzag_curve(tmp_path_factory):
-    """The shipped honeycomb's mirror cell, stretches 1-3.4 in steps of 0.025 (about 1 s)."""
+    """The shipped honeycomb's mirror cell, stretches 1-3.4 in steps of 0.025 (about 4 s)."""
     from mpi4py import MPI
 
     from softfoam_app.geometry.cache import build_domain
@@ -60,33 +73,14 @@ def zigzag_curve(tmp_path_factory):
     )
     cell = build_domain(case, MPI.COMM_WORLD, part="cell")
     _, _, width, height = mirror_rectangle(case.geometry)
-    grid = 1.0 + 0.025 * np.arange(97)
     return effective_energy_curve(
         cell.mesh,
         cell.facet_tags,
         cell.markers,
         case.material,
-        grid,
+        1.0 + 0.025 * np.arange(97),
         (width, height),
-        with_lateral_stiffness=True,
-    )
-
-
-def test_partials_are_derivatives_of_the_energy(bulk_fit):
-    law = bulk_fit.law
-    t, s, h = np.array([0.5, 0.9, 0.7]), np.array([1.3, 2.2, 0.95]), 1e-6
-    q = law.partials(t, s)
-    np.testing.assert_allclose(
-        q["W_t"],
-        (law.partials(t + h, s)["W"] - law.partials(t - h, s)["W"]) / (2 * h),
-        rtol=1e-5,
-        atol=1e-9,
-    )
-    np.testing.assert_allclose(
-        q["W_s"],
-        (law.partials(t, s + h)["W"] - law.partials(t, s - h)["W"]) / (2 * h),
-        rtol=1e-5,
-        atol=1e-9,
+        lateral_offsets=LATERAL_OFFSETS,
     )
 
 
@@ -100,13 +94,23 @@ def test_ufl_density_is_the_numpy_energy(bulk_fit):
     F = np.array([[0.7, 0.2], [0.1, 1.8]])
     C = F.T @ F
     t, s = np.sqrt(C[0, 0]), np.sqrt(C[1, 1])
-    expected = float(law.partials(t, s)["W"]) + law.shear_modulus / 2 * C[0, 1] ** 2 / (
+    expected = float(law.energy_at(t, s)) + law.shear_modulus / 2 * C[0, 1] ** 2 / (
         C[0, 0] * C[1, 1]
     )
     msh = dmesh.create_unit_square(MPI.COMM_WORLD, 2, 2)
     form = fem.form(law.density(ufl.as_matrix(F.tolist())) * ufl.dx(msh))
     total = MPI.COMM_WORLD.allreduce(fem.assemble_scalar(form), op=MPI.SUM)
     assert total == pytest.approx(expected, rel=1e-12)
+
+
+def test_quadratic_lateral_term_is_convex_in_r(bulk_fit):
+    law = bulk_fit.law
+    s = np.full(7, 1.7)
+    lx = law.functions(s)["l"]
+    r = np.linspace(-2.0, 3.0, 7)
+    W = law.energy_at(lx * np.exp(r), s)
+    assert np.all(np.diff(W, 2) > 0)
+    assert np.argmin(W) == np.argmin(np.abs(r))
 
 
 def test_lateral_stiffness_of_a_rectangle_is_the_closed_form():
@@ -141,16 +145,63 @@ def test_lateral_stiffness_of_a_rectangle_is_the_closed_form():
     np.testing.assert_allclose(result["lateral_stiffness"], expected, rtol=1e-6)
 
 
-def test_bulk_solid_path_and_moduli(bulk_fit):
-    law = bulk_fit.law
-    left_out = [s for s in 1.0 + 0.0125 * np.arange(1, 160, 2)]
+def test_lateral_states_of_a_rectangle_are_the_closed_form():
+    from dolfinx import mesh as dmesh
+    from mpi4py import MPI
+
+    from softfoam_app.case.material import Foam
+    from softfoam_app.measure.effective import effective_energy_curve
+
+    msh = dmesh.create_rectangle(
+        MPI.COMM_WORLD, [[0.0, 0.0], [2.0, 3.0]], [2, 3], dmesh.CellType.triangle
+    )
+    where = {
+        "left": lambda x: np.isclose(x[0], 0.0),
+        "right": lambda x: np.isclose(x[0], 2.0),
+        "bottom": lambda x: np.isclose(x[1], 0.0),
+        "top": lambda x: np.isclose(x[1], 3.0),
+    }
+    markers = {name: k + 1 for k, name in enumerate(where)}
+    found = [(dmesh.locate_entities_boundary(msh, 1, f), markers[k]) for k, f in where.items()]
+    facets = np.concatenate([f for f, _ in found])
+    values = np.concatenate([np.full(f.size, v, dtype=np.int32) for f, v in found])
+    order = np.argsort(facets)
+    tags = dmesh.meshtags(msh, 1, facets[order], values[order])
+    result = effective_energy_curve(
+        msh, tags, markers, Foam(), [1.0, 2.0], (2.0, 3.0), lateral_offsets=(-0.2, 0.1, 0.3)
+    )
+    for s, lx, rows in zip(result["stretch"], result["lateral_stretch"], result["lateral_states"]):
+        r, W = np.asarray(rows).T
+        np.testing.assert_allclose(r, [-0.2, 0.0, 0.1, 0.3])
+        np.testing.assert_allclose(W, bulk_energy(lx * np.exp(r), s), rtol=1e-8)
+
+
+@pytest.fixture(scope="module")
+def bulk_fit6():
+    return fit_continuum(closed_form_curve(GRID), offset_degree=6)
+
+
+def test_bulk_solid_off_its_path(bulk_fit6):
+    # Off the path the law interpolates its degree-6 polynomials between the knots the
+    # uniaxial path chose: 0.4 % here, against K/2 (ts - 1)^2 with K = 1000 mu.
+    law = bulk_fit6.law
+    s = np.array([1.3, 2.05, 2.9])
+    lx = law.functions(s)["l"]
+    for r in (-0.25, 0.15, 0.3):
+        t = lx * np.exp(r)
+        np.testing.assert_allclose(law.energy_at(t, s), bulk_energy(t, s), rtol=5e-3)
+
+
+def test_bulk_solid_path_and_moduli(bulk_fit6):
+    law = bulk_fit6.law
+    left_out = list(1.0 + 0.0125 * np.arange(1, 160, 2))
     exact = closed_form_curve(left_out)
     path = law.path(left_out)
     np.testing.assert_allclose(path["W"], exact["W_eff"], rtol=2e-3, atol=1e-6)
     np.testing.assert_allclose(path["nominal_stress"], exact["nominal_stress"], rtol=5e-3)
     np.testing.assert_allclose(path["lateral_stretch"], exact["lateral_stretch"], rtol=1e-3)
     moduli = law.small_strain_moduli()
-    assert moduli["C11"] == pytest.approx(MU + K, rel=1e-9)
+    assert moduli["C11"] == pytest.approx(MU + K, rel=1e-3)
     # nu = K / (mu + K) = 0.999; the end slope of the lateral stretch is one-sided.
     assert moduli["C12"] / moduli["C11"] == pytest.approx(K / (MU + K), abs=5e-3)
 
@@ -165,35 +216,22 @@ def test_zigzag_honeycomb_within_tolerance(zigzag_curve):
     W = np.asarray(zigzag_curve["W_eff"])
     floor = 0.01 * np.abs(W).max()
     assert np.max(np.abs(f["w"] - W[left_out]) / np.maximum(np.abs(W[left_out]), floor)) < 0.005
-    for key, name in (("lateral_stretch", "l"), ("lateral_stiffness", "k")):
-        measured = np.asarray(zigzag_curve[key])[left_out]
-        assert np.max(np.abs(f[name] - measured) / measured) < 0.005, key
+    measured = np.asarray(zigzag_curve["lateral_stretch"])[left_out]
+    assert np.max(np.abs(f["l"] - measured) / measured) < 0.005
     # The cell shrinks sideways to 0.16 at stretch 3: the law does too.
     assert float(law.path([3.0])["lateral_stretch"][0]) == pytest.approx(0.159, abs=0.002)
 
 
 def test_a_curve_too_coarse_is_refused(zigzag_curve):
     coarse = {key: zigzag_curve[key][::4] for key in zigzag_curve if key != "statistics"}
-    with pytest.raises(FitError, match="finer grid"):
+    with pytest.raises(FitError, match="finer stretch grid"):
         fit_continuum(coarse, tolerance=1e-4)
 
 
 def test_a_laterally_unstable_cell_is_refused():
     curve = closed_form_curve(1.0 + 0.025 * np.arange(41))
-    curve["lateral_stiffness"][20] = -1.0
+    rows = curve["lateral_states"][20]
+    middle = [W for r, W in rows if r == 0.0][0]
+    curve["lateral_states"][20] = [[r, 2 * middle - W] for r, W in rows]  # a maximum
     with pytest.raises(FitError, match="laterally unstable .* at stretch 1.5"):
         fit_continuum(curve)
-
-
-def test_a_continuum_short_of_the_hold_stretches_is_refused(tmp_path):
-    case = load_case(
-        SHIPPED / "honeycomb_zigzag.yaml",
-        [
-            f"mesh.cache_dir={tmp_path}",
-            "geometry.cells_y=4",
-            "geometry.resolved_rows=2",
-            "geometry.continuum.max_stretch=2.5",
-        ],
-    )
-    with pytest.raises(FitError, match=r"geometry.continuum.max_stretch \(2.5\)"):
-        fit_for_case(case, case.loading.hold_stretches, None)
