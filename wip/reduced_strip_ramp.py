@@ -38,3 +38,30 @@ try:
 except Exception as e:
     print("FAIL", e)
     model.w.x.array[:] = good; report("last good")
+import matplotlib; matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+from matplotlib.collections import PolyCollection
+msh = model.mesh
+Vu, umap = model.W.sub(model.fields["u"]).collapse()
+uu = fem.Function(Vu); uu.x.array[:] = model.w.x.array[np.asarray(umap).reshape(-1)]
+V1 = fem.functionspace(msh, ("Lagrange", 1, (2,)))
+u1 = fem.Function(V1); u1.interpolate(uu)
+X = V1.tabulate_dof_coordinates()[:, :2]
+U = u1.x.array.reshape(-1, 2)
+cells = V1.dofmap.list
+polys = (X + U)[cells]
+fig, ax = plt.subplots(1, 2, figsize=(16, 8))
+for a, deformed in zip(ax, (False, True)):
+    P = (X + U)[cells] if deformed else X[cells]
+    col = PolyCollection(P, facecolors=np.where(cont[:, None], [[0.6, 0.8, 1, 1]], [[0.8, 0.5, 0.3, 1]]), edgecolors="k", linewidths=0.2)
+    a.add_collection(col); a.autoscale(); a.set_aspect("equal")
+plt.savefig("/tmp/sf/fail.png", dpi=110)
+fig, ax = plt.subplots(1, 2, figsize=(16, 9))
+for a, (x0, x1, y0, y1) in zip(ax, ((40, 52, 25, 60), (52, 59, 20, 45))):
+    P = (X + U)[cells]
+    qf = fem.Function(V0); qf.interpolate(exprs["q"])
+    colors = plt.cm.viridis(qf.x.array)
+    colors[~cont] = [0.8, 0.5, 0.3, 1]
+    a.add_collection(PolyCollection(P, facecolors=colors, edgecolors="k", linewidths=0.3))
+    a.set_xlim(x0, x1); a.set_ylim(y0, y1); a.set_aspect("equal")
+plt.savefig("/tmp/sf/fail2.png", dpi=100)
