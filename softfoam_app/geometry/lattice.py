@@ -137,7 +137,7 @@ def generate(gmsh, geometry: Lattice, mesh: MeshSpec) -> None:
         geometry.length,
         edge,
     )
-    band = _taper_wall_ends(gmsh, band, edge, geometry.length, lay.thickness, tol)
+    # band = _taper_wall_ends(gmsh, band, edge, geometry.length, lay.thickness, tol)
     occ = gmsh.model.occ
     blocks = [occ.addRectangle(0.0, edge, 0, geometry.length, lay.top - edge)]
     if not geometry.half_model:

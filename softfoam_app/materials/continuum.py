@@ -182,8 +182,9 @@ class CellLaw:
         return {"C11": C11, "C12": C12, "C22": float(d2f["w"]) + C12**2 / C11}
 
     # ------------------------------------------------------------------ UFL
-    def density(self, F2):
-        """W of a UFL in-plane deformation gradient F2 (plane strain, F33 = 1)."""
+    def density(self, F2, lateral=1.0):
+        """W of a UFL in-plane deformation gradient F2 (plane strain, F33 = 1); lateral
+        (a number or a UFL field) weights the off-path term P(r)."""
         import ufl
 
         C = F2.T * F2
@@ -198,7 +199,7 @@ class CellLaw:
             value = {name: _poly(p[index], d) for name, p in pieces.items()}
             r = ufl.ln(t / value["l"])
             a = [value[f"a{j}"] for j in range(2, self.degree + 1)]
-            return value["w"] + self._offset_energy(r, a, ops)
+            return value["w"] + lateral * self._offset_energy(r, a, ops)
 
         expression = piece(len(origins) - 1)
         for index in range(len(origins) - 2, -1, -1):

@@ -255,6 +255,21 @@ class StripModel(ABC):
         self.resolved.x.array[V0.dofmap.list[tags.find(CONTINUUM_TAG), 0]] = 0.0
         self.resolved.x.scatter_forward()
         self.resolved_viscosity = self.case.geometry.volume_fraction
+        # The continuum cells that touch a wall's end (the fans between a wall end's nodes
+        # and the continuum) do not see their own lateral stretch: theirs is the wall's.
+        from dolfinx import la
+
+        V1 = fem.functionspace(self.mesh, ("Lagrange", 1))
+        lattice = self.resolved.x.array[V0.dofmap.list[:, 0]] > 0.5
+        touched = fem.Function(V1)
+        touched.x.array[np.unique(V1.dofmap.list[lattice])] = 1.0
+        touched.x.scatter_reverse(la.InsertMode.add)
+        touched.x.scatter_forward()
+        fan = (~lattice) & (touched.x.array[V1.dofmap.list].max(axis=1) > 0)
+        self.lateral_weight = fem.Function(V0, name="lateral_weight")
+        self.lateral_weight.x.array[:] = 1.0
+        self.lateral_weight.x.array[V0.dofmap.list[fan, 0]] = 0.0
+        self.lateral_weight.x.scatter_forward()
 
     def hold_continuum_dofs(self) -> list:
         """Dirichlet conditions on the phi (and p) dofs at the continuum's own nodes (those

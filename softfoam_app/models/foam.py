@@ -77,7 +77,7 @@ class FoamModel(StripModel):
                 )
         if reduced:
             chi = self.resolved
-            self.strain_density = chi * self.strain_density + (1 - chi) * continuum.density(F2)
+            self.strain_density = chi * self.strain_density + (1 - chi) * continuum.density(F2, self.lateral_weight)
             self.crack_density = chi * self.crack_density
             stabilisation = chi * stabilisation
         self.energy_density = self.strain_density + self.crack_density + stabilisation
