@@ -206,6 +206,9 @@ class CellLaw:
             expression = ufl.conditional(
                 ufl.lt(s, float(origins[index + 1])), piece(index), expression
             )
+        import os
+        if os.environ.get("BARRIER"):
+            return expression + self.shear_modulus / 2 * q / (1 - q)
         return expression + self.shear_modulus / 2 * q
 
     def summary(self) -> dict:

@@ -77,7 +77,14 @@ class FoamModel(StripModel):
                 )
         if reduced:
             chi = self.resolved
-            self.strain_density = chi * self.strain_density + (1 - chi) * continuum.density(F2, self.lateral_weight)
+            import os
+            lw = self.lateral_weight
+            gmod = float(os.environ.get("FAN_G", continuum.shear_modulus))
+            kmod = float(os.environ.get("FAN_K", 10.0)) * gmod
+            Jf = ufl.det(F2)
+            fan_w = gmod / 2 * (ufl.inner(F2, F2) + 1 - 3) - gmod * ufl.ln(Jf) + kmod / 2 * ufl.ln(Jf) ** 2
+            cont_w = lw * continuum.density(F2) + (1 - lw) * fan_w if os.environ.get("FAN_NH") else continuum.density(F2, lw)
+            self.strain_density = chi * self.strain_density + (1 - chi) * cont_w
             self.crack_density = chi * self.crack_density
             stabilisation = chi * stabilisation
         self.energy_density = self.strain_density + self.crack_density + stabilisation
