@@ -81,9 +81,14 @@ class FoamModel(StripModel):
             lw = self.lateral_weight
             gmod = float(os.environ.get("FAN_G", continuum.shear_modulus))
             kmod = float(os.environ.get("FAN_K", 10.0)) * gmod
-            Jf = ufl.det(F2)
-            fan_w = gmod / 2 * (ufl.inner(F2, F2) + 1 - 3) - gmod * ufl.ln(Jf) + kmod / 2 * ufl.ln(Jf) ** 2
-            cont_w = lw * continuum.density(F2) + (1 - lw) * fan_w if os.environ.get("FAN_NH") else continuum.density(F2, lw)
+            # The continuum's energy is weighted by 1 - chi, which is 0 in the lattice, but
+            # 0 * NaN is NaN: its law is not finite past its fitted range (l(s), extrapolated,
+            # reaches 0 at s = 9.76 on the 9 % zigzag, a stretch the walls at a crack tip
+            # reach). So it sees the identity in the lattice's cells (chi is DG0, 0 or 1).
+            F2c = (1 - chi) * F2 + chi * ufl.Identity(2)
+            Jf = ufl.det(F2c)
+            fan_w = gmod / 2 * (ufl.inner(F2c, F2c) + 1 - 3) - gmod * ufl.ln(Jf) + kmod / 2 * ufl.ln(Jf) ** 2
+            cont_w = lw * continuum.density(F2c) + (1 - lw) * fan_w if os.environ.get("FAN_NH") else continuum.density(F2c, lw)
             self.strain_density = chi * self.strain_density + (1 - chi) * cont_w
             self.crack_density = chi * self.crack_density
             stabilisation = chi * stabilisation
