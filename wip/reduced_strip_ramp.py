@@ -11,7 +11,7 @@ from softfoam_app.models import make_model
 from softfoam_app.solve.integrator import TimeIntegrator
 case = load_case(sys.argv[1])
 law = fit_for_case(case, [float(__import__("os").environ.get("SF_S", 2.85))], MPI.COMM_WORLD).law
-if len(sys.argv) > 3: law = dataclasses.replace(law, shear_modulus=float(sys.argv[3]))
+if len(sys.argv) > 3: law = dataclasses.replace(law, shear=(float(sys.argv[3]),) * len(law.knots), shear_slope=(0.0,) * len(law.knots))
 model = make_model(build_domain(case), case, law)
 integ = TimeIntegrator(model)
 model.initial_state(); integ.reset()

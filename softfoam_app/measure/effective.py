@@ -120,6 +120,8 @@ class MirrorCell:
         residual = ufl.derivative(density * dx, self.w, ufl.TestFunction(self.W))
         jacobian = ufl.derivative(residual, self.w, ufl.TrialFunction(self.W))
         self.energy_form = fem.form(density * dx)
+        self.jacobian_form = fem.form(jacobian)
+        self._dofs = {}
 
         fdim = mesh.topology.dim - 1
         ux, uy = self.W.sub(0).sub(0), self.W.sub(0).sub(1)
@@ -131,6 +133,10 @@ class MirrorCell:
         self.right_displacement = fem.Constant(mesh, 0.0)
         zero = fem.Constant(mesh, 0.0)
         right_x, top_y = dofs(ux, "right"), dofs(uy, "top")
+        for component, name in ((ux, "x"), (uy, "y")):
+            for edge in EDGES:
+                self._dofs[name, edge] = dofs(component, edge)
+        self._components = {"x": ux, "y": uy}
         bcs = [
             fem.dirichletbc(zero, dofs(ux, "left"), ux),
             fem.dirichletbc(zero, dofs(uy, "bottom"), uy),
@@ -307,6 +313,75 @@ def lateral_stiffness(cell: MirrorCell, stretch: float, c: float, delta: float) 
     return (reactions[0] - reactions[1]) / (2 * delta) * cell.width / cell.height
 
 
+def shear_response(cell: MirrorCell, stretch: float, c: float) -> dict[str, float]:
+    """The balanced state's (cell.w at top stretch s, lateral stretch t = (a + c)/a)
+    response to a small macroscopic shear, F = [[t, F12], [F21, s]].
+
+    In the periodic lattice a shear increment is antisymmetric about every mirror line
+    (normal displacement and tangential traction free, tangential displacement and normal
+    traction zero), so on the mirror cell it is the linear problem of the tangent
+    stiffness at the balanced state with u_y = 0 on the left, u_x = 0 at the bottom,
+    u_y = F21 a on the right and u_x = F12 b at the top. Its energy is the second variation
+    1/2 dw.K.dw (the balanced state's reactions do no work on it in the periodic lattice).
+
+    A cell energy W(C) with the lattice's mirror symmetries (even in C12) changes by
+    dW = S22/2 F12^2 + 1/2 W_,C12C12 (t F12 + s F21)^2 at second order (S11 = 0 on the free
+    path, S22 = P22 / s), so both modes measure the one constant
+    g = W_,C12C12 t^2 s^2, the law's shear modulus (W gains g/2 q, q = C12^2 / (C11 C22)):
+    from F21 alone, g = t^2 d2W/dF21^2 ("shear_modulus"); from F12 alone,
+    g = s^2 d2W/dF12^2 - s P22 ("shear_modulus_top", equal to it for a frame-indifferent
+    cell, a check). Returns both, the cross term's g = t s d2W/dF12dF21
+    ("shear_modulus_cross") and the moduli d2W/dF ("dF12", "dF21", "cross").
+    """
+    from petsc4py import PETSc
+
+    cell.w.x.scatter_forward()
+    prescribed = (("y", "left"), ("x", "bottom"), ("y", "right"), ("x", "top"))
+    zero = fem.Constant(cell.mesh, 0.0)
+    bcs = [fem.dirichletbc(zero, cell._dofs[key], cell._components[key[0]]) for key in prescribed]
+    full = fem_petsc.assemble_matrix(cell.jacobian_form)
+    full.assemble()
+    reduced = fem_petsc.assemble_matrix(cell.jacobian_form, bcs=bcs)
+    reduced.assemble()
+    solver = PETSc.KSP().create(cell.comm)
+    solver.setOperators(reduced)
+    solver.setType("preonly")
+    solver.getPC().setType("lu")
+    solver.getPC().setFactorSolverType("mumps")
+    owned = np.concatenate([bc.dof_indices()[0][: bc.dof_indices()[1]] for bc in bcs])
+    increments = {}
+    for mode, (F12, F21) in (("dF12", (1.0, 0.0)), ("dF21", (0.0, 1.0))):
+        lift = fem.Function(cell.W)
+        lift.x.array[cell._dofs["y", "right"]] = F21 * cell.width
+        lift.x.array[cell._dofs["x", "top"]] = F12 * cell.height
+        # dw = lift + v, v = 0 at the prescribed dofs and K v = -K lift at the free ones.
+        rhs = full.createVecLeft()
+        full.mult(lift.x.petsc_vec, rhs)
+        rhs.scale(-1.0)
+        rhs.array_w[owned] = 0.0
+        v = full.createVecRight()
+        solver.solve(rhs, v)
+        v.axpy(1.0, lift.x.petsc_vec)
+        increments[mode] = v
+    area = cell.width * cell.height
+    out = {}
+    for name, (x, y) in (
+        ("dF12", ("dF12", "dF12")),
+        ("dF21", ("dF21", "dF21")),
+        ("cross", ("dF12", "dF21")),
+    ):
+        product = full.createVecLeft()
+        full.mult(increments[y], product)
+        out[name] = float(increments[x].dot(product)) / area
+    for obj in (solver, full, reduced, *increments.values()):
+        obj.destroy()
+    t, s = (cell.width + c) / cell.width, stretch
+    out["shear_modulus"] = t**2 * out["dF21"]
+    out["shear_modulus_top"] = s**2 * out["dF12"] - s * cell.nominal_stress()
+    out["shear_modulus_cross"] = t * s * out["cross"]
+    return out
+
+
 def lateral_states(cell: MirrorCell, stretch: float, c: float, offsets) -> list[list[float]]:
     """W_eff of the cell at the top stretch with its lateral stretch moved off the balanced
     one lx to lx exp(r), for each offset r: [r, W_eff] pairs, sorted by r, the balanced
@@ -339,6 +414,7 @@ def effective_energy_curve(
     petsc_options: dict | None = None,
     with_lateral_stiffness: bool = False,
     lateral_offsets=(),
+    with_shear: bool = False,
 ) -> dict:
     """W_eff, nominal stress and lateral stretch of a mirror cell at the given stretches.
 
@@ -354,7 +430,9 @@ def effective_energy_curve(
     with_lateral_stiffness also lateral_stiffness (d2W_eff/dlx2 at the balanced state, by
     central differences in c of 1e-4 a: the data that tell a fitted continuum's lateral
     minima from its maxima, measure.homogenise); with lateral_offsets also lateral_states
-    (per stretch, lateral_states' [r, W_eff] pairs: the cell off its free path).
+    (per stretch, lateral_states' [r, W_eff] pairs: the cell off its free path); with
+    with_shear also shear_modulus and shear_modulus_top (shear_response's g from the side
+    and the top shear: equal for a frame-indifferent cell).
     """
     targets = sorted({float(s) for s in stretches})
     if not targets:
@@ -381,6 +459,8 @@ def effective_energy_curve(
         out["lateral_stiffness"] = []
     if len(lateral_offsets):
         out["lateral_states"] = []
+    if with_shear:
+        out["shear_modulus"], out["shear_modulus_top"] = [], []
     for target in targets:
         balancer.advance_to(target)
         stretch, c, _ = balancer.history[-1]
@@ -401,6 +481,10 @@ def effective_energy_curve(
             )
         if len(lateral_offsets):
             out["lateral_states"].append(lateral_states(cell, stretch, c, lateral_offsets))
+        if with_shear:
+            shear = shear_response(cell, stretch, c)
+            out["shear_modulus"].append(shear["shear_modulus"])
+            out["shear_modulus_top"].append(shear["shear_modulus_top"])
     out["statistics"] = {
         "solves": cell.solves,
         "newton_iterations": cell.newton_iterations,

@@ -24,10 +24,12 @@ that is not a knot. Those left-out stretches are where the fit errors are measur
   nothing there), and the lateral stretch, relative;
 - lateral: W_eff off the path, relative to the cell's value, floored the same way.
 
-The shear modulus g (no shear path is measured): the small-strain one of an in-plane
-isotropic solid with the law's Young's modulus E and Poisson's ratio nu, g = E/(2 (1 + nu)),
-exact at small strains for lattices with a six-fold axis (the honeycombs and the triangle
-lattice, whose linear elasticity is isotropic), times a factor, or given outright.
+The shear modulus g(s): measured at every stretch of the curve by a small shear of the
+balanced mirror cell (measure.effective.shear_response, g = W_,C12C12 C11 C22), interpolated
+like l(s) and held within the tolerance at the stretches left out (relative). Where the curve
+has no shear data (a closed form), the small-strain one of an in-plane isotropic solid with
+the law's Young's modulus E and Poisson's ratio nu, g = E/(2 (1 + nu)) (within 8 % of the
+measured g at stretch 1 for the 9 % zigzag honeycomb), or a constant given outright.
 
 A fit is refused (FitError, a CaseError that says what to change) when the cell's curve is
 too coarse for the tolerance (more than half its points would be knots), when the cell's
@@ -88,6 +90,7 @@ class ContinuumFit:
     stretches: tuple[float, ...]
     errors: dict[str, dict[str, float]]
     tolerance: float
+    shear: dict | None = None  # where g came from; the measured g at every stretch
 
     def summary(self) -> dict:
         """What summary.json records: the law, its parameters and the fit errors per path."""
@@ -98,18 +101,27 @@ class ContinuumFit:
             "knot_count": len(self.law.knots),
             "tolerance": self.tolerance,
             "errors": self.errors,
+            "shear": self.shear,
         }
 
 
 def curve_arrays(curve: dict) -> dict:
-    """The curve's stretch, W_eff, nominal stress, lateral stretch and lateral states
-    (a list of [r, W_eff] arrays), checked."""
+    """The curve's stretch, W_eff, nominal stress, lateral stretch, lateral states
+    (a list of [r, W_eff] arrays) and, where measured, shear modulus, checked."""
     keys = ("stretch", "W_eff", "nominal_stress", "lateral_stretch", "lateral_states")
     missing = [key for key in keys if key not in curve]
     if missing:
         raise ValueError(f"curve: missing {', '.join(missing)}")
     data = {key: np.asarray(curve[key], dtype=float) for key in keys[:4]}
     data["lateral_states"] = [np.asarray(rows, dtype=float) for rows in curve["lateral_states"]]
+    if "shear_modulus" in curve:  # measured (measure.effective.shear_response)
+        data["shear_modulus"] = np.asarray(curve["shear_modulus"], dtype=float)
+        if not np.all(data["shear_modulus"] > 0):
+            raise FitError(
+                "the structure's cell has no positive shear modulus at every stretch (it "
+                "buckles in shear): no continuum of this kind can stand for it; resolve the "
+                "whole strip"
+            )
     if len({len(v) for v in data.values()}) != 1:
         raise ValueError(f"curve: {', '.join(keys)} differ in length")
     if not all(np.all(np.isfinite(data[k])) for k in keys[:4]):
@@ -150,10 +162,14 @@ def _slopes(x, y):
     return PchipInterpolator(x, y, axis=0).derivative()(x)
 
 
-def _law(data, coefficients, knots, bounds, shear_modulus: float) -> CellLaw:
+def _law(data, coefficients, knots, bounds, shear_modulus) -> CellLaw:
+    """The law on the knots; shear_modulus: a number (g constant) or the measured g at
+    every stretch of data."""
     s = data["stretch"][knots]
     lateral = data["lateral_stretch"][knots]
     a = coefficients[knots]
+    shear = np.broadcast_to(np.asarray(shear_modulus, dtype=float), data["stretch"].shape)
+    shear = shear[knots]
     return CellLaw(
         knots=tuple(float(v) for v in s),
         energy=tuple(float(v) for v in data["W_eff"][knots]),
@@ -163,7 +179,8 @@ def _law(data, coefficients, knots, bounds, shear_modulus: float) -> CellLaw:
         offsets=tuple(tuple(float(v) for v in row) for row in a),
         offset_slopes=tuple(tuple(float(v) for v in row) for row in _slopes(s, a)),
         offset_range=bounds,
-        shear_modulus=float(shear_modulus),
+        shear=tuple(float(v) for v in shear),
+        shear_slope=tuple(float(v) for v in _slopes(s, shear)),
     )
 
 
@@ -176,11 +193,13 @@ def pointwise_errors(law: CellLaw, data: dict) -> dict[str, np.ndarray]:
         "nominal_stress": law.functions(s, 1)["w"],
         "lateral_stretch": law.functions(s)["l"],
     }
+    if "shear_modulus" in data:
+        model["shear_modulus"] = law.shear_modulus(s)
     errors = {}
     for key, value in model.items():
         measured = data[key]
         scale = np.abs(measured)
-        if key != "lateral_stretch":
+        if key in ("W_eff", "nominal_stress"):
             scale = np.maximum(scale, ERROR_FLOOR * np.max(scale))
         errors[key] = np.abs(value - measured) / scale
     lo, hi = law.offset_range
@@ -203,8 +222,10 @@ def fit_continuum(
 ) -> ContinuumFit:
     """Fit the cell law to a mirror cell's curve (effective_energy_curve's with
     lateral_offsets, or a closed form's): stretch from 1 upwards, W_eff, nominal_stress,
-    lateral_stretch and lateral_states at each. shear_modulus: g, or None for the
-    isotropic small-strain estimate of the module docstring times shear_factor."""
+    lateral_stretch and lateral_states at each, and shear_modulus (g(s), measured) where
+    the curve has it. shear_modulus (the argument): a constant g instead; with neither,
+    the isotropic small-strain estimate of the module docstring. shear_factor multiplies
+    the g used (a sensitivity study, 1 by default)."""
     if not tolerance > 0:
         raise ValueError(f"tolerance must be positive, got {tolerance}")
     data = curve_arrays(curve)
@@ -222,16 +243,18 @@ def fit_continuum(
             f"{s[unstable].min():.4g}: no continuum of this kind can stand for it there; "
             f"resolve the whole strip"
         )
+    measured_shear = shear_modulus is None and "shear_modulus" in data
+    held = HELD + (("shear_modulus",) if measured_shear else ())
     knots = sorted(set(range(0, len(s), START_SPACING)) | {len(s) - 1})
     while True:
-        law = _law(data, coefficients, knots, bounds, 1.0)
+        law = _law(data, coefficients, knots, bounds, data.get("shear_modulus", 1.0))
         errors = pointwise_errors(law, data)
-        worst = np.max([errors[key] for key in HELD], axis=0) / tolerance
+        worst = np.max([errors[key] for key in held], axis=0) / tolerance
         worst[knots] = 0.0
         if worst.max() <= 1.0:
             break
         if 2 * (len(knots) + 1) > len(s):
-            key = max(HELD, key=lambda q: np.max(np.delete(errors[q], knots)))
+            key = max(held, key=lambda q: np.max(np.delete(errors[q], knots)))
             raise FitError(
                 f"the continuum misses the cell's {key} by "
                 f"{100 * np.max(np.delete(errors[key], knots)):.3g} % with {len(knots)} of the "
@@ -239,12 +262,19 @@ def fit_continuum(
                 f"measure the cell on a finer stretch grid or loosen the tolerance"
             )
         knots = sorted(set(knots) | {int(np.argmax(worst))})
-    if shear_modulus is None:
+    if measured_shear:
+        shear_modulus = shear_factor * data["shear_modulus"]
+        source = "measured"
+    elif shear_modulus is None:
         moduli = law.small_strain_moduli()
         young = moduli["C22"] - moduli["C12"] ** 2 / moduli["C11"]
         poisson = moduli["C12"] / moduli["C11"]
         shear_modulus = shear_factor * young / (2 * (1 + poisson))
-    if not shear_modulus > 0:
+        source = "isotropic estimate"
+    else:
+        shear_modulus = shear_factor * shear_modulus
+        source = "given"
+    if not np.all(np.asarray(shear_modulus) > 0):
         raise FitError(
             f"the continuum's shear modulus is {shear_modulus:.4g} (from the cell's small-strain "
             f"Young's modulus and Poisson's ratio): the cell's curve near stretch 1 is not that "
@@ -263,14 +293,20 @@ def fit_continuum(
     left_out = np.setdiff1d(np.arange(len(s)), knots)
     errors = pointwise_errors(law, data)
     summary = {key: float(np.max(errors[key][left_out])) for key in QUANTITIES}
+    fit_errors = {
+        "uniaxial": {k: summary[k] for k in ("W_eff", "nominal_stress", "lateral_stretch")},
+        "lateral": {"W_eff": summary["lateral_states"]},
+    }
+    shear = {"source": source, "factor": float(shear_factor)}
+    if measured_shear:
+        shear["measured"] = [float(v) for v in data["shear_modulus"]]
+        fit_errors["shear"] = {"shear_modulus": float(np.max(errors["shear_modulus"][left_out]))}
     return ContinuumFit(
         law=law,
         stretches=tuple(float(v) for v in s),
-        errors={
-            "uniaxial": {k: summary[k] for k in ("W_eff", "nominal_stress", "lateral_stretch")},
-            "lateral": {"W_eff": summary["lateral_states"]},
-        },
+        errors=fit_errors,
         tolerance=float(tolerance),
+        shear=shear,
     )
 
 
@@ -302,6 +338,7 @@ def fit_for_case(case, stretches, comm) -> ContinuumFit:
         (width, height),
         elements=case.solver.elements,
         lateral_offsets=LATERAL_OFFSETS,
+        with_shear=True,
     )
     try:
         return fit_continuum(

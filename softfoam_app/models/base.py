@@ -185,11 +185,13 @@ class StripModel(ABC):
             ),
         ]
 
-    def _complete_residual(self, residual, dx, u, u_old, v, phi, phi_old, psi) -> None:
+    def _complete_residual(
+        self, residual, dx, u, u_old, v, phi, phi_old, psi, strain_form=None, crack_form=None
+    ) -> None:
         """Add the rate terms every strip model has, the viscous stress (eta/2) Grad(du/dt)
         and the phase kinetics (phi - phi_n)/(m dt) psi on the vertex rule, to the residual;
         set residual, its Jacobian and the forms of the measured energies (strain_density
-        and crack_density over dx)."""
+        and crack_density over dx, or the integrals strain_form and crack_form given)."""
         msh, mat = self.mesh, self.case.material
         dx_vertex = ufl.dx(msh, metadata={"quadrature_rule": "vertex", "quadrature_degree": 1})
         eta = fem.Constant(msh, mat.viscosity)
@@ -209,8 +211,12 @@ class StripModel(ABC):
         self.jacobian = ufl.derivative(residual, self.w, ufl.TrialFunction(self.W))
         # Assembled after every accepted step: with the Newton system's kernel flags the
         # strain energy takes 0.8 ms instead of 3.1 ms on the default honeycomb.
-        self.strain_energy_form = fem.form(self.strain_density * dx, jit_options=JIT_OPTIONS)
-        self.crack_energy_form = fem.form(self.crack_density * dx, jit_options=JIT_OPTIONS)
+        if strain_form is None:
+            strain_form = self.strain_density * dx
+        if crack_form is None:
+            crack_form = self.crack_density * dx
+        self.strain_energy_form = fem.form(strain_form, jit_options=JIT_OPTIONS)
+        self.crack_energy_form = fem.form(crack_form, jit_options=JIT_OPTIONS)
 
     def block_jacobian(self, free: str):
         """The Jacobian of one block only, `free` "mechanics" (u and p) or "phi": the

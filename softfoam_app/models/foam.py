@@ -26,7 +26,7 @@ class FoamModel(StripModel):
         return closed_form.bulk_fracture_energy(1.0, 1.0)
 
     def __init__(self, domain: Domain, case: Case, continuum=None):
-        """continuum: a reduced strip's law (materials.continuum.PathLaw) for the cells
+        """continuum: a reduced strip's law (materials.continuum.CellLaw) for the cells
         beyond its resolved band; required exactly when case.geometry is reduced."""
         reduced = bool(getattr(case.geometry, "reduced", False))
         if reduced != (continuum is not None):
@@ -75,29 +75,39 @@ class FoamModel(StripModel):
                 stabilisation = foam.pressure_stabilisation(
                     self.pressure, fem.Constant(msh, alpha), ufl.CellDiameter(msh), self.mu
                 )
-        if reduced:
-            chi = self.resolved
-            import os
-            lw = self.lateral_weight
-            gmod = float(os.environ.get("FAN_G", continuum.shear_modulus))
-            kmod = float(os.environ.get("FAN_K", 10.0)) * gmod
-            # The continuum's energy is weighted by 1 - chi, which is 0 in the lattice, but
-            # 0 * NaN is NaN: its law is not finite past its fitted range (l(s), extrapolated,
-            # reaches 0 at s = 9.76 on the 9 % zigzag, a stretch the walls at a crack tip
-            # reach). So it sees the identity in the lattice's cells (chi is DG0, 0 or 1).
-            F2c = (1 - chi) * F2 + chi * ufl.Identity(2)
-            Jf = ufl.det(F2c)
-            fan_w = gmod / 2 * (ufl.inner(F2c, F2c) + 1 - 3) - gmod * ufl.ln(Jf) + kmod / 2 * ufl.ln(Jf) ** 2
-            cont_w = lw * continuum.density(F2c) + (1 - lw) * fan_w if os.environ.get("FAN_NH") else continuum.density(F2c, lw)
-            self.strain_density = chi * self.strain_density + (1 - chi) * cont_w
-            self.crack_density = chi * self.crack_density
-            stabilisation = chi * stabilisation
-        self.energy_density = self.strain_density + self.crack_density + stabilisation
-
         degree = case.solver.quadrature_degree
-        dx = ufl.dx(msh, metadata={"quadrature_degree": degree} if degree else None)
-        residual = ufl.derivative(self.energy_density * dx, self.w, ufl.TestFunction(self.W))
-        self._complete_residual(residual, dx, u, u_old, v, phi, phi_old, psi)
+        metadata = {"quadrature_degree": degree} if degree else None
+        if reduced:
+            # Each energy over its own cells (cell tags): the lattice's neo-Hookean solid,
+            # phase field and stabilisation over SOLID_TAG, the continuum's law over
+            # CONTINUUM_TAG, with the fewest points that integrate it exactly for P1
+            # displacements (F2 is constant in a cell).
+            from softfoam_app.geometry.lattice_layout import CONTINUUM_TAG, SOLID_TAG
+
+            dx_tags = ufl.Measure("dx", domain=msh, subdomain_data=domain.cell_tags)
+            dx_solid = dx_tags(SOLID_TAG, metadata=metadata)
+            deg_u = DEGREES[elements][0]
+            continuum_degree = degree or max(1, 2 * (deg_u - 1))
+            dx_continuum = dx_tags(CONTINUUM_TAG, metadata={"quadrature_degree": continuum_degree})
+            continuum_density = continuum.density(F2, self.lateral_weight)
+            strain = self.strain_density * dx_solid + continuum_density * dx_continuum
+            crack = self.crack_density * dx_solid
+            energy = strain + crack
+            if stabilisation != 0:
+                energy = energy + stabilisation * dx_solid
+            # The plain measure for the rate terms (the viscosity is scaled by resolved).
+            dx = ufl.dx(msh, metadata=metadata)
+        else:
+            dx = ufl.dx(msh, metadata=metadata)
+            strain, crack = self.strain_density * dx, self.crack_density * dx
+            energy = (self.strain_density + self.crack_density + stabilisation) * dx
+        self.energy_density = (
+            None if reduced else self.strain_density + self.crack_density + stabilisation
+        )
+        residual = ufl.derivative(energy, self.w, ufl.TestFunction(self.W))
+        self._complete_residual(
+            residual, dx, u, u_old, v, phi, phi_old, psi, strain_form=strain, crack_form=crack
+        )
         self.oscillation = (
             PressureOscillation(msh, self.pressure) if self.fields["p"] is not None else None
         )

@@ -11,6 +11,10 @@
 - Fitted to the shipped zigzag honeycomb's mirror cell (9 %, stretches 1-3.4), the law
   holds W_eff, the stress and the lateral stretch within the 0.5 % tolerance at the
   stretches it left out (checked here against the cell's numbers, not the fit's report).
+- The mirror cell's shear modulus (measure.effective.shear_response) of a rectangle is
+  the closed form mu t^2; the zigzag cell's is the same from the side and the top shear, and
+  the fit holds g(s) within its tolerance; l and g continue past the knots as positive
+  exponentials (C1), and a state with det F < 0 has no finite energy.
 - Refused with what to change: a curve too coarse for its tolerance, a cell that is
   laterally unstable.
 """
@@ -81,7 +85,45 @@ def zigzag_curve(tmp_path_factory):
         1.0 + 0.025 * np.arange(97),
         (width, height),
         lateral_offsets=LATERAL_OFFSETS,
+        with_shear=True,
     )
+
+
+def tagged_rectangle(width, height, n=(2, 3)):
+    from dolfinx import mesh as dmesh
+    from mpi4py import MPI
+
+    msh = dmesh.create_rectangle(
+        MPI.COMM_WORLD, [[0.0, 0.0], [width, height]], list(n), dmesh.CellType.triangle
+    )
+    where = {
+        "left": lambda x: np.isclose(x[0], 0.0),
+        "right": lambda x: np.isclose(x[0], width),
+        "bottom": lambda x: np.isclose(x[1], 0.0),
+        "top": lambda x: np.isclose(x[1], height),
+    }
+    markers = {name: k + 1 for k, name in enumerate(where)}
+    found = [(dmesh.locate_entities_boundary(msh, 1, f), markers[k]) for k, f in where.items()]
+    facets = np.concatenate([f for f, _ in found])
+    values = np.concatenate([np.full(f.size, v, dtype=np.int32) for f, v in found])
+    order = np.argsort(facets)
+    return msh, dmesh.meshtags(msh, 1, facets[order], values[order]), markers
+
+
+def test_shear_modulus_of_a_rectangle_is_the_closed_form():
+    # W = mu/2 (F:F - 3) + K/2 (J - 1)^2 (p eliminated): g = W_,C12C12 C11 C22 = K (1 - J) J,
+    # which on the free path (S11 = mu + K (J - 1) J / t^2 = 0) is mu t^2.
+    from softfoam_app.case.material import Foam
+    from softfoam_app.measure.effective import effective_energy_curve
+
+    msh, tags, markers = tagged_rectangle(2.0, 3.0)
+    material = Foam()
+    result = effective_energy_curve(
+        msh, tags, markers, material, [1.0, 1.5, 2.5], (2.0, 3.0), with_shear=True
+    )
+    expected = material.shear_modulus * np.asarray(result["lateral_stretch"]) ** 2
+    np.testing.assert_allclose(result["shear_modulus"], expected, rtol=1e-6)
+    np.testing.assert_allclose(result["shear_modulus_top"], expected, rtol=1e-6)
 
 
 def test_ufl_density_is_the_numpy_energy(bulk_fit):
@@ -94,13 +136,53 @@ def test_ufl_density_is_the_numpy_energy(bulk_fit):
     F = np.array([[0.7, 0.2], [0.1, 1.8]])
     C = F.T @ F
     t, s = np.sqrt(C[0, 0]), np.sqrt(C[1, 1])
-    expected = float(law.energy_at(t, s)) + law.shear_modulus / 2 * C[0, 1] ** 2 / (
-        C[0, 0] * C[1, 1]
+    q = C[0, 1] ** 2 / (C[0, 0] * C[1, 1])
+    expected = float(law.energy_at(t, s, q))
+    assert expected == pytest.approx(
+        float(law.energy_at(t, s)) + float(law.shear_modulus(s)) / 2 * q / (1 - q), rel=1e-14
     )
     msh = dmesh.create_unit_square(MPI.COMM_WORLD, 2, 2)
     form = fem.form(law.density(ufl.as_matrix(F.tolist())) * ufl.dx(msh))
     total = MPI.COMM_WORLD.allreduce(fem.assemble_scalar(form), op=MPI.SUM)
     assert total == pytest.approx(expected, rel=1e-12)
+
+
+def test_no_finite_energy_at_negative_det_F(bulk_fit):
+    import ufl
+    from dolfinx import fem
+    from dolfinx import mesh as dmesh
+    from mpi4py import MPI
+
+    from softfoam_app.models.kernels import JIT_OPTIONS
+
+    # Through a field and with the models' compiler flags (a literal F2 is folded).
+    msh = dmesh.create_unit_square(MPI.COMM_WORLD, 1, 1)
+    u = fem.Function(fem.functionspace(msh, ("Lagrange", 1, (2,))))
+    law = bulk_fit.law
+    for F, finite in (([[0.7, 0.2], [0.1, 1.8]], True), ([[0.7, 0.2], [0.1, -1.8]], False)):
+        A = np.asarray(F) - np.eye(2)  # the inverted F has the C of a state with J > 0
+        u.interpolate(lambda x, A=A: A @ x[:2])
+        density = law.density(ufl.Identity(2) + ufl.grad(u))
+        form = fem.form(density * ufl.dx(msh), jit_options=JIT_OPTIONS)
+        energy = MPI.COMM_WORLD.allreduce(fem.assemble_scalar(form), op=MPI.SUM)
+        assert np.isfinite(energy) == finite
+
+
+def test_positive_functions_continue_as_exponentials(bulk_fit):
+    # l and g past the knots: ln l, ln g's tangent lines (C1 at the ends, positive, finite).
+    law = bulk_fit.law
+    last, first = law.knots[-1], law.knots[0]
+    for s0 in (first, last):
+        below, above = np.array([s0 - 1e-9]), np.array([s0 + 1e-9])
+        for order in (0, 1):
+            a, b = law.functions(below, order), law.functions(above, order)
+            for name in ("l", "g", "w"):
+                np.testing.assert_allclose(a[name], b[name], rtol=1e-6, atol=1e-8)
+    far = np.array([last + 5.0, last + 20.0, 0.2])
+    f = law.functions(far)
+    assert np.all(f["l"] > 0) and np.all(np.isfinite(f["l"]))
+    assert np.all(f["g"] > 0)
+    assert np.all(np.isfinite(law.energy_at(f["l"] * 1.1, far, 0.3)))
 
 
 def test_quadratic_lateral_term_is_convex_in_r(bulk_fit):
@@ -220,6 +302,28 @@ def test_zigzag_honeycomb_within_tolerance(zigzag_curve):
     assert np.max(np.abs(f["l"] - measured) / measured) < 0.005
     # The cell shrinks sideways to 0.16 at stretch 3: the law does too.
     assert float(law.path([3.0])["lateral_stretch"][0]) == pytest.approx(0.159, abs=0.002)
+
+
+def test_zigzag_honeycomb_shear_modulus(zigzag_curve):
+    # Measured by a small shear of the balanced cell: the side and the top shear give the
+    # same g (the cell is frame-indifferent); the law holds it within the tolerance at the
+    # stretches left out; at stretch 1 it is near the isotropic small-strain estimate, and
+    # it peaks (4-6 times that) at stretch 1.3-1.4, where the cell's walls swing upright.
+    g = np.asarray(zigzag_curve["shear_modulus"])
+    np.testing.assert_allclose(zigzag_curve["shear_modulus_top"], g, rtol=1e-6)
+    fit = fit_continuum(zigzag_curve, tolerance=0.005)
+    law = fit.law
+    s = np.asarray(zigzag_curve["stretch"])
+    left_out = ~np.isin(s, law.knots)
+    assert np.max(np.abs(law.shear_modulus(s[left_out]) / g[left_out] - 1)) < 0.005
+    assert fit.errors["shear"]["shear_modulus"] < 0.005
+    assert fit.shear["source"] == "measured"
+    isotropic = fit_continuum({k: v for k, v in zigzag_curve.items() if k != "shear_modulus"})
+    assert isotropic.shear["source"] == "isotropic estimate"
+    estimate = float(isotropic.law.shear_modulus(1.0))
+    assert g[0] == pytest.approx(estimate, rel=0.1)
+    assert 1.2 < s[np.argmax(g)] < 1.5
+    assert g.max() / g[0] > 4
 
 
 def test_a_curve_too_coarse_is_refused(zigzag_curve):
