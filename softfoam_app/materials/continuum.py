@@ -74,7 +74,7 @@ def hermite_pieces(x, y, m, extend_quadratic: bool) -> list[np.ndarray]:
 
 
 # The functions of s that stay positive: continued past the knots as exponentials.
-POSITIVE = ("l", "g")
+POSITIVE = ("l", "g", "v")
 
 
 def _poly(c, d):
@@ -97,6 +97,10 @@ class CellLaw:
     offset_range: tuple[float, float]
     shear: tuple[float, ...]  # per knot: g(s), the measured shear modulus (constant: equal)
     shear_slope: tuple[float, ...]
+    # per knot: the cell's viscous fraction f(s) (its path dissipation over a solid's);
+    # empty: none measured (the model takes the volume fraction)
+    viscosity: tuple[float, ...] = ()
+    viscosity_slope: tuple[float, ...] = ()
 
     def __post_init__(self):
         n = len(self.knots)
@@ -112,6 +116,8 @@ class CellLaw:
             "shear",
             "shear_slope",
         )
+        if self.viscosity:
+            names = (*names, "viscosity", "viscosity_slope")
         if any(len(getattr(self, name)) != n for name in names):
             raise ValueError("a cell law's knot data differ in length")
         if np.any(np.diff(self.knots) <= 0):
@@ -119,8 +125,10 @@ class CellLaw:
         lo, hi = self.offset_range
         if not lo < 0 < hi:
             raise ValueError(f"a cell law's offset range must contain 0, got {lo}, {hi}")
-        if min(self.shear) <= 0 or min(self.lateral) <= 0:
-            raise ValueError("a cell law's shear modulus and lateral stretch must be positive")
+        if min(self.shear) <= 0 or min(self.lateral) <= 0 or min(self.viscosity, default=1) <= 0:
+            raise ValueError(
+                "a cell law's shear modulus, lateral stretch and viscosity must be positive"
+            )
 
     @classmethod
     def with_constant_shear(cls, shear_modulus: float, **data) -> CellLaw:
@@ -141,7 +149,11 @@ class CellLaw:
             "l": hermite_pieces(self.knots, self.lateral, self.lateral_slope, False),
             "g": hermite_pieces(self.knots, self.shear, self.shear_slope, False),
         }
-        for name in POSITIVE:  # (value, slope) -> (ln value, slope / value) at both ends
+        if self.viscosity:
+            out["v"] = hermite_pieces(self.knots, self.viscosity, self.viscosity_slope, False)
+        for name in (
+            name for name in POSITIVE if name in out
+        ):  # (value, slope) -> (ln value, slope / value) at both ends
             for end in (0, -1):
                 c = out[name][end]
                 out[name][end] = np.array([np.log(c[0]), c[1] / c[0], 0.0, 0.0])
@@ -249,6 +261,8 @@ class CellLaw:
             d = s - float(origins[index])
             value = {}
             for name, p in pieces.items():
+                if name == "v":
+                    continue
                 if name in POSITIVE and index in (0, last):
                     value[name] = ufl.exp(float(p[index][0]) + float(p[index][1]) * d)
                 else:
@@ -266,6 +280,31 @@ class CellLaw:
             )
         return expression
 
+    def viscosity_fraction(self, F2):
+        """f(s) of a UFL in-plane deformation gradient F2 (s = sqrt(C22)): the continuum's
+        viscosity as a fraction of the solid's, or None where the law has none."""
+        if not self.viscosity:
+            return None
+        import ufl
+
+        s = ufl.sqrt((F2.T * F2)[1, 1])
+        pieces, origins = self.pieces()["v"], self._origins()
+        last = len(origins) - 1
+
+        def piece(index):
+            d = s - float(origins[index])
+            c = pieces[index]
+            if index in (0, last):
+                return ufl.exp(float(c[0]) + float(c[1]) * d)
+            return _poly(c, d)
+
+        expression = piece(last)
+        for index in range(last - 1, -1, -1):
+            expression = ufl.conditional(
+                ufl.lt(s, float(origins[index + 1])), piece(index), expression
+            )
+        return expression
+
     def summary(self) -> dict:
         return {
             "law": LAW,
@@ -276,5 +315,6 @@ class CellLaw:
             "offset_coefficients": [list(a) for a in self.offsets],
             "offset_range": list(self.offset_range),
             "shear_modulus": list(self.shear),
+            "viscous_fraction": list(self.viscosity),
             "small_strain_moduli": self.small_strain_moduli(),
         }

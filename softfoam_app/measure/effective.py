@@ -121,6 +121,10 @@ class MirrorCell:
         jacobian = ufl.derivative(residual, self.w, ufl.TrialFunction(self.W))
         self.energy_form = fem.form(density * dx)
         self.jacobian_form = fem.form(jacobian)
+        # |Grad du|^2 of a state increment (viscous_fraction).
+        self.increment = fem.Function(self.W, name="increment")
+        du, _ = ufl.split(self.increment)
+        self.gradient_square_form = fem.form(ufl.inner(ufl.grad(du), ufl.grad(du)) * dx)
         self._dofs = {}
 
         fdim = mesh.topology.dim - 1
@@ -382,6 +386,33 @@ def shear_response(cell: MirrorCell, stretch: float, c: float) -> dict[str, floa
     return out
 
 
+def viscous_fraction(balancer: Balancer, delta: float = 1e-3) -> float:
+    """The cell's viscous dissipation on its free path, as a fraction of a solid's.
+
+    The model's viscous term (eta/2) Grad(du/dt) : Grad(v) dissipates eta |Grad(du/dt)|^2
+    per unit area of solid. On the free uniaxial path the cell's walls move with
+    du/dt = (du/ds) ds/dt, du/ds the derivative of the balanced state, so the cell
+    dissipates eta D (ds/dt)^2 per unit cell area, D = int |Grad du/ds|^2 / (a b); a
+    homogeneous continuum with viscosity eta f on the same path, Grad du/dt =
+    diag(l'(s), 1) ds/dt, dissipates eta f (l'^2 + 1) (ds/dt)^2. Returns
+    f = D / (l'^2 + 1), by a forward difference over delta of the balanced states from the
+    last one in balancer.history (restored). The volume fraction would be f for walls that
+    follow the macroscopic motion affinely."""
+    cell = balancer.cell
+    stretch, c, state = balancer.history[-1]
+    ahead = stretch + delta
+    guess_c, guess = balancer._predict(ahead)
+    if not balancer.balance(ahead, guess_c, guess):
+        raise SolverError(f"W_eff: viscous fraction at stretch {stretch:.6g}: no balanced state")
+    c_ahead = cell.right_displacement.value.item()
+    cell.increment.x.array[:] = (cell.w.x.array - state) / delta
+    square = cell.total(cell.gradient_square_form) / (cell.width * cell.height)
+    slope = (c_ahead - c) / (cell.width * delta)
+    cell.w.x.array[:] = state
+    cell.right_displacement.value = c
+    return square / (slope**2 + 1)
+
+
 def lateral_states(cell: MirrorCell, stretch: float, c: float, offsets) -> list[list[float]]:
     """W_eff of the cell at the top stretch with its lateral stretch moved off the balanced
     one lx to lx exp(r), for each offset r: [r, W_eff] pairs, sorted by r, the balanced
@@ -415,6 +446,7 @@ def effective_energy_curve(
     with_lateral_stiffness: bool = False,
     lateral_offsets=(),
     with_shear: bool = False,
+    with_viscosity: bool = False,
 ) -> dict:
     """W_eff, nominal stress and lateral stretch of a mirror cell at the given stretches.
 
@@ -432,7 +464,8 @@ def effective_energy_curve(
     minima from its maxima, measure.homogenise); with lateral_offsets also lateral_states
     (per stretch, lateral_states' [r, W_eff] pairs: the cell off its free path); with
     with_shear also shear_modulus and shear_modulus_top (shear_response's g from the side
-    and the top shear: equal for a frame-indifferent cell).
+    and the top shear: equal for a frame-indifferent cell); with with_viscosity also
+    viscous_fraction (viscous_fraction's f).
     """
     targets = sorted({float(s) for s in stretches})
     if not targets:
@@ -461,6 +494,8 @@ def effective_energy_curve(
         out["lateral_states"] = []
     if with_shear:
         out["shear_modulus"], out["shear_modulus_top"] = [], []
+    if with_viscosity:
+        out["viscous_fraction"] = []
     for target in targets:
         balancer.advance_to(target)
         stretch, c, _ = balancer.history[-1]
@@ -485,6 +520,8 @@ def effective_energy_curve(
             shear = shear_response(cell, stretch, c)
             out["shear_modulus"].append(shear["shear_modulus"])
             out["shear_modulus_top"].append(shear["shear_modulus_top"])
+        if with_viscosity:
+            out["viscous_fraction"].append(float(viscous_fraction(balancer)))
     out["statistics"] = {
         "solves": cell.solves,
         "newton_iterations": cell.newton_iterations,

@@ -122,6 +122,10 @@ def curve_arrays(curve: dict) -> dict:
                 "buckles in shear): no continuum of this kind can stand for it; resolve the "
                 "whole strip"
             )
+    if "viscous_fraction" in curve:  # measured (measure.effective.viscous_fraction)
+        data["viscous_fraction"] = np.asarray(curve["viscous_fraction"], dtype=float)
+        if not np.all(data["viscous_fraction"] > 0):
+            raise ValueError("curve: viscous_fraction must be positive")
     if len({len(v) for v in data.values()}) != 1:
         raise ValueError(f"curve: {', '.join(keys)} differ in length")
     if not all(np.all(np.isfinite(data[k])) for k in keys[:4]):
@@ -170,6 +174,7 @@ def _law(data, coefficients, knots, bounds, shear_modulus) -> CellLaw:
     a = coefficients[knots]
     shear = np.broadcast_to(np.asarray(shear_modulus, dtype=float), data["stretch"].shape)
     shear = shear[knots]
+    viscosity = data["viscous_fraction"][knots] if "viscous_fraction" in data else np.zeros(0)
     return CellLaw(
         knots=tuple(float(v) for v in s),
         energy=tuple(float(v) for v in data["W_eff"][knots]),
@@ -181,6 +186,8 @@ def _law(data, coefficients, knots, bounds, shear_modulus) -> CellLaw:
         offset_range=bounds,
         shear=tuple(float(v) for v in shear),
         shear_slope=tuple(float(v) for v in _slopes(s, shear)),
+        viscosity=tuple(float(v) for v in viscosity),
+        viscosity_slope=tuple(float(v) for v in _slopes(s, viscosity)) if viscosity.size else (),
     )
 
 
@@ -195,6 +202,8 @@ def pointwise_errors(law: CellLaw, data: dict) -> dict[str, np.ndarray]:
     }
     if "shear_modulus" in data:
         model["shear_modulus"] = law.shear_modulus(s)
+    if "viscous_fraction" in data:
+        model["viscous_fraction"] = law.functions(s)["v"]
     errors = {}
     for key, value in model.items():
         measured = data[key]
@@ -245,6 +254,7 @@ def fit_continuum(
         )
     measured_shear = shear_modulus is None and "shear_modulus" in data
     held = HELD + (("shear_modulus",) if measured_shear else ())
+    held += ("viscous_fraction",) if "viscous_fraction" in data else ()
     knots = sorted(set(range(0, len(s), START_SPACING)) | {len(s) - 1})
     while True:
         law = _law(data, coefficients, knots, bounds, data.get("shear_modulus", 1.0))
@@ -301,6 +311,10 @@ def fit_continuum(
     if measured_shear:
         shear["measured"] = [float(v) for v in data["shear_modulus"]]
         fit_errors["shear"] = {"shear_modulus": float(np.max(errors["shear_modulus"][left_out]))}
+    if "viscous_fraction" in data:
+        fit_errors["viscosity"] = {
+            "viscous_fraction": float(np.max(errors["viscous_fraction"][left_out]))
+        }
     return ContinuumFit(
         law=law,
         stretches=tuple(float(v) for v in s),
@@ -339,6 +353,7 @@ def fit_for_case(case, stretches, comm) -> ContinuumFit:
         elements=case.solver.elements,
         lateral_offsets=LATERAL_OFFSETS,
         with_shear=True,
+        with_viscosity=True,
     )
     try:
         return fit_continuum(

@@ -186,12 +186,26 @@ class StripModel(ABC):
         ]
 
     def _complete_residual(
-        self, residual, dx, u, u_old, v, phi, phi_old, psi, strain_form=None, crack_form=None
+        self,
+        residual,
+        dx,
+        u,
+        u_old,
+        v,
+        phi,
+        phi_old,
+        psi,
+        strain_form=None,
+        crack_form=None,
+        viscous_measures=None,
     ) -> None:
         """Add the rate terms every strip model has, the viscous stress (eta/2) Grad(du/dt)
         and the phase kinetics (phi - phi_n)/(m dt) psi on the vertex rule, to the residual;
         set residual, its Jacobian and the forms of the measured energies (strain_density
-        and crack_density over dx, or the integrals strain_form and crack_form given)."""
+        and crack_density over dx, or the integrals strain_form and crack_form given).
+        viscous_measures: (factor, measure) pairs the viscous term is integrated over, each
+        with eta times its factor (a reduced strip: the lattice's cells and the
+        continuum's); None: eta over dx."""
         msh, mat = self.mesh, self.case.material
         dx_vertex = ufl.dx(msh, metadata={"quadrature_rule": "vertex", "quadrature_degree": 1})
         eta = fem.Constant(msh, mat.viscosity)
@@ -202,10 +216,15 @@ class StripModel(ABC):
         phi_rate = (a * (phi - phi_old) - c * dt * rates[self.fields["phi"]]) / dt
         # A reduced strip's continuum (resolved = 0 there) has no phase field and the
         # viscosity of its structure's solid only (resolved_viscosity, the volume fraction).
-        resolved, solid = self.resolved, self.resolved_viscosity
-        viscous = eta if resolved is None else eta * (resolved + (1 - resolved) * solid)
+        resolved = self.resolved
+        if viscous_measures is None:
+            solid = self.resolved_viscosity
+            factor = 1 if resolved is None else resolved + (1 - resolved) * solid
+            viscous_measures = [(factor, dx)]
         kinetics = 1 / mobility if resolved is None else resolved / mobility
-        residual += viscous / 2 * ufl.inner(ufl.grad(u_rate), ufl.grad(v)) * dx
+        for factor, measure in viscous_measures:
+            viscous = eta if factor == 1 else eta * factor
+            residual += viscous / 2 * ufl.inner(ufl.grad(u_rate), ufl.grad(v)) * measure
         residual += phi_rate * kinetics * psi * dx_vertex
         self.residual = residual
         self.jacobian = ufl.derivative(residual, self.w, ufl.TrialFunction(self.W))

@@ -95,18 +95,35 @@ class FoamModel(StripModel):
             energy = strain + crack
             if stabilisation != 0:
                 energy = energy + stabilisation * dx_solid
-            # The plain measure for the rate terms (the viscosity is scaled by resolved).
             dx = ufl.dx(msh, metadata=metadata)
+            # The continuum's viscosity: the cell's measured path dissipation as a fraction
+            # of the solid's, f(s) at the last accepted state (the volume fraction where the
+            # law has none).
+            f = continuum.viscosity_fraction(ufl.Identity(2) + ufl.grad(u_old))
+            if f is None:
+                f = self.resolved_viscosity
+            viscous_measures = [(1.0, dx_solid), (f, dx_continuum)]
         else:
             dx = ufl.dx(msh, metadata=metadata)
             strain, crack = self.strain_density * dx, self.crack_density * dx
             energy = (self.strain_density + self.crack_density + stabilisation) * dx
+            viscous_measures = None
         self.energy_density = (
             None if reduced else self.strain_density + self.crack_density + stabilisation
         )
         residual = ufl.derivative(energy, self.w, ufl.TestFunction(self.W))
         self._complete_residual(
-            residual, dx, u, u_old, v, phi, phi_old, psi, strain_form=strain, crack_form=crack
+            residual,
+            dx,
+            u,
+            u_old,
+            v,
+            phi,
+            phi_old,
+            psi,
+            strain_form=strain,
+            crack_form=crack,
+            viscous_measures=viscous_measures,
         )
         self.oscillation = (
             PressureOscillation(msh, self.pressure) if self.fields["p"] is not None else None
