@@ -61,11 +61,11 @@ class Continuum(Section):
     """Largest stretch of that curve; null: 1.2 times the largest hold stretch. Beyond it
     the law continues smoothly (its Taylor expansion), untested against the cell."""
     shear_modulus: Positive | None = None
-    """The continuum's shear modulus g (W gains g/2 q, q = C12^2/(C11 C22)); no shear path
-    of the cell is measured. null: the isotropic small-strain estimate E/(2 (1 + nu)) from
-    the cell's curve, times shear_factor."""
+    """A constant shear modulus g for the continuum (W gains g/2 q/(1 - q),
+    q = C12^2/(C11 C22)), times shear_factor. null: g(s) measured on the mirror cell (its
+    tangent response to a small shear at every stretch of the curve)."""
     shear_factor: Annotated[float, Field(ge=1, le=100)] = 1.0
-    """Multiplies the small-strain estimate when shear_modulus is null."""
+    """Multiplies the continuum's g (a sensitivity study; 1: as measured or given)."""
     offset_degree: Annotated[int, Field(ge=2, le=8)] = 2
     """Degree of the polynomial in r = ln(lateral stretch / free lateral stretch) fitted to
     the cell held off its free lateral stretch; 2: the lateral stiffness only (convex)."""

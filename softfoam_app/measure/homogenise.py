@@ -44,6 +44,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from softfoam_app.errors import CaseError
+from softfoam_app.geometry.cache import build_domain
 from softfoam_app.materials.continuum import CellLaw
 
 DEFAULT_TOLERANCE = 0.005
@@ -328,7 +329,6 @@ def fit_for_case(case, stretches, comm) -> ContinuumFit:
     """The continuum of a reduced strip's case (geometry.continuum), fitted before the strip
     is meshed: the mirror cell's curve from stretch 1 in steps of continuum.stretch_step
     to continuum.max_stretch (default 1.2 x the largest of the hold stretches given)."""
-    from softfoam_app.geometry.cache import build_domain
     from softfoam_app.measure.effective import effective_energy_curve, mirror_rectangle
 
     settings = case.geometry.continuum

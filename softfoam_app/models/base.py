@@ -26,6 +26,7 @@ import ufl
 from dolfinx import fem
 from mpi4py import MPI
 
+from softfoam_app.geometry.lattice_layout import CONTINUUM_TAG
 from softfoam_app.materials.scatter import scatter_factor
 from softfoam_app.models.kernels import JIT_OPTIONS
 
@@ -269,8 +270,6 @@ class StripModel(ABC):
 
     def _continuum(self) -> None:
         """Set resolved: 1 on the domain's SOLID_TAG cells, 0 on its CONTINUUM_TAG ones."""
-        from softfoam_app.geometry.lattice_layout import CONTINUUM_TAG
-
         tags = self.domain.cell_tags
         if tags is None:
             raise ValueError("a reduced strip's mesh needs its cell tags")

@@ -9,6 +9,7 @@ from dolfinx import fem
 
 from softfoam_app.case.schema import Case
 from softfoam_app.geometry.cache import Domain
+from softfoam_app.geometry.lattice_layout import CONTINUUM_TAG, SOLID_TAG
 from softfoam_app.materials import closed_form, foam
 from softfoam_app.models.base import (
     DEGREES,
@@ -82,8 +83,6 @@ class FoamModel(StripModel):
             # phase field and stabilisation over SOLID_TAG, the continuum's law over
             # CONTINUUM_TAG, with the fewest points that integrate it exactly for P1
             # displacements (F2 is constant in a cell).
-            from softfoam_app.geometry.lattice_layout import CONTINUUM_TAG, SOLID_TAG
-
             dx_tags = ufl.Measure("dx", domain=msh, subdomain_data=domain.cell_tags)
             dx_solid = dx_tags(SOLID_TAG, metadata=metadata)
             deg_u = DEGREES[elements][0]
