@@ -26,6 +26,7 @@ import ufl
 from dolfinx import fem
 from mpi4py import MPI
 
+from softfoam_app.geometry.lattice_layout import CONTINUUM_TAG
 from softfoam_app.materials.scatter import scatter_factor
 from softfoam_app.models.kernels import JIT_OPTIONS
 
@@ -96,6 +97,11 @@ class StripModel(ABC):
     analytic_is_bulk, loading_path, level_extras and add_summary_extras.
     """
 
+    resolved = None
+    """A reduced strip's indicator (DG0: 1 in the resolved lattice, 0 in the continuum);
+    None on every other strip."""
+    resolved_viscosity = 1.0
+    """The continuum's viscosity as a fraction of the solid's (set with resolved)."""
     analytic_is_bulk = True
     """bulk_fracture_energy is this model's own Gamma_0 on a bulk strip: the runner reports
     the fitted Gamma_0's error against it."""
@@ -180,11 +186,27 @@ class StripModel(ABC):
             ),
         ]
 
-    def _complete_residual(self, residual, dx, u, u_old, v, phi, phi_old, psi) -> None:
+    def _complete_residual(
+        self,
+        residual,
+        dx,
+        u,
+        u_old,
+        v,
+        phi,
+        phi_old,
+        psi,
+        strain_form=None,
+        crack_form=None,
+        viscous_measures=None,
+    ) -> None:
         """Add the rate terms every strip model has, the viscous stress (eta/2) Grad(du/dt)
         and the phase kinetics (phi - phi_n)/(m dt) psi on the vertex rule, to the residual;
         set residual, its Jacobian and the forms of the measured energies (strain_density
-        and crack_density over dx)."""
+        and crack_density over dx, or the integrals strain_form and crack_form given).
+        viscous_measures: (factor, measure) pairs the viscous term is integrated over, each
+        with eta times its factor (a reduced strip: the lattice's cells and the
+        continuum's); None: eta over dx."""
         msh, mat = self.mesh, self.case.material
         dx_vertex = ufl.dx(msh, metadata={"quadrature_rule": "vertex", "quadrature_degree": 1})
         eta = fem.Constant(msh, mat.viscosity)
@@ -193,14 +215,28 @@ class StripModel(ABC):
         a, c, dt = self.bdf_a, self.bdf_c, self.dt
         u_rate = (a * (u - u_old) - c * dt * rates[self.fields["u"]]) / dt
         phi_rate = (a * (phi - phi_old) - c * dt * rates[self.fields["phi"]]) / dt
-        residual += eta / 2 * ufl.inner(ufl.grad(u_rate), ufl.grad(v)) * dx
-        residual += phi_rate / mobility * psi * dx_vertex
+        # A reduced strip's continuum (resolved = 0 there) has no phase field and the
+        # viscosity of its structure's solid only (resolved_viscosity, the volume fraction).
+        resolved = self.resolved
+        if viscous_measures is None:
+            solid = self.resolved_viscosity
+            factor = 1 if resolved is None else resolved + (1 - resolved) * solid
+            viscous_measures = [(factor, dx)]
+        kinetics = 1 / mobility if resolved is None else resolved / mobility
+        for factor, measure in viscous_measures:
+            viscous = eta if factor == 1 else eta * factor
+            residual += viscous / 2 * ufl.inner(ufl.grad(u_rate), ufl.grad(v)) * measure
+        residual += phi_rate * kinetics * psi * dx_vertex
         self.residual = residual
         self.jacobian = ufl.derivative(residual, self.w, ufl.TrialFunction(self.W))
         # Assembled after every accepted step: with the Newton system's kernel flags the
         # strain energy takes 0.8 ms instead of 3.1 ms on the default honeycomb.
-        self.strain_energy_form = fem.form(self.strain_density * dx, jit_options=JIT_OPTIONS)
-        self.crack_energy_form = fem.form(self.crack_density * dx, jit_options=JIT_OPTIONS)
+        if strain_form is None:
+            strain_form = self.strain_density * dx
+        if crack_form is None:
+            crack_form = self.crack_density * dx
+        self.strain_energy_form = fem.form(strain_form, jit_options=JIT_OPTIONS)
+        self.crack_energy_form = fem.form(crack_form, jit_options=JIT_OPTIONS)
 
     def block_jacobian(self, free: str):
         """The Jacobian of one block only, `free` "mechanics" (u and p) or "phi": the
@@ -231,6 +267,58 @@ class StripModel(ABC):
             self.mesh, metadata={"quadrature_degree": 2}
         )
         return ufl.derivative(residual, self.w, masked(trial)) + held
+
+    def _continuum(self) -> None:
+        """Set resolved: 1 on the domain's SOLID_TAG cells, 0 on its CONTINUUM_TAG ones."""
+        tags = self.domain.cell_tags
+        if tags is None:
+            raise ValueError("a reduced strip's mesh needs its cell tags")
+        V0 = fem.functionspace(self.mesh, ("DG", 0))
+        self.resolved = fem.Function(V0, name="resolved")
+        self.resolved.x.array[:] = 1.0
+        self.resolved.x.array[V0.dofmap.list[tags.find(CONTINUUM_TAG), 0]] = 0.0
+        self.resolved.x.scatter_forward()
+        self.resolved_viscosity = self.case.geometry.volume_fraction
+        # The continuum cells that touch a wall's end (the fans between a wall end's nodes
+        # and the continuum) do not see their own lateral stretch: theirs is the wall's.
+        from dolfinx import la
+
+        V1 = fem.functionspace(self.mesh, ("Lagrange", 1))
+        lattice = self.resolved.x.array[V0.dofmap.list[:, 0]] > 0.5
+        touched = fem.Function(V1)
+        touched.x.array[np.unique(V1.dofmap.list[lattice])] = 1.0
+        touched.x.scatter_reverse(la.InsertMode.add)
+        touched.x.scatter_forward()
+        fan = (~lattice) & (touched.x.array[V1.dofmap.list].max(axis=1) > 0)
+        self.lateral_weight = fem.Function(V0, name="lateral_weight")
+        self.lateral_weight.x.array[:] = 1.0
+        self.lateral_weight.x.array[V0.dofmap.list[fan, 0]] = 0.0
+        self.lateral_weight.x.scatter_forward()
+
+    def hold_continuum_dofs(self) -> list:
+        """Dirichlet conditions on the phi (and p) dofs at the continuum's own nodes (those
+        no lattice cell on any rank touches): phi held at the initial phase, p at 0; neither
+        enters the continuum's energy."""
+        from dolfinx import la
+
+        V0 = self.resolved.function_space
+        lattice = self.resolved.x.array[V0.dofmap.list[:, 0]] > 0.5
+        held = [("phi", self.case.material.initial_phase)]
+        if self.fields.get("p") is not None:
+            held.append(("p", 0.0))
+        bcs = []
+        for name, value in held:
+            sub = self.W.sub(self.fields[name])
+            V, parent = sub.collapse()
+            touched = fem.Function(V)
+            touched.x.array[np.unique(V.dofmap.list[lattice])] = 1.0
+            touched.x.scatter_reverse(la.InsertMode.add)
+            touched.x.scatter_forward()
+            candidates = np.unique(V.dofmap.list[~lattice])
+            own = candidates[touched.x.array[candidates] == 0.0]
+            dofs = np.asarray(parent, dtype=np.int32).reshape(-1)[own]
+            bcs.append(fem.dirichletbc(fem.Constant(self.mesh, value), dofs, sub))
+        return bcs
 
     # ------------------------------------------------------------------ state
     def set_time(self, t: float, stretch: float) -> None:

@@ -9,6 +9,7 @@ from dolfinx import fem
 
 from softfoam_app.case.schema import Case
 from softfoam_app.geometry.cache import Domain
+from softfoam_app.geometry.lattice_layout import CONTINUUM_TAG, SOLID_TAG
 from softfoam_app.materials import closed_form, foam
 from softfoam_app.models.base import (
     DEGREES,
@@ -25,7 +26,14 @@ class FoamModel(StripModel):
     def bulk_fracture_energy() -> float:
         return closed_form.bulk_fracture_energy(1.0, 1.0)
 
-    def __init__(self, domain: Domain, case: Case):
+    def __init__(self, domain: Domain, case: Case, continuum=None):
+        """continuum: a reduced strip's law (materials.continuum.CellLaw) for the cells
+        beyond its resolved band; required exactly when case.geometry is reduced."""
+        reduced = bool(getattr(case.geometry, "reduced", False))
+        if reduced != (continuum is not None):
+            raise ValueError(
+                "FoamModel: a reduced strip needs its continuum law, and only it takes one"
+            )
         self.case = case
         self.domain = domain
         msh = domain.mesh
@@ -39,6 +47,8 @@ class FoamModel(StripModel):
         if deg_p:
             subs.insert(1, basix.ufl.element("Lagrange", cell, deg_p))
         self._state(subs)
+        if reduced:
+            self._continuum()
 
         # Material fields: 1 % scatter of mu and of the intrinsic fracture energy.
         self.mu = self._scatter(name="mu")
@@ -66,18 +76,62 @@ class FoamModel(StripModel):
                 stabilisation = foam.pressure_stabilisation(
                     self.pressure, fem.Constant(msh, alpha), ufl.CellDiameter(msh), self.mu
                 )
-        self.energy_density = self.strain_density + self.crack_density + stabilisation
-
         degree = case.solver.quadrature_degree
-        dx = ufl.dx(msh, metadata={"quadrature_degree": degree} if degree else None)
-        residual = ufl.derivative(self.energy_density * dx, self.w, ufl.TestFunction(self.W))
-        self._complete_residual(residual, dx, u, u_old, v, phi, phi_old, psi)
+        metadata = {"quadrature_degree": degree} if degree else None
+        if reduced:
+            # Each energy over its own cells (cell tags): the lattice's neo-Hookean solid,
+            # phase field and stabilisation over SOLID_TAG, the continuum's law over
+            # CONTINUUM_TAG, with the fewest points that integrate it exactly for P1
+            # displacements (F2 is constant in a cell).
+            dx_tags = ufl.Measure("dx", domain=msh, subdomain_data=domain.cell_tags)
+            dx_solid = dx_tags(SOLID_TAG, metadata=metadata)
+            deg_u = DEGREES[elements][0]
+            continuum_degree = degree or max(1, 2 * (deg_u - 1))
+            dx_continuum = dx_tags(CONTINUUM_TAG, metadata={"quadrature_degree": continuum_degree})
+            continuum_density = continuum.density(F2, self.lateral_weight)
+            strain = self.strain_density * dx_solid + continuum_density * dx_continuum
+            crack = self.crack_density * dx_solid
+            energy = strain + crack
+            if stabilisation != 0:
+                energy = energy + stabilisation * dx_solid
+            dx = ufl.dx(msh, metadata=metadata)
+            # The continuum's viscosity: the cell's measured path dissipation as a fraction
+            # of the solid's, f(s) at the last accepted state (the volume fraction where the
+            # law has none).
+            f = continuum.viscosity_fraction(ufl.Identity(2) + ufl.grad(u_old))
+            if f is None:
+                f = self.resolved_viscosity
+            viscous_measures = [(1.0, dx_solid), (f, dx_continuum)]
+        else:
+            dx = ufl.dx(msh, metadata=metadata)
+            strain, crack = self.strain_density * dx, self.crack_density * dx
+            energy = (self.strain_density + self.crack_density + stabilisation) * dx
+            viscous_measures = None
+        self.energy_density = (
+            None if reduced else self.strain_density + self.crack_density + stabilisation
+        )
+        residual = ufl.derivative(energy, self.w, ufl.TestFunction(self.W))
+        self._complete_residual(
+            residual,
+            dx,
+            u,
+            u_old,
+            v,
+            phi,
+            phi_old,
+            psi,
+            strain_form=strain,
+            crack_form=crack,
+            viscous_measures=viscous_measures,
+        )
         self.oscillation = (
             PressureOscillation(msh, self.pressure) if self.fields["p"] is not None else None
         )
 
         self._index_fields()
         self.bcs = self._boundary_conditions()
+        if reduced:
+            self.bcs += self.hold_continuum_dofs()
 
     # ------------------------------------------------------------------ state
     def initial_state(self) -> None:
