@@ -116,7 +116,7 @@ def resolved_rows_problem(resolved_rows: int, cells_y: int) -> str | None:
     if resolved_rows < 1:
         return (
             f"geometry.resolved_rows: {resolved_rows} rows resolve no lattice along the "
-            f"crack line; give 1 to geometry.cells_y ({cells_y})"
+            f"crack line; give a whole number from 1 to geometry.cells_y ({cells_y})"
         )
     if resolved_rows > cells_y:
         return (
