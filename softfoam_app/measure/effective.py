@@ -575,17 +575,23 @@ def effective_energies(case: Case, comm: MPI.Comm, partial: bool = False) -> dic
                 )
             },
         }
+    return mirror_cell_curve(case, stretches, comm, partial=partial)
+
+
+def mirror_cell_curve(case: Case, stretches, comm: MPI.Comm, **options) -> dict:
+    """effective_energy_curve on the case's own mirror cell (its mesh, material and
+    solver.elements), options passed on; with the cell's mesh file, cells and size."""
     cell = build_domain(case, comm, part="cell")
     _, _, width, height = mirror_rectangle(case.geometry)
     curve = effective_energy_curve(
         cell.mesh,
         cell.facet_tags,
         cell.markers,
-        mat,
+        case.material,
         stretches,
         (width, height),
         elements=case.solver.elements,
-        partial=partial,
+        **options,
     )
     cells = cell.mesh.topology.index_map(cell.mesh.topology.dim).size_global
     return {

@@ -44,7 +44,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from softfoam_app.errors import CaseError
-from softfoam_app.geometry.cache import build_domain
 from softfoam_app.materials.continuum import CellLaw
 
 DEFAULT_TOLERANCE = 0.005
@@ -329,7 +328,7 @@ def fit_for_case(case, stretches, comm) -> ContinuumFit:
     """The continuum of a reduced strip's case (geometry.continuum), fitted before the strip
     is meshed: the mirror cell's curve from stretch 1 in steps of continuum.stretch_step
     to continuum.max_stretch (default 1.2 x the largest of the hold stretches given)."""
-    from softfoam_app.measure.effective import effective_energy_curve, mirror_rectangle
+    from softfoam_app.measure.effective import mirror_cell_curve
 
     settings = case.geometry.continuum
     top = settings.max_stretch or 1.2 * max(stretches)
@@ -341,19 +340,8 @@ def fit_for_case(case, stretches, comm) -> ContinuumFit:
         )
     count = max(2 * START_SPACING, int(np.ceil((top - 1.0) / settings.stretch_step)))
     grid = 1.0 + (top - 1.0) * np.arange(count + 1) / count
-    cell = build_domain(case, comm, part="cell")
-    _, _, width, height = mirror_rectangle(case.geometry)
-    curve = effective_energy_curve(
-        cell.mesh,
-        cell.facet_tags,
-        cell.markers,
-        case.material,
-        grid,
-        (width, height),
-        elements=case.solver.elements,
-        lateral_offsets=LATERAL_OFFSETS,
-        with_shear=True,
-        with_viscosity=True,
+    curve = mirror_cell_curve(
+        case, grid, comm, lateral_offsets=LATERAL_OFFSETS, with_shear=True, with_viscosity=True
     )
     try:
         return fit_continuum(
