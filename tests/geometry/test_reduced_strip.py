@@ -2,7 +2,13 @@
 cells. At a homogeneous state F = diag(t, s) the strain energy is the lattice's density
 over the lattice's cells plus the law's W(t, s) times the continuum's area, and the
 residual is finite. The fit measures the continuum's viscous fraction f(s), which falls
-with the stretch as the walls swing upright."""
+with the stretch as the walls swing upright.
+
+The coupling against the resolved lattice: the tiny 5 x 3 strip, pre-cracked, ramped to a
+stretch of 2 (no wall breaks): the reduced strip's strain energy lies within 3 % of the
+fully resolved strip's with 1 resolved row, closer with 2 (measured 2026-12-22: -2.7 % and
+-1.7 %). A tie that carried no load, or a continuum of the wrong stiffness, misses by far
+more (the far field alone is a third of the energy per row)."""
 
 from __future__ import annotations
 
@@ -17,6 +23,7 @@ from softfoam_app.geometry.cache import build_domain
 from softfoam_app.geometry.lattice_layout import CONTINUUM_TAG, SOLID_TAG
 from softfoam_app.measure.homogenise import fit_for_case
 from softfoam_app.models.foam import FoamModel
+from softfoam_app.solve.integrator import TimeIntegrator
 
 
 @pytest.fixture(scope="module")
@@ -65,3 +72,40 @@ def test_continuum_viscosity_is_the_measured_fraction(reduced):
     assert law.viscosity, "the fit measures f(s)"
     f = law.functions([1.0, 1.4])["v"]
     assert f[0] > f[1] > 0
+
+
+RAMP_STRETCH = 2.0
+
+
+def ramped_strain_energy(cache_dir, rows):
+    """The tiny strip of 3 rows (rows resolved, None: all) at the end of its loading ramp."""
+    overrides = ["geometry.cells_y=3", f"loading.hold_stretches=[{RAMP_STRETCH}]"]
+    if rows is not None:
+        overrides += [
+            f"geometry.resolved_rows={rows}",
+            f"geometry.continuum.max_stretch={RAMP_STRETCH + 0.2}",
+            "geometry.continuum.stretch_step=0.025",
+        ]
+    case = tiny_honeycomb(cache_dir, overrides)
+    law = fit_for_case(case, [RAMP_STRETCH], MPI.COMM_WORLD).law if rows else None
+    model = FoamModel(build_domain(case), case, law)
+    integrator = TimeIntegrator(model)
+    model.initial_state()
+    integrator.reset()
+    t, ramp = 0.0, case.loading.ramp_time
+    while t < ramp - 1e-12:
+        t, _ = integrator.advance(t, RAMP_STRETCH, ramp)
+    return model.assemble_scalar(model.strain_energy_form), model.assemble_scalar(
+        model.crack_energy_form
+    )
+
+
+def test_the_coupling_against_the_resolved_strip(tmp_path_factory):
+    cache = tmp_path_factory.mktemp("ramp_meshes")
+    resolved, crack = ramped_strain_energy(cache, None)
+    reduced = [ramped_strain_energy(cache, rows) for rows in (1, 2)]
+    # the same pre-crack in each, no wall broken: the comparison is of the intact tie
+    assert all(c == pytest.approx(crack, rel=0.005) for _, c in reduced)
+    errors = [e / resolved - 1 for e, _ in reduced]
+    assert all(abs(e) < 0.03 for e in errors), errors
+    assert abs(errors[1]) < abs(errors[0]), errors
