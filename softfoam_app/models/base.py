@@ -215,13 +215,10 @@ class StripModel(ABC):
         a, c, dt = self.bdf_a, self.bdf_c, self.dt
         u_rate = (a * (u - u_old) - c * dt * rates[self.fields["u"]]) / dt
         phi_rate = (a * (phi - phi_old) - c * dt * rates[self.fields["phi"]]) / dt
-        # A reduced strip's continuum (resolved = 0 there) has no phase field and the
-        # viscosity of its structure's solid only (resolved_viscosity, the volume fraction).
+        # A reduced strip's continuum (resolved = 0 there) has no phase field.
         resolved = self.resolved
         if viscous_measures is None:
-            solid = self.resolved_viscosity
-            factor = 1 if resolved is None else resolved + (1 - resolved) * solid
-            viscous_measures = [(factor, dx)]
+            viscous_measures = [(1, dx)]
         kinetics = 1 / mobility if resolved is None else resolved / mobility
         for factor, measure in viscous_measures:
             viscous = eta if factor == 1 else eta * factor
@@ -281,28 +278,31 @@ class StripModel(ABC):
         self.resolved_viscosity = self.case.geometry.volume_fraction
         # The continuum cells that touch a wall's end (the fans between a wall end's nodes
         # and the continuum) do not see their own lateral stretch: theirs is the wall's.
-        from dolfinx import la
-
         V1 = fem.functionspace(self.mesh, ("Lagrange", 1))
-        lattice = self.resolved.x.array[V0.dofmap.list[:, 0]] > 0.5
-        touched = fem.Function(V1)
-        touched.x.array[np.unique(V1.dofmap.list[lattice])] = 1.0
-        touched.x.scatter_reverse(la.InsertMode.add)
-        touched.x.scatter_forward()
-        fan = (~lattice) & (touched.x.array[V1.dofmap.list].max(axis=1) > 0)
+        lattice, touched = self._lattice_touched(V1)
+        fan = (~lattice) & (touched[V1.dofmap.list].max(axis=1) > 0)
         self.lateral_weight = fem.Function(V0, name="lateral_weight")
         self.lateral_weight.x.array[:] = 1.0
         self.lateral_weight.x.array[V0.dofmap.list[fan, 0]] = 0.0
         self.lateral_weight.x.scatter_forward()
 
-    def hold_continuum_dofs(self) -> list:
-        """Dirichlet conditions on the phi (and p) dofs at the continuum's own nodes (those
-        no lattice cell on any rank touches): phi held at the initial phase, p at 0; neither
-        enters the continuum's energy."""
+    def _lattice_touched(self, V) -> tuple[np.ndarray, np.ndarray]:
+        """(the local cells that are lattice, a value > 0 at each dof of V that a lattice cell
+        on any rank touches, 0 elsewhere); V: a space with one dof block per node."""
         from dolfinx import la
 
         V0 = self.resolved.function_space
         lattice = self.resolved.x.array[V0.dofmap.list[:, 0]] > 0.5
+        touched = fem.Function(V)
+        touched.x.array[np.unique(V.dofmap.list[lattice])] = 1.0
+        touched.x.scatter_reverse(la.InsertMode.add)
+        touched.x.scatter_forward()
+        return lattice, touched.x.array
+
+    def hold_continuum_dofs(self) -> list:
+        """Dirichlet conditions on the phi (and p) dofs at the continuum's own nodes (those
+        no lattice cell on any rank touches): phi held at the initial phase, p at 0; neither
+        enters the continuum's energy."""
         held = [("phi", self.case.material.initial_phase)]
         if self.fields.get("p") is not None:
             held.append(("p", 0.0))
@@ -310,12 +310,9 @@ class StripModel(ABC):
         for name, value in held:
             sub = self.W.sub(self.fields[name])
             V, parent = sub.collapse()
-            touched = fem.Function(V)
-            touched.x.array[np.unique(V.dofmap.list[lattice])] = 1.0
-            touched.x.scatter_reverse(la.InsertMode.add)
-            touched.x.scatter_forward()
+            lattice, touched = self._lattice_touched(V)
             candidates = np.unique(V.dofmap.list[~lattice])
-            own = candidates[touched.x.array[candidates] == 0.0]
+            own = candidates[touched[candidates] == 0.0]
             dofs = np.asarray(parent, dtype=np.int32).reshape(-1)[own]
             bcs.append(fem.dirichletbc(fem.Constant(self.mesh, value), dofs, sub))
         return bcs
