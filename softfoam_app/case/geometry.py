@@ -106,6 +106,12 @@ class Lattice(Section):
     docs/theory/reduced_strip.md): G_released within 1 % of the resolved strip's; the
     crack speed 8.5 % slow with 2 rows, 0-4.5 % with 3, 1.8 % with 4 (16 x 8 cells); its
     Gamma_0 is not yet validated against resolved strips."""
+    resolved_behind: Annotated[int, Field(ge=1)] | None = None
+    """Reduced strip: resolve the band only from this many cells behind the pre-crack's tip
+    (at a vertical line that cuts walls between their ends); the continuum, its crack face
+    free, stands for the pre-cracked part before it. A crack needs a pre-crack about as
+    long as the strip is tall to start, and that part of the band carries nothing but
+    broken, unloaded walls. Half models only; null: the band runs the whole length."""
     continuum: Continuum = Continuum()
     """The reduced strip's continuum fit (used only with resolved_rows)."""
 
@@ -127,7 +133,26 @@ class Lattice(Section):
                     f"({', '.join(SIX_FOLD)}); {self.kind} has none: leave resolved_rows "
                     f"out (resolve the whole strip)"
                 )
-        elif "continuum" in self.model_fields_set:
+        if self.resolved_behind is not None:
+            if not self.reduced:
+                raise ValueError(
+                    "resolved_behind: only a reduced strip (resolved_rows below cells_y) has "
+                    "a continuum to stand for the pre-crack; give resolved_rows or leave "
+                    "resolved_behind out"
+                )
+            if self.resolved_behind >= self.precrack_cells:
+                raise ValueError(
+                    f"resolved_behind ({self.resolved_behind}) must be smaller than "
+                    f"precrack_cells ({self.precrack_cells}): give at most "
+                    f"{self.precrack_cells - 1}, or leave it out to resolve the whole band"
+                )
+            if not self.half_model:
+                raise ValueError(
+                    "resolved_behind: the continuum's pre-crack is its free bottom edge, "
+                    "which only a half model has; set half_model: true or leave "
+                    "resolved_behind out"
+                )
+        if self.resolved_rows is None and "continuum" in self.model_fields_set:
             raise ValueError(
                 "continuum: fit settings without geometry.resolved_rows (a reduced strip) "
                 "are never used; give resolved_rows or leave continuum out"

@@ -25,6 +25,7 @@ from softfoam_app.geometry.lattice_layout import (
     Layout,
     Pore,
     band_height,
+    band_start,
     cell_size,
     element_sizes,
     layout,
@@ -129,28 +130,32 @@ def generate(gmsh, geometry: Lattice, mesh: MeshSpec) -> None:
         return
     edge = band_height(geometry.kind, geometry.ligament_length, geometry.resolved_rows)
     low = lay.bottom if geometry.half_model else -edge
+    start = band_start(geometry)
     band = _solid(
         gmsh,
-        layout(geometry, window=(0.0, low, geometry.length, edge)),
-        0.0,
+        layout(geometry, window=(start, low, geometry.length, edge)),
+        start,
         low,
         geometry.length,
         edge,
     )
-    # band = _taper_wall_ends(gmsh, band, edge, geometry.length, lay.thickness, tol)
     occ = gmsh.model.occ
     blocks = [occ.addRectangle(0.0, edge, 0, geometry.length, lay.top - edge)]
     if not geometry.half_model:
         blocks.append(occ.addRectangle(0.0, lay.bottom, 0, geometry.length, low - lay.bottom))
+    if start > 0:  # the pre-cracked part before the band (half models only)
+        blocks.append(occ.addRectangle(0.0, low, 0, start, edge - low))
     out, _ = occ.fragment([(2, s) for s in band], [(2, b) for b in blocks])
     occ.synchronize()
     surfaces = [tag for dim, tag in out if dim == 2]
-    mesh_strip(gmsh, surfaces, lay, geometry, mesh, tol, continuum_edge=edge)
+    mesh_strip(gmsh, surfaces, lay, geometry, mesh, tol, continuum_edge=(start, edge))
 
 
-def _is_continuum(gmsh, surface: int, edge: float, tol: float) -> bool:
-    _, y0, _, _, y1, _ = gmsh.model.getBoundingBox(2, surface)
-    return y0 >= edge - tol or y1 <= -edge + tol
+def _is_continuum(gmsh, surface: int, band: tuple[float, float], tol: float) -> bool:
+    """A surface beyond the band's edge |y| = band[1], or before its start x = band[0]."""
+    _, y0, _, x1, y1, _ = gmsh.model.getBoundingBox(2, surface)
+    start, edge = band
+    return y0 >= edge - tol or y1 <= -edge + tol or (start > 0 and x1 <= start + tol)
 
 
 def continuum_size(geometry, mesh: MeshSpec) -> float:
@@ -181,47 +186,20 @@ def _continuum_sizes(gmsh, band_field: int, band, h_continuum: float):
     field.setAsBackgroundMesh(smallest)
 
 
-def _taper_wall_ends(gmsh, surfaces, edge: float, length: float, depth: float, tol: float):
-    """Cut the band's walls where they cross y = +-edge to a point on it (over depth), so
-    that each wall meets the continuum at one node: a wall end shared over its width would
-    impose the wall's own lateral stretch on the continuum there. Returns the surfaces."""
-    occ = gmsh.model.occ
-    tools = []
-    for dim, tag in gmsh.model.getBoundary([(2, s) for s in surfaces], oriented=False):
-        x0, y0, _, x1, y1, _ = gmsh.model.getBoundingBox(1, abs(tag))
-        if abs(y1 - y0) > tol or abs(abs(y0) - edge) > tol:
-            continue
-        y, inward = y0, (-1.0 if y0 > 0 else 1.0)
-        tip = 0.0 if x0 < tol else length if x1 > length - tol else (x0 + x1) / 2
-        for corner in (x0, x1):
-            if abs(corner - tip) < tol:
-                continue
-            # A triangle whose edge runs along the line tip -> (corner, y + inward depth),
-            # extended past both ends, and which covers the corner's side of it.
-            dx, dy = corner - tip, inward * depth
-            points = [
-                (tip - 0.5 * dx, y - 0.5 * dy),
-                (corner + 0.5 * dx, y + 1.5 * dy),
-                (corner + 1.5 * dx, y - 0.5 * dy),
-            ]
-            loop = [occ.addPoint(px, py, 0) for px, py in points]
-            lines = [occ.addLine(loop[k], loop[(k + 1) % 3]) for k in range(3)]
-            tools.append((2, occ.addPlaneSurface([occ.addCurveLoop(lines)])))
-    if not tools:
-        return surfaces
-    out, _ = occ.cut([(2, s) for s in surfaces], tools)
-    occ.synchronize()
-    return [tag for dim, tag in out if dim == 2]
-
-
 def mesh_strip(
-    gmsh, surfaces, lay, geometry, mesh: MeshSpec, tol: float, continuum_edge: float | None = None
+    gmsh,
+    surfaces,
+    lay,
+    geometry,
+    mesh: MeshSpec,
+    tol: float,
+    continuum_edge: tuple[float, float] | None = None,
 ) -> None:
     """Mark and mesh a drawn strip of solid (lattice or serpentine): pre-crack, edges, sizes.
 
     lay needs bottom, top and thickness; geometry length, precrack_length and half_model.
-    continuum_edge: a reduced strip's band edge; the surfaces beyond it are the continuum
-    (cell tag CONTINUUM_TAG, meshed from the walls' size at the edge to mesh.size_far).
+    continuum_edge: a reduced strip's band (its start x, its edge |y|); the surfaces beyond
+    it are the continuum (cell tag CONTINUUM_TAG, meshed at about a cell's size).
     """
     L, a = geometry.length, geometry.precrack_length
     occ = gmsh.model.occ

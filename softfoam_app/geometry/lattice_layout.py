@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from softfoam_app.log import warn
 
 SQ3 = math.sqrt(3.0)
@@ -109,6 +111,27 @@ def band_height(kind: str, l: float, rows: int) -> float:
     rows, so a horizontal mirror line of the lattice, which the walls cross at right angles.
     """
     return strip_height(kind, l, rows) / 2
+
+
+def band_start(geometry) -> float:
+    """x of the left edge of a reduced strip's band (0: the band runs the whole length).
+
+    With geometry.resolved_behind the band starts that many cells behind the pre-crack's
+    tip, at the vertical line within half a cell before that point that passes farthest
+    from every node of the lattice: it cuts walls between their ends, never along a wall,
+    and the continuum stands for the pre-cracked part before it.
+    """
+    behind = getattr(geometry, "resolved_behind", None)
+    if behind is None:
+        return 0.0
+    width = cell_size(geometry.kind, geometry.ligament_length)[0]
+    target = geometry.precrack_length - behind * width
+    l = geometry.ligament_length
+    pores = _pore_centres(geometry.kind, l, target - width, target + width, 0.0, 2 * l)
+    nodes = np.array([x for g in _ligaments(pores, l) for x in (g.start[0], g.end[0])])
+    candidates = target - np.linspace(0.0, width / 2, 33)
+    clearance = [np.abs(nodes - x).min() for x in candidates]
+    return float(candidates[int(np.argmax(clearance))])
 
 
 def resolved_rows_problem(resolved_rows: int, cells_y: int) -> str | None:

@@ -4,6 +4,10 @@
   around it, reflected about it, are the same pores (centres and orientations).
 - A band of 0 rows, or of more rows than the strip has, is refused with the key and what
   to change; 1 to cells_y rows are accepted.
+- A band that starts behind the pre-crack's tip (geometry.resolved_behind) starts within
+  half a cell before the asked-for point, on a vertical line clear of every node of the
+  lattice (so it never runs along a wall); it is refused without a reduced strip, when it
+  would resolve the whole pre-crack, and on a full model.
 """
 
 from __future__ import annotations
@@ -12,10 +16,14 @@ import math
 
 import pytest
 
+from softfoam_app.case.loading import case_from_dict
+from softfoam_app.errors import CaseError
 from softfoam_app.geometry import lattice_layout
 from softfoam_app.geometry.lattice_layout import (
+    _ligaments,
     _pore_centres,
     band_height,
+    band_start,
     resolved_rows_problem,
 )
 
@@ -63,3 +71,63 @@ def test_band_rows_refused_with_the_key():
     message = resolved_rows_problem(5, 4)
     assert "geometry.resolved_rows (5)" in message and "at most 4" in message
     assert all(resolved_rows_problem(k, 4) is None for k in range(1, 5))
+
+
+def lattice_case(kind="honeycomb_zigzag", **geometry):
+    geometry = {"kind": kind, "cells_x": 12, "cells_y": 4, "precrack_cells": 6, **geometry}
+    return case_from_dict(
+        {
+            "geometry": geometry,
+            "mesh": {},
+            "material": {},
+            "loading": {"hold_stretches": [2.5]},
+            "solver": {},
+            "output": {},
+        },
+        "c.yaml",
+    )
+
+
+@pytest.mark.parametrize(
+    "kind, half", [("honeycomb_zigzag", True), ("honeycomb_armchair", False), ("triangle", False)]
+)
+@pytest.mark.parametrize("behind", [1, 2, 5])
+def test_band_start_cuts_walls_between_their_ends(kind, half, behind):
+    geo = lattice_case(kind, half_model=half).geometry.model_copy(
+        update={"resolved_rows": 2, "resolved_behind": behind}
+    )
+    width = lattice_layout.cell_size(kind, L)[0]
+    target = geo.precrack_length - behind * width
+    x = band_start(geo)
+    assert target - width / 2 - 1e-9 <= x <= target + 1e-9
+    pores = _pore_centres(kind, L, x - width, x + width, -2 * L, 4 * L)
+    nodes = [p for g in _ligaments(pores, L) for p in (g.start, g.end)]
+    assert min(abs(px - x) for px, _ in nodes) > 0.1 * L
+
+
+def test_band_start_is_0_without_resolved_behind():
+    assert band_start(lattice_case(resolved_rows=2).geometry) == 0.0
+
+
+@pytest.mark.parametrize(
+    "geometry, words",
+    [
+        ({"resolved_behind": 2}, "only a reduced strip"),
+        ({"resolved_rows": 2, "resolved_behind": 6}, "give at most 5"),
+        (
+            {
+                "kind": "honeycomb_armchair",
+                "half_model": False,
+                "resolved_rows": 2,
+                "resolved_behind": 2,
+            },
+            "only a half model",
+        ),
+    ],
+)
+def test_resolved_behind_refused_with_the_key(geometry, words):
+    with pytest.raises(CaseError) as info:
+        lattice_case(**geometry)
+    message = str(info.value)
+    assert message.startswith("c.yaml: geometry") and "resolved_behind" in message
+    assert words in message

@@ -8,7 +8,10 @@ The coupling against the resolved lattice: the tiny 5 x 3 strip, pre-cracked, ra
 stretch of 2 (no wall breaks): the reduced strip's strain energy lies within 3 % of the
 fully resolved strip's with 1 resolved row, closer with 2 (measured 2026-12-22: -2.7 % and
 -1.7 %). A tie that carried no load, or a continuum of the wrong stiffness, misses by far
-more (the far field alone is a third of the energy per row)."""
+more (the far field alone is a third of the energy per row). A band that starts one cell
+behind the pre-crack's tip (geometry.resolved_behind, the continuum standing for the
+pre-cracked part) gives the same strain energy after the ramp within 1 % (measured
++0.1 %) with fewer dofs."""
 
 from __future__ import annotations
 
@@ -77,9 +80,10 @@ def test_continuum_viscosity_is_the_measured_fraction(reduced):
 RAMP_STRETCH = 2.0
 
 
-def ramped_strain_energy(cache_dir, rows):
-    """The tiny strip of 3 rows (rows resolved, None: all) at the end of its loading ramp."""
-    overrides = ["geometry.cells_y=3", f"loading.hold_stretches=[{RAMP_STRETCH}]"]
+def ramped_strain_energy(cache_dir, rows, extra=(), dofs=None):
+    """The tiny strip of 3 rows (rows resolved, None: all) at the end of its loading ramp;
+    (strain energy, crack energy). dofs: a list the model's dof count is appended to."""
+    overrides = ["geometry.cells_y=3", f"loading.hold_stretches=[{RAMP_STRETCH}]", *extra]
     if rows is not None:
         overrides += [
             f"geometry.resolved_rows={rows}",
@@ -89,6 +93,8 @@ def ramped_strain_energy(cache_dir, rows):
     case = tiny_honeycomb(cache_dir, overrides)
     law = fit_for_case(case, [RAMP_STRETCH], MPI.COMM_WORLD).law if rows else None
     model = FoamModel(build_domain(case), case, law)
+    if dofs is not None:
+        dofs.append(model.num_dofs())
     integrator = TimeIntegrator(model)
     model.initial_state()
     integrator.reset()
@@ -109,3 +115,13 @@ def test_the_coupling_against_the_resolved_strip(tmp_path_factory):
     errors = [e / resolved - 1 for e, _ in reduced]
     assert all(abs(e) < 0.03 for e in errors), errors
     assert abs(errors[1]) < abs(errors[0]), errors
+
+
+def test_a_band_that_starts_behind_the_precrack_tip(tmp_path_factory):
+    cache = tmp_path_factory.mktemp("behind_meshes")
+    longer = ["geometry.cells_x=8", "geometry.precrack_cells=4"]
+    dofs = []
+    whole, _ = ramped_strain_energy(cache, 1, longer, dofs)
+    behind, _ = ramped_strain_energy(cache, 1, [*longer, "geometry.resolved_behind=1"], dofs)
+    assert behind == pytest.approx(whole, rel=0.01)
+    assert dofs[1] < 0.8 * dofs[0], dofs
