@@ -108,10 +108,11 @@ class Lattice(Section):
     Gamma_0 is not yet validated against resolved strips."""
     resolved_behind: Annotated[int, Field(ge=1)] | None = None
     """Reduced strip: resolve the band only from this many cells behind the pre-crack's tip
-    (at a vertical line that cuts walls between their ends); the continuum, its crack face
-    free, stands for the pre-cracked part before it. A crack needs a pre-crack about as
-    long as the strip is tall to start, and that part of the band carries nothing but
-    broken, unloaded walls. Half models only; null: the band runs the whole length."""
+    (from a vertical line that cuts walls between their ends, left free) and leave the
+    pre-cracked band before it out. A crack needs a pre-crack about as long as the strip
+    is tall to start, and that part of the band only hangs, unloaded, from the continuum
+    above it, which moves there as a rigid body. Half models only; null: the band runs the
+    whole length."""
     continuum: Continuum = Continuum()
     """The reduced strip's continuum fit (used only with resolved_rows)."""
 
@@ -137,8 +138,8 @@ class Lattice(Section):
             if not self.reduced:
                 raise ValueError(
                     "resolved_behind: only a reduced strip (resolved_rows below cells_y) has "
-                    "a continuum to stand for the pre-crack; give resolved_rows or leave "
-                    "resolved_behind out"
+                    "a continuum to hold the strip above a shortened band; give "
+                    "resolved_rows or leave resolved_behind out"
                 )
             if self.resolved_behind >= self.precrack_cells:
                 raise ValueError(
@@ -148,9 +149,9 @@ class Lattice(Section):
                 )
             if not self.half_model:
                 raise ValueError(
-                    "resolved_behind: the continuum's pre-crack is its free bottom edge, "
-                    "which only a half model has; set half_model: true or leave "
-                    "resolved_behind out"
+                    "resolved_behind: a band that starts behind the pre-crack's tip is "
+                    "built for a half model only (the pre-crack on its free bottom edge); "
+                    "set half_model: true or leave resolved_behind out"
                 )
         if self.resolved_rows is None and "continuum" in self.model_fields_set:
             raise ValueError(

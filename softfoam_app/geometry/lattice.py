@@ -120,7 +120,10 @@ def generate(gmsh, geometry: Lattice, mesh: MeshSpec) -> None:
     A reduced strip (geometry.resolved_rows below cells_y) resolves the lattice only for
     |y| <= band_height(resolved_rows), a mirror line that the walls cross at right angles,
     and is a solid rectangle beyond it (cell tag CONTINUUM_TAG), fragmented with the band
-    so that they share nodes: each wall is cut to a point where it meets the rectangle.
+    so that they share nodes over the walls' full width where they meet the rectangle.
+    With geometry.resolved_behind the band starts at band_start, a few cells behind the
+    pre-crack's tip, with a free end: before it the pre-cracked band would only hang,
+    unloaded, from the continuum, which moves there as a rigid body.
     """
     lay = layout(geometry)
     tol = 1e-6 * geometry.ligament_length
@@ -143,19 +146,16 @@ def generate(gmsh, geometry: Lattice, mesh: MeshSpec) -> None:
     blocks = [occ.addRectangle(0.0, edge, 0, geometry.length, lay.top - edge)]
     if not geometry.half_model:
         blocks.append(occ.addRectangle(0.0, lay.bottom, 0, geometry.length, low - lay.bottom))
-    if start > 0:  # the pre-cracked part before the band (half models only)
-        blocks.append(occ.addRectangle(0.0, low, 0, start, edge - low))
     out, _ = occ.fragment([(2, s) for s in band], [(2, b) for b in blocks])
     occ.synchronize()
     surfaces = [tag for dim, tag in out if dim == 2]
-    mesh_strip(gmsh, surfaces, lay, geometry, mesh, tol, continuum_edge=(start, edge))
+    mesh_strip(gmsh, surfaces, lay, geometry, mesh, tol, continuum_edge=edge)
 
 
-def _is_continuum(gmsh, surface: int, band: tuple[float, float], tol: float) -> bool:
-    """A surface beyond the band's edge |y| = band[1], or before its start x = band[0]."""
-    _, y0, _, x1, y1, _ = gmsh.model.getBoundingBox(2, surface)
-    start, edge = band
-    return y0 >= edge - tol or y1 <= -edge + tol or (start > 0 and x1 <= start + tol)
+def _is_continuum(gmsh, surface: int, edge: float, tol: float) -> bool:
+    """A surface beyond the band's edge |y| = edge."""
+    _, y0, _, _, y1, _ = gmsh.model.getBoundingBox(2, surface)
+    return y0 >= edge - tol or y1 <= -edge + tol
 
 
 def continuum_size(geometry, mesh: MeshSpec) -> float:
@@ -193,13 +193,13 @@ def mesh_strip(
     geometry,
     mesh: MeshSpec,
     tol: float,
-    continuum_edge: tuple[float, float] | None = None,
+    continuum_edge: float | None = None,
 ) -> None:
     """Mark and mesh a drawn strip of solid (lattice or serpentine): pre-crack, edges, sizes.
 
     lay needs bottom, top and thickness; geometry length, precrack_length and half_model.
-    continuum_edge: a reduced strip's band (its start x, its edge |y|); the surfaces beyond
-    it are the continuum (cell tag CONTINUUM_TAG, meshed at about a cell's size).
+    continuum_edge: a reduced strip's band edge |y|; the surfaces beyond it are the continuum
+    (cell tag CONTINUUM_TAG, meshed at about a cell's size).
     """
     L, a = geometry.length, geometry.precrack_length
     occ = gmsh.model.occ

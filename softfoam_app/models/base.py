@@ -102,8 +102,6 @@ class StripModel(ABC):
     None on every other strip."""
     resolved_viscosity = 1.0
     """The continuum's viscosity as a fraction of the solid's (set with resolved)."""
-    held_phi_dofs = np.zeros(0, dtype=np.int32)
-    """A reduced strip's phi dofs held at the continuum's own nodes (hold_continuum_dofs)."""
     analytic_is_bulk = True
     """bulk_fracture_energy is this model's own Gamma_0 on a bulk strip: the runner reports
     the fitted Gamma_0's error against it."""
@@ -316,8 +314,6 @@ class StripModel(ABC):
             candidates = np.unique(V.dofmap.list[~lattice])
             own = candidates[touched[candidates] == 0.0]
             dofs = np.asarray(parent, dtype=np.int32).reshape(-1)[own]
-            if name == "phi":
-                self.held_phi_dofs = dofs
             bcs.append(fem.dirichletbc(fem.Constant(self.mesh, value), dofs, sub))
         return bcs
 

@@ -143,9 +143,7 @@ class FoamModel(StripModel):
         pre = self.domain.facet_tags.find(self.domain.markers["precrack"])
         V_phi = self.W.sub(self.fields["phi"])
         broken = fem.locate_dofs_topological(V_phi, fdim, pre)
-        # a reduced strip's continuum before the band has the pre-crack as its free edge;
-        # its own phi stays held at the initial phase
-        self.w.x.array[np.setdiff1d(broken, self.held_phi_dofs)] = 0.0
+        self.w.x.array[broken] = 0.0
         self.w.x.scatter_forward()
         self.w_old.x.array[:] = self.w.x.array
         self.top_displacement.value = 0.0

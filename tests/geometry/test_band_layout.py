@@ -121,7 +121,7 @@ def test_band_start_is_0_without_resolved_behind():
                 "resolved_rows": 2,
                 "resolved_behind": 2,
             },
-            "only a half model",
+            "for a half model only",
         ),
     ],
 )

@@ -9,9 +9,9 @@ stretch of 2 (no wall breaks): the reduced strip's strain energy lies within 3 %
 fully resolved strip's with 1 resolved row, closer with 2 (measured 2026-12-22: -2.7 % and
 -1.7 %). A tie that carried no load, or a continuum of the wrong stiffness, misses by far
 more (the far field alone is a third of the energy per row). A band that starts one cell
-behind the pre-crack's tip (geometry.resolved_behind, the continuum standing for the
-pre-cracked part) gives the same strain energy after the ramp within 1 % (measured
-+0.1 %) with fewer dofs."""
+behind the pre-crack's tip (geometry.resolved_behind, the pre-cracked band before it left
+out) gives the same strain energy after the ramp within 1 % (measured -0.1 %) with fewer
+dofs."""
 
 from __future__ import annotations
 

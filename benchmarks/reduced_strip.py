@@ -1,0 +1,155 @@
+"""The reduced strip against the fully resolved one: Gamma_0, crack speeds, dofs, wall time.
+
+    .venv/bin/python benchmarks/reduced_strip.py RUN_FOLDER [RUN_FOLDER ...]
+        [--reference docs/results/reduced_strip/2026-12-22/resolved_reference.json]
+        [--out benchmarks/out/reduced_strip.json]
+
+Each RUN_FOLDER is a finished `softfoam run` of a lattice strip (summary.json). A fully
+resolved run (no geometry.resolved_rows) is a reference; so is every strip of the
+--reference file (the resolved strips' numbers with their provenance). Each reduced run
+is set against the reference of the same cells_x, cells_y and precrack_cells: per level
+(matched by G) its crack speed and wall time, over the run its dofs and two-level
+Gamma_0, with the relative differences and the ratios. Prints a table and writes the
+JSON.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+OUT = Path(__file__).parent / "out" / "reduced_strip.json"
+
+
+def strip_key(geometry: dict) -> tuple[int, int, int]:
+    return geometry["cells_x"], geometry["cells_y"], geometry["precrack_cells"]
+
+
+def from_folder(folder: Path) -> dict:
+    summary = json.loads((folder / "summary.json").read_text())
+    geo = summary["case"]["geometry"]
+    return {
+        "folder": str(folder),
+        "key": strip_key(geo),
+        "resolved_rows": geo.get("resolved_rows"),
+        "resolved_behind": geo.get("resolved_behind"),
+        "elements": summary["case"]["solver"]["elements"],
+        "ranks": summary.get("ranks", 1),
+        "dofs": summary["mesh"]["dofs"],
+        "gamma_0": summary.get("gamma_0"),
+        "levels": [
+            {
+                "G": level["G"],
+                "v": level.get("v"),
+                "G_released": level.get("G_released"),
+                "wall_seconds": level.get("wall_seconds"),
+            }
+            for level in summary["levels"]
+        ],
+    }
+
+
+def compare(run: dict, ref: dict) -> dict:
+    levels = []
+    for level in run["levels"]:
+        match = [r for r in ref["levels"] if abs(r["G"] - level["G"]) < 1e-3 * r["G"]]
+        if not match or level["v"] is None:
+            continue
+        r = match[0]
+        levels.append(
+            {
+                **level,
+                "v_resolved": r["v"],
+                "v_error": level["v"] / r["v"] - 1,
+                "wall_ratio": (
+                    level["wall_seconds"] / r["wall_seconds"]
+                    if level["wall_seconds"] and r.get("wall_seconds")
+                    else None
+                ),
+            }
+        )
+    g0, g0_ref = run["gamma_0"], ref.get("gamma_0")
+    return {
+        **run,
+        "dofs_resolved": ref["dofs"],
+        "dofs_ratio": run["dofs"] / ref["dofs"],
+        "gamma_0_resolved": g0_ref,
+        "gamma_0_error": g0 / g0_ref - 1 if g0 is not None and g0_ref else None,
+        "levels": levels,
+    }
+
+
+def percent(x) -> str:
+    return "-" if x is None else f"{100 * x:+.2f} %"
+
+
+def table(rows: list[dict]) -> str:
+    lines = [
+        "| strip | resolved rows | dofs (ratio) | G | v (resolved) | v error | level wall s "
+        "(ratio) | Gamma_0 (resolved) | error |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for row in rows:
+        cx, cy, pre = row["key"]
+        rows_text = str(row["resolved_rows"]) + (
+            f", from {row['resolved_behind']} behind the tip" if row["resolved_behind"] else ""
+        )
+        for k, level in enumerate(row["levels"]):
+            first = k == 0
+            wall = level["wall_seconds"]
+            ratio = level["wall_ratio"]
+            lines.append(
+                "| "
+                + " | ".join(
+                    [
+                        f"{cx} x {cy} (pre-crack {pre})" if first else "",
+                        rows_text if first else "",
+                        f"{row['dofs']} ({row['dofs_ratio']:.2f})" if first else "",
+                        f"{level['G']:.3f}",
+                        f"{level['v']:.3f} ({level['v_resolved']:.3f})",
+                        percent(level["v_error"]),
+                        f"{wall:.0f}" + (f" ({ratio:.2f})" if ratio else "") if wall else "-",
+                        (
+                            f"{row['gamma_0']:.4f} ({row['gamma_0_resolved']:.4f})"
+                            if first and row["gamma_0"] is not None
+                            else ""
+                        ),
+                        percent(row["gamma_0_error"]) if first else "",
+                    ]
+                )
+                + " |"
+            )
+    return "\n".join(lines)
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("folders", nargs="+", type=Path)
+    parser.add_argument("--reference", type=Path, action="append", default=[])
+    parser.add_argument("--out", type=Path, default=OUT)
+    args = parser.parse_args(argv)
+    references = {}
+    for path in args.reference:
+        for strip in json.loads(path.read_text())["strips"]:
+            references[strip_key(strip)] = {**strip, "source": str(path)}
+    runs = [from_folder(f) for f in args.folders]
+    for run in runs:
+        if run["resolved_rows"] is None:
+            references[run["key"]] = run
+    rows = []
+    for run in runs:
+        if run["resolved_rows"] is None:
+            continue
+        ref = references.get(run["key"])
+        if ref is None:
+            raise SystemExit(f"{run['folder']}: no resolved strip of {run['key']} to compare with")
+        rows.append(compare(run, ref))
+    print(table(rows))
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps({"runs": rows}, indent=1) + "\n")
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
