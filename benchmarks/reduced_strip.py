@@ -1,7 +1,7 @@
 """The reduced strip against the fully resolved one: Gamma_0, crack speeds, dofs, wall time.
 
     .venv/bin/python benchmarks/reduced_strip.py RUN_FOLDER [RUN_FOLDER ...]
-        [--reference docs/results/reduced_strip/2026-12-22/resolved_reference.json]
+        [--reference docs/results/reduced_strip/2026-12-22_d04df7e/resolved_reference.json]
         [--out benchmarks/out/reduced_strip.json]
 
 Each RUN_FOLDER is a finished `softfoam run` of a lattice strip (summary.json). A fully
