@@ -187,13 +187,7 @@ def _continuum_sizes(gmsh, band_field: int, band, h_continuum: float):
 
 
 def mesh_strip(
-    gmsh,
-    surfaces,
-    lay,
-    geometry,
-    mesh: MeshSpec,
-    tol: float,
-    continuum_edge: float | None = None,
+    gmsh, surfaces, lay, geometry, mesh: MeshSpec, tol: float, continuum_edge: float | None = None
 ) -> None:
     """Mark and mesh a drawn strip of solid (lattice or serpentine): pre-crack, edges, sizes.
 
