@@ -60,11 +60,12 @@ class Steady(Section):
     atol: Positive = 1.0e-10
     """... or below atol."""
     max_iterations: Annotated[int, Field(ge=2, le=200)] = 30
-    """Newton iterations allowed for one steady solve (or one pseudo-time step)."""
-    pseudo_time_initial: Positive = 0.5
+    """Newton iterations allowed for one steady solve (a pseudo-time step of the start
+    gets at most 10: one that needs more is retried with a shorter step)."""
+    pseudo_time_initial: Positive = 0.1
     """First pseudo-time step of the moving-frame transient that starts the first speed
     (and any speed whose direct Newton solve failed); it grows until the steady state."""
-    pseudo_time_growth: Annotated[float, Field(gt=1, le=10)] = 2.0
+    pseudo_time_growth: Annotated[float, Field(gt=1, le=10)] = 8.0
     """Growth factor of the pseudo-time step after a converged step."""
     pseudo_time_steps: Annotated[int, Field(ge=1, le=1000)] = 60
     """Pseudo-time steps allowed before a speed counts as failed."""

@@ -38,6 +38,13 @@ LINE_SEARCH_HALVINGS = 6
 STEP_TOLERANCE = 1e-10
 ACTIVE_TOLERANCE = 1e-10
 RAMP_PSEUDO_TIME = 1e-4
+# The start fails fast: a ramp step or pseudo-time step that converges does so in 2-5
+# Newton iterations, and one that does not is cut (halved, quartered) after these many,
+# not after max_iterations; 4 ramp steps, not 20 (the bulk strip at h = 0.25-0.125 r:
+# 116 Newton iterations for the three starts at v = 0.3, against 185; the same states).
+RAMP_STEPS = 4
+RAMP_ITERATIONS = 8
+PSEUDO_STEP_ITERATIONS = 10
 MAX_PARAMETER_STEP = 0.1
 GUESS_PHI_FLOOR = 0.02
 DEBUG = bool(os.environ.get("SOFTFOAM_STEADY_DEBUG"))
@@ -214,9 +221,12 @@ class BorderedNewton:
             return False
         return self.ksp.getConvergedReason() > 0
 
-    def solve(self, bordered: bool = True) -> tuple[bool, int, float]:
+    def solve(
+        self, bordered: bool = True, max_iterations: int | None = None
+    ) -> tuple[bool, int, float]:
         """Newton from the current state: (converged, iterations, final residual norm)."""
         m, cfg = self.model, self.model.case.steady
+        max_iterations = max_iterations or cfg.max_iterations
         level = cfg.tip_level
         norm = self.residual_norm()
         tip_error = abs(m.tip_value(m.w.x.array) - level) if bordered else 0.0
@@ -227,7 +237,7 @@ class BorderedNewton:
                 return False, its, norm
             if (norm <= cfg.atol or norm <= cfg.rtol * first) and tip_error < 1e-10:
                 return True, its, norm
-            if its >= cfg.max_iterations:
+            if its >= max_iterations:
                 return False, its, norm
             self._jacobian()
             self.b.scale(-1.0)
@@ -305,7 +315,9 @@ class BorderedNewton:
             saved, mu = m.w.x.array.copy(), self.get_parameter()
             final = dtau > 1e4
             m.inv_dtau.value = 0.0 if final else 1.0 / dtau
-            ok, its, _ = self.solve(bordered)
+            ok, its, _ = self.solve(
+                bordered, max_iterations=None if final else PSEUDO_STEP_ITERATIONS
+            )
             its_total += its
             steps += 1
             if ok and final:
@@ -380,7 +392,13 @@ def guess_stretch(case, v: float) -> float:
     return stretch_for_energy(G / case.geometry.height, mat.shear_modulus, mat.bulk_modulus)
 
 
-def start(newton: BorderedNewton, v: float, stretch: float, ramp_steps: int = 20) -> dict:
+def start(
+    newton: BorderedNewton,
+    v: float,
+    stretch: float,
+    ramp_steps: int = RAMP_STEPS,
+    ramp_iterations: int = RAMP_ITERATIONS,
+) -> dict:
     """First state: the guess, its mechanics relaxed at fixed phi (the stretch ramped from
     the uniaxial guess), then the moving-frame transient with the tip held."""
     model = newton.model
@@ -403,7 +421,7 @@ def start(newton: BorderedNewton, v: float, stretch: float, ramp_steps: int = 20
             model.w.x.array[u_dofs] *= (target - 1.0) / (done - 1.0)
         model.set_stretch(target)
         model.apply_bcs()
-        ok, its, _ = newton.solve(bordered=False)
+        ok, its, _ = newton.solve(bordered=False, max_iterations=ramp_iterations)
         ramp += its
         if ok:
             done = target
