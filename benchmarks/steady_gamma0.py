@@ -3,7 +3,7 @@ sizes, extrapolated to h -> 0 at each speed, then to v -> 0.
 
     mpiexec -n 2 .venv/bin/python benchmarks/steady_gamma0.py cases/bulk_steady.yaml \
         --sizes 0.25 0.1767767 0.125 --speeds 1.0 0.3 0.1 0.03 0.01 \
-        --out docs/results/steady_state/2026-12-22_1d73e7f/gamma0.json
+        --out docs/results/steady_state/2026-12-22_a47b7f2/gamma0_default.json
 
 At every speed G(v, h) is extrapolated by Richardson (measure.richardson: the observed
 order, and the distance of the finest size from the limit as its error estimate). The
@@ -50,7 +50,9 @@ def main() -> None:
     p.add_argument("case")
     p.add_argument("--sizes", type=float, nargs=3, default=[0.25, 0.1767767, 0.125])
     p.add_argument("--speeds", type=float, nargs="+", default=[1.0, 0.3, 0.1, 0.03, 0.01])
-    p.add_argument("--out", default="docs/results/steady_state/2026-12-22_1d73e7f/gamma0.json")
+    p.add_argument(
+        "--out", default="docs/results/steady_state/2026-12-22_a47b7f2/gamma0_default.json"
+    )
     p.add_argument(
         "--set",
         dest="overrides",
