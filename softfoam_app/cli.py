@@ -27,6 +27,7 @@ from softfoam_app.io.restart import Interrupted
 from softfoam_app.measure.report import report
 from softfoam_app.scenes import run_scene
 from softfoam_app.studies.convergence import convergence
+from softfoam_app.studies.heights import height_study
 from softfoam_app.studies.sweep import sweep
 
 
@@ -64,17 +65,41 @@ def _parser() -> argparse.ArgumentParser:
         help="also append every message and a progress line every 30 s to FILE",
     )
     converge = sub.add_parser(
-        "converge", help="rerun a case at several crack-band sizes and extrapolate Gamma_0"
+        "converge",
+        help="rerun a case at several crack-band sizes (or strip heights) and extrapolate Gamma_0",
     )
     converge.add_argument("case")
     converge.add_argument(
         "--sizes",
         type=float,
         nargs="+",
-        default=[0.5, 0.25, 0.125],
-        help="mesh.size_band values (three, constant ratio, to extrapolate)",
+        default=None,
+        help="mesh.size_band values (three, constant ratio, to extrapolate; default "
+        "0.5 0.25 0.125)",
     )
-    converge.add_argument("--out", help="study folder (default: results/NAME_convergence)")
+    converge.add_argument(
+        "--heights",
+        type=float,
+        nargs="+",
+        help="the strip-height study instead: geometry.height values (r) of a continuum "
+        "strip, geometry.cells_y rows of a lattice or serpentine",
+    )
+    converge.add_argument(
+        "--keep-path",
+        action="store_true",
+        help="heights: keep the base case's path ahead of the pre-crack (default: scaled "
+        "with the height)",
+    )
+    converge.add_argument(
+        "--same-G",
+        action="store_true",
+        help="heights: hold the case's hold_G at every height (default: shifted by the "
+        "change of Gamma_0 predicted from the heights finished)",
+    )
+    converge.add_argument(
+        "--out",
+        help="study folder (default: results/NAME_convergence, results/NAME_heights)",
+    )
     converge.add_argument(
         "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE"
     )
@@ -287,7 +312,18 @@ def _command(args) -> int:
             f"{args.case}: scene: `softfoam {args.command}` works on fracture "
             f"cases only (this case is scene {case.scene}); use softfoam run"
         )
+    if args.command == "converge" and args.heights:
+        if args.sizes:
+            raise CaseError(
+                "converge: give --sizes (the crack-band study) or --heights (the "
+                "strip-height study), not both"
+            )
+        height_study(args.case, args.heights, args.out, args.overrides, args.keep_path, args.same_G)
+        return 0
     if args.command == "converge":
+        if args.keep_path or args.same_G:
+            raise CaseError("converge: --keep-path and --same-G belong to --heights")
+        args.sizes = args.sizes or [0.5, 0.25, 0.125]
         for size in args.sizes:  # every size must make a valid case before any run
             load_case(args.case, [*args.overrides, f"mesh.size_band={size}"])
         convergence(args.case, args.sizes, args.out, args.overrides)

@@ -1,0 +1,329 @@
+"""The strip-height study: `softfoam converge CASE --heights H1 H2 ...`.
+
+A fracture energy is a material property once the strip is tall enough that it stops
+changing. The study reruns a case at each height (geometry.height of a continuum strip,
+geometry.cells_y rows of a lattice or serpentine), one results folder per height, and
+reports Gamma_0 against H:
+
+- the pre-crack and the path ahead of it grow in proportion to the height (the crack's
+  start transient and its steady window scale with H), and so do loading.max_time and
+  loading.stop_before_end; --keep-path keeps the base case's path ahead (cheaper: the
+  unsteady check then says whether it was long enough);
+- the hold levels are G (loading.hold_G): the case's levels at the first height, and at
+  each later one the same levels shifted by the change of Gamma_0 predicted for it
+  (log-linear in H through the two tallest heights finished so far), so that G - Gamma_0,
+  which sets the speed on a line G = Gamma_0 + c v, stays about the same; --same-G holds
+  the case's levels at every height;
+- each level's steadiness (far/near speed within 10 %, the run's own check) is listed;
+- the change of Gamma_0 per doubling of H between neighbouring heights, the last one
+  named; where the last three heights (a constant ratio) converge, Gamma_0(H) =
+  Gamma_inf - c H^-q extrapolated to H -> infinity (Richardson in 1/H) with the distance of
+  the tallest from it as the error estimate and the height where Gamma_0 is within 1 % of
+  the limit; and always the power law Gamma_0 = A H^b and the logarithm a + b ln H fitted
+  over every height, with their residuals.
+
+Finished heights are reused, so an interrupted study resumes where it stopped.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from mpi4py import MPI
+
+from softfoam_app import log
+from softfoam_app.case.loading import load_case
+from softfoam_app.case.schema import Case
+from softfoam_app.errors import CaseError
+from softfoam_app.io import results
+from softfoam_app.io.results import results_dir
+from softfoam_app.measure import crack
+from softfoam_app.studies.convergence import finished_run
+
+CONVERGED_WITHIN = 0.01  # the height reported is where Gamma_0 is this close to the limit
+
+
+def is_rows(case: Case) -> bool:
+    """Heights counted in cell rows (lattices, serpentine), else lengths (r)."""
+    return hasattr(case.geometry, "cells_y")
+
+
+def check_heights(case_file: str, base: Case, heights: list[float]) -> None:
+    """Refuse a study that cannot run, before any run: the geometry, the levels, the
+    heights (each must also make a valid case: load_case says which key fails)."""
+    where = f"{case_file}: converge --heights"
+    if base.geometry.kind == "mesh_file":
+        raise CaseError(
+            f"{where}: a mesh_file geometry has its height in its mesh; the height study "
+            "needs a generated strip (bulk_strip, a lattice or serpentine)"
+        )
+    if base.steady is not None:
+        raise CaseError(
+            f"{where}: a steady case has no time-stepped levels; drop its steady section"
+        )
+    if not base.loading.hold_G:
+        raise CaseError(
+            f"{where}: the levels are held at G across heights; give loading.hold_G "
+            "(and loading.hold_stretches: null) instead of hold stretches"
+        )
+    if len(heights) < 2 or len(set(heights)) != len(heights):
+        raise CaseError(f"{where}: give at least two different heights (got {heights})")
+    if is_rows(base) and any(h != int(h) or h < 1 for h in heights):
+        raise CaseError(
+            f"{where}: a {base.geometry.kind} strip's heights are cell rows "
+            f"(geometry.cells_y): whole numbers from 1 (got {heights})"
+        )
+    if any(h <= 0 for h in heights):
+        raise CaseError(f"{where}: heights must be positive (got {heights})")
+
+
+def height_overrides(base: Case, height: float, keep_path: bool) -> list[str]:
+    """The --set overrides that put base at this height (pre-crack, path, times scaled)."""
+    geo, load = base.geometry, base.loading
+    if is_rows(base):
+        rows = int(height)
+        ratio = rows / geo.cells_y
+        pre = max(1, round(geo.precrack_cells * ratio))
+        ahead = geo.cells_x - geo.precrack_cells
+        if not keep_path:
+            ahead = max(1, round(ahead * ratio))
+        sets = [f"geometry.cells_y={rows}", f"geometry.precrack_cells={pre}"]
+        sets.append(f"geometry.cells_x={pre + ahead}")
+        path_ratio = ahead / (geo.cells_x - geo.precrack_cells)
+    else:
+        ratio = height / geo.height
+        pre = geo.precrack_length * ratio
+        ahead = geo.length - geo.precrack_length
+        if not keep_path:
+            ahead *= ratio
+        sets = [f"geometry.height={height:.10g}", f"geometry.precrack_length={pre:.10g}"]
+        sets.append(f"geometry.length={pre + ahead:.10g}")
+        path_ratio = ahead / (geo.length - geo.precrack_length)
+    if path_ratio != 1.0:
+        sets.append(f"loading.max_time={load.max_time * path_ratio:.10g}")
+        sets.append(f"loading.stop_before_end={load.stop_before_end * path_ratio:.10g}")
+    return sets
+
+
+def predicted_shift(finished: list[tuple[float, float]], height: float) -> float:
+    """Gamma_0 predicted at height minus Gamma_0 at the first height, from the finished
+    (height, Gamma_0) pairs in order: log-linear through the two tallest; 0 before two."""
+    if len(finished) < 2:
+        return 0.0
+    (h1, g1), (h2, g2) = sorted(finished[-2:])
+    predicted = g2 + (g2 - g1) * math.log(height / h2) / math.log(h2 / h1)
+    return round(predicted - finished[0][1], 4)
+
+
+def per_doubling(h1: float, g1: float, h2: float, g2: float) -> float:
+    """The relative change of Gamma_0 per doubling of H between two heights."""
+    return (g2 / g1) ** (math.log(2.0) / math.log(h2 / h1)) - 1.0
+
+
+def analyse(heights: list[float], gammas: list[float | None]) -> dict:
+    """The height study's answer from Gamma_0 at each height (None: no Gamma_0 there)."""
+    pairs = sorted((h, g) for h, g in zip(heights, gammas) if g is not None)
+    result: dict = {"doublings": [], "extrapolated": None, "laws": {}}
+    for (h1, g1), (h2, g2) in zip(pairs, pairs[1:]):
+        result["doublings"].append(
+            {"from": h1, "to": h2, "change_per_doubling": per_doubling(h1, g1, h2, g2)}
+        )
+    if result["doublings"]:
+        result["last_doubling_change"] = result["doublings"][-1]["change_per_doubling"]
+    if len(pairs) >= 3:
+        (h1, _), (h2, _), (h3, _) = pairs[-3:]
+        if math.isclose(h2 / h1, h3 / h2, rel_tol=1e-6):
+            ext = crack.richardson([1.0 / h for h, _ in pairs[-3:]], [g for _, g in pairs[-3:]])
+            if ext["status"] == "ok" and ext["order"] > 0:
+                limit, order, tallest = ext["value"], ext["order"], pairs[-1]
+                c = (limit - tallest[1]) * tallest[0] ** order
+                ext["height_within_1_percent"] = (
+                    (abs(c) / (CONVERGED_WITHIN * abs(limit))) ** (1.0 / order) if limit else None
+                )
+                ext["relative_error_estimate"] = ext["error_estimate"] / abs(limit)
+                result["extrapolated"] = ext
+            else:
+                result["not_extrapolated"] = (
+                    "Gamma_0 does not level off over the last three heights "
+                    f"({ext['status'] if ext['status'] != 'ok' else 'its differences grow'})"
+                )
+        else:
+            result["not_extrapolated"] = "the last three heights need a constant ratio"
+    if len(pairs) >= 2:
+        h = np.array([p[0] for p in pairs])
+        g = np.array([p[1] for p in pairs])
+        b, ln_a = np.polyfit(np.log(h), np.log(g), 1)
+        power = np.exp(ln_a) * h**b
+        slope, a = np.polyfit(np.log(h), g, 1)
+        logarithm = a + slope * np.log(h)
+        result["laws"] = {
+            "power": {
+                "A": float(np.exp(ln_a)),
+                "exponent": float(b),
+                "rms_relative": float(np.sqrt(np.mean((power / g - 1) ** 2))),
+            },
+            "logarithm": {
+                "a": float(a),
+                "b": float(slope),
+                "rms_relative": float(np.sqrt(np.mean((logarithm / g - 1) ** 2))),
+            },
+        }
+    return result
+
+
+def height_study(
+    case_file: str,
+    heights: list[float],
+    out: str | None,
+    overrides: list[str],
+    keep_path: bool = False,
+    same_G: bool = False,
+    comm: MPI.Comm = MPI.COMM_WORLD,
+) -> dict:
+    from softfoam_app.runner import run_case
+
+    base = load_case(case_file, overrides)
+    check_heights(case_file, base, heights)
+    for height in heights:  # every height must make a valid case before any run
+        load_case(case_file, [*overrides, *height_overrides(base, height, keep_path)])
+    folder = Path(out) if out else results_dir(base, None).with_name(base.name + "_heights")
+    unit = "rows" if is_rows(base) else "r"
+    rows, finished = [], []
+    for height in heights:
+        shift = 0.0 if same_G else predicted_shift(finished, height)
+        levels = [round(G + shift, 6) for G in base.loading.hold_G]
+        sets = [*overrides, *height_overrides(base, height, keep_path)]
+        case = load_case(case_file, [*sets, f"loading.hold_G={levels}"])
+        sub = folder / f"H_{height:g}"
+        summary = finished_run(sub, case) if comm.rank == 0 else None
+        summary = comm.bcast(summary, root=0)
+        if summary is None:
+            log.info(f"height {height:g} {unit}: running G = {levels} (shift {shift:+.4f})")
+            summary = run_case(case, str(sub), comm)
+        else:
+            log.info(f"height {height:g} {unit}: reusing {sub}")
+        levels_out = [
+            {
+                "G": lv.get("G"),
+                "v": lv.get("v"),
+                "status": lv.get("status"),
+                "speed_change": lv.get("velocity_fit", {}).get("speed_change"),
+                "steady": lv.get("status") == "steady" and "unsteady" not in lv,
+                "band_energy": lv.get("band_energy"),
+                "G_released": lv.get("G_released"),
+            }
+            for lv in summary["levels"]
+        ]
+        row = {
+            "height": height,
+            "height_r": case.geometry.height,
+            "case_overrides": sets[len(overrides) :],
+            "level_shift": shift,
+            "dofs": summary["mesh"]["dofs"],
+            "gamma_0": summary.get("gamma_0"),
+            "gamma_0_stderr": summary.get("gamma_0_stderr"),
+            "levels": levels_out,
+            "unsteady_levels": sum(
+                1 for lv in levels_out if lv["status"] == "steady" and not lv["steady"]
+            ),
+            "wall_seconds": sum(lv.get("wall_seconds", 0.0) for lv in summary["levels"]),
+            "folder": str(sub),
+        }
+        rows.append(row)
+        if row["gamma_0"] is not None:
+            finished.append((height, row["gamma_0"]))
+    result = {
+        "case": str(case_file),
+        "overrides": overrides,
+        "height_unit": unit,
+        "keep_path": keep_path,
+        "same_G": same_G,
+        "rows": rows,
+        **analyse([r["height_r"] for r in rows], [r["gamma_0"] for r in rows]),
+    }
+    if comm.rank == 0:
+        folder.mkdir(parents=True, exist_ok=True)
+    results.write_json_atomic(folder / "heights.json", result, comm)
+    if comm.rank == 0:
+        figure(result, folder / "heights.png")
+        print(format_table(result))
+    return result
+
+
+def format_table(result: dict) -> str:
+    def num(v, fmt):
+        return format(v, fmt) if v is not None else "-"
+
+    lines = [
+        f"{'H':>6} {'H (r)':>8} {'dofs':>8} {'Gamma_0':>9} {'stderr':>7} "
+        f"{'unsteady':>8} {'wall_s':>7}"
+    ]
+    for r in result["rows"]:
+        lines.append(
+            f"{r['height']:6.4g} {r['height_r']:8.4g} {r['dofs']:8d} {num(r['gamma_0'], '9.4f')} "
+            f"{num(r['gamma_0_stderr'], '7.4f')} {r['unsteady_levels']:8d} "
+            f"{r['wall_seconds']:7.0f}"
+        )
+    for d in result["doublings"]:
+        lines.append(
+            f"H {d['from']:.4g} -> {d['to']:.4g} r: {d['change_per_doubling']:+.2%} a doubling"
+        )
+    ext = result.get("extrapolated")
+    if ext:
+        lines.append(
+            f"levels off: Gamma_0(H -> inf) = {ext['value']:.4f} +- {ext['error_estimate']:.4f} "
+            f"(order {ext['order']:.2f} in 1/H; within 1 % from H = "
+            f"{num(ext['height_within_1_percent'], '.3g')} r)"
+        )
+    elif result.get("not_extrapolated"):
+        lines.append(f"not extrapolated: {result['not_extrapolated']}")
+    laws = result.get("laws")
+    if laws:
+        p, q = laws["power"], laws["logarithm"]
+        lines.append(
+            f"power law: Gamma_0 = {p['A']:.4g} H^{p['exponent']:.4f} "
+            f"(rms {p['rms_relative']:.2%}); logarithm: {q['a']:.4g} + {q['b']:.4g} ln H "
+            f"(rms {q['rms_relative']:.2%})"
+        )
+    return "\n".join(lines)
+
+
+def figure(result: dict, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = [r for r in result["rows"] if r["gamma_0"] is not None]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    if rows:
+        h = np.array([r["height_r"] for r in rows])
+        g = np.array([r["gamma_0"] for r in rows])
+        err = np.array([r["gamma_0_stderr"] or 0.0 for r in rows])
+        ax.errorbar(h, g, yerr=err, fmt="o-", capsize=3, label="Gamma_0 (fit stderr)")
+        laws = result.get("laws")
+        if laws:
+            hh = np.geomspace(h.min(), h.max(), 50)
+            p = laws["power"]
+            ax.plot(
+                hh, p["A"] * hh ** p["exponent"], "--", lw=0.8, label=f"A H^{p['exponent']:.3f}"
+            )
+        ext = result.get("extrapolated")
+        if ext:
+            ax.axhspan(
+                ext["value"] - ext["error_estimate"],
+                ext["value"] + ext["error_estimate"],
+                color="gray",
+                alpha=0.3,
+                label="H -> inf (Richardson)",
+            )
+    ax.set_xscale("log")
+    ax.set_xlabel("strip height H / r")
+    ax.set_ylabel("Gamma_0 / (r Wc)")
+    ax.set_title(f"height study: {Path(result['case']).name}")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

@@ -1,0 +1,90 @@
+"""`softfoam converge --heights`: the strip-height study on the tiny strip (seconds a
+height): each height's case scaled, the table, reuse of finished heights, and the
+refusals before any run. The arithmetic is checked against closed forms in
+tests/unit/test_heights.py."""
+
+import json
+import subprocess
+from pathlib import Path
+
+import pytest
+from conftest import TINY_STRIP, set_args, softfoam
+
+LEVELS = "loading.hold_G=[3.2,3.6]"
+
+
+def _heights(tmp: Path, *extra: str, levels: str = LEVELS) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        softfoam(
+            "converge",
+            TINY_STRIP,
+            "--heights",
+            "6",
+            "12",
+            "--out",
+            tmp / "study",
+            *extra,
+            *set_args(
+                f"mesh.cache_dir={tmp / 'meshes'}",
+                "loading.hold_stretches=null",
+                levels,
+                "output.fields=false",
+            ),
+        ),
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("heights")
+    proc = _heights(tmp)
+    assert proc.returncode == 0, proc.stderr
+    return tmp, proc, json.loads((tmp / "study" / "heights.json").read_text())
+
+
+def test_each_height_runs_its_scaled_strip(study):
+    _, proc, result = study
+    # the tiny strip: H 8, a 4 r pre-crack, 16 r of path ahead, max_time 60
+    expected = {6.0: (3.0, 15.0, 45.0), 12.0: (6.0, 30.0, 90.0)}
+    assert [r["height"] for r in result["rows"]] == [6.0, 12.0]
+    for row in result["rows"]:
+        summary = json.loads((Path(row["folder"]) / "summary.json").read_text())
+        geo, load = summary["case"]["geometry"], summary["case"]["loading"]
+        pre, length, max_time = expected[row["height"]]
+        assert geo["height"] == row["height"]
+        assert (geo["precrack_length"], geo["length"], load["max_time"]) == (pre, length, max_time)
+        # one height finished before the second: no Gamma_0 trend to shift the levels by
+        assert row["level_shift"] == 0.0 and load["hold_G"] == [3.2, 3.6]
+        assert row["gamma_0"] == summary["gamma_0"]
+        assert [lv["G"] for lv in row["levels"]] == [lv["G"] for lv in summary["levels"]]
+    (doubling,) = result["doublings"]
+    g6, g12 = (r["gamma_0"] for r in result["rows"])
+    assert doubling["change_per_doubling"] == pytest.approx(g12 / g6 - 1)
+    assert "a doubling" in proc.stdout and "power law" in proc.stdout
+    assert (Path(result["rows"][0]["folder"]).parent / "heights.png").stat().st_size > 0
+
+
+def test_finished_heights_are_reused(study):
+    tmp, _, result = study
+    proc = _heights(tmp)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr.count("reusing") == 2
+    assert json.loads((tmp / "study" / "heights.json").read_text()) == result
+
+
+@pytest.mark.parametrize(
+    ("extra", "levels", "message"),
+    [
+        ([], "loading.hold_stretches=[1.8,2.3]", "give loading.hold_G"),
+        (["--sizes", "0.5"], LEVELS, "not both"),
+        (["--heights", "6", "6"], LEVELS, "at least two different heights"),
+    ],
+)
+def test_refused_before_any_run(tmp_path, extra, levels, message):
+    proc = _heights(tmp_path, *extra, levels=levels)
+    assert proc.returncode == 2, proc.stderr
+    assert message in proc.stderr
+    assert not (tmp_path / "study").exists()

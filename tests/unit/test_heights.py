@@ -1,0 +1,86 @@
+"""The height study's arithmetic (studies.heights): the scaled case, the level shift, the
+change per doubling, the extrapolation to H -> infinity and the fitted laws, each against
+a closed form."""
+
+import math
+
+import pytest
+from conftest import TINY_HONEYCOMB, TINY_STRIP
+
+from softfoam_app.case.loading import load_case
+from softfoam_app.studies.heights import analyse, height_overrides, per_doubling, predicted_shift
+
+
+def _overrides_as_dict(sets):
+    return dict(s.split("=", 1) for s in sets)
+
+
+def test_a_continuum_strip_scales_its_precrack_path_and_times():
+    base = load_case(TINY_STRIP)  # H 8, L 20, pre-crack 4, max_time 60, stop 2
+    sets = _overrides_as_dict(height_overrides(base, 16.0, keep_path=False))
+    assert float(sets["geometry.height"]) == 16.0
+    assert float(sets["geometry.precrack_length"]) == 8.0
+    assert float(sets["geometry.length"]) == 8.0 + 2 * 16.0
+    assert float(sets["loading.max_time"]) == 120.0
+    assert float(sets["loading.stop_before_end"]) == 4.0
+    kept = _overrides_as_dict(height_overrides(base, 16.0, keep_path=True))
+    assert float(kept["geometry.length"]) == 8.0 + 16.0
+    assert "loading.max_time" not in kept
+
+
+def test_a_lattice_scales_in_whole_cells():
+    base = load_case(TINY_HONEYCOMB)
+    geo = base.geometry
+    sets = _overrides_as_dict(height_overrides(base, 2 * geo.cells_y, keep_path=False))
+    assert int(sets["geometry.cells_y"]) == 2 * geo.cells_y
+    assert int(sets["geometry.precrack_cells"]) == 2 * geo.precrack_cells
+    assert int(sets["geometry.cells_x"]) == 2 * geo.cells_x
+
+
+def test_level_shift_follows_the_log_linear_prediction():
+    assert predicted_shift([], 8.0) == 0.0
+    assert predicted_shift([(4.0, 1.0)], 8.0) == 0.0
+    # Gamma_0 = 1 + 0.1 log2(H / 4): at H = 32 it is 1.3, 0.3 above the first height's
+    assert predicted_shift([(4.0, 1.0), (8.0, 1.1), (16.0, 1.2)], 32.0) == pytest.approx(0.3)
+
+
+def test_change_per_doubling():
+    assert per_doubling(4.0, 1.0, 8.0, 1.12) == pytest.approx(0.12)
+    # over two doublings, 1.21 = 1.1^2: 10 % a doubling
+    assert per_doubling(4.0, 1.0, 16.0, 1.21) == pytest.approx(0.10)
+
+
+def test_a_levelling_curve_extrapolates_to_its_limit():
+    heights = [8.0, 16.0, 32.0, 64.0]
+    gammas = [2.0 - 3.0 / h for h in heights]  # order 1 in 1/H, limit 2
+    result = analyse(heights, gammas)
+    ext = result["extrapolated"]
+    assert ext["value"] == pytest.approx(2.0, rel=1e-12)
+    assert ext["order"] == pytest.approx(1.0, rel=1e-9)
+    assert ext["error_estimate"] == pytest.approx(3.0 / 64.0, rel=1e-9)
+    # 3 / H = 0.01 * 2 at H = 150
+    assert ext["height_within_1_percent"] == pytest.approx(150.0, rel=1e-9)
+    assert result["last_doubling_change"] == pytest.approx(
+        per_doubling(32, gammas[2], 64, gammas[3])
+    )
+
+
+def test_a_growing_curve_is_not_extrapolated_and_its_power_law_is_fitted():
+    heights = [2.0, 4.0, 8.0, 16.0]
+    gammas = [0.4 * h**0.16 for h in heights]  # 11.7 % a doubling, no limit
+    result = analyse(heights, gammas)
+    assert result["extrapolated"] is None
+    assert "does not level off" in result["not_extrapolated"]
+    power = result["laws"]["power"]
+    assert power["exponent"] == pytest.approx(0.16, rel=1e-9)
+    assert power["A"] == pytest.approx(0.4, rel=1e-9)
+    assert power["rms_relative"] < 1e-12
+    assert result["laws"]["logarithm"]["rms_relative"] > 1e-3
+    assert result["last_doubling_change"] == pytest.approx(2**0.16 - 1)
+
+
+def test_heights_without_gamma_are_left_out_and_uneven_ratios_not_extrapolated():
+    result = analyse([4.0, 8.0, 12.0, 20.0], [1.0, None, 1.1, 1.12])
+    assert [d["to"] for d in result["doublings"]] == [12.0, 20.0]
+    assert result["not_extrapolated"] == "the last three heights need a constant ratio"
+    assert math.isfinite(result["laws"]["logarithm"]["b"])
