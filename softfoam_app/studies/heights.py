@@ -10,10 +10,13 @@ reports Gamma_0 against H:
   loading.stop_before_end; --keep-path keeps the base case's path ahead (cheaper: the
   unsteady check then says whether it was long enough);
 - the hold levels are G (loading.hold_G): the case's levels at the first height, and at
-  each later one the same levels shifted by the change of Gamma_0 predicted for it
-  (log-linear in H through the two tallest heights finished so far), so that G - Gamma_0,
-  which sets the speed on a line G = Gamma_0 + c v, stays about the same; --same-G holds
-  the case's levels at every height;
+  each later one the same levels shifted by the change of G predicted for it at a common
+  crack speed (log-linear in H through the two tallest heights finished so far; Gamma_0
+  where their speeds do not overlap), so that the cracks run at about the same speeds;
+  --same-G holds the case's levels at every height;
+- G(v) is convex, so a Gamma_0 fitted over faster cracks lands lower: besides each
+  height's Gamma_0, G at one common speed (the middle of the speeds every height reached,
+  interpolated between each height's levels) is compared across heights, the same way;
 - each level's steadiness (far/near speed within 10 %, the run's own check) is listed;
 - the change of Gamma_0 per doubling of H between neighbouring heights, the last one
   named; where the last three heights (a constant ratio) converge, Gamma_0(H) =
@@ -117,15 +120,55 @@ def predicted_shift(finished: list[tuple[float, float]], height: float) -> float
     return round(predicted - finished[0][1], 4)
 
 
+def common_speed(curves: list[list[tuple[float, float]] | None]) -> tuple[float | None, list]:
+    """The middle v* of the speeds every curve (a height's steady (v, G) levels, None or
+    fewer than two: left out) reached, and each curve's G at v* (linear between levels)."""
+    usable = [sorted(c) for c in curves if c and len(c) >= 2]
+    if not usable:
+        return None, [None] * len(curves)
+    lo = max(c[0][0] for c in usable)
+    hi = min(c[-1][0] for c in usable)
+    if lo > hi:
+        return None, [None] * len(curves)
+    v = 0.5 * (lo + hi)
+    values = []
+    for c in curves:
+        if c and len(c) >= 2:
+            pts = sorted(c)
+            values.append(float(np.interp(v, [p[0] for p in pts], [p[1] for p in pts])))
+        else:
+            values.append(None)
+    return v, values
+
+
+def level_shift(finished: list[tuple[float, float | None, list | None]], height: float) -> float:
+    """The shift of the first height's levels for height, from the finished heights'
+    (H, Gamma_0, steady (v, G) levels): G at their common speed where they overlap, else
+    Gamma_0 (predicted_shift)."""
+    v, at_v = common_speed([f[2] for f in finished])
+    if v is not None and all(g is not None for g in at_v):
+        return predicted_shift([(f[0], g) for f, g in zip(finished, at_v)], height)
+    return predicted_shift([(f[0], f[1]) for f in finished if f[1] is not None], height)
+
+
 def per_doubling(h1: float, g1: float, h2: float, g2: float) -> float:
     """The relative change of Gamma_0 per doubling of H between two heights."""
     return (g2 / g1) ** (math.log(2.0) / math.log(h2 / h1)) - 1.0
 
 
-def analyse(heights: list[float], gammas: list[float | None]) -> dict:
-    """The height study's answer from Gamma_0 at each height (None: no Gamma_0 there)."""
+def analyse(heights: list[float], gammas: list[float | None], curves: list | None = None) -> dict:
+    """The height study's answer from Gamma_0 at each height (None: no Gamma_0 there);
+    with curves (each height's steady (v, G) levels), the same for G at their common
+    speed under "at_common_speed"."""
     pairs = sorted((h, g) for h, g in zip(heights, gammas) if g is not None)
     result: dict = {"doublings": [], "extrapolated": None, "laws": {}}
+    if curves is not None:
+        v, at_v = common_speed(curves)
+        result["at_common_speed"] = (
+            {"v": v, "G": at_v, **analyse(heights, at_v)}
+            if v is not None
+            else {"v": None, "status": "the heights' crack speeds do not overlap"}
+        )
     for (h1, g1), (h2, g2) in zip(pairs, pairs[1:]):
         result["doublings"].append(
             {"from": h1, "to": h2, "change_per_doubling": per_doubling(h1, g1, h2, g2)}
@@ -192,7 +235,7 @@ def height_study(
     unit = "rows" if is_rows(base) else "r"
     rows, finished = [], []
     for height in heights:
-        shift = 0.0 if same_G else predicted_shift(finished, height)
+        shift = 0.0 if same_G else level_shift(finished, height)
         levels = [round(G + shift, 6) for G in base.loading.hold_G]
         sets = [*overrides, *height_overrides(base, height, keep_path)]
         case = load_case(case_file, [*sets, f"loading.hold_G={levels}"])
@@ -232,8 +275,8 @@ def height_study(
             "folder": str(sub),
         }
         rows.append(row)
-        if row["gamma_0"] is not None:
-            finished.append((height, row["gamma_0"]))
+        row["curve"] = [[lv["v"], lv["G"]] for lv in levels_out if lv["status"] == "steady"]
+        finished.append((row["height_r"], row["gamma_0"], row["curve"]))
     result = {
         "case": str(case_file),
         "overrides": overrides,
@@ -241,7 +284,11 @@ def height_study(
         "keep_path": keep_path,
         "same_G": same_G,
         "rows": rows,
-        **analyse([r["height_r"] for r in rows], [r["gamma_0"] for r in rows]),
+        **analyse(
+            [r["height_r"] for r in rows],
+            [r["gamma_0"] for r in rows],
+            [r["curve"] for r in rows],
+        ),
     }
     if comm.rank == 0:
         folder.mkdir(parents=True, exist_ok=True)
@@ -279,6 +326,23 @@ def format_table(result: dict) -> str:
         )
     elif result.get("not_extrapolated"):
         lines.append(f"not extrapolated: {result['not_extrapolated']}")
+    common = result.get("at_common_speed")
+    if common and common.get("v") is not None:
+        values = ", ".join(num(g, ".4f") for g in common["G"])
+        changes = ", ".join(f"{d['change_per_doubling']:+.2%}" for d in common["doublings"])
+        lines.append(
+            f"G at the common speed v = {common['v']:.3g}: {values} ({changes} a doubling)"
+        )
+        ext = common.get("extrapolated")
+        if ext:
+            lines.append(
+                f"  levels off: G(v, H -> inf) = {ext['value']:.4f} +- "
+                f"{ext['error_estimate']:.4f} (order {ext['order']:.2f} in 1/H)"
+            )
+        elif common.get("not_extrapolated"):
+            lines.append(f"  not extrapolated: {common['not_extrapolated']}")
+    elif common:
+        lines.append(f"G at a common speed: {common['status']}")
     laws = result.get("laws")
     if laws:
         p, q = laws["power"], laws["logarithm"]
@@ -310,6 +374,10 @@ def figure(result: dict, path: Path) -> None:
             ax.plot(
                 hh, p["A"] * hh ** p["exponent"], "--", lw=0.8, label=f"A H^{p['exponent']:.3f}"
             )
+        common = result.get("at_common_speed") or {}
+        if common.get("v") is not None:
+            pts = [(r["height_r"], g) for r, g in zip(result["rows"], common["G"]) if g]
+            ax.plot(*zip(*pts), "s-", label=f"G at v = {common['v']:.3g} r m Wc")
         ext = result.get("extrapolated")
         if ext:
             ax.axhspan(
@@ -321,7 +389,7 @@ def figure(result: dict, path: Path) -> None:
             )
     ax.set_xscale("log")
     ax.set_xlabel("strip height H / r")
-    ax.set_ylabel("Gamma_0 / (r Wc)")
+    ax.set_ylabel("Gamma_0, G / (r Wc)")
     ax.set_title(f"height study: {Path(result['case']).name}")
     ax.legend(fontsize=8)
     fig.tight_layout()

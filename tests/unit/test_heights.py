@@ -8,7 +8,14 @@ import pytest
 from conftest import TINY_HONEYCOMB, TINY_STRIP
 
 from softfoam_app.case.loading import load_case
-from softfoam_app.studies.heights import analyse, height_overrides, per_doubling, predicted_shift
+from softfoam_app.studies.heights import (
+    analyse,
+    common_speed,
+    height_overrides,
+    level_shift,
+    per_doubling,
+    predicted_shift,
+)
 
 
 def _overrides_as_dict(sets):
@@ -84,3 +91,28 @@ def test_heights_without_gamma_are_left_out_and_uneven_ratios_not_extrapolated()
     assert [d["to"] for d in result["doublings"]] == [12.0, 20.0]
     assert result["not_extrapolated"] == "the last three heights need a constant ratio"
     assert math.isfinite(result["laws"]["logarithm"]["b"])
+
+
+def test_common_speed_is_the_middle_of_the_overlap_and_G_is_interpolated():
+    curves = [[(0.5, 3.0), (1.5, 4.0)], [(1.0, 3.6), (2.0, 4.6)], None, [(0.8, 3.1)]]
+    v, values = common_speed(curves)
+    assert v == pytest.approx(1.25)  # the overlap of [0.5, 1.5] and [1.0, 2.0]
+    assert values[2:] == [None, None]
+    assert values[:2] == pytest.approx([3.75, 3.85])
+    assert common_speed([[(0.1, 1.0), (0.2, 1.1)], [(0.5, 2.0), (0.9, 2.5)]]) == (
+        None,
+        [None, None],
+    )
+
+
+def test_levels_shift_by_the_change_at_equal_speed_not_of_the_intercept():
+    # the taller strip needs 0.2 more G at every speed, but its levels ran faster, so its
+    # own intercept is only 0.1 higher: the shift follows the 0.2
+    finished = [
+        (10.0, 2.5, [(0.5, 3.0), (1.5, 4.0)]),
+        (20.0, 2.6, [(1.0, 3.7), (2.0, 4.7)]),
+    ]
+    assert level_shift(finished, 40.0) == pytest.approx(0.4)
+    # no common speed: the intercepts
+    finished[1] = (20.0, 2.6, [(3.0, 5.0), (4.0, 6.0)])
+    assert level_shift(finished, 40.0) == pytest.approx(0.2)
