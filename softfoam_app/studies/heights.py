@@ -189,7 +189,7 @@ def analyse(heights: list[float], gammas: list[float | None], curves: list | Non
                 result["extrapolated"] = ext
             else:
                 result["not_extrapolated"] = (
-                    "Gamma_0 does not level off over the last three heights "
+                    "the values do not level off over the last three heights "
                     f"({ext['status'] if ext['status'] != 'ok' else 'its differences grow'})"
                 )
         else:

@@ -77,7 +77,7 @@ def test_a_growing_curve_is_not_extrapolated_and_its_power_law_is_fitted():
     gammas = [0.4 * h**0.16 for h in heights]  # 11.7 % a doubling, no limit
     result = analyse(heights, gammas)
     assert result["extrapolated"] is None
-    assert "does not level off" in result["not_extrapolated"]
+    assert "do not level off" in result["not_extrapolated"]
     power = result["laws"]["power"]
     assert power["exponent"] == pytest.approx(0.16, rel=1e-9)
     assert power["A"] == pytest.approx(0.4, rel=1e-9)
