@@ -124,7 +124,7 @@ def common_speed(curves: list[list[tuple[float, float]] | None]) -> tuple[float 
     """The middle v* of the speeds every curve (a height's steady (v, G) levels, None or
     fewer than two: left out) reached, and each curve's G at v* (linear between levels)."""
     usable = [sorted(c) for c in curves if c and len(c) >= 2]
-    if not usable:
+    if len(usable) < 2:
         return None, [None] * len(curves)
     lo = max(c[0][0] for c in usable)
     hi = min(c[-1][0] for c in usable)
@@ -167,7 +167,11 @@ def analyse(heights: list[float], gammas: list[float | None], curves: list | Non
         result["at_common_speed"] = (
             {"v": v, "G": at_v, **analyse(heights, at_v)}
             if v is not None
-            else {"v": None, "status": "the heights' crack speeds do not overlap"}
+            else {
+                "v": None,
+                "status": "fewer than two heights with two steady levels, or their crack "
+                "speeds do not overlap",
+            }
         )
     for (h1, g1), (h2, g2) in zip(pairs, pairs[1:]):
         result["doublings"].append(
@@ -331,7 +335,8 @@ def format_table(result: dict) -> str:
         values = ", ".join(num(g, ".4f") for g in common["G"])
         changes = ", ".join(f"{d['change_per_doubling']:+.2%}" for d in common["doublings"])
         lines.append(
-            f"G at the common speed v = {common['v']:.3g}: {values} ({changes} a doubling)"
+            f"G at the common speed v = {common['v']:.3g}: {values}"
+            + (f" ({changes} a doubling)" if changes else "")
         )
         ext = common.get("extrapolated")
         if ext:

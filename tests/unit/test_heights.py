@@ -116,3 +116,10 @@ def test_levels_shift_by_the_change_at_equal_speed_not_of_the_intercept():
     # no common speed: the intercepts
     finished[1] = (20.0, 2.6, [(3.0, 5.0), (4.0, 6.0)])
     assert level_shift(finished, 40.0) == pytest.approx(0.2)
+
+
+def test_one_usable_curve_has_no_common_speed():
+    assert common_speed([[(0.5, 3.0), (1.5, 4.0)], [(1.0, 3.6)]]) == (None, [None, None])
+    result = analyse([10.0, 20.0], [2.5, None], [[(0.5, 3.0), (1.5, 4.0)], [(1.0, 3.6)]])
+    assert result["at_common_speed"]["v"] is None
+    assert "fewer than two heights" in result["at_common_speed"]["status"]
