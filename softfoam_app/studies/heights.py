@@ -220,6 +220,26 @@ def analyse(heights: list[float], gammas: list[float | None], curves: list | Non
     return result
 
 
+def energy_split(level: dict) -> dict:
+    """A level's speed, steadiness and where its G goes, per unit crack advance over the
+    steady window: the phase-field band left behind (band_energy), the strain energy left
+    in the wake (G - G_released: what the far field released less than G), and the rest
+    of the released energy, dissipated by the phase kinetics and the viscous stress
+    together (G_released - band_energy, by the energy balance of a steady crack)."""
+    G, released, band = level.get("G"), level.get("G_released"), level.get("band_energy")
+    return {
+        "G": G,
+        "v": level.get("v"),
+        "status": level.get("status"),
+        "speed_change": level.get("velocity_fit", {}).get("speed_change"),
+        "steady": level.get("status") == "steady" and "unsteady" not in level,
+        "band_energy": band,
+        "G_released": released,
+        "left_in_wake": G - released if None not in (G, released) else None,
+        "dissipated": released - band if None not in (released, band) else None,
+    }
+
+
 def height_study(
     case_file: str,
     heights: list[float],
@@ -251,18 +271,7 @@ def height_study(
             summary = run_case(case, str(sub), comm)
         else:
             log.info(f"height {height:g} {unit}: reusing {sub}")
-        levels_out = [
-            {
-                "G": lv.get("G"),
-                "v": lv.get("v"),
-                "status": lv.get("status"),
-                "speed_change": lv.get("velocity_fit", {}).get("speed_change"),
-                "steady": lv.get("status") == "steady" and "unsteady" not in lv,
-                "band_energy": lv.get("band_energy"),
-                "G_released": lv.get("G_released"),
-            }
-            for lv in summary["levels"]
-        ]
+        levels_out = [energy_split(lv) for lv in summary["levels"]]
         row = {
             "height": height,
             "height_r": case.geometry.height,
@@ -317,6 +326,19 @@ def format_table(result: dict) -> str:
             f"{num(r['gamma_0_stderr'], '7.4f')} {r['unsteady_levels']:8d} "
             f"{r['wall_seconds']:7.0f}"
         )
+    split = [
+        (r["height"], lv)
+        for r in result["rows"]
+        for lv in r["levels"]
+        if lv.get("dissipated") is not None
+    ]
+    if split:
+        lines.append("where G goes, per unit advance: band left behind / dissipated / left in wake")
+        for height, lv in split:
+            lines.append(
+                f"  H {height:g}, G {lv['G']:.4g} (v {num(lv['v'], '.4g')}): "
+                f"{lv['band_energy']:.4f} / {lv['dissipated']:.4f} / {lv['left_in_wake']:.4f}"
+            )
     for d in result["doublings"]:
         lines.append(
             f"H {d['from']:.4g} -> {d['to']:.4g} r: {d['change_per_doubling']:+.2%} a doubling"

@@ -11,6 +11,7 @@ from softfoam_app.case.loading import load_case
 from softfoam_app.studies.heights import (
     analyse,
     common_speed,
+    energy_split,
     height_overrides,
     level_shift,
     per_doubling,
@@ -123,3 +124,19 @@ def test_one_usable_curve_has_no_common_speed():
     result = analyse([10.0, 20.0], [2.5, None], [[(0.5, 3.0), (1.5, 4.0)], [(1.0, 3.6)]])
     assert result["at_common_speed"]["v"] is None
     assert "fewer than two heights" in result["at_common_speed"]["status"]
+
+
+def test_energy_split_adds_up_to_G():
+    level = {
+        "G": 3.2,
+        "v": 1.0,
+        "status": "steady",
+        "velocity_fit": {"speed_change": 1.02},
+        "band_energy": 2.5,
+        "G_released": 3.05,
+    }
+    split = energy_split(level)
+    assert split["band_energy"] + split["dissipated"] + split["left_in_wake"] == pytest.approx(3.2)
+    assert split["dissipated"] == pytest.approx(0.55) and split["steady"]
+    # a lattice level has no band energy (its ruptures are not a band): no split
+    assert energy_split({"G": 1.0, "status": "arrested"})["dissipated"] is None
