@@ -115,7 +115,7 @@ def predicted_shift(finished: list[tuple[float, float]], height: float) -> float
     (height, Gamma_0) pairs in order: log-linear through the two tallest; 0 before two."""
     if len(finished) < 2:
         return 0.0
-    (h1, g1), (h2, g2) = sorted(finished[-2:])
+    (h1, g1), (h2, g2) = sorted(finished)[-2:]
     predicted = g2 + (g2 - g1) * math.log(height / h2) / math.log(h2 / h1)
     return round(predicted - finished[0][1], 4)
 

@@ -50,6 +50,8 @@ def test_level_shift_follows_the_log_linear_prediction():
     assert predicted_shift([(4.0, 1.0)], 8.0) == 0.0
     # Gamma_0 = 1 + 0.1 log2(H / 4): at H = 32 it is 1.3, 0.3 above the first height's
     assert predicted_shift([(4.0, 1.0), (8.0, 1.1), (16.0, 1.2)], 32.0) == pytest.approx(0.3)
+    # heights given tallest first: the two tallest still make the line, the first the base
+    assert predicted_shift([(16.0, 1.2), (4.0, 1.0), (8.0, 1.1)], 2.0) == pytest.approx(-0.3)
 
 
 def test_change_per_doubling():
