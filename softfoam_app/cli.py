@@ -94,7 +94,7 @@ def _parser() -> argparse.ArgumentParser:
         "--same-G",
         action="store_true",
         help="heights: hold the case's hold_G at every height (default: shifted by the "
-        "change of Gamma_0 predicted from the heights finished)",
+        "change of G at a common crack speed predicted from the heights finished)",
     )
     converge.add_argument(
         "--out",
