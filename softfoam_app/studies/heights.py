@@ -37,6 +37,7 @@ import numpy as np
 from mpi4py import MPI
 
 from softfoam_app import log
+from softfoam_app.case.geometry import is_lattice
 from softfoam_app.case.loading import load_case
 from softfoam_app.case.schema import Case
 from softfoam_app.errors import CaseError
@@ -50,7 +51,7 @@ CONVERGED_WITHIN = 0.01  # the height reported is where Gamma_0 is this close to
 
 def is_rows(case: Case) -> bool:
     """Heights counted in cell rows (lattices, serpentine), else lengths (r)."""
-    return hasattr(case.geometry, "cells_y")
+    return is_lattice(case.geometry.kind)
 
 
 def check_heights(case_file: str, base: Case, heights: list[float]) -> None:
