@@ -21,11 +21,14 @@ import json
 import time
 from pathlib import Path
 
+import numpy as np
 from mpi4py import MPI
 
 import softfoam_app  # noqa: F401  (dolfinx_solver before dolfinx)
 from softfoam_app import log
 from softfoam_app.case.loading import load_case
+from softfoam_app.geometry.cache import build_domain
+from softfoam_app.geometry.refine import refine_band
 from softfoam_app.measure.crack import richardson
 from softfoam_app.steady import solve_points
 
@@ -39,6 +42,14 @@ def fixed_order(sizes, values, order=2.0) -> float:
     return f[2] - (f[1] - f[2]) / (ratio**order - 1)
 
 
+def orders_1_and_2(sizes, values) -> float:
+    """G0 of G0 + a h + b h^2 through the three sizes (the wake's residual strain energy
+    falls like h, the profile's error like h^2)."""
+    h = np.asarray(sizes, float)
+    coefficients = np.linalg.solve(np.stack([np.ones(3), h, h**2], axis=1), values)
+    return float(coefficients[0])
+
+
 def to_zero_speed(speeds, values) -> float:
     """The straight line through the two slowest points, at v = 0."""
     (v0, g0), (v1, g1) = sorted(zip(speeds, values))[:2]
@@ -49,6 +60,13 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("case")
     p.add_argument("--sizes", type=float, nargs=3, default=[0.25, 0.1767767, 0.125])
+    p.add_argument(
+        "--nested",
+        type=float,
+        metavar="H0",
+        help="instead of --sizes: one mesh at band size H0, its band refined once and twice "
+        "(H0, H0/2, H0/4; geometry.refine.refine_band), so the sizes differ by h alone",
+    )
     p.add_argument("--speeds", type=float, nargs="+", default=[1.0, 0.3, 0.1, 0.03, 0.01])
     p.add_argument(
         "--out", default="docs/results/steady_state/2026-12-22_a47b7f2/gamma0_default.json"
@@ -65,13 +83,20 @@ def main() -> None:
     comm = MPI.COMM_WORLD
     t0 = time.perf_counter()
     runs = []
-    for h in args.sizes:
+    if args.nested:
+        args.sizes = [args.nested / 2**k for k in range(3)]
+    for k, h in enumerate(args.sizes):
         case = load_case(
             args.case,
             [*args.overrides, f"mesh.size_band={h}", f"steady.speeds={json.dumps(args.speeds)}"],
         )
         t = time.perf_counter()
-        result = solve_points(case, comm)
+        domain = None
+        if args.nested:
+            base = load_case(args.case, [*args.overrides, f"mesh.size_band={args.nested}"])
+            half = base.mesh.band_half_height
+            domain = refine_band(build_domain(base, comm), half, k)
+        result = solve_points(case, comm, domain=domain)
         pts = sorted(result["points"], key=lambda q: q["v"])
         runs.append(
             {
@@ -81,26 +106,31 @@ def main() -> None:
                 "v": [q["v"] for q in pts],
                 "G": [q["G"] for q in pts],
                 "G_balance": [q["G_balance"] for q in pts],
+                "wake_crack_energy": [q["wake_crack_energy"] for q in pts],
+                "wake_strain_energy": [q["wake_strain_energy"] for q in pts],
                 "newton_iterations": [q["newton_iterations"] for q in pts],
             }
         )
     speeds = runs[0]["v"]
-    limit, orders, limit2 = [], [], []
+    limit, orders, limit2, limit12 = [], [], [], []
     for k, _ in enumerate(speeds):
         values = [r["G"][k] for r in runs]
         ex = richardson(args.sizes, values)
         limit.append(ex["value"])
         orders.append(ex["order"])
         limit2.append(fixed_order(args.sizes, values))
+        limit12.append(orders_1_and_2(args.sizes, values))
     finest = runs[-1]["G"]
     gamma = to_zero_speed(speeds, limit)
     gamma2 = to_zero_speed(speeds, limit2)
+    gamma12 = to_zero_speed(speeds, limit12)
     distance = abs(to_zero_speed(speeds, finest) - gamma)
     result = {
         "case": args.case,
         "overrides": args.overrides,
         "ranks": comm.size,
         "sizes": args.sizes,
+        "nested": bool(args.nested),
         "speeds": speeds,
         "runs": runs,
         "limit_G": limit,
@@ -109,6 +139,8 @@ def main() -> None:
         "gamma_0": gamma,
         "gamma_0_error": gamma / GAMMA_BULK - 1,
         "gamma_0_order_2": gamma2,
+        "limit_G_orders_1_2": limit12,
+        "gamma_0_orders_1_2": gamma12,
         "error_estimate_order_spread": abs(gamma - gamma2),
         "error_estimate_distance": distance,
         "analytic": GAMMA_BULK,
@@ -116,7 +148,8 @@ def main() -> None:
     }
     log.info(
         f"Gamma_0 = {gamma:.4f} ({result['gamma_0_error']:+.2%} against {GAMMA_BULK}); "
-        f"order-2 limit {gamma2:.4f}; finest-size distance {distance:.4f}; "
+        f"order-2 limit {gamma2:.4f}; orders 1+2 {gamma12:.4f}; "
+        f"finest-size distance {distance:.4f}; "
         f"orders {', '.join(f'{q:.2f}' for q in orders if q)}; "
         f"{result['seconds']:.0f} s on {comm.size} rank(s)"
     )
