@@ -2,6 +2,8 @@
 # L = 60 r long, pre-broken pre-crack 10 r; five hold stretches, each its own simulation.
 # Cost here: about 85 s on one core (2 555 cells). Gamma_0 about 2.45 r Wc at this mesh,
 # 21 % above the analytic 2.0268 (the excess is made at the crack tip and falls with h).
+# Not size-independent: at equal crack speed G grows 2-5 % a doubling of H from 10 to 80 r
+# with no levelling off (`softfoam converge --heights`, docs/strip_size.md).
 # Page: docs/examples/bulk_strip.md; why these solver settings: docs/performance.md.
 name: bulk_strip
 geometry:
