@@ -5,8 +5,9 @@ each size (everything else as in the case), one results folder per size, and com
 Gamma_0 and the band energy (both at v -> 0) against the bulk analytic value, then
 extrapolates them to h -> 0 (Richardson) with the observed order: G(v) compared at equal
 crack speed (crack.equal_speed_extrapolation, the study's answer), and each size's own
-Gamma_0 and band energy. Finished sizes are reused, so an interrupted study resumes where
-it stopped; hold levels appended to the list run at each size, the finished ones kept.
+Gamma_0 and band energy. Finished sizes are reused and a size stopped part-way goes on
+from its finished levels and its checkpoint, so an interrupted study resumes where it
+stopped; hold levels appended to the list run at each size, the finished ones kept.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from mpi4py import MPI
 from softfoam_app import log
 from softfoam_app.case.loading import load_case
 from softfoam_app.case.schema import Case
+from softfoam_app.errors import CaseError, DamagedResults
 from softfoam_app.io import restart, results
 from softfoam_app.io.results import results_dir
 from softfoam_app.measure import crack
@@ -35,6 +37,32 @@ def finished_run(folder: Path, case: Case) -> dict | None:
     return summary
 
 
+def run_or_resume(case: Case, folder: Path, comm: MPI.Comm, label: str) -> dict:
+    """case's summary from folder: reused when it holds a finished run of case, gone on with
+    when it holds one that stopped part-way or has fewer hold levels (its finished levels
+    kept, the stopped one from its checkpoint), run afresh otherwise (no run there, or
+    another case's)."""
+    from softfoam_app.runner import run_case
+
+    how = None
+    if comm.rank == 0:
+        summary = finished_run(folder, case)
+        how = "reuse" if summary is not None else "run"
+        if summary is None and (folder / "case.resolved.yaml").is_file():
+            try:
+                restart.previous_run(folder, case)
+                how = "add" if restart.only_levels_added(folder, case) else "resume"
+            except (CaseError, DamagedResults):
+                pass
+    how = comm.bcast(how, root=0)
+    if how == "reuse":
+        log.info(f"{label}: reusing {folder}")
+        return comm.bcast(summary if comm.rank == 0 else None, root=0)
+    doing = {"add": "adding hold levels to", "resume": "going on with"}
+    log.info(f"{label}: " + (f"{doing[how]} {folder}" if how in doing else "running"))
+    return run_case(case, str(folder), comm, resume=str(folder) if how in doing else None)
+
+
 def convergence(
     case_file: str,
     sizes: list[float],
@@ -42,7 +70,6 @@ def convergence(
     overrides: list[str],
     comm: MPI.Comm = MPI.COMM_WORLD,
 ) -> dict:
-    from softfoam_app.runner import run_case
 
     base = load_case(case_file, overrides)
     folder = Path(out) if out else results_dir(base, None).with_name(base.name + "_convergence")
@@ -51,18 +78,7 @@ def convergence(
     for size in sizes:
         case = load_case(case_file, [*overrides, f"mesh.size_band={size}"])
         sub = folder / f"h_{size:g}"
-        summary = finished_run(sub, case) if comm.rank == 0 else None
-        summary = comm.bcast(summary, root=0)
-        if summary is None:
-            added = bool(restart.only_levels_added(sub, case)) if comm.rank == 0 else None
-            added = comm.bcast(added, root=0)
-            log.info(
-                f"size_band {size:g}: "
-                + ("adding hold levels to " + str(sub) if added else "running")
-            )
-            summary = run_case(case, str(sub), comm, resume=str(sub) if added else None)
-        else:
-            log.info(f"size_band {size:g}: reusing {sub}")
+        summary = run_or_resume(case, sub, comm, f"size_band {size:g}")
         exact = summary["gamma_bulk_analytic"]
         rows.append(
             {

@@ -25,7 +25,8 @@ reports Gamma_0 against H:
   the limit; and always the power law Gamma_0 = A H^b and the logarithm a + b ln H fitted
   over every height, with their residuals.
 
-Finished heights are reused, so an interrupted study resumes where it stopped.
+Finished heights are reused and a height stopped part-way goes on from its finished levels
+and its checkpoint, so an interrupted study resumes where it stopped.
 """
 
 from __future__ import annotations
@@ -36,7 +37,6 @@ from pathlib import Path
 import numpy as np
 from mpi4py import MPI
 
-from softfoam_app import log
 from softfoam_app.case.geometry import is_lattice
 from softfoam_app.case.loading import load_case
 from softfoam_app.case.schema import Case
@@ -44,7 +44,7 @@ from softfoam_app.errors import CaseError
 from softfoam_app.io import results
 from softfoam_app.io.results import results_dir
 from softfoam_app.measure import crack
-from softfoam_app.studies.convergence import finished_run
+from softfoam_app.studies.convergence import run_or_resume
 
 CONVERGED_WITHIN = 0.01  # the height reported is where Gamma_0 is this close to the limit
 
@@ -250,8 +250,6 @@ def height_study(
     same_G: bool = False,
     comm: MPI.Comm = MPI.COMM_WORLD,
 ) -> dict:
-    from softfoam_app.runner import run_case
-
     base = load_case(case_file, overrides)
     check_heights(case_file, base, heights)
     for height in heights:  # every height must make a valid case before any run
@@ -265,13 +263,8 @@ def height_study(
         sets = [*overrides, *height_overrides(base, height, keep_path)]
         case = load_case(case_file, [*sets, f"loading.hold_G={levels}"])
         sub = folder / f"H_{height:g}"
-        summary = finished_run(sub, case) if comm.rank == 0 else None
-        summary = comm.bcast(summary, root=0)
-        if summary is None:
-            log.info(f"height {height:g} {unit}: running G = {levels} (shift {shift:+.4f})")
-            summary = run_case(case, str(sub), comm)
-        else:
-            log.info(f"height {height:g} {unit}: reusing {sub}")
+        label = f"height {height:g} {unit}, G = {levels} (shift {shift:+.4f})"
+        summary = run_or_resume(case, sub, comm, label)
         levels_out = [energy_split(lv) for lv in summary["levels"]]
         row = {
             "height": height,

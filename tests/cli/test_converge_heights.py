@@ -88,3 +88,29 @@ def test_refused_before_any_run(tmp_path, extra, levels, message):
     assert proc.returncode == 2, proc.stderr
     assert message in proc.stderr
     assert not (tmp_path / "study").exists()
+
+
+def test_a_height_stopped_part_way_goes_on_from_its_finished_levels(study):
+    """The tallest height as if stopped after its first level: the study, run again, keeps
+    that level's files and runs only the second, to the same answer (in the module's study
+    folder, which ends finished again)."""
+    import shutil
+
+    tmp, _, result = study
+    sub = tmp / "study" / "H_12"
+    summary = json.loads((sub / "summary.json").read_text())
+    summary["levels"] = summary["levels"][:1]
+    summary["status"] = "interrupted"
+    (sub / "summary.json").write_text(json.dumps(summary))
+    shutil.rmtree(sub / "level_01")
+    kept = (sub / "level_00" / "history.csv").stat().st_mtime_ns
+    proc = _heights(tmp)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr.count("reusing") == 1 and "going on with" in proc.stderr
+    assert (sub / "level_00" / "history.csv").stat().st_mtime_ns == kept
+    again = json.loads((tmp / "study" / "heights.json").read_text())
+    for row, ref in zip(again["rows"], result["rows"]):
+        assert [lv["v"] for lv in row["levels"]] == pytest.approx(
+            [lv["v"] for lv in ref["levels"]], rel=1e-6
+        )
+        assert row["gamma_0"] == pytest.approx(ref["gamma_0"], rel=1e-6)
