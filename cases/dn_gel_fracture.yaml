@@ -1,9 +1,11 @@
 # Double-network gel (Eqs. 5.6-5.10) in the pure-shear fracture test: half strip
 # H = 100 r, 150 r long, mu2 = 0.05, Wc = mu1; hold levels as G, below the far-field dmg
 # onset (G = 10.9 here). Cost here: about 7 min on one core (6.5k dofs). A small, coarse
-# default (size_band 1 r): its crack speeds move by 2-4 % with the step sequence and some
-# levels arrest, so it gives no reproducible Gamma_0 (docs/examples/dn_gel.md); full
-# size: cases/paper/dn_gel_fracture.yaml.
+# default (size_band 1 r): its crack speeds move by 2-4 % with the step sequence and its
+# levels sit at the arrest threshold (both run on one rank, both arrest on two), so it
+# gives no reproducible Gamma_0. Not size-independent: on a 200 r strip (`softfoam
+# converge --heights 50 100 200`) both levels run, the cracks still slowing after 60 r
+# (docs/examples/dn_gel.md); full size: cases/paper/dn_gel_fracture.yaml.
 # Page: docs/examples/dn_gel.md (details: docs/dn_gel/fracture.md).
 name: dn_gel_fracture
 geometry:
@@ -30,7 +32,7 @@ material:
   viscosity: 0.1           # eta m = 0.1: damps the snap of each cell through dmg's softening
   pressure_law: degrading  # (5.10): incompressible where intact (docs/theory/dn_gel.md)
 loading:
-  hold_G: [8.5, 9.25]      # r Wc (both run); stretches solved from the loading work
+  hold_G: [8.5, 9.25]      # r Wc; stretches solved from the loading work
   hold_stretches: null
   ramp_time: 1.0
   max_time: 200.0
