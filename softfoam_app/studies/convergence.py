@@ -129,15 +129,16 @@ def _rel(value, exact):
     return None if value is None else value / exact - 1
 
 
+def num(value, fmt: str) -> str:
+    """value formatted by fmt, or "-" where there is none."""
+    return format(value, fmt) if value is not None else "-"
+
+
 def format_table(result: dict) -> str:
     lines = [
         f"{'h_band':>7} {'dofs':>7} {'Gamma_0':>9} {'err':>7} {'band_0':>8} {'err':>7} "
         f"{'wall_s':>8}"
     ]
-
-    def num(v, fmt):
-        return format(v, fmt) if v is not None else "-"
-
     for r in result["rows"]:
         lines.append(
             f"{r['size_band']:7g} {r['dofs']:7d} {num(r['gamma_0'], '9.4f')} "

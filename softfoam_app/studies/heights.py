@@ -44,7 +44,7 @@ from softfoam_app.errors import CaseError
 from softfoam_app.io import results
 from softfoam_app.io.results import results_dir
 from softfoam_app.measure import crack
-from softfoam_app.studies.convergence import run_or_resume
+from softfoam_app.studies.convergence import num, run_or_resume
 
 CONVERGED_WITHIN = 0.01  # the height reported is where Gamma_0 is this close to the limit
 
@@ -307,9 +307,6 @@ def height_study(
 
 
 def format_table(result: dict) -> str:
-    def num(v, fmt):
-        return format(v, fmt) if v is not None else "-"
-
     lines = [
         f"{'H':>6} {'H (r)':>8} {'dofs':>8} {'Gamma_0':>9} {'stderr':>7} "
         f"{'unsteady':>8} {'wall_s':>7}"
