@@ -53,7 +53,7 @@ def run_or_resume(case: Case, folder: Path, comm: MPI.Comm, label: str) -> dict:
                 restart.previous_run(folder, case)
                 how = "add" if restart.only_levels_added(folder, case) else "resume"
             except (CaseError, DamagedResults):
-                pass
+                how = "run"  # another case's run there, or a damaged one: run afresh
     how = comm.bcast(how, root=0)
     if how == "reuse":
         log.info(f"{label}: reusing {folder}")
