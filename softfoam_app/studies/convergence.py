@@ -40,8 +40,8 @@ def finished_run(folder: Path, case: Case) -> dict | None:
 def run_or_resume(case: Case, folder: Path, comm: MPI.Comm, label: str) -> dict:
     """case's summary from folder: reused when it holds a finished run of case, gone on with
     when it holds one that stopped part-way or has fewer hold levels (its finished levels
-    kept, the stopped one from its checkpoint), run afresh otherwise (no run there, or
-    another case's)."""
+    kept, the stopped one from its checkpoint), run afresh otherwise (where the folder holds
+    another case's run, the run refuses it with its own message)."""
     from softfoam_app.runner import run_case
 
     how = None
@@ -53,7 +53,7 @@ def run_or_resume(case: Case, folder: Path, comm: MPI.Comm, label: str) -> dict:
                 restart.previous_run(folder, case)
                 how = "add" if restart.only_levels_added(folder, case) else "resume"
             except (CaseError, DamagedResults):
-                how = "run"  # another case's run there, or a damaged one: run afresh
+                how = "run"  # another case's or a damaged run: the fresh run says which
     how = comm.bcast(how, root=0)
     if how == "reuse":
         log.info(f"{label}: reusing {folder}")
