@@ -43,8 +43,8 @@ def fixed_order(sizes, values, order=2.0) -> float:
 
 
 def orders_1_and_2(sizes, values) -> float:
-    """G0 of G0 + a h + b h^2 through the three sizes (the wake's residual strain energy
-    falls like h, the profile's error like h^2)."""
+    """G0 of G0 + a h + b h^2 through the three sizes: a term in h beside the profile's h^2
+    (the measured orders of G's parts, docs/steady_state.md, lie between the two)."""
     h = np.asarray(sizes, float)
     coefficients = np.linalg.solve(np.stack([np.ones(3), h, h**2], axis=1), values)
     return float(coefficients[0])
@@ -83,6 +83,7 @@ def main() -> None:
     comm = MPI.COMM_WORLD
     t0 = time.perf_counter()
     runs = []
+    domain = None  # a --nested study's mesh, refined from size to size
     if args.nested:
         args.sizes = [args.nested / 2**k for k in range(3)]
     for k, h in enumerate(args.sizes):
@@ -91,11 +92,9 @@ def main() -> None:
             [*args.overrides, f"mesh.size_band={h}", f"steady.speeds={json.dumps(args.speeds)}"],
         )
         t = time.perf_counter()
-        domain = None
-        if args.nested:
-            base = load_case(args.case, [*args.overrides, f"mesh.size_band={args.nested}"])
-            half = base.mesh.band_half_height
-            domain = refine_band(build_domain(base, comm), half, k)
+        if args.nested:  # the first size's mesh, then the previous size's split once more
+            band = case.mesh.band_half_height
+            domain = build_domain(case, comm) if k == 0 else refine_band(domain, band, 1)
         result = solve_points(case, comm, domain=domain)
         pts = sorted(result["points"], key=lambda q: q["v"])
         runs.append(
