@@ -82,6 +82,12 @@ DEFAULT_PETSC = {
 # Options of the MUMPS factor, created after SNES set-up: they must stay in the options
 # database (NonlinearProblem removes the options it is given once the SNES has read them).
 PERSISTENT_PREFIXES = ("mat_mumps_",)
+# MUMPS's working space, ICNTL(14): its percentage over the analysis's estimate (MUMPS's
+# default 20). A factorisation that runs out of it (error -9, more delayed pivots than
+# estimated: seen on the DN gel's u-p system at steps of 1e-4 and below, which a smaller
+# step makes worse) is redone at double the percentage, up to this many percent.
+MUMPS_WORKSPACE_DEFAULT = 20
+MUMPS_WORKSPACE_MAX = 1280
 # steps.csv: every step tried, from t with size dt; accepted and converged 1 or 0 (a
 # converged step whose phi drop exceeded twice damage_increment is converged, not
 # accepted); Newton iterations; the largest drop of phi at a node and the local error
@@ -109,6 +115,7 @@ class Statistics:
     factorisations: int = 0  # numeric LU factorisations (one per solve unless lagged_lu)
     max_healing: float = 0.0  # largest rise of phi over an accepted step
     max_pressure_oscillation: float = 0.0  # largest checkerboard indicator seen
+    mumps_workspace_percent: int | None = None  # ICNTL(14) once raised, else None
     failures: dict[str, dict] = field(default_factory=dict)
 
     def add_time(self, phase: str, seconds: float) -> None:
@@ -143,6 +150,7 @@ class Statistics:
             "staggered_unconverged_steps": self.staggered_unconverged,
             "max_healing": self.max_healing,
             "max_pressure_oscillation": self.max_pressure_oscillation,
+            "mumps_workspace_percent": self.mumps_workspace_percent,
             "failures": {k: dict(v) for k, v in self.failures.items()},
             "seconds": dict(self.seconds),
         }
@@ -165,6 +173,9 @@ class TimeIntegrator:
         database = PETSc.Options()
         for key in [k for k in options if k.startswith(PERSISTENT_PREFIXES)]:
             database[f"{prefix}{key}"] = options.pop(key)
+        self.prefix = prefix
+        if "mat_mumps_icntl_14" not in solver.petsc_options:  # not raised by an earlier run
+            database.delValue(f"{prefix}mat_mumps_icntl_14")
         self.problem = fem_petsc.NonlinearProblem(
             model.residual,
             model.w,
@@ -551,6 +562,10 @@ class TimeIntegrator:
                 raise StepTooSmall(t, self.dt)
             self._predict(dt)
             converged, its = self.step(t, dt, stretch)
+            if not converged and self._raise_mumps_workspace(t):
+                self._attempt(t, dt, 0, 0, its)
+                model.w.x.array[:] = model.w_old.x.array
+                continue  # the same step again, with more working space
             if not converged:
                 self._attempt(t, dt, 0, 0, its)
                 self.stats.rejected_failed += 1
@@ -586,6 +601,30 @@ class TimeIntegrator:
                 self.dt = min(self.dt, dt * growth)
             self.dt = min(self.dt, cfg.dt_max)
             return t + dt, dt
+
+    def _raise_mumps_workspace(self, t: float) -> bool:
+        """After a failed solve: when MUMPS ran out of working space on any rank, double
+        ICNTL(14) for every later factorisation and say so (True); False otherwise, or
+        once it is at MUMPS_WORKSPACE_MAX."""
+        if not self.direct:
+            return False
+        ksp = self.ksp if self.fixed_pattern else self.snes.getKSP()
+        short = ksp.getPC().getFailedReason() == PETSc.PC.FailedReason.FACTOR_OUTMEMORY
+        comm = self.model.mesh.comm
+        if not comm.allreduce(bool(short), op=MPI.LOR):
+            return False
+        key = f"{self.prefix}mat_mumps_icntl_14"
+        database = PETSc.Options()
+        now = int(database.getInt(key, MUMPS_WORKSPACE_DEFAULT))
+        if now >= MUMPS_WORKSPACE_MAX:
+            return False
+        database[key] = min(max(2 * now, 2 * MUMPS_WORKSPACE_DEFAULT), MUMPS_WORKSPACE_MAX)
+        self.stats.mumps_workspace_percent = int(database.getInt(key))
+        log.info(
+            f"t = {t:.6g}: MUMPS ran out of working space; its ICNTL(14) goes from "
+            f"{now} to {self.stats.mumps_workspace_percent} % for the rest of the run"
+        )
+        return True
 
 
 class StepTooSmall(Exception):

@@ -170,3 +170,33 @@ def test_cli_level_reports_the_failure(tmp_path):
     assert "phi rose by" in level["message"]
     assert level["solver"]["failures"]["phi_rising"]["count"] == 1
     assert level["status"] != "steady"
+
+
+@pytest.mark.mpi
+def test_a_factorisation_short_of_working_space_is_redone_with_more(tmp_path):
+    # A negative ICNTL(14) gives MUMPS less working space than its own estimate: the DN
+    # gel's incompressible u-p system then runs out of it (MUMPS error -9), as the shipped
+    # DN strip did at steps of 1e-4 and below with the default 20 %. The step is redone at
+    # the same size with the percentage raised, not cut down until dt_min ends the level.
+    from petsc4py import PETSc
+
+    from softfoam_app.case.loading import load_case
+    from softfoam_app.models.dn_gel import DNGelModel
+
+    dn_case = Path(__file__).parents[1] / "cases" / "tiny_dn_strip.yaml"
+    overrides = [f"mesh.cache_dir={tmp_path}", "output.fields=false"]
+    short = [*overrides, "material.pressure_law=degrading"]
+    case = load_case(dn_case, [*short, "solver.petsc_options={mat_mumps_icntl_14: -90}"])
+    model = DNGelModel(build_domain(case), case)
+    integrator = TimeIntegrator(model, prefix="fail_workspace_")
+    model.initial_state()
+    t, dt = integrator.advance(0.0, 1.25, 10.0)
+    attempts = integrator.attempts
+    assert attempts["converged"][:2] == [0, 1]
+    assert attempts["dt"][0] == attempts["dt"][1] == dt
+    assert integrator.stats.rejected_failed == 0
+    assert integrator.stats.as_dict()["mumps_workspace_percent"] == 40
+    assert PETSc.Options().getInt("fail_workspace_mat_mumps_icntl_14") == 40
+    # A later run with the same prefix that does not ask for it starts from MUMPS's default.
+    TimeIntegrator(DNGelModel(build_domain(case), load_case(dn_case, short)), "fail_workspace_")
+    assert not PETSc.Options().hasName("fail_workspace_mat_mumps_icntl_14")
