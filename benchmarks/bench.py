@@ -16,6 +16,17 @@ Newton and linear iterations come from summary.json (solver statistics of each l
 
 Gamma_0 error: against the analytic 2.0268 r Wc for the bulk strip, against the finest
 honeycomb run for the honeycomb (whose own error is then 0 and is left off the chart).
+
+The steady scene is the same bulk solid solved as steady states in the crack's frame
+(cases/bulk_steady.yaml: G(v) at nine speeds from 3 down to 0.01, Gamma_0 its own v -> 0
+intercept), at the time-stepping rows' band sizes, so the two methods sit on one chart.
+equal_error (in bench.json and printed) sets each steady row against time stepping at the
+same |Gamma_0 error|: the P1P1 rows' wall time and factorisations interpolated
+(log-log) at that error, only inside the range their errors span. three_size gives each
+method's own extrapolation over its three coarsest sizes, with their summed cost:
+time stepping compares its levels at equal crack speed (measure.crack.
+equal_speed_extrapolation, as `softfoam converge` does), the steady states extrapolate
+each size's v -> 0 intercept (measure.crack.richardson).
 Ratios are to each scene's baseline, P1P1 at its coarsest resolution, all measured in one
 invocation (reused runs keep the times they were measured with: delete a folder to remeasure).
 
@@ -54,28 +65,43 @@ GAMMA_BULK = 2.0268  # r Wc, the 1D profile of MODEL.md section 1 (summary.json'
 QUICK_BULK_SET = ["geometry.length=30", "loading.hold_stretches=[1.75,1.8,1.85]"]
 QUICK_HONEYCOMB_SET = ["loading.hold_stretches=[3.2,3.3,3.4]"]
 QUICK = {
-    "bulk": [("P1P1", 0.5), ("P1P1", 0.35355), ("P1P1", 0.25), ("P2P1", 0.5), ("P2P1", 0.35355)],
+    "bulk": [
+        ("P1P1", 0.5),
+        ("P1P1", 0.3535534),
+        ("P1P1", 0.25),
+        ("P2P1", 0.5),
+        ("P2P1", 0.3535534),
+    ],
     "honeycomb": [("P1P1", 2.0), ("P1P1", 3.0), ("P1P1", 4.0)],
+    "steady": [("P1P1", 0.5), ("P1P1", 0.3535534), ("P1P1", 0.25)],
 }
+STEADY_CASE = "cases/bulk_steady.yaml"
 # Full: the case files' geometry and hold levels (the honeycomb's with one more level).
 FULL_BULK_SET: list[str] = []
 FULL_HONEYCOMB_SET = ["loading.hold_stretches=[3.1,3.2,3.3,3.4]"]
 FULL = {  # MINI and staggered came into the application after the --quick set was fixed
     "bulk": [
         ("P1P1", 0.5),
-        ("P1P1", 0.35355),
+        ("P1P1", 0.3535534),
         ("P1P1", 0.25),
-        ("P1P1", 0.17678),
+        ("P1P1", 0.1767767),
         ("P1P1", 0.125),
         ("P2P1", 0.5),
-        ("P2P1", 0.35355),
+        ("P2P1", 0.3535534),
         ("P2P1", 0.25),
         ("MINI", 0.5),
-        ("MINI", 0.35355),
+        ("MINI", 0.3535534),
         ("MINI", 0.25),
         ("P1P1", 0.5, "staggered"),
     ],
     "honeycomb": [("P1P1", 2.0), ("P1P1", 3.0), ("P1P1", 4.0)],
+    "steady": [
+        ("P1P1", 0.5),
+        ("P1P1", 0.3535534),
+        ("P1P1", 0.25),
+        ("P1P1", 0.1767767),
+        ("P1P1", 0.125),
+    ],
 }
 
 # Every run: no field output and no restart checkpoints (I/O is not what is measured).
@@ -145,6 +171,19 @@ def configurations(quick: bool) -> list[dict]:
                     *_strategy_set(strategy),
                     *COMMON_SET,
                 ],
+            }
+        )
+    for elements, size in plan["steady"]:
+        configs.append(
+            {
+                "name": f"steady_h{size:g}",
+                "scene": "steady",
+                "case": STEADY_CASE,
+                "elements": elements,
+                "strategy": "steady",
+                "resolution": size,
+                "resolution_key": "mesh.size_band",
+                "overrides": [f"mesh.size_band={size}", *COMMON_SET],
             }
         )
     if not quick:  # the shipped default honeycomb, as it is: the 2-rank speed-up target
@@ -275,6 +314,8 @@ def record(config: dict, folder: Path) -> dict:
     run = json.loads((folder / "run.json").read_text())
     log = folder / "log_view.txt"
     timing = phase_times(parse_log_view(log.read_text())) if log.exists() else {}
+    if config["scene"] == "steady":
+        return steady_record(config, folder, summary, run, timing)
     levels = summary["levels"]
     solver = [lv["solver"] for lv in levels]
     total = {
@@ -342,7 +383,49 @@ def record(config: dict, folder: Path) -> dict:
         "band_energy_0": fit.get("band_energy_0"),
         "band_energy_0_stderr": fit.get("band_energy_0_stderr"),
         "gamma_bulk_analytic": summary.get("gamma_bulk_analytic", GAMMA_BULK),
+        "curve": [[lv["v"], lv["G"]] for lv in levels if lv.get("status") == "steady"],
     }
+
+
+def steady_record(config: dict, folder: Path, summary: dict, run: dict, timing: dict) -> dict:
+    """One row of bench.json from a steady-state run: its continuation's Newton
+    iterations and factorisations, Gamma_0 the v -> 0 intercept of its slowest speeds."""
+    cont, fit = summary["continuation"], summary.get("fit") or {}
+    row = {key: None for _, key, _ in COLUMNS}
+    row.update(
+        {
+            "name": config["name"],
+            "scene": "steady",
+            "case": config["case"],
+            "elements": config["elements"],
+            "strategy": "steady",
+            "resolution": config["resolution"],
+            "resolution_key": config["resolution_key"],
+            "overrides": config["overrides"],
+            "folder": str(folder),
+            "status": summary["status"],
+            "returncode": run["returncode"],
+            "ranks": summary["ranks"],
+            "dofs": summary["mesh"]["dofs"],
+            "cells": summary["mesh"]["cells"],
+            "levels": len(summary["points"]),
+            "levels_fitted": len(fit.get("speeds", [])),
+            "newton_iterations": cont["newton_iterations"],
+            "wall_seconds": run["wall_seconds"],
+            "app_seconds": summary["seconds"],
+            "app_total_seconds": summary["seconds"].get("total"),
+            "peak_memory_mb": run["peak_memory_mb"],
+            "assembly_seconds": None,  # its own Newton, not SNES: no SNES events to sum
+            "factorisation_seconds": timing.get("factorisation"),
+            "solve_seconds": timing.get("solve"),
+            "snes_seconds": timing.get("snes_total"),
+            "lu_factorisations": timing.get("lu_factorisations") or cont["factorisations"],
+            "lu_symbolic": timing.get("lu_symbolic"),
+            "gamma_0": fit.get("gamma_0"),
+            "gamma_bulk_analytic": summary.get("gamma_bulk_analytic", GAMMA_BULK),
+        }
+    )
+    return row
 
 
 # ------------------------------------------------------------------ errors, ratios, front
@@ -352,14 +435,14 @@ def add_errors(rows: list[dict]) -> None:
     """Gamma_0 error: bulk against the analytic value, honeycomb against its finest run."""
     finest = {}
     for row in rows:
-        if row["scene"] != "bulk" and row["gamma_0"] is not None:
+        if row["scene"] not in ("bulk", "steady") and row["gamma_0"] is not None:
             best = finest.get(row["scene"])
             if best is None or row["resolution"] < best["resolution"]:
                 finest[row["scene"]] = row
     for row in rows:
         if row["gamma_0"] is None:
             row["reference"], row["gamma_0_error"] = None, None
-        elif row["scene"] == "bulk":
+        elif row["scene"] in ("bulk", "steady"):
             row["reference"] = "analytic"
             row["gamma_0_error"] = row["gamma_0"] / row["gamma_bulk_analytic"] - 1
         else:
@@ -439,6 +522,95 @@ def analyse(rows: list[dict]) -> list[dict]:
     add_ratios(rows)
     mark_pareto(rows)
     return rows
+
+
+def time_stepping_rows(rows: list[dict]) -> list[dict]:
+    """The bulk strip's P1P1 monolithic time-stepping rows with a Gamma_0, coarsest first."""
+    return sorted(
+        (
+            r
+            for r in rows
+            if r["scene"] == "bulk"
+            and r["elements"] == "P1P1"
+            and r.get("strategy") == "monolithic"
+            and r["gamma_0_error"] is not None
+        ),
+        key=lambda r: -r["resolution"],
+    )
+
+
+def at_error(rows: list[dict], error: float, key: str) -> float | None:
+    """rows' key interpolated log-log at |Gamma_0 error| = error along the rows ordered
+    by error; None outside the errors they span or where key is missing."""
+    pairs = sorted((abs(r["gamma_0_error"]), r[key]) for r in rows if r.get(key))
+    for (e0, y0), (e1, y1) in zip(pairs, pairs[1:]):
+        if e0 <= error <= e1 and e0 > 0 and e1 > e0:
+            w = math.log(error / e0) / math.log(e1 / e0)
+            return math.exp((1 - w) * math.log(y0) + w * math.log(y1))
+        if error == e0:
+            return y0
+    return pairs[-1][1] if pairs and error == pairs[-1][0] else None
+
+
+def equal_error(rows: list[dict]) -> list[dict]:
+    """Each steady row against time stepping (P1P1) at the same |Gamma_0 error|."""
+    stepping = time_stepping_rows(rows)
+    out = []
+    for row in (r for r in rows if r["scene"] == "steady" and r["gamma_0_error"]):
+        error = abs(row["gamma_0_error"])
+        wall = at_error(stepping, error, "wall_seconds")
+        lus = at_error(stepping, error, "lu_factorisations")
+        out.append(
+            {
+                "steady": row["name"],
+                "error": error,
+                "steady_wall_seconds": row["wall_seconds"],
+                "steady_factorisations": row["lu_factorisations"],
+                "time_stepping_wall_seconds": wall,
+                "time_stepping_factorisations": lus,
+                "wall_ratio": wall / row["wall_seconds"] if wall else None,
+                "factorisation_ratio": (
+                    lus / row["lu_factorisations"] if lus and row["lu_factorisations"] else None
+                ),
+            }
+        )
+    return out
+
+
+def three_size(rows: list[dict]) -> dict:
+    """Each method's own extrapolation over its three coarsest sizes and their summed cost."""
+    from softfoam_app.measure.crack import equal_speed_extrapolation, richardson
+
+    out = {}
+    stepping = time_stepping_rows(rows)[:3]
+    steady = sorted(
+        (r for r in rows if r["scene"] == "steady" and r["gamma_0"]),
+        key=lambda r: -r["resolution"],
+    )[:3]
+    for name, group in (("time_stepping", stepping), ("steady", steady)):
+        if len(group) < 3:
+            continue
+        sizes = [r["resolution"] for r in group]
+        if name == "steady":
+            ext = richardson(sizes, [r["gamma_0"] for r in group])
+        else:
+            ext = equal_speed_extrapolation(sizes, [r["curve"] for r in group])
+        value = ext.get("value")
+        out[name] = {
+            "sizes": sizes,
+            "status": ext["status"],
+            "gamma_0": value,
+            "error": value / GAMMA_BULK - 1 if value is not None else None,
+            "order": ext.get("order"),
+            "error_estimate": ext.get("error_estimate"),
+            "wall_seconds": sum(r["wall_seconds"] for r in group),
+            "factorisations": (
+                sum(r["lu_factorisations"] for r in group)
+                if all(r["lu_factorisations"] for r in group)
+                else None
+            ),
+        }
+    return out
 
 
 # ------------------------------------------------------------------ table and chart
@@ -527,7 +699,7 @@ def chart(rows: list[dict], path: Path) -> None:
                 xytext=(5, 4),
                 fontsize=7,
             )
-    for scene, colour in (("bulk", "k"), ("honeycomb", "0.45")):
+    for scene, colour in (("bulk", "k"), ("honeycomb", "0.45"), ("steady", "C3")):
         front = sorted(
             (r for r in rows if r["scene"] == scene and r["pareto"]),
             key=lambda r: r["wall_seconds"],
@@ -637,6 +809,7 @@ def main(argv: list[str] | None = None) -> int:
     analyse(rows)
     table = format_table(rows)
     elapsed = time.perf_counter() - started
+    compared, extrapolated = equal_error(rows), three_size(rows)
     result = {
         "quick": args.quick,
         "ranks": args.ranks,
@@ -648,11 +821,29 @@ def main(argv: list[str] | None = None) -> int:
         "host": {"cpus": os.cpu_count(), "platform": sys.platform},
         "source": source_state(),
         "rows": rows,
+        "equal_error": compared,
+        "three_size": extrapolated,
     }
     (out / "bench.json").write_text(json.dumps(result, indent=1))
     (out / "table.md").write_text(table + "\n")
     chart(rows, out / "bench.png")
     print(table)
+    for c in compared:
+        if c["wall_ratio"] is None:
+            print(f"{c['steady']}: |error| {c['error']:.2%}, outside the time-stepping rows' range")
+            continue
+        print(
+            f"{c['steady']}: |error| {c['error']:.2%}: {c['steady_wall_seconds']:.1f} s against "
+            f"{c['time_stepping_wall_seconds']:.1f} s of time stepping ({c['wall_ratio']:.2f}x), "
+            f"{c['steady_factorisations']} factorisations against "
+            f"{c['time_stepping_factorisations'] or float('nan'):.0f}"
+        )
+    for name, e in extrapolated.items():
+        if e["gamma_0"] is not None:
+            print(
+                f"{name}, three sizes {e['sizes']}: Gamma_0 {e['gamma_0']:.4f} "
+                f"({e['error']:+.2%}, {e['status']}) in {e['wall_seconds']:.0f} s"
+            )
     print(
         f"{elapsed:.0f} s in this invocation (reused runs cost nothing); bench.json, "
         f"table.md and bench.png in {out}"

@@ -1,5 +1,6 @@
 """The benchmark's bookkeeping on synthetic records: Pareto front, errors, ratios, table."""
 
+import math
 from pathlib import Path
 
 import pytest
@@ -154,3 +155,58 @@ def test_every_configuration_is_a_valid_case(quick):
     for config in bench.configurations(quick=quick):
         case = load_case(root / config["case"], config["overrides"])
         assert case.solver.elements == config["elements"], config["name"]
+
+
+def test_steady_rows_are_set_against_time_stepping_at_equal_error():
+    g = 2.0268
+    stepping = [  # |error| 0.3 at 10 s, 0.1 at 80 s: log-log, 0.2 lies at 10 * 8**0.369
+        _row("bulk_P1P1_h0.5", "bulk", "P1P1", 0.5, 10.0, g * 1.3, lu_factorisations=100),
+        _row("bulk_P1P1_h0.25", "bulk", "P1P1", 0.25, 80.0, g * 1.1, lu_factorisations=400),
+    ]
+    steady = [
+        _row("steady_h0.5", "steady", "P1P1", 0.5, 4.0, g * 0.8, lu_factorisations=50),
+        _row("steady_h0.25", "steady", "P1P1", 0.25, 8.0, g * 1.05, lu_factorisations=60),
+    ]
+    for row in stepping:
+        row["strategy"] = "monolithic"
+    for row in steady:
+        row["strategy"] = "steady"
+    rows = bench.analyse([*stepping, *steady])
+    pairs = {c["steady"]: c for c in bench.equal_error(rows)}
+    w = math.log(2 / 3) / math.log(1 / 3)  # where 0.2 lies between 0.3 and 0.1
+    assert pairs["steady_h0.5"]["error"] == pytest.approx(0.2)
+    assert pairs["steady_h0.5"]["time_stepping_wall_seconds"] == pytest.approx(10 * 8**w)
+    assert pairs["steady_h0.5"]["time_stepping_factorisations"] == pytest.approx(100 * 4**w)
+    assert pairs["steady_h0.5"]["wall_ratio"] == pytest.approx(10 * 8**w / 4.0)
+    # 5 % is below every time-stepping row's error: not extrapolated.
+    assert pairs["steady_h0.25"]["time_stepping_wall_seconds"] is None
+    assert pairs["steady_h0.25"]["wall_ratio"] is None
+    assert bench.at_error(stepping, 0.3, "wall_seconds") == pytest.approx(10.0)
+
+
+def test_three_size_extrapolations_of_both_methods():
+    g, sizes = 2.0268, (0.5, 0.3535534, 0.25)
+    steady = [  # G0 + 0.4 h^2 at each size: the limit is G0 at order 2
+        _row(f"steady_h{h}", "steady", "P1P1", h, 5.0, g + 0.4 * h**2, lu_factorisations=10)
+        for h in sizes
+    ]
+    stepping = [  # G(v) = G0 + 0.4 h^2 + 0.5 v at two speeds per size
+        _row(
+            f"bulk_P1P1_h{h}",
+            "bulk",
+            "P1P1",
+            h,
+            20.0,
+            g,
+            strategy="monolithic",
+            lu_factorisations=None,
+            curve=[[v, g + 0.4 * h**2 + 0.5 * v] for v in (0.2, 1.0)],
+        )
+        for h in sizes
+    ]
+    result = bench.three_size(bench.analyse([*steady, *stepping]))
+    assert result["steady"]["gamma_0"] == pytest.approx(g, rel=1e-4)
+    assert result["steady"]["order"] == pytest.approx(2.0, rel=1e-3)
+    assert result["steady"]["wall_seconds"] == 15.0 and result["steady"]["factorisations"] == 30
+    assert result["time_stepping"]["gamma_0"] == pytest.approx(g, rel=1e-4)
+    assert result["time_stepping"]["factorisations"] is None
