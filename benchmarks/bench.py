@@ -76,6 +76,9 @@ QUICK = {
     "steady": [("P1P1", 0.5), ("P1P1", 0.3535534), ("P1P1", 0.25)],
 }
 STEADY_CASE = "cases/bulk_steady.yaml"
+# --finer: the bulk strip's P1P1 time stepping and the steady states at two finer sizes too,
+# so that each method's three-size extrapolation can also use 0.25, 0.177 and 0.125.
+FINER = (0.1767767, 0.125)
 # Full: the case files' geometry and hold levels (the honeycomb's with one more level).
 FULL_BULK_SET: list[str] = []
 FULL_HONEYCOMB_SET = ["loading.hold_stretches=[3.1,3.2,3.3,3.4]"]
@@ -120,12 +123,22 @@ PHASES = {
 # ------------------------------------------------------------------ configurations and runs
 
 
-def configurations(quick: bool) -> list[dict]:
+def configurations(quick: bool, finer: bool = False) -> list[dict]:
     """Every run: name, scene, case file, elements, strategy, resolution, --set overrides.
 
     A plan entry is (elements, resolution) or (elements, resolution, solver.strategy).
     """
     plan = QUICK if quick else FULL
+    if finer:  # both methods two halvings of h^2 further (time stepping P1P1 only)
+        extra = [s for s in FINER if s not in {h for e, h, *_ in plan["bulk"] if e == "P1P1"}]
+        plan = {
+            **plan,
+            "bulk": [*plan["bulk"], *(("P1P1", h) for h in extra)],
+            "steady": [
+                *plan["steady"],
+                *(("P1P1", h) for h in FINER if (("P1P1", h) not in plan["steady"])),
+            ],
+        }
     bulk_set = QUICK_BULK_SET if quick else FULL_BULK_SET
     honeycomb_set = QUICK_HONEYCOMB_SET if quick else FULL_HONEYCOMB_SET
     configs = []
@@ -577,39 +590,42 @@ def equal_error(rows: list[dict]) -> list[dict]:
     return out
 
 
-def three_size(rows: list[dict]) -> dict:
-    """Each method's own extrapolation over its three coarsest sizes and their summed cost."""
+def three_size(rows: list[dict]) -> list[dict]:
+    """Each method's own extrapolation over every three consecutive sizes it ran, with
+    their summed cost."""
     from softfoam_app.measure.crack import equal_speed_extrapolation, richardson
 
-    out = {}
-    stepping = time_stepping_rows(rows)[:3]
+    out = []
     steady = sorted(
         (r for r in rows if r["scene"] == "steady" and r["gamma_0"]),
         key=lambda r: -r["resolution"],
-    )[:3]
-    for name, group in (("time_stepping", stepping), ("steady", steady)):
-        if len(group) < 3:
-            continue
-        sizes = [r["resolution"] for r in group]
-        if name == "steady":
-            ext = richardson(sizes, [r["gamma_0"] for r in group])
-        else:
-            ext = equal_speed_extrapolation(sizes, [r["curve"] for r in group])
-        value = ext.get("value")
-        out[name] = {
-            "sizes": sizes,
-            "status": ext["status"],
-            "gamma_0": value,
-            "error": value / GAMMA_BULK - 1 if value is not None else None,
-            "order": ext.get("order"),
-            "error_estimate": ext.get("error_estimate"),
-            "wall_seconds": sum(r["wall_seconds"] for r in group),
-            "factorisations": (
-                sum(r["lu_factorisations"] for r in group)
-                if all(r["lu_factorisations"] for r in group)
-                else None
-            ),
-        }
+    )
+    for name, runs in (("time_stepping", time_stepping_rows(rows)), ("steady", steady)):
+        for k in range(len(runs) - 2):
+            group = runs[k : k + 3]
+            sizes = [r["resolution"] for r in group]
+            if name == "steady":
+                ext = richardson(sizes, [r["gamma_0"] for r in group])
+            else:
+                ext = equal_speed_extrapolation(sizes, [r["curve"] for r in group])
+            value = ext.get("value")
+            out.append(
+                {
+                    "method": name,
+                    "sizes": sizes,
+                    "status": ext["status"],
+                    "gamma_0": value,
+                    "error": value / GAMMA_BULK - 1 if value is not None else None,
+                    "order": ext.get("order"),
+                    "error_estimate": ext.get("error_estimate"),
+                    "wall_seconds": sum(r["wall_seconds"] for r in group),
+                    "factorisations": (
+                        sum(r["lu_factorisations"] for r in group)
+                        if all(r["lu_factorisations"] for r in group)
+                        else None
+                    ),
+                }
+            )
     return out
 
 
@@ -757,6 +773,11 @@ def source_state() -> dict:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="the small set (about 10 min)")
+    parser.add_argument(
+        "--finer",
+        action="store_true",
+        help="also P1P1 time stepping and steady states at h = 0.177 and 0.125 r",
+    )
     parser.add_argument("--out", help="output folder (default results/bench[_quick])")
     parser.add_argument("--ranks", type=int, default=1, help="MPI ranks of every run")
     parser.add_argument("--only", nargs="+", help="run only these configuration names")
@@ -782,7 +803,7 @@ def main(argv: list[str] | None = None) -> int:
         else ROOT / "results" / ("bench_quick" if args.quick else "bench")
     )
     out.mkdir(parents=True, exist_ok=True)
-    configs = configurations(args.quick)
+    configs = configurations(args.quick, args.finer)
     for config in configs:
         if config["scene"] == "bulk":
             config["overrides"] += args.bulk_set
@@ -838,10 +859,10 @@ def main(argv: list[str] | None = None) -> int:
             f"{c['steady_factorisations']} factorisations against "
             f"{c['time_stepping_factorisations'] or float('nan'):.0f}"
         )
-    for name, e in extrapolated.items():
+    for e in extrapolated:
         if e["gamma_0"] is not None:
             print(
-                f"{name}, three sizes {e['sizes']}: Gamma_0 {e['gamma_0']:.4f} "
+                f"{e['method']}, three sizes {e['sizes']}: Gamma_0 {e['gamma_0']:.4f} "
                 f"({e['error']:+.2%}, {e['status']}) in {e['wall_seconds']:.0f} s"
             )
     print(

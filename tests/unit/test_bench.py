@@ -204,7 +204,9 @@ def test_three_size_extrapolations_of_both_methods():
         )
         for h in sizes
     ]
-    result = bench.three_size(bench.analyse([*steady, *stepping]))
+    found = bench.three_size(bench.analyse([*steady, *stepping]))
+    result = {e["method"]: e for e in found}
+    assert len(found) == 2 and result["steady"]["sizes"] == list(sizes)
     assert result["steady"]["gamma_0"] == pytest.approx(g, rel=1e-4)
     assert result["steady"]["order"] == pytest.approx(2.0, rel=1e-3)
     assert result["steady"]["wall_seconds"] == 15.0 and result["steady"]["factorisations"] == 30
