@@ -20,9 +20,9 @@ honeycomb run for the honeycomb (whose own error is then 0 and is left off the c
 The steady scene is the same bulk solid solved as steady states in the crack's frame
 (cases/bulk_steady.yaml: G(v) at nine speeds from 3 down to 0.01, Gamma_0 its own v -> 0
 intercept), at the time-stepping rows' band sizes, so the two methods sit on one chart.
-equal_error (in bench.json and printed) sets each steady row against time stepping at the
-same |Gamma_0 error|: the P1P1 rows' wall time and factorisations interpolated
-(log-log) at that error, only inside the range their errors span. three_size gives each
+equal_error (in bench.json and printed) sets each steady row against the cheapest P1P1
+time-stepping row whose |Gamma_0 error| is at most the steady row's: its wall time and
+factorisations, and the ratios. three_size gives each
 method's own extrapolation over its three coarsest sizes, with their summed cost:
 time stepping compares its levels at equal crack speed (measure.crack.
 equal_speed_extrapolation, as `softfoam converge` does), the steady states extrapolate
@@ -351,20 +351,7 @@ def record(config: dict, folder: Path) -> dict:
     fit = summary.get("fit", {})
     lu_equivalents = lu_cost(timing)
     return {
-        "name": config["name"],
-        "scene": config["scene"],
-        "case": config["case"],
-        "elements": config["elements"],
-        "strategy": config.get("strategy", "monolithic"),
-        "resolution": config["resolution"],
-        "resolution_key": config["resolution_key"],
-        "overrides": config["overrides"],
-        "folder": str(folder),
-        "status": summary["status"],
-        "returncode": run["returncode"],
-        "ranks": summary["ranks"],
-        "dofs": summary["mesh"]["dofs"],
-        "cells": summary["mesh"]["cells"],
+        **run_fields(config, folder, summary, run),
         "levels": len(levels),
         "levels_fitted": len(fit.get("levels_used", [])),
         "fit_status": fit.get("status"),
@@ -400,6 +387,26 @@ def record(config: dict, folder: Path) -> dict:
     }
 
 
+def run_fields(config: dict, folder: Path, summary: dict, run: dict) -> dict:
+    """The fields of a bench.json row that every scene has: what was run, where, its mesh."""
+    return {
+        "name": config["name"],
+        "scene": config["scene"],
+        "case": config["case"],
+        "elements": config["elements"],
+        "strategy": config.get("strategy", "monolithic"),
+        "resolution": config["resolution"],
+        "resolution_key": config["resolution_key"],
+        "overrides": config["overrides"],
+        "folder": str(folder),
+        "status": summary["status"],
+        "returncode": run["returncode"],
+        "ranks": summary["ranks"],
+        "dofs": summary["mesh"]["dofs"],
+        "cells": summary["mesh"]["cells"],
+    }
+
+
 def steady_record(config: dict, folder: Path, summary: dict, run: dict, timing: dict) -> dict:
     """One row of bench.json from a steady-state run: its continuation's Newton
     iterations and factorisations, Gamma_0 the v -> 0 intercept of its slowest speeds."""
@@ -407,20 +414,7 @@ def steady_record(config: dict, folder: Path, summary: dict, run: dict, timing: 
     row = {key: None for _, key, _ in COLUMNS}
     row.update(
         {
-            "name": config["name"],
-            "scene": "steady",
-            "case": config["case"],
-            "elements": config["elements"],
-            "strategy": "steady",
-            "resolution": config["resolution"],
-            "resolution_key": config["resolution_key"],
-            "overrides": config["overrides"],
-            "folder": str(folder),
-            "status": summary["status"],
-            "returncode": run["returncode"],
-            "ranks": summary["ranks"],
-            "dofs": summary["mesh"]["dofs"],
-            "cells": summary["mesh"]["cells"],
+            **run_fields(config, folder, summary, run),
             "levels": len(summary["points"]),
             "levels_fitted": len(fit.get("speeds", [])),
             "newton_iterations": cont["newton_iterations"],
@@ -552,33 +546,31 @@ def time_stepping_rows(rows: list[dict]) -> list[dict]:
     )
 
 
-def at_error(rows: list[dict], error: float, key: str) -> float | None:
-    """rows' key interpolated log-log at |Gamma_0 error| = error along the rows ordered
-    by error; None outside the errors they span or where key is missing."""
-    pairs = sorted((abs(r["gamma_0_error"]), r[key]) for r in rows if r.get(key))
-    for (e0, y0), (e1, y1) in zip(pairs, pairs[1:]):
-        if e0 <= error <= e1 and e0 > 0 and e1 > e0:
-            w = math.log(error / e0) / math.log(e1 / e0)
-            return math.exp((1 - w) * math.log(y0) + w * math.log(y1))
-        if error == e0:
-            return y0
-    return pairs[-1][1] if pairs and error == pairs[-1][0] else None
+def cheapest_as_accurate(rows: list[dict], error: float) -> dict | None:
+    """The cheapest (wall time) of rows whose |Gamma_0 error| is at most error, or None.
+    Not an interpolation: G's error need not fall monotonically with h (on the quick
+    strip time stepping's finest sizes land below 2.0268 and farther from it)."""
+    good = [r for r in rows if abs(r["gamma_0_error"]) <= error]
+    return min(good, key=lambda r: r["wall_seconds"]) if good else None
 
 
 def equal_error(rows: list[dict]) -> list[dict]:
-    """Each steady row against time stepping (P1P1) at the same |Gamma_0 error|."""
+    """Each steady row against the cheapest time-stepping (P1P1) row at least as accurate."""
     stepping = time_stepping_rows(rows)
     out = []
-    for row in (r for r in rows if r["scene"] == "steady" and r["gamma_0_error"]):
+    for row in (r for r in rows if r["scene"] == "steady" and r["gamma_0_error"] is not None):
         error = abs(row["gamma_0_error"])
-        wall = at_error(stepping, error, "wall_seconds")
-        lus = at_error(stepping, error, "lu_factorisations")
+        match = cheapest_as_accurate(stepping, error)
+        wall = match["wall_seconds"] if match else None
+        lus = match["lu_factorisations"] if match else None
         out.append(
             {
                 "steady": row["name"],
                 "error": error,
                 "steady_wall_seconds": row["wall_seconds"],
                 "steady_factorisations": row["lu_factorisations"],
+                "time_stepping": match["name"] if match else None,
+                "time_stepping_error": abs(match["gamma_0_error"]) if match else None,
                 "time_stepping_wall_seconds": wall,
                 "time_stepping_factorisations": lus,
                 "wall_ratio": wall / row["wall_seconds"] if wall else None,
@@ -850,14 +842,15 @@ def main(argv: list[str] | None = None) -> int:
     chart(rows, out / "bench.png")
     print(table)
     for c in compared:
-        if c["wall_ratio"] is None:
-            print(f"{c['steady']}: |error| {c['error']:.2%}, outside the time-stepping rows' range")
+        if c["time_stepping"] is None:
+            print(f"{c['steady']}: |error| {c['error']:.2%}; no time-stepping run is as accurate")
             continue
         print(
-            f"{c['steady']}: |error| {c['error']:.2%}: {c['steady_wall_seconds']:.1f} s against "
-            f"{c['time_stepping_wall_seconds']:.1f} s of time stepping ({c['wall_ratio']:.2f}x), "
-            f"{c['steady_factorisations']} factorisations against "
-            f"{c['time_stepping_factorisations'] or float('nan'):.0f}"
+            f"{c['steady']}: |error| {c['error']:.2%} in {c['steady_wall_seconds']:.1f} s, "
+            f"{c['steady_factorisations']} factorisations; the cheapest time stepping as "
+            f"accurate, {c['time_stepping']} ({c['time_stepping_error']:.2%}): "
+            f"{c['time_stepping_wall_seconds']:.1f} s ({c['wall_ratio']:.2f}x), "
+            f"{c['time_stepping_factorisations']} factorisations"
         )
     for e in extrapolated:
         if e["gamma_0"] is not None:

@@ -1,6 +1,5 @@
 """The benchmark's bookkeeping on synthetic records: Pareto front, errors, ratios, table."""
 
-import math
 from pathlib import Path
 
 import pytest
@@ -157,31 +156,31 @@ def test_every_configuration_is_a_valid_case(quick):
         assert case.solver.elements == config["elements"], config["name"]
 
 
-def test_steady_rows_are_set_against_time_stepping_at_equal_error():
+def test_steady_rows_are_set_against_the_cheapest_time_stepping_as_accurate():
     g = 2.0268
-    stepping = [  # |error| 0.3 at 10 s, 0.1 at 80 s: log-log, 0.2 lies at 10 * 8**0.369
+    stepping = [  # the finest is slower and less accurate than the middle one
         _row("bulk_P1P1_h0.5", "bulk", "P1P1", 0.5, 10.0, g * 1.3, lu_factorisations=100),
-        _row("bulk_P1P1_h0.25", "bulk", "P1P1", 0.25, 80.0, g * 1.1, lu_factorisations=400),
+        _row("bulk_P1P1_h0.25", "bulk", "P1P1", 0.25, 80.0, g * 1.04, lu_factorisations=400),
+        _row("bulk_P1P1_h0.125", "bulk", "P1P1", 0.125, 300.0, g * 0.92, lu_factorisations=900),
     ]
     steady = [
-        _row("steady_h0.5", "steady", "P1P1", 0.5, 4.0, g * 0.8, lu_factorisations=50),
-        _row("steady_h0.25", "steady", "P1P1", 0.25, 8.0, g * 1.05, lu_factorisations=60),
+        _row("steady_h0.5", "steady", "P1P1", 0.5, 4.0, g * 1.1, lu_factorisations=50),
+        _row("steady_h0.25", "steady", "P1P1", 0.25, 8.0, g * 0.97, lu_factorisations=60),
+        _row("steady_h0.35", "steady", "P1P1", 0.35, 6.0, g * 1.3, lu_factorisations=55),
     ]
     for row in stepping:
         row["strategy"] = "monolithic"
     for row in steady:
         row["strategy"] = "steady"
-    rows = bench.analyse([*stepping, *steady])
-    pairs = {c["steady"]: c for c in bench.equal_error(rows)}
-    w = math.log(2 / 3) / math.log(1 / 3)  # where 0.2 lies between 0.3 and 0.1
-    assert pairs["steady_h0.5"]["error"] == pytest.approx(0.2)
-    assert pairs["steady_h0.5"]["time_stepping_wall_seconds"] == pytest.approx(10 * 8**w)
-    assert pairs["steady_h0.5"]["time_stepping_factorisations"] == pytest.approx(100 * 4**w)
-    assert pairs["steady_h0.5"]["wall_ratio"] == pytest.approx(10 * 8**w / 4.0)
-    # 5 % is below every time-stepping row's error: not extrapolated.
-    assert pairs["steady_h0.25"]["time_stepping_wall_seconds"] is None
+    pairs = {c["steady"]: c for c in bench.equal_error(bench.analyse([*stepping, *steady]))}
+    assert pairs["steady_h0.5"]["error"] == pytest.approx(0.1)
+    assert pairs["steady_h0.5"]["time_stepping"] == "bulk_P1P1_h0.25"  # not the 300 s run
+    assert pairs["steady_h0.5"]["wall_ratio"] == pytest.approx(80.0 / 4.0)
+    assert pairs["steady_h0.5"]["factorisation_ratio"] == pytest.approx(400 / 50)
+    assert pairs["steady_h0.35"]["time_stepping"] == "bulk_P1P1_h0.5"  # equal error counts
+    # 3 % is better than every time-stepping row: nothing to set it against.
+    assert pairs["steady_h0.25"]["time_stepping"] is None
     assert pairs["steady_h0.25"]["wall_ratio"] is None
-    assert bench.at_error(stepping, 0.3, "wall_seconds") == pytest.approx(10.0)
 
 
 def test_three_size_extrapolations_of_both_methods():
