@@ -668,7 +668,7 @@ def format_table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
-def chart(rows: list[dict], path: Path) -> None:
+def chart(rows: list[dict], path: Path, extrapolated: list[dict] = ()) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -697,7 +697,11 @@ def chart(rows: list[dict], path: Path) -> None:
             markers[index % len(markers)],
             color=f"C{index % 10}",
             ms=7,
-            label=f"{scene} {elements}" + _tag(strategy).replace("_", " "),
+            label=(
+                f"steady states {elements}"
+                if scene == "steady"
+                else f"{scene} {elements}" + _tag(strategy).replace("_", " ")
+            ),
         )
         for r in group:
             ax.annotate(
@@ -731,6 +735,28 @@ def chart(rows: list[dict], path: Path) -> None:
                 lw=1,
                 label=f"Pareto front ({scene})",
             )
+    for method, colour in (("time_stepping", "C0"), ("steady", "C1")):
+        # Three-size extrapolations within 100 % of the answer (others are off the chart).
+        ext = [e for e in extrapolated if e["method"] == method and e["error"] is not None]
+        ext = [e for e in ext if abs(e["error"]) < 1]
+        if ext:
+            ax.loglog(
+                [e["wall_seconds"] for e in ext],
+                [abs(e["error"]) for e in ext],
+                "*",
+                color=colour,
+                mec="k",
+                ms=13,
+                label=f"{method.replace('_', ' ')}, three sizes extrapolated (summed time)",
+            )
+            for e in ext:
+                ax.annotate(
+                    "-".join(f"{h:.3g}" for h in (e["sizes"][0], e["sizes"][-1])),
+                    (e["wall_seconds"], abs(e["error"])),
+                    textcoords="offset points",
+                    xytext=(6, -9),
+                    fontsize=7,
+                )
     ax.set_xlabel("wall time of the run [s]")
     ax.set_ylabel("|Gamma_0 error| (bulk: vs 2.0268 r Wc; honeycomb: vs finest run)")
     ax.set_title("Speed against accuracy (labels: size_band, or 1/elements_across)")
@@ -839,7 +865,7 @@ def main(argv: list[str] | None = None) -> int:
     }
     (out / "bench.json").write_text(json.dumps(result, indent=1))
     (out / "table.md").write_text(table + "\n")
-    chart(rows, out / "bench.png")
+    chart(rows, out / "bench.png", extrapolated)
     print(table)
     for c in compared:
         if c["time_stepping"] is None:
