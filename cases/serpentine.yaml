@@ -2,6 +2,8 @@
 # 75 % solid, 3 folds a ligament; half strip 7 cells long, 2 rows high (H = 75.2 r).
 # Cost here: about 2 min on one core (60.6k dofs). Every level arrests: no crack grows from
 # the pre-crack at these G (0.34-1.15 r Wc), nor up to 6.69 on taller strips.
+# No Gamma_0 at any height run here (up to 16 rows): a running crack needs more than 32
+# rows (docs/examples/serpentine.md).
 # Page: docs/examples/serpentine.md.
 name: serpentine
 geometry:

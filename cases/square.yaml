@@ -2,6 +2,8 @@
 # machine, hold levels from `softfoam effective`. Cost: not timed as shipped; the thin walls make it
 # the costliest small case. Full size: cases/paper/square.yaml.
 # Page: docs/examples/honeycomb.md (all straight-ligament lattices).
+# Not size-independent, and its height effect is not measured: the zigzag honeycomb's Gamma_0
+# grows about 12 % a doubling of the height through 8 rows (docs/strip_size.md).
 name: square
 geometry:
   kind: square
