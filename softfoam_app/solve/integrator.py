@@ -562,10 +562,14 @@ class TimeIntegrator:
                 raise StepTooSmall(t, self.dt)
             self._predict(dt)
             converged, its = self.step(t, dt, stretch)
-            if not converged and self._raise_mumps_workspace(t):
+            if not converged and its == 0 and self._raise_mumps_workspace(t):
+                # Short of space on the step's first factorisation, from the accepted
+                # state: the same step again with more. (Later in a Newton solve it comes
+                # with divergence, and the step is cut as for any other failure.)
                 self._attempt(t, dt, 0, 0, its)
+                self.stats.rejected_failed += 1
                 model.w.x.array[:] = model.w_old.x.array
-                continue  # the same step again, with more working space
+                continue
             if not converged:
                 self._attempt(t, dt, 0, 0, its)
                 self.stats.rejected_failed += 1
@@ -603,9 +607,9 @@ class TimeIntegrator:
             return t + dt, dt
 
     def _raise_mumps_workspace(self, t: float) -> bool:
-        """After a failed solve: when MUMPS ran out of working space on any rank, double
-        ICNTL(14) for every later factorisation and say so (True); False otherwise, or
-        once it is at MUMPS_WORKSPACE_MAX."""
+        """After a solve that failed at its first factorisation: when MUMPS ran out of
+        working space there on any rank, double ICNTL(14) for every later factorisation
+        and say so (True); False otherwise, or once it is at MUMPS_WORKSPACE_MAX."""
         if not self.direct:
             return False
         ksp = self.ksp if self.fixed_pattern else self.snes.getKSP()

@@ -194,7 +194,7 @@ def test_a_factorisation_short_of_working_space_is_redone_with_more(tmp_path):
     attempts = integrator.attempts
     assert attempts["converged"][:2] == [0, 1]
     assert attempts["dt"][0] == attempts["dt"][1] == dt
-    assert integrator.stats.rejected_failed == 0
+    assert integrator.stats.rejected_failed == 1  # the short attempt, logged and counted
     assert integrator.stats.as_dict()["mumps_workspace_percent"] == 40
     assert PETSc.Options().getInt("fail_workspace_mat_mumps_icntl_14") == 40
     # A later run with the same prefix that does not ask for it starts from MUMPS's default.
