@@ -83,9 +83,9 @@ DEFAULT_PETSC = {
 # database (NonlinearProblem removes the options it is given once the SNES has read them).
 PERSISTENT_PREFIXES = ("mat_mumps_",)
 # MUMPS's working space, ICNTL(14): its percentage over the analysis's estimate (MUMPS's
-# default 20). A factorisation that runs out of it (error -9, more delayed pivots than
-# estimated: seen on the DN gel's u-p system at steps of 1e-4 and below, which a smaller
-# step makes worse) is redone at double the percentage, up to this many percent.
+# default 20). A step whose first factorisation runs out of it (error -9, more delayed
+# pivots than estimated: seen on the DN gel's u-p system at steps of 1e-4 and below, which
+# a smaller step makes worse) is redone at double the percentage, up to this many percent.
 MUMPS_WORKSPACE_DEFAULT = 20
 MUMPS_WORKSPACE_MAX = 1280
 # steps.csv: every step tried, from t with size dt; accepted and converged 1 or 0 (a
@@ -562,18 +562,15 @@ class TimeIntegrator:
                 raise StepTooSmall(t, self.dt)
             self._predict(dt)
             converged, its = self.step(t, dt, stretch)
-            if not converged and its == 0 and self._raise_mumps_workspace(t):
-                # Short of space on the step's first factorisation, from the accepted
-                # state: the same step again with more. (Later in a Newton solve it comes
-                # with divergence, and the step is cut as for any other failure.)
-                self._attempt(t, dt, 0, 0, its)
-                self.stats.rejected_failed += 1
-                model.w.x.array[:] = model.w_old.x.array
-                continue
             if not converged:
                 self._attempt(t, dt, 0, 0, its)
                 self.stats.rejected_failed += 1
                 model.w.x.array[:] = model.w_old.x.array
+                if its == 0 and self._raise_mumps_workspace(t):
+                    # Short of space on the step's first factorisation, from the accepted
+                    # state: the same step again with more. (Later in a Newton solve it
+                    # comes with divergence, and the step is cut as for any other failure.)
+                    continue
                 self.dt = dt / 4
                 self.dt_cap = CAP_AFTER_FAILURE * dt
                 continue
