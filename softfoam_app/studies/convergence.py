@@ -70,7 +70,6 @@ def convergence(
     overrides: list[str],
     comm: MPI.Comm = MPI.COMM_WORLD,
 ) -> dict:
-
     base = load_case(case_file, overrides)
     folder = Path(out) if out else results_dir(base, None).with_name(base.name + "_convergence")
     rows = []
