@@ -28,6 +28,7 @@ import softfoam_app  # noqa: F401  (dolfinx_solver before dolfinx)
 from softfoam_app import log
 from softfoam_app.case.loading import load_case
 from softfoam_app.geometry.cache import build_domain
+from softfoam_app.geometry.grading import grade_towards_line
 from softfoam_app.geometry.refine import refine_band
 from softfoam_app.measure.crack import richardson
 from softfoam_app.steady import solve_points
@@ -94,8 +95,17 @@ def main() -> None:
         t = time.perf_counter()
         if args.nested:  # the first size's mesh, then the previous size's split once more
             band = case.mesh.band_half_height
-            domain = build_domain(case, comm) if k == 0 else refine_band(domain, band, 1)
+            plain = case.model_copy(
+                update={"mesh": case.mesh.model_copy(update={"line_grading": 1})}
+            )
+            domain = build_domain(plain, comm) if k == 0 else refine_band(domain, band, 1)
+            # a graded family grades each refined mesh (as a run at that size does), so
+            # the refinement splits the ungraded cells
+            ungraded = domain.mesh.geometry.x.copy()
+            grade_towards_line(domain.mesh, band, case.mesh.line_grading)
         result = solve_points(case, comm, domain=domain)
+        if args.nested:
+            domain.mesh.geometry.x[:] = ungraded
         pts = sorted(result["points"], key=lambda q: q["v"])
         runs.append(
             {

@@ -416,6 +416,12 @@ class MeshSpec(Section):
     """Lattices: at least this many elements across a wall outside the band."""
     band_half_height: Positive = 3.0
     """The refined band spans this far on each side of the crack line."""
+    line_grading: Annotated[float, Field(gt=0, le=1)] = 1.0
+    """Bulk strips: the height of the band's first row of cells at the crack line, as a
+    fraction of size_band (1 = not graded). The band's nodes move towards the line,
+    y -> Y s(y/Y) with s(t) = t - (1 - a) t (1 - t)^2 (Y = band_half_height), no nodes
+    added; the rows grow back to size_band at the band's edge. 0.25 removes most of the
+    error of slow cracks that the first row's height makes (docs/steady_state.md)."""
     size_far: Positive = 4.0
     """Element size far from the band."""
     transition: Positive = 10.0

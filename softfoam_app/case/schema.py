@@ -260,6 +260,12 @@ class Case(Section):
             check_steady_case(self)
         if getattr(self.geometry, "reduced", False):
             self._reduced_strip_checks()
+        if self.mesh.line_grading != 1 and self.geometry.kind != "bulk_strip":
+            raise ValueError(
+                f"mesh.line_grading ({self.mesh.line_grading:g}) grades a bulk strip's band "
+                f"towards its straight crack line; geometry.kind {self.geometry.kind!r} has "
+                f"none (leave mesh.line_grading out)"
+            )
         # An external mesh is not refined by the mesh section: its band does not apply.
         if (
             self.geometry.kind != "mesh_file"
@@ -339,7 +345,10 @@ class Case(Section):
         payload = {
             # The continuum's fit settings do not change the mesh.
             "geometry": self.geometry.model_dump(mode="json", exclude={"continuum"}),
-            "mesh": self.mesh.model_dump(mode="json", exclude={"cache_dir", "max_cells"}),
+            # line_grading moves the file's nodes after reading (geometry.grading).
+            "mesh": self.mesh.model_dump(
+                mode="json", exclude={"cache_dir", "max_cells", "line_grading"}
+            ),
             "degree": 1,
             # Bump when a generator draws or meshes differently, to retire cached meshes.
             "generator_version": 2,

@@ -19,6 +19,7 @@ from softfoam_app.case.geometry import LATTICE_KINDS
 from softfoam_app.case.schema import Case
 from softfoam_app.errors import MeshError
 from softfoam_app.geometry import bulk_strip, external, lattice, serpentine
+from softfoam_app.geometry.grading import grade_towards_line
 
 GENERATORS = {
     "bulk_strip": bulk_strip,
@@ -129,6 +130,8 @@ def build_domain(case: Case, comm: MPI.Comm = MPI.COMM_WORLD, part: str = "strip
     if error:
         raise MeshError(error)
     data = _read(path, comm)
+    if part == "strip" and case.geometry.kind == "bulk_strip":
+        grade_towards_line(data.mesh, case.mesh.band_half_height, case.mesh.line_grading)
     markers = GENERATORS[case.geometry.kind].MARKERS
     return Domain(
         data.mesh,
