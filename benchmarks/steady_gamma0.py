@@ -117,6 +117,7 @@ def main() -> None:
                 "G_balance": [q["G_balance"] for q in pts],
                 "wake_crack_energy": [q["wake_crack_energy"] for q in pts],
                 "wake_strain_energy": [q["wake_strain_energy"] for q in pts],
+                "wake_line_phi": [q["wake_line_phi"] for q in pts],
                 "newton_iterations": [q["newton_iterations"] for q in pts],
             }
         )

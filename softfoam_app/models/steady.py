@@ -255,6 +255,10 @@ class SteadyModel:
             "damage_slope": ufl.conditional(ufl.gt(phi.dx(0), 0.0), phi.dx(0), 0.0) * dx,
         }
         self.forms = {k: fem.form(f, jit_options=JIT_OPTIONS) for k, f in forms.items()}
+        # the crack line's nodes in the wake window: how far the wake's mid-line is broken
+        lo, hi = (f * geo.length for f in steady.wake_window)
+        in_wake = (base.line_x > lo) & (base.line_x < hi)
+        self._wake_line_dofs = base.line_dofs[in_wake]
         V0 = fem.functionspace(self.mesh, ("DG", 0))
         self.slope = fem.Function(V0)
         self.slope_expr = fem.Expression(phi.dx(0), V0.element.interpolation_points)
@@ -274,6 +278,9 @@ class SteadyModel:
         n_owned = self.slope.function_space.dofmap.index_map.size_local
         local_min = float(self.slope.x.array[:n_owned].min()) if n_owned else np.inf
         phi = self.w.x.array[self.base.phi_owned]
+        line = self.w.x.array[self._wake_line_dofs]
+        line_sum = comm.allreduce(float(line.sum()), op=MPI.SUM)
+        line_count = comm.allreduce(line.size, op=MPI.SUM)
         wake = sides * (vals["wake_crack"] + vals["wake_strain"])
         dissipation = sides * v * (vals["kinetic_dissipation"] + vals["viscous_dissipation"])
         return {
@@ -287,6 +294,9 @@ class SteadyModel:
             "G_balance": wake + dissipation,
             "negative_phi_slope": comm.allreduce(local_min, op=MPI.MIN),
             "healing_fraction": vals["healing"] / max(vals["damage_slope"], 1e-300),
+            # phi on the crack line, averaged over the wake window's nodes (0: fully
+            # broken; docs/steady_state.md, what the steady states converge to)
+            "wake_line_phi": line_sum / line_count if line_count else float("nan"),
             "phi_min": comm.allreduce(float(phi.min()) if phi.size else np.inf, op=MPI.MIN),
             "phi_max": comm.allreduce(float(phi.max()) if phi.size else -np.inf, op=MPI.MAX),
             "cell_peclet": v

@@ -72,3 +72,5 @@ def test_grading_brings_slow_steady_G_towards_the_closed_form(tmp_path):
     assert graded["wake_strain_energy"] < 0.85 * plain["wake_strain_energy"]
     assert abs(graded["G"] - GAMMA_BULK) < 0.5 * abs(plain["G"] - GAMMA_BULK)
     assert graded["G"] > GAMMA_BULK  # still above it at this size (h = 0.5 r)
+    # the wake's mid-line is not quite broken, and more so where its first row is thin
+    assert 0 < plain["wake_line_phi"] < graded["wake_line_phi"] < 0.1
