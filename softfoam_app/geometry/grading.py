@@ -1,12 +1,11 @@
 """Cells graded towards a bulk strip's crack line: the band's nodes moved towards y = 0.
 
 On the symmetry line the crack opens by stretching the first row of cells above it
-(u_y = 0 on the whole line, as the symmetric solution has it). The phase field keeps the
-line's nodes slightly unbroken to spare crack energy, and pays for it with strain energy
-in that row; both fall only as the square root of the row's height, which makes that
-row's height, not the band's size, set G's error on the slow cracks (docs/steady_state.md).
-Making the first rows thinner costs no dofs: every node of the band keeps its place in
-the mesh and moves along y by
+(u_y = 0 on the whole line, as the symmetric solution has it), and the strain energy that
+row keeps in the wake is most of G's error on slow cracks: at band size 0.5 r the steady
+G(0.01) is 29 % above the 1D closed form ungraded and 6.8 % above it with a first row 16
+times thinner (docs/steady_state.md). Making the first rows thinner costs no dofs: every
+node of the band keeps its place in the mesh and moves along y by
 
     y -> Y s(|y| / Y) sign(y),   s(t) = t - (1 - a) t (1 - t)^2,
 
