@@ -95,12 +95,12 @@ def main() -> None:
         t = time.perf_counter()
         if args.nested:  # the first size's mesh, then the previous size's split once more
             band = case.mesh.band_half_height
-            plain = case.model_copy(
-                update={"mesh": case.mesh.model_copy(update={"line_grading": 1})}
-            )
-            domain = build_domain(plain, comm) if k == 0 else refine_band(domain, band, 1)
-            # a graded family grades each refined mesh (as a run at that size does), so
-            # the refinement splits the ungraded cells
+            if k == 0:  # the ungraded mesh: each size is refined from it, then graded
+                plain = case.mesh.model_copy(update={"line_grading": 1})
+                domain = build_domain(case.model_copy(update={"mesh": plain}), comm)
+            else:
+                domain = refine_band(domain, band, 1)
+            # graded as a run at this size would be; restored before the next split
             ungraded = domain.mesh.geometry.x.copy()
             grade_towards_line(domain.mesh, band, case.mesh.line_grading)
         result = solve_points(case, comm, domain=domain)
