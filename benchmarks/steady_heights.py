@@ -23,12 +23,11 @@ from pathlib import Path
 
 import numpy as np
 from scipy.optimize import brentq
+from steady_gamma0 import GAMMA_BULK  # the closed form the results were measured against
 
 import softfoam_app  # noqa: F401  (dolfinx_solver before dolfinx)
 from softfoam_app.case.loading import load_case
 from softfoam_app.materials.closed_form import stretch_for_energy
-
-GAMMA_BULK = 2.0268
 
 
 def height_row(path: Path) -> dict:
@@ -41,6 +40,7 @@ def height_row(path: Path) -> dict:
     finest = result["runs"][-1]
     slowest = int(np.argmin(result["speeds"]))
     line = finest.get("wake_line_phi")
+    opening = (stretch - 1) * H / 2  # each face's, the strip's span over two
     return {
         "file": str(path),
         "height": H,
@@ -50,11 +50,11 @@ def height_row(path: Path) -> dict:
         "finest_size_distance": result["error_estimate_distance"],
         "observed_orders": [q for q in result["observed_orders"] if q],
         "stretch": stretch,
-        "opening": (stretch - 1) * H / 2,  # each face's, the strip's span over two
+        "opening": opening,
         "wake_line_phi": line[slowest] if line else None,
         "dofs": finest["dofs"],
         "seconds": result["seconds"],
-        "deficit_estimate": deficit_estimate(case, (stretch - 1) * H / 2),
+        "deficit_estimate": deficit_estimate(case, opening),
     }
 
 
