@@ -10,8 +10,11 @@ order, and the distance of the finest size from the limit as its error estimate)
 limit curve's v -> 0 value comes from the straight line through its two slowest points.
 A second estimate redoes the h -> 0 step with the order fixed at 2 (the order of the P1
 profile energy, MODEL.md); the spread between the two is reported beside the
-distance-based estimate. The figure (next to the JSON) shows G(v) at each size and the
-limit.
+distance-based estimate. Both are set against the model's own v -> 0 answer on the
+strip (`strip_limit`, closed_form.slow_crack_limit: the wake column of the strip's
+height), which lies below the 1D profile's 2.0268 by what the finite opening leaves
+unbroken on the crack line (-1.4 % at H = 20 r). The figure (next to the JSON) shows
+G(v) at each size and the limit.
 """
 
 from __future__ import annotations
@@ -31,7 +34,7 @@ from softfoam_app.geometry.cache import build_domain
 from softfoam_app.geometry.grading import grade_towards_line
 from softfoam_app.geometry.refine import refine_band
 from softfoam_app.measure.crack import richardson
-from softfoam_app.steady import solve_points
+from softfoam_app.steady import solve_points, strip_limit
 
 GAMMA_BULK = 2.0268
 
@@ -135,6 +138,7 @@ def main() -> None:
     gamma2 = to_zero_speed(speeds, limit2)
     gamma12 = to_zero_speed(speeds, limit12)
     distance = abs(to_zero_speed(speeds, finest) - gamma)
+    column = strip_limit(case)
     result = {
         "case": args.case,
         "overrides": args.overrides,
@@ -154,10 +158,13 @@ def main() -> None:
         "error_estimate_order_spread": abs(gamma - gamma2),
         "error_estimate_distance": distance,
         "analytic": GAMMA_BULK,
+        "strip_limit": column,
+        "gamma_0_error_strip": gamma / column["gamma_0"] - 1,
         "seconds": time.perf_counter() - t0,
     }
     log.info(
-        f"Gamma_0 = {gamma:.4f} ({result['gamma_0_error']:+.2%} against {GAMMA_BULK}); "
+        f"Gamma_0 = {gamma:.4f} ({result['gamma_0_error_strip']:+.2%} against the strip's "
+        f"limit {column['gamma_0']:.4f}, {result['gamma_0_error']:+.2%} against {GAMMA_BULK}); "
         f"order-2 limit {gamma2:.4f}; orders 1+2 {gamma12:.4f}; "
         f"finest-size distance {distance:.4f}; "
         f"orders {', '.join(f'{q:.2f}' for q in orders if q)}; "
@@ -183,6 +190,14 @@ def figure(result, path: Path) -> None:
     for a in (ax, bx):
         a.plot(result["speeds"], result["limit_G"], "k^--", label="h -> 0 (Richardson)")
         a.axhline(result["analytic"], color="gray", lw=0.8, label="2.0268 (1D profile)")
+        if "strip_limit" in result:
+            a.axhline(
+                result["strip_limit"]["gamma_0"],
+                color="gray",
+                ls=":",
+                lw=0.8,
+                label=f"{result['strip_limit']['gamma_0']:.4f} (the strip's wake column)",
+            )
         a.set_xlabel("v / (r m Wc)")
         a.set_ylabel("G / (r Wc)")
     bx.set_xscale("log")

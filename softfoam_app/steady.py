@@ -18,6 +18,7 @@ from softfoam_app.geometry.cache import build_domain
 from softfoam_app.io import results
 from softfoam_app.materials.closed_form import (
     bulk_fracture_energy,
+    slow_crack_limit,
     stretch_for_energy,
     uniaxial_state,
 )
@@ -31,6 +32,22 @@ def _G(case, stretch: float) -> float:
         uniaxial_state(stretch, mat.shear_modulus, mat.bulk_modulus)["energy_density"]
         * case.geometry.height
     )
+
+
+def strip_limit(case) -> dict:
+    """The model's G at v -> 0 on this strip (closed_form.slow_crack_limit): what the
+    steady states converge to as h -> 0 and v -> 0, below the 1D profile's
+    gamma_bulk_analytic by what the finite opening leaves unbroken on the line."""
+    mat = case.material
+    limit = slow_crack_limit(
+        case.geometry.height,
+        mat.shear_modulus,
+        mat.bulk_modulus,
+        mat.fracture_energy_density,
+        mat.kappa,
+    )
+    keys = ("gamma_0", "stretch", "line_phi", "traction", "crack_energy", "strain_energy")
+    return {k: limit[k] for k in keys}
 
 
 def solve_points(case, comm: MPI.Comm = MPI.COMM_WORLD, domain=None, on_point=None) -> dict:
@@ -211,6 +228,7 @@ def run_steady(case, folder: Path, comm: MPI.Comm = MPI.COMM_WORLD) -> dict:
         "ranks": comm.size,
         "units": "lengths in r, energies in Wc, time in 1/(m Wc); Gamma in r Wc",
         "gamma_bulk_analytic": gamma,
+        "strip_limit": strip_limit(case),
         "status": "running",
         "points": [],
     }

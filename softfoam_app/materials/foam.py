@@ -61,3 +61,8 @@ def compressible_strain_energy(F2, phi, mu, K):
 def pressure_stabilisation(p, alpha, h, mu):
     """Brezzi-Pitkaranta: -alpha h^2/(2 mu) |Grad p|^2, concave in p like -p^2/(2K)."""
     return -alpha * h**2 / (2 * mu) * ufl.inner(ufl.grad(p), ufl.grad(p))
+
+
+def degradation_slope(phi):
+    """g'(phi) = 12 phi^2 (1 - phi)."""
+    return 12 * phi**2 * (1 - phi)
