@@ -158,12 +158,16 @@ def main() -> None:
         "error_estimate_order_spread": abs(gamma - gamma2),
         "error_estimate_distance": distance,
         "analytic": GAMMA_BULK,
+        # the larger of the two estimates; whether it brackets the strip's own value
+        "error_estimate": max(abs(gamma - gamma2), distance),
         "strip_limit": column,
         "gamma_0_error_strip": gamma / column["gamma_0"] - 1,
+        "bracketed": abs(gamma - column["gamma_0"]) <= max(abs(gamma - gamma2), distance),
         "seconds": time.perf_counter() - t0,
     }
     log.info(
-        f"Gamma_0 = {gamma:.4f} ({result['gamma_0_error_strip']:+.2%} against the strip's "
+        f"Gamma_0 = {gamma:.4f} +- {result['error_estimate']:.4f} "
+        f"({result['gamma_0_error_strip']:+.2%} against the strip's "
         f"limit {column['gamma_0']:.4f}, {result['gamma_0_error']:+.2%} against {GAMMA_BULK}); "
         f"order-2 limit {gamma2:.4f}; orders 1+2 {gamma12:.4f}; "
         f"finest-size distance {distance:.4f}; "

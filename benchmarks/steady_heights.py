@@ -36,6 +36,9 @@ def height_row(path: Path) -> dict:
     case = load_case(result["case"], result["overrides"])
     column = result.get("strip_limit") or strip_limit(case)
     gamma, finest = result["gamma_0"], result["runs"][-1]
+    # the larger of steady_gamma0's two estimates (the finest size's distance, the spread
+    # against the order-2 extrapolation)
+    estimate = max(result["error_estimate_distance"], result["error_estimate_order_spread"])
     return {
         "file": str(path),
         "height": case.geometry.height,
@@ -44,8 +47,10 @@ def height_row(path: Path) -> dict:
         "error_estimate_distance": result["error_estimate_distance"],
         "error_estimate_order_spread": result["error_estimate_order_spread"],
         "observed_orders": [q for q in result["observed_orders"] if q],
+        "error_estimate": estimate,
         "strip_limit": column,
         "gamma_0_error_strip": gamma / column["gamma_0"] - 1,
+        "bracketed": abs(gamma - column["gamma_0"]) <= estimate,
         "gamma_0_error": gamma / GAMMA_BULK - 1,
         # phi on the wake's line at the slowest speed, each size (none before it was recorded)
         "wake_line_phi": [(r.get("wake_line_phi") or [None])[0] for r in result["runs"]],
@@ -81,8 +86,9 @@ def main() -> None:
         c = r["strip_limit"]
         print(
             f"H = {r['height']:g}: steady Gamma_0 = {r['gamma_0']:.4f} "
-            f"(+- {r['error_estimate_distance']:.4f}), the strip's limit {c['gamma_0']:.5f}: "
-            f"{r['gamma_0_error_strip']:+.2%} ({r['gamma_0_error']:+.2%} against {GAMMA_BULK}); "
+            f"+- {r['error_estimate']:.4f}, the strip's limit {c['gamma_0']:.5f}: "
+            f"{r['gamma_0_error_strip']:+.2%}{'' if r['bracketed'] else ', NOT bracketed'} "
+            f"({r['gamma_0_error']:+.2%} against {GAMMA_BULK}); "
             f"line phi {c['line_phi']:.4f} (steady, each size: {r['wake_line_phi']})"
         )
     mat = load_case(args.case).material
