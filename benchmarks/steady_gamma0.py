@@ -86,6 +86,11 @@ def main() -> None:
     args = p.parse_args()
     comm = MPI.COMM_WORLD
     t0 = time.perf_counter()
+    # the strip's own v -> 0 value first (a second), so a failure shows before the runs
+    column = strip_limit(load_case(args.case, args.overrides))
+    strip = column.get("gamma_0")
+    if strip is None:
+        log.warning(f"steady_gamma0: no wake column for this strip: {column['error']}")
     runs = []
     domain = None  # a --nested study's mesh, refined from size to size
     if args.nested:
@@ -138,7 +143,6 @@ def main() -> None:
     gamma2 = to_zero_speed(speeds, limit2)
     gamma12 = to_zero_speed(speeds, limit12)
     distance = abs(to_zero_speed(speeds, finest) - gamma)
-    column = strip_limit(case)
     result = {
         "case": args.case,
         "overrides": args.overrides,
@@ -161,14 +165,14 @@ def main() -> None:
         # the larger of the two estimates; whether it brackets the strip's own value
         "error_estimate": max(abs(gamma - gamma2), distance),
         "strip_limit": column,
-        "gamma_0_error_strip": gamma / column["gamma_0"] - 1,
-        "bracketed": abs(gamma - column["gamma_0"]) <= max(abs(gamma - gamma2), distance),
+        "gamma_0_error_strip": gamma / strip - 1 if strip else None,
+        "bracketed": abs(gamma - strip) <= max(abs(gamma - gamma2), distance) if strip else None,
         "seconds": time.perf_counter() - t0,
     }
     log.info(
-        f"Gamma_0 = {gamma:.4f} +- {result['error_estimate']:.4f} "
-        f"({result['gamma_0_error_strip']:+.2%} against the strip's "
-        f"limit {column['gamma_0']:.4f}, {result['gamma_0_error']:+.2%} against {GAMMA_BULK}); "
+        f"Gamma_0 = {gamma:.4f} +- {result['error_estimate']:.4f} ("
+        + (f"{gamma / strip - 1:+.2%} against the strip's limit {strip:.4f}, " if strip else "")
+        + f"{result['gamma_0_error']:+.2%} against {GAMMA_BULK}); "
         f"order-2 limit {gamma2:.4f}; orders 1+2 {gamma12:.4f}; "
         f"finest-size distance {distance:.4f}; "
         f"orders {', '.join(f'{q:.2f}' for q in orders if q)}; "
@@ -194,7 +198,7 @@ def figure(result, path: Path) -> None:
     for a in (ax, bx):
         a.plot(result["speeds"], result["limit_G"], "k^--", label="h -> 0 (Richardson)")
         a.axhline(result["analytic"], color="gray", lw=0.8, label="2.0268 (1D profile)")
-        if "strip_limit" in result:
+        if result.get("strip_limit", {}).get("gamma_0"):
             a.axhline(
                 result["strip_limit"]["gamma_0"],
                 color="gray",

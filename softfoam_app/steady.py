@@ -37,15 +37,19 @@ def _G(case, stretch: float) -> float:
 def strip_limit(case) -> dict:
     """The model's G at v -> 0 on this strip (closed_form.slow_crack_limit): what the
     steady states converge to as h -> 0 and v -> 0, below the 1D profile's
-    gamma_bulk_analytic by what the finite opening leaves unbroken on the line."""
+    gamma_bulk_analytic by what the finite opening leaves unbroken on the line. A
+    material whose column is not found gets {"error": why}, not a failed run."""
     mat = case.material
-    limit = slow_crack_limit(
-        case.geometry.height,
-        mat.shear_modulus,
-        mat.bulk_modulus,
-        mat.fracture_energy_density,
-        mat.kappa,
-    )
+    try:
+        limit = slow_crack_limit(
+            case.geometry.height,
+            mat.shear_modulus,
+            mat.bulk_modulus,
+            mat.fracture_energy_density,
+            mat.kappa,
+        )
+    except (RuntimeError, ValueError) as exc:
+        return {"error": str(exc)}
     keys = ("gamma_0", "stretch", "line_phi", "traction", "crack_energy", "strain_energy")
     return {k: limit[k] for k in keys}
 
@@ -219,7 +223,8 @@ def run_steady(case, folder: Path, comm: MPI.Comm = MPI.COMM_WORLD) -> dict:
     t0 = time.perf_counter()
     results.prepare_folder(folder, case.model_dump(mode="json"), comm, fresh=True)
     mat = case.material
-    gamma = bulk_fracture_energy(mat.fracture_energy_density, mat.kappa) * mat.intrinsic_length
+    # kappa = Wc r^2 already carries r: 2 sqrt(2 kappa Wc) int sqrt(1 - g) = 2.0268 r Wc
+    gamma = bulk_fracture_energy(mat.fracture_energy_density, mat.kappa)
     summary = {
         "softfoam_summary_version": 1,
         "scene": "steady",

@@ -170,6 +170,12 @@ def test_cli_run_writes_the_summary(tmp_path):
     assert summary["continuation"]["newton_iterations"] > 0
     for point in summary["points"]:
         assert point["newton_iterations"] >= 1 and point["cell_peclet"] < 1
+    # the strip's own v -> 0 value (its wake column), below the 1D profile; this mesh's
+    # band excess (h = 0.5 r) keeps every G above it
+    limit = summary["strip_limit"]
+    assert summary["gamma_bulk_analytic"] == pytest.approx(GAMMA_BULK, rel=1e-4)
+    assert 0.95 * GAMMA_BULK < limit["gamma_0"] < GAMMA_BULK
+    assert min(summary["G"]) > limit["gamma_0"]
 
 
 @pytest.mark.slow
