@@ -3,6 +3,8 @@
 # each speed directly, from fast to slow, no time stepping, no window fitting. Scatter is
 # off (scattered properties travel with the material, so nothing would be steady); the
 # loading section is not used by a steady case.
+# summary.json's strip_limit is what G tends to as h -> 0 and v -> 0 on this strip (the
+# wake column): 1.9985 r Wc at H = 20 r, -1.4 % against the 1D profile's 2.0268.
 name: bulk_steady
 geometry:
   kind: bulk_strip

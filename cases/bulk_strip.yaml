@@ -4,6 +4,9 @@
 # 21 % above the analytic 2.0268 (the excess is made at the crack tip and falls with h).
 # Not size-independent: at equal crack speed G grows 2-5 % a doubling of H from 10 to 80 r
 # with no levelling off (`softfoam converge --heights`, docs/strip_size.md).
+# In the slow limit the strip's own Gamma_0 is known exactly (the wake column, a 1D
+# problem, docs/steady_state.md): 1.9985 r Wc on this 20 r strip, -1.4 % against 2.0268
+# (an infinitely tall strip's), 1.9852 at H = 10 r, 2.0071 at 40 r, 2.0100 at 80 r.
 # Page: docs/examples/bulk_strip.md; why these solver settings: docs/performance.md.
 name: bulk_strip
 geometry:
