@@ -1,4 +1,6 @@
-"""`softfoam report DIR`: the per-level table and the fit of a finished results folder."""
+"""`softfoam report DIR`: the per-level table and the fit of a finished results folder
+(fracture runs), the G(v) table of a steady-state run, or the scalar results of another
+scene."""
 
 from __future__ import annotations
 
@@ -17,6 +19,10 @@ def _num(value, fmt: str) -> str:
 
 
 def format_summary(summary: dict) -> str:
+    if summary.get("scene") == "steady":
+        return format_steady(summary)
+    if "levels" not in summary:
+        return format_scene(summary)
     lines = [
         f"{'stretch':>8} {'G':>7} {'G_rel':>7} {'status':>17} {'v':>8} {'far/near':>8} "
         f"{'band':>7} {'steps':>6} {'rejected':>8} {'newton/step':>11} {'wall_s':>7}"
@@ -72,6 +78,67 @@ def format_summary(summary: dict) -> str:
         f"{mesh['cells']} cells, {mesh['dofs']} dofs, {summary['ranks']} rank(s), "
         f"{summary['wall_seconds']['total']:.0f} s, status {summary['status']}"
     )
+    return "\n".join(lines)
+
+
+def format_steady(summary: dict) -> str:
+    """One line per steady state (fast to slow), then the small-v fit and what the strip's
+    G tends to as h -> 0 and v -> 0 (its wake column)."""
+    lines = [
+        f"{'v':>8} {'G':>8} {'G_balance':>9} {'stretch':>8} {'line_phi':>8} "
+        f"{'newton':>6} {'start':>24}"
+    ]
+    for pt in summary.get("points", []):
+        lines.append(
+            f"{pt['v']:8.4g} {pt['G']:8.4f} {_num(pt.get('G_balance'), '9.4f')} "
+            f"{pt['stretch']:8.4f} {_num(pt.get('wake_line_phi'), '8.4f')} "
+            f"{pt['newton_iterations']:6d} {pt.get('start', ''):>24}"
+        )
+    lines.append(
+        "G = W_eff H; G_balance: the wake's energy + dissipation / v (equal to G in an exact "
+        "steady state); line_phi: phi on the wake's crack line"
+    )
+    fit = summary.get("fit")
+    if fit:
+        lines.append(
+            f"Gamma_0 = {fit['gamma_0']:.4f} r Wc (the line through the "
+            f"{len(fit['speeds'])} slowest points), slope {fit['slope']:.3f}"
+        )
+    limit = summary.get("strip_limit") or {}
+    if "gamma_0" in limit:
+        lines.append(
+            f"this strip's G at v -> 0, h -> 0 (its wake column): {limit['gamma_0']:.4f} r Wc; "
+            f"the 1D profile's (an infinitely tall strip's): "
+            f"{summary['gamma_bulk_analytic']:.4f}"
+        )
+    elif "error" in limit:
+        lines.append(f"no wake column for this strip: {limit['error']}")
+    if summary.get("status") != "done":
+        lines.append(f"status {summary.get('status')}: {summary.get('message', '')}".rstrip(": "))
+    mesh, cont = summary.get("mesh"), summary.get("continuation")
+    if mesh and cont:
+        lines.append(
+            f"{mesh['cells']} cells, {mesh['dofs']} dofs, {summary['ranks']} rank(s), "
+            f"{cont['newton_iterations']} Newton iterations, {cont['transient_starts']} "
+            f"transient start(s), {summary['seconds']['total']:.0f} s, status {summary['status']}"
+        )
+    return "\n".join(lines)
+
+
+def format_scene(summary: dict) -> str:
+    """A scene without fracture levels (a material point, a chain, a neck): its scalar
+    results, one a line; lists and tables stay in summary.json."""
+    skip = {"softfoam_summary_version", "scene", "case", "versions"}
+    lines = [f"scene {summary.get('scene', '?')}: status {summary.get('status', '?')}"]
+    for key, value in summary.items():
+        if key in skip or key == "status":
+            continue
+        if isinstance(value, bool) or isinstance(value, (int, float, str)):
+            lines.append(f"{key}: {format(value, '.6g') if isinstance(value, float) else value}")
+    total = (summary.get("wall_seconds") or {}).get("total")
+    if total is not None:
+        lines.append(f"{total:.1f} s")
+    lines.append("lists, tables and figures: summary.json in the same folder")
     return "\n".join(lines)
 
 

@@ -160,6 +160,44 @@ def test_report_lists_the_unsteady_levels():
     assert len(flagged) == 1 and flagged[0].startswith("stretch 1.500: the crack ran 29% slower")
 
 
+def test_report_of_a_steady_run_tables_G_of_v_and_the_strip_limit():
+    from softfoam_app.measure.report import format_summary
+
+    points = [
+        {"v": v, "G": g, "stretch": 1.7, "newton_iterations": 3, "start": "continuation"}
+        for v, g in ((1.0, 3.16), (0.1, 2.66), (0.01, 2.6151))
+    ]
+    summary = {
+        "scene": "steady",
+        "status": "done",
+        "points": points,
+        "fit": {"gamma_0": 2.6102, "slope": 0.49, "speeds": [0.01, 0.1, 1.0]},
+        "strip_limit": {"gamma_0": 1.99851},
+        "gamma_bulk_analytic": 2.0268,
+        "mesh": {"cells": 2555, "dofs": 5444},
+        "continuation": {"newton_iterations": 9, "transient_starts": 1},
+        "ranks": 1,
+        "seconds": {"total": 6.0},
+    }
+    lines = format_summary(summary).splitlines()
+    assert lines[3].split()[:2] == ["0.01", "2.6151"]  # fast to slow, as run
+    assert any(line.startswith("Gamma_0 = 2.6102") for line in lines)
+    assert any("wake column): 1.9985" in line for line in lines)
+    failed = {"scene": "steady", "status": "no_steady_state", "message": "below the arrest"}
+    assert "status no_steady_state: below the arrest" in format_summary(failed)
+
+
+def test_report_of_a_scene_without_levels_lists_its_scalars():
+    from softfoam_app.measure.report import format_summary
+
+    summary = {"scene": "magnet_chain", "status": "done", "loop_area": 171.1, "cells": 20}
+    summary.update({"opening_stretches": [1.1, 1.2], "wall_seconds": {"total": 2.0}})
+    text = format_summary(summary)
+    assert text.splitlines()[0] == "scene magnet_chain: status done"
+    assert "loop_area: 171.1" in text and "cells: 20" in text
+    assert "opening_stretches" not in text  # lists stay in summary.json
+
+
 def test_released_per_length_is_the_strain_energy_lost_per_unit_advance():
     # A crack at v = 0.8 through a strip that stores W H = 2.5 per unit length ahead of
     # the tip (half model: 1.25 in the modelled half), with a start-up transient outside
