@@ -15,7 +15,7 @@ from mpi4py import MPI
 
 from softfoam_app import log
 from softfoam_app.geometry.cache import build_domain
-from softfoam_app.io import results
+from softfoam_app.io import figures, results
 from softfoam_app.materials.closed_form import (
     bulk_fracture_energy,
     slow_crack_limit,
@@ -272,11 +272,66 @@ def run_steady(case, folder: Path, comm: MPI.Comm = MPI.COMM_WORLD) -> dict:
         }
     )
     summary["fit"] = linear_fit(points)
+    summary["figures"] = [g_of_v_figure(summary)]
+    if comm.rank == 0:  # a finished run is never failed by its figure
+        try:
+            (folder / "figures").mkdir(exist_ok=True)
+            figures.draw(summary["figures"][0], folder / "figures")
+        except (OSError, ValueError) as exc:
+            log.warn(f"figure not drawn: {exc}")
     results.write_json_atomic(folder / "summary.json", summary, comm)
     log.info(
         f"steady: {len(points)} points in {summary['seconds']['total']:.1f} s; results in {folder}"
     )
     return summary
+
+
+def g_of_v_figure(summary: dict) -> dict:
+    """G against v of the steady states, the small-v line and the strip's own v -> 0
+    value (its wake column), in the scenes' stored-figure form (`softfoam plot` redraws
+    it from summary.json)."""
+    pts = sorted(summary["points"], key=lambda p: p["v"])
+    v_max = pts[-1]["v"]
+    series = [
+        {
+            "label": "steady states",
+            "x": [p["v"] for p in pts],
+            "y": [p["G"] for p in pts],
+            "style": "ko-",
+        },
+    ]
+    fit = summary.get("fit")
+    if fit:
+        v_fit = max(fit["speeds"])
+        series.append(
+            {
+                "label": f"line through the slowest: Gamma_0 = {fit['gamma_0']:.4f}",
+                "x": [0.0, v_fit],
+                "y": [fit["gamma_0"], fit["gamma_0"] + fit["slope"] * v_fit],
+                "style": "b--",
+            }
+        )
+    limit = (summary.get("strip_limit") or {}).get("gamma_0")
+    if limit:
+        series.append(
+            {
+                "label": f"this strip at v, h -> 0 (wake column): {limit:.4f}",
+                "x": [0.0, v_max],
+                "y": [limit, limit],
+                "style": "g:",
+            }
+        )
+    gamma = summary["gamma_bulk_analytic"]
+    series.append(
+        {"label": f"1D profile: {gamma:.4f}", "x": [0.0, v_max], "y": [gamma, gamma], "style": "k:"}
+    )
+    return {
+        "file": "G_v.png",
+        "title": f"{summary['case']['name']}: steady states",
+        "x_label": "v / (r m Wc)",
+        "y_label": "G / (r Wc)",
+        "series": series,
+    }
 
 
 def linear_fit(points, slowest: int = 3) -> dict | None:

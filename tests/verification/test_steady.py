@@ -176,6 +176,14 @@ def test_cli_run_writes_the_summary(tmp_path):
     assert summary["gamma_bulk_analytic"] == pytest.approx(GAMMA_BULK, rel=1e-4)
     assert 0.95 * GAMMA_BULK < limit["gamma_0"] < GAMMA_BULK
     assert min(summary["G"]) > limit["gamma_0"]
+    # G(v) drawn at the end, and again from summary.json by `softfoam plot` and `report`
+    figure = out / "figures" / "G_v.png"
+    assert figure.is_file()
+    figure.unlink()
+    for command in ("plot", "report"):
+        proc = subprocess.run(softfoam(command, out), capture_output=True, text=True, timeout=120)
+        assert proc.returncode == 0, proc.stderr
+    assert figure.is_file() and "wake column" in proc.stdout
 
 
 @pytest.mark.slow
