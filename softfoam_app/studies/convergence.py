@@ -71,6 +71,12 @@ def convergence(
     comm: MPI.Comm = MPI.COMM_WORLD,
 ) -> dict:
     base = load_case(case_file, overrides)
+    if base.steady is not None:  # before any run: its summaries have no levels to fit
+        raise CaseError(
+            f"{case_file}: converge --sizes: a steady case has no time-stepped levels; its "
+            "mesh study is `python benchmarks/steady_gamma0.py CASE --nested H0` (G(v) on "
+            "three nested band sizes, h -> 0 at each speed, then v -> 0)"
+        )
     folder = Path(out) if out else results_dir(base, None).with_name(base.name + "_convergence")
     rows = []
     exact = None

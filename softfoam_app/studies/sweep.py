@@ -374,12 +374,17 @@ def _row(sweep: Sweep, point: Point) -> dict:
 
 def _fill(row: dict, summary: dict, wall: float) -> None:
     levels = summary.get("levels", [])
+    steady_scene = summary.get("scene") == "steady"  # every point a steady state, no levels
     row.update(
-        gamma_0=summary.get("gamma_0"),
+        gamma_0=(summary.get("fit") or {}).get("gamma_0")
+        if steady_scene
+        else summary.get("gamma_0"),
         gamma_0_stderr=summary.get("gamma_0_stderr"),
         status=summary.get("status"),
         wall_seconds=wall,
-        steady_levels=sum(1 for lv in levels if lv.get("status") == "steady"),
+        steady_levels=len(summary.get("points", []))
+        if steady_scene
+        else sum(1 for lv in levels if lv.get("status") == "steady"),
         message=summary.get("message"),
         gamma_bulk_analytic=(
             summary.get("gamma_bulk_analytic") if summary.get("gamma_0_error") is not None else None

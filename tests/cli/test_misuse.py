@@ -536,3 +536,39 @@ def test_a_run_stopped_before_any_checkpoint_is_not_told_to_resume(work, capsys,
     )
     assert code == 2 and "--resume" not in _one_error(text).split("stopped during")[1]
     assert json.loads((out / "summary.json").read_text())["resume_command"] is None
+
+
+def test_a_mesh_study_of_a_steady_case_is_refused_before_any_run(tmp_path, capsys):
+    steady = ROOT / "tests" / "cases" / "steady_strip.yaml"
+    out = tmp_path / "conv"
+    code, text = _run(["converge", steady, "--sizes", "0.5", "0.35", "0.25", "--out", out], capsys)
+    assert code == 2
+    assert "a steady case has no time-stepped levels" in _one_error(text)
+    assert "steady_gamma0.py" in text and not out.exists()
+
+
+@pytest.mark.parametrize(
+    "summary, expected",
+    [
+        ({"scene": "magnet_chain", "status": "done", "loop_area": 171.1}, "loop_area: 171.1"),
+        (
+            {"scene": "steady", "status": "no_steady_state", "message": "below the arrest"},
+            "status no_steady_state: below the arrest",
+        ),
+    ],
+)
+def test_report_of_a_folder_without_levels(summary, expected, tmp_path, capsys):
+    # a steady or scene folder once stopped `softfoam report` with KeyError 'levels'
+    (tmp_path / "summary.json").write_text(json.dumps(summary))
+    code, text = _run(["report", tmp_path], capsys)
+    assert code == 0 and expected in text and "Traceback" not in text
+
+
+def test_a_sweep_row_of_a_steady_point_takes_its_small_v_intercept():
+    from softfoam_app.studies.sweep import _fill
+
+    row = {}
+    points = [{"v": 1.0, "G": 3.15}, {"v": 0.1, "G": 2.65}]
+    summary = {"scene": "steady", "status": "done", "points": points, "fit": {"gamma_0": 2.6}}
+    _fill(row, summary, 5.0)
+    assert row["gamma_0"] == 2.6 and row["steady_levels"] == 2 and row["status"] == "done"
