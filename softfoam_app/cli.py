@@ -24,10 +24,12 @@ from softfoam_app.errors import (
 from softfoam_app.geometry import external
 from softfoam_app.io.plots import plot_results
 from softfoam_app.io.restart import Interrupted
+from softfoam_app.io.results import results_dir
 from softfoam_app.measure.report import report
 from softfoam_app.scenes import run_scene
 from softfoam_app.studies.convergence import convergence
 from softfoam_app.studies.heights import height_study
+from softfoam_app.studies.steady_convergence import steady_study, summary_line, write
 from softfoam_app.studies.sweep import sweep
 
 
@@ -76,6 +78,13 @@ def _parser() -> argparse.ArgumentParser:
         default=None,
         help="mesh.size_band values (three, constant ratio, to extrapolate; default "
         "0.5 0.25 0.125)",
+    )
+    converge.add_argument(
+        "--nested",
+        type=float,
+        metavar="H0",
+        help="steady cases: instead of --sizes, one mesh at band size H0 refined once and "
+        "twice (H0, H0/2, H0/4), so the sizes differ by h alone",
     )
     converge.add_argument(
         "--heights",
@@ -182,6 +191,33 @@ def _parser() -> argparse.ArgumentParser:
         "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE"
     )
     return parser
+
+
+def _steady_convergence(args, case) -> int:
+    """converge of a steady case: three band sizes (--sizes, or --nested H0), h -> 0 at
+    each speed, then v -> 0, against the strip's own v -> 0 value."""
+    where = f"{args.case}: converge"
+    if case.steady is None:
+        raise CaseError(f"{where}: --nested belongs to a steady case (a steady: section)")
+    if case.steady.speeds is None:
+        raise CaseError(f"{where}: the mesh study runs at given speeds; give steady.speeds")
+    if args.nested and args.sizes:
+        raise CaseError(f"{where}: give --sizes or --nested, not both")
+    sizes = None if args.nested else (args.sizes or [0.5, 0.25, 0.125])
+    if sizes is not None and len(sizes) != 3:
+        raise CaseError(f"{where}: --sizes: three sizes are extrapolated, {len(sizes)} given")
+    for size in sizes or [args.nested]:  # every size must make a valid case before any run
+        load_case(args.case, [*args.overrides, f"mesh.size_band={size}"])
+    out = (
+        Path(args.out)
+        if args.out
+        else results_dir(case, None).with_name(f"{case.name}_convergence")
+    )
+    result = steady_study(args.case, args.overrides, sizes, args.nested)
+    write(result, out / "steady_convergence.json")
+    log.info(summary_line(result))
+    log.info(f"results in {out / 'steady_convergence.json'} (and .png)")
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -313,6 +349,8 @@ def _command(args) -> int:
             f"cases only (this case is scene {case.scene}); use softfoam run"
         )
     if args.command == "converge" and args.heights:
+        if args.nested:
+            raise CaseError("converge: --nested belongs to the mesh study, not to --heights")
         if args.sizes:
             raise CaseError(
                 "converge: give --sizes (the crack-band study) or --heights (the "
@@ -320,6 +358,8 @@ def _command(args) -> int:
             )
         height_study(args.case, args.heights, args.out, args.overrides, args.keep_path, args.same_G)
         return 0
+    if args.command == "converge" and (case.steady is not None or args.nested):
+        return _steady_convergence(args, case)
     if args.command == "converge":
         if args.keep_path or args.same_G:
             raise CaseError("converge: --keep-path and --same-G belong to --heights")

@@ -73,9 +73,8 @@ def convergence(
     base = load_case(case_file, overrides)
     if base.steady is not None:  # before any run: its summaries have no levels to fit
         raise CaseError(
-            f"{case_file}: converge --sizes: a steady case has no time-stepped levels; its "
-            "mesh study is `python benchmarks/steady_gamma0.py CASE --nested H0` (G(v) on "
-            "three nested band sizes, h -> 0 at each speed, then v -> 0)"
+            f"{case_file}: a steady case has no time-stepped levels; its mesh study is "
+            "studies.steady_convergence.steady_study (what `softfoam converge` runs for it)"
         )
     folder = Path(out) if out else results_dir(base, None).with_name(base.name + "_convergence")
     rows = []

@@ -93,3 +93,33 @@ def test_appended_level_runs_alone_at_each_size(study):
         assert summary["levels"][:2] == before[row["size_band"]]["levels"]
         assert [lv["stretch"] for lv in summary["levels"]] == [2.6, 2.8, 3.0]
         assert row["gamma_0"] == summary["gamma_0"]
+
+
+@pytest.mark.slow
+def test_a_steady_case_converges_on_nested_sizes_to_the_strip_limit(tmp_path):
+    # converge of a steady case: G(v) on one mesh refined twice (graded towards the
+    # line), h -> 0 at each speed, then v -> 0; the estimate must bracket the strip's own
+    # v -> 0 value, its wake column (closed_form.slow_crack_limit, H = 8 r: 1.9802)
+    steady = Path(__file__).parents[1] / "cases" / "steady_strip.yaml"
+    out = tmp_path / "study"
+    overrides = set_args(
+        f"mesh.cache_dir={tmp_path / 'meshes'}",
+        "mesh.line_grading=0.0625",
+        "steady.speeds=[0.3,0.01]",
+    )
+    cmd = softfoam("converge", steady, "--nested", "1.0", "--out", out, *overrides)
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    result = json.loads((out / "steady_convergence.json").read_text())
+    assert result["nested"] and result["sizes"] == [1.0, 0.5, 0.25]
+    assert [r["v"] for r in result["runs"]] == [[0.01, 0.3]] * 3
+    g_slow = [r["G"][0] for r in result["runs"]]
+    assert g_slow[0] > g_slow[1] > g_slow[2] > result["gamma_0"]  # from above, towards it
+    limit = result["strip_limit"]["gamma_0"]
+    assert abs(result["gamma_0"] - limit) <= result["error_estimate"] < 0.05 * limit
+    assert result["bracketed"] and (out / "steady_convergence.png").is_file()
+    # refused before any run: --nested on a time-stepped case, both --sizes and --nested
+    for args in (["--nested", "1.0"], ["--nested", "1.0", "--sizes", "1", "0.5", "0.25"]):
+        case = CASE if len(args) == 2 else steady
+        proc = subprocess.run(softfoam("converge", case, *args), capture_output=True, text=True)
+        assert proc.returncode == 2 and "--nested" in proc.stderr

@@ -538,13 +538,23 @@ def test_a_run_stopped_before_any_checkpoint_is_not_told_to_resume(work, capsys,
     assert json.loads((out / "summary.json").read_text())["resume_command"] is None
 
 
-def test_a_mesh_study_of_a_steady_case_is_refused_before_any_run(tmp_path, capsys):
+def test_a_steady_mesh_study_of_two_sizes_is_refused_before_any_run(tmp_path, capsys):
+    # (converge --sizes of a steady case once ran its first size, then stopped with
+    # KeyError 'gamma_0'; it now runs the steady study, which needs three sizes)
     steady = ROOT / "tests" / "cases" / "steady_strip.yaml"
     out = tmp_path / "conv"
-    code, text = _run(["converge", steady, "--sizes", "0.5", "0.35", "0.25", "--out", out], capsys)
+    code, text = _run(["converge", steady, "--sizes", "0.5", "0.25", "--out", out], capsys)
     assert code == 2
-    assert "a steady case has no time-stepped levels" in _one_error(text)
-    assert "steady_gamma0.py" in text and not out.exists()
+    assert "three sizes are extrapolated, 2 given" in _one_error(text)
+    assert not out.exists()
+
+
+def test_the_time_stepped_mesh_study_refuses_a_steady_case():
+    from softfoam_app.studies.convergence import convergence
+
+    steady = ROOT / "tests" / "cases" / "steady_strip.yaml"
+    with pytest.raises(errors.CaseError, match="a steady case has no time-stepped levels"):
+        convergence(str(steady), [0.5, 0.35, 0.25], None, [])
 
 
 @pytest.mark.parametrize(
