@@ -119,7 +119,7 @@ def broken_column(
         y0, s0, p0 = start.x, start.y.copy(), start.p
         if Y > y0[-1]:
             extra = np.linspace(y0[-1], Y, 100)[1:]
-            s0 = np.hstack([s0, s0[:, -1:] + np.outer(s0[:, -1] - s0[:, -2], 0 * extra)])
+            s0 = np.hstack([s0, np.repeat(s0[:, -1:], extra.size, axis=1)])
             y0 = np.concatenate([y0, extra])
         else:
             y0 = y0 * Y / y0[-1]
@@ -164,10 +164,10 @@ def slow_crack_limit(
 
     Energy balance of a steady crack: W_eff H = (the wake column's energy) + (dissipation
     per unit advance), and the dissipation vanishes with v. So G(0) is broken_column's
-    energy at the stretch where W_eff(stretch) H equals it (found by fixed-point
-    Newton: the column's energy changes with the stretch by its traction). Both energies count
-    from the undeformed state (W(I) = 0), as G = W_eff H does, so the relaxed wake, whose
-    material has the energy -mu^2/(2K) of the prestressed form, enters with its height.
+    energy at the stretch where W_eff(stretch) H equals it (found by Newton: the column's
+    energy changes with the stretch by its traction times H). Both energies count from the
+    undeformed state (W(I) = 0), as G = W_eff H does, so the relaxed wake, whose material
+    has the energy -mu^2/(2K) of the prestressed form, enters with its height.
     """
     gamma = bulk_fracture_energy(Wc, kappa)
     stretch = stretch_for_energy(gamma / height, mu, K)
