@@ -27,7 +27,6 @@ from steady_gamma0 import GAMMA_BULK  # the closed form the results were measure
 
 import softfoam_app  # noqa: F401  (dolfinx_solver before dolfinx)
 from softfoam_app.case.loading import load_case
-from softfoam_app.materials.closed_form import slow_crack_limit
 from softfoam_app.steady import strip_limit
 
 
@@ -59,13 +58,13 @@ def height_row(path: Path) -> dict:
     }
 
 
-def column_row(height: float, mu: float, K: float, Wc: float, kappa: float) -> dict:
-    limit = slow_crack_limit(height, mu, K, Wc, kappa)
-    relaxed = mu**2 / (2 * K) * height
-    keys = ("gamma_0", "stretch", "line_phi", "traction", "crack_energy", "strain_energy")
+def column_row(case, height: float) -> dict:
+    limit = strip_limit(case, height)
+    mat = case.material
+    relaxed = mat.shear_modulus**2 / (2 * mat.bulk_modulus) * height
     return {
         "height": height,
-        **{k: limit[k] for k in keys},
+        **limit,
         "gamma_0_error": limit["gamma_0"] / GAMMA_BULK - 1,
         "gamma_0_relaxed": limit["gamma_0"] + relaxed,
         "gamma_0_relaxed_error": (limit["gamma_0"] + relaxed) / GAMMA_BULK - 1,
@@ -91,11 +90,8 @@ def main() -> None:
             f"({r['gamma_0_error']:+.2%} against {GAMMA_BULK}); "
             f"line phi {c['line_phi']:.4f} (steady, each size: {r['wake_line_phi']})"
         )
-    mat = load_case(args.case).material
-    columns = [
-        column_row(H, mat.shear_modulus, mat.bulk_modulus, mat.fracture_energy_density, mat.kappa)
-        for H in args.column_heights
-    ]
+    base = load_case(args.case)
+    columns = [column_row(base, H) for H in args.column_heights]
     for c in columns:
         print(
             f"column H = {c['height']:g}: Gamma_0 = {c['gamma_0']:.5f} ({c['gamma_0_error']:+.2%})"

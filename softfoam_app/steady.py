@@ -34,15 +34,16 @@ def _G(case, stretch: float) -> float:
     )
 
 
-def strip_limit(case) -> dict:
+def strip_limit(case, height: float | None = None) -> dict:
     """The model's G at v -> 0 on this strip (closed_form.slow_crack_limit): what the
     steady states converge to as h -> 0 and v -> 0, below the 1D profile's
     gamma_bulk_analytic by what the finite opening leaves unbroken on the line. A
-    material whose column is not found gets {"error": why}, not a failed run."""
+    material whose column is not found gets {"error": why}, not a failed run. `height`:
+    the same material on a strip of that height instead of the case's."""
     mat = case.material
     try:
         limit = slow_crack_limit(
-            case.geometry.height,
+            height or case.geometry.height,
             mat.shear_modulus,
             mat.bulk_modulus,
             mat.fracture_energy_density,
