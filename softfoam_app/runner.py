@@ -512,6 +512,9 @@ def _run_case(
         )
         stderr = summary["gamma_0_stderr"]
         spread = f" +- {stderr:.4f}" if stderr else ""
+        speeds = summary["fit"].get("gamma_0_speed_error")
+        if speeds is not None:
+            spread += f" (+- {speeds:.4f} from the speeds' batch means)"
         log.info(f"Gamma_0 = {summary['gamma_0']:.4f}{spread} r Wc{against}; results in {folder}")
     else:
         log.info(f"no Gamma_0: {summary['fit']['status']}; results in {folder}")

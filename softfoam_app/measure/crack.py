@@ -80,7 +80,40 @@ def crack_velocity(times, tips, window: tuple[float, float], min_points: int = 5
     change = speed_change(times, tips, window)
     if change is not None:
         result["speed_change"] = change
+    result.update(speed_batches(times[inside], tips[inside]))
     return result
+
+
+# The number of equal stretches of crack path the steady window's tip record is cut into
+# for batch means (speed_batches).
+SPEED_BATCHES = 4
+
+
+def speed_batches(times, tips, batches: int = SPEED_BATCHES, min_points: int = 3) -> dict:
+    """v over each of `batches` equal stretches of the path the tips cover, and what they
+    say of v's error. The linear fit's v_stderr takes the tip's scatter about the line as
+    independent from record to record; a crack that runs in bursts (cells or ligaments
+    that snap one after another) scatters in runs of many records, and the fit's error
+    is then far too small. The batch means' error, std(v_i) / sqrt(batches), does not
+    assume independence (the standard remedy for correlated series). Returns {} where a
+    stretch holds fewer than min_points records."""
+    times, tips = np.asarray(times, float), np.asarray(tips, float)
+    if tips.size < batches * min_points or np.ptp(tips) == 0:
+        return {}
+    edges = np.linspace(tips.min(), tips.max(), batches + 1)
+    speeds = []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        inside = (tips >= lo) & (tips <= hi)
+        if inside.sum() < min_points or np.ptp(tips[inside]) == 0:
+            return {}
+        speeds.append(float(linear_fit(times[inside], tips[inside])["slope"]))
+    speeds = np.asarray(speeds)
+    mean = float(np.mean(speeds))
+    return {
+        "speed_batches": speeds.tolist(),
+        "speed_spread": float(np.ptp(speeds) / mean) if mean > 0 else None,
+        "v_batch_stderr": float(np.std(speeds, ddof=1) / np.sqrt(batches)),
+    }
 
 
 # A crack whose speed over the far half of the steady window differs from that over its
@@ -188,6 +221,16 @@ def fracture_energy_fit(levels: list[dict]) -> dict:
         slope_stderr=fit["slope_stderr"],
         rms_residual=fit["rms_residual"],
     )
+    # What the levels' speed errors (batch means) make of Gamma_0: each v moved by its
+    # error, the changes of the intercept added in quadrature.
+    errors = [lv.get("velocity_fit", {}).get("v_batch_stderr") for lv in used]
+    if all(e is not None for e in errors):
+        shifts = []
+        for i, e in enumerate(errors):
+            moved = v.copy()
+            moved[i] += e
+            shifts.append(linear_fit(moved, G)["intercept"] - fit["intercept"])
+        out["gamma_0_speed_error"] = float(np.sqrt(np.sum(np.square(shifts))))
     # The band energy left behind grows with v too: its v -> 0 intercept is what the
     # discretisation leaves of the exact fracture energy.
     if all("band_energy" in lv for lv in used):

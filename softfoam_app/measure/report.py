@@ -25,6 +25,7 @@ def format_summary(summary: dict) -> str:
         return format_scene(summary)
     lines = [
         f"{'stretch':>8} {'G':>7} {'G_rel':>7} {'status':>17} {'v':>8} {'far/near':>8} "
+        f"{'spread':>6} "
         f"{'band':>7} {'steps':>6} {'rejected':>8} {'newton/step':>11} {'wall_s':>7}"
     ]
     for lv in summary["levels"]:
@@ -33,6 +34,7 @@ def format_summary(summary: dict) -> str:
             f"{lv['stretch']:8.3f} {lv['G']:7.3f} {_num(lv.get('G_released'), '7.3f')} "
             f"{lv['status']:>17} {_num(lv.get('v'), '8.4f')} "
             f"{_num((lv.get('velocity_fit') or {}).get('speed_change'), '8.3f')} "
+            f"{_num((lv.get('velocity_fit') or {}).get('speed_spread'), '6.3f')} "
             f"{_num(lv.get('band_energy'), '7.4f')} {s['accepted_steps']:6d} "
             f"{s['rejected_steps']:8d} {s['newton_per_accepted_step']:11.2f} "
             f"{lv['wall_seconds']:7.0f}"
@@ -50,7 +52,8 @@ def format_summary(summary: dict) -> str:
         "G = W_eff H; G_rel: the strain energy released per unit crack advance over "
         "the steady window (equal to G in a steady state of an elastic strip); "
         "far/near: v over the window's far half / over its near half (1 when "
-        "steady)"
+        "steady); spread: (max - min) / mean of v over four equal stretches of the "
+        "window (0 for a crack that runs evenly)"
     )
     for lv in summary["levels"]:  # from speed_change: folders made before `unsteady` too
         unsteady = lv.get("v") is not None and unsteady_message(
@@ -69,6 +72,11 @@ def format_summary(summary: dict) -> str:
             )
             + f"slope {summary['slope']:.3f}, from stretches {fit['levels_used']}"
         )
+        if fit.get("gamma_0_speed_error") is not None:
+            lines.append(
+                f"Gamma_0's error from the levels' speeds (batch means over the window): "
+                f"+- {fit['gamma_0_speed_error']:.4f} r Wc"
+            )
         if fit.get("band_energy_0") is not None:
             lines.append(f"band energy at v -> 0: {fit['band_energy_0']:.4f} r Wc")
     else:

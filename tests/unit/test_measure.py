@@ -117,6 +117,51 @@ def test_speed_change_compares_the_two_halves_of_the_window():
     assert crack.speed_change(t[:4], steady[:4], window) is None  # too few points
 
 
+def test_speed_batches_of_a_steady_crack_agree_and_its_batch_error_vanishes():
+    t = np.linspace(0.0, 40.0, 401)
+    batches = crack.speed_batches(t, 5.0 + 0.5 * t)
+    assert batches["speed_batches"] == pytest.approx([0.5] * crack.SPEED_BATCHES)
+    assert batches["speed_spread"] == pytest.approx(0.0, abs=1e-12)
+    assert batches["v_batch_stderr"] == pytest.approx(0.0, abs=1e-12)
+    assert crack.speed_batches(t[:5], 5.0 + 0.5 * t[:5]) == {}  # too few records
+
+
+def test_speed_batches_see_a_crack_that_runs_in_bursts():
+    # fast then slow over alternating stretches of 12 r (v = 1.5, then 0.5): the records
+    # scatter about the fitted line in long runs, not independently
+    t = np.linspace(0.0, 64.0, 6401)
+    fast, slow = 12.0 / 1.5, 12.0 / 0.5
+    phase = np.mod(t, fast + slow)
+    tip = 24.0 * np.floor(t / (fast + slow)) + np.where(
+        phase < fast, 1.5 * phase, 12.0 + 0.5 * (phase - fast)
+    )
+    fit = crack.crack_velocity(t, tip, (0.0, 48.0))
+    assert fit["speed_batches"] == pytest.approx([1.5, 0.5, 1.5, 0.5], rel=1e-6)
+    assert fit["speed_spread"] == pytest.approx(1.0 / np.mean([1.5, 0.5]), rel=1e-6)
+    assert fit["v_batch_stderr"] > 5 * fit["v_stderr"]
+
+
+def test_gamma_0_speed_error_is_the_intercepts_change_for_the_speeds_errors():
+    levels = [
+        {
+            "stretch": s,
+            "status": "steady",
+            "v": v,
+            "G": 4.0 + 2.0 * v,
+            "velocity_fit": {"v_batch_stderr": e},
+        }
+        for s, v, e in ((1.2, 0.5, 0.002), (1.3, 1.0, 0.005))
+    ]
+    fit = crack.fracture_energy_fit(levels)
+    # two levels: Gamma_0 = G1 - c v1, c = (G2 - G1)/(v2 - v1); dGamma_0/dv1 = c v2/(v2 - v1),
+    # dGamma_0/dv2 = -c v1/(v2 - v1)
+    c, v1, v2 = 2.0, 0.5, 1.0
+    expected = np.hypot(c * v2 / (v2 - v1) * 0.002, c * v1 / (v2 - v1) * 0.005)
+    assert fit["gamma_0_speed_error"] == pytest.approx(expected, rel=0.01)
+    levels[0].pop("velocity_fit")
+    assert "gamma_0_speed_error" not in crack.fracture_energy_fit(levels)
+
+
 def test_unsteady_message_flags_a_crack_whose_speed_drifts_beyond_the_tolerance():
     assert crack.unsteady_message(None) is None
     assert crack.unsteady_message(1.0) is None
