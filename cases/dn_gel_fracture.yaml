@@ -7,8 +7,10 @@
 # converge --heights 50 100 200`) both levels run, but their speeds scatter over 6 % with
 # the time step's control, and a crack at G = 13 needs over 100 r of path to settle and
 # then runs 9.5 % slower under a tighter step control with the same band energy (0.14 %);
-# tightening the control to 0.00025 does not converge the speed (docs/examples/dn_gel.md);
-# full size: cases/paper/dn_gel_fracture.yaml.
+# tightening the control to 0.00025 does not converge the speed (docs/examples/dn_gel.md).
+# Why: the crack runs in bursts, its 1st network yielding cell by cell ahead of the tip;
+# `softfoam report` gives Gamma_0 = 7.354 +- 1.05 (14 %) from the batch means of its
+# speeds (docs/dn_gel/fracture.md); full size: cases/paper/dn_gel_fracture.yaml.
 # Page: docs/examples/dn_gel.md (details: docs/dn_gel/fracture.md).
 name: dn_gel_fracture
 geometry:

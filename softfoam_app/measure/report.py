@@ -64,11 +64,11 @@ def format_summary(summary: dict) -> str:
     fit = summary["fit"]
     if summary.get("gamma_0") is not None:
         lines.append(
-            f"Gamma_0 = {summary['gamma_0']:.4f} +- {_num(summary['gamma_0_stderr'], '.4f')} r Wc "
+            f"Gamma_0 = {summary['gamma_0']:.4f} +- {_num(summary['gamma_0_stderr'], '.4f')} r Wc"
             + (
-                f"({summary['gamma_0_error']:+.1%} against {summary['gamma_bulk_analytic']:.4f}), "
+                f" ({summary['gamma_0_error']:+.1%} against {summary['gamma_bulk_analytic']:.4f}), "
                 if summary.get("gamma_0_error") is not None
-                else ""
+                else ", "
             )
             + f"slope {summary['slope']:.3f}, from stretches {fit['levels_used']}"
         )
