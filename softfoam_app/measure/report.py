@@ -4,11 +4,12 @@ scene."""
 
 from __future__ import annotations
 
+import copy
 import json
 from pathlib import Path
 
 from softfoam_app.errors import SoftfoamError
-from softfoam_app.measure.crack import unsteady_message
+from softfoam_app.measure.crack import fracture_energy_fit, speed_batches, unsteady_message
 
 
 def _num(value, fmt: str) -> str:
@@ -18,11 +19,36 @@ def _num(value, fmt: str) -> str:
     return "-".rjust(int(width or 0))
 
 
+def with_speed_batches(summary: dict) -> dict:
+    """The summary with each level's batch means of v (speed_batches) and the fit's
+    gamma_0_speed_error filled in from the fitted tip records where a folder was written
+    before they were measured (a copy; the folder is not touched)."""
+    levels = summary.get("levels") or []
+    missing = [
+        lv
+        for lv in levels
+        if "speed_spread" not in (lv.get("velocity_fit") or {})
+        and (lv.get("velocity_fit") or {}).get("t_used")
+    ]
+    if not missing:
+        return summary
+    summary = copy.deepcopy(summary)
+    for lv in summary["levels"]:
+        fit = lv.get("velocity_fit") or {}
+        if "speed_spread" not in fit and fit.get("t_used"):
+            fit.update(speed_batches(fit["t_used"], fit["tip_used"]))
+    error = fracture_energy_fit(summary["levels"]).get("gamma_0_speed_error")
+    if error is not None and summary.get("fit"):
+        summary["fit"]["gamma_0_speed_error"] = error
+    return summary
+
+
 def format_summary(summary: dict) -> str:
     if summary.get("scene") == "steady":
         return format_steady(summary)
     if "levels" not in summary:
         return format_scene(summary)
+    summary = with_speed_batches(summary)
     lines = [
         f"{'stretch':>8} {'G':>7} {'G_rel':>7} {'status':>17} {'v':>8} {'far/near':>8} "
         f"{'spread':>6} "

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from softfoam_app.measure import crack
+from softfoam_app.measure.report import format_summary, with_speed_batches
 
 
 def test_crack_tip_interpolates_between_nodes():
@@ -170,6 +171,42 @@ def test_unsteady_message_flags_a_crack_whose_speed_drifts_beyond_the_tolerance(
     faster = crack.unsteady_message(1.147)
     assert "15% faster" in faster and "1.147" in faster and "geometry.cells_x" in faster
     assert "29% slower" in crack.unsteady_message(0.709)
+
+
+def test_report_fills_in_the_batch_means_of_a_folder_written_before_them():
+    solver = {"accepted_steps": 10, "rejected_steps": 0, "newton_per_accepted_step": 2.0}
+    t = np.linspace(0.0, 40.0, 401)
+    levels = [
+        {
+            "stretch": s,
+            "G": 4.0 + 2.0 * v,
+            "status": "steady",
+            "v": v,
+            "wall_seconds": 1.0,
+            "solver": solver,
+            # the fitted records, as summaries have held them: no batch means yet
+            "velocity_fit": {"t_used": t.tolist(), "tip_used": (v * t).tolist()},
+        }
+        for s, v in ((1.2, 0.5), (1.3, 1.0))
+    ]
+    summary = {
+        "levels": levels,
+        "fit": {"status": "ok", "levels_used": [1.2, 1.3]},
+        "gamma_0": 4.0,
+        "gamma_0_stderr": None,
+        "slope": 2.0,
+        "mesh": {"cells": 1, "dofs": 1},
+        "ranks": 1,
+        "wall_seconds": {"total": 3.0},
+        "status": "done",
+    }
+    filled = with_speed_batches(summary)
+    assert "speed_spread" not in levels[0]["velocity_fit"]  # the folder's copy untouched
+    assert filled["levels"][1]["velocity_fit"]["speed_batches"] == pytest.approx([1.0] * 4)
+    assert filled["fit"]["gamma_0_speed_error"] == pytest.approx(0.0, abs=1e-9)
+    text = format_summary(summary)
+    assert " 0.000 " in text.splitlines()[1]  # the spread column
+    assert "from the levels' speeds" in text
 
 
 def test_report_lists_the_unsteady_levels():
