@@ -19,23 +19,21 @@ def _num(value, fmt: str) -> str:
     return "-".rjust(int(width or 0))
 
 
+def _without_batches(level: dict) -> bool:
+    fit = level.get("velocity_fit") or {}
+    return "speed_spread" not in fit and bool(fit.get("t_used"))
+
+
 def with_speed_batches(summary: dict) -> dict:
     """The summary with each level's batch means of v (speed_batches) and the fit's
     gamma_0_speed_error filled in from the fitted tip records where a folder was written
     before they were measured (a copy; the folder is not touched)."""
-    levels = summary.get("levels") or []
-    missing = [
-        lv
-        for lv in levels
-        if "speed_spread" not in (lv.get("velocity_fit") or {})
-        and (lv.get("velocity_fit") or {}).get("t_used")
-    ]
-    if not missing:
+    if not any(_without_batches(lv) for lv in summary.get("levels") or []):
         return summary
     summary = copy.deepcopy(summary)
     for lv in summary["levels"]:
-        fit = lv.get("velocity_fit") or {}
-        if "speed_spread" not in fit and fit.get("t_used"):
+        if _without_batches(lv):
+            fit = lv["velocity_fit"]
             fit.update(speed_batches(fit["t_used"], fit["tip_used"]))
     error = fracture_energy_fit(summary["levels"]).get("gamma_0_speed_error")
     if error is not None and summary.get("fit"):

@@ -173,8 +173,25 @@ def test_unsteady_message_flags_a_crack_whose_speed_drifts_beyond_the_tolerance(
     assert "29% slower" in crack.unsteady_message(0.709)
 
 
+SOLVER = {"accepted_steps": 10, "rejected_steps": 0, "newton_per_accepted_step": 2.0}
+
+
+def _fracture_summary(levels, gamma_0, stderr, slope):
+    """A fracture run's summary as format_summary reads it, around the given levels."""
+    return {
+        "levels": levels,
+        "fit": {"status": "ok", "levels_used": [lv["stretch"] for lv in levels]},
+        "gamma_0": gamma_0,
+        "gamma_0_stderr": stderr,
+        "slope": slope,
+        "mesh": {"cells": 1, "dofs": 1},
+        "ranks": 1,
+        "wall_seconds": {"total": 3.0},
+        "status": "done",
+    }
+
+
 def test_report_fills_in_the_batch_means_of_a_folder_written_before_them():
-    solver = {"accepted_steps": 10, "rejected_steps": 0, "newton_per_accepted_step": 2.0}
     t = np.linspace(0.0, 40.0, 401)
     levels = [
         {
@@ -183,23 +200,13 @@ def test_report_fills_in_the_batch_means_of_a_folder_written_before_them():
             "status": "steady",
             "v": v,
             "wall_seconds": 1.0,
-            "solver": solver,
+            "solver": SOLVER,
             # the fitted records, as summaries have held them: no batch means yet
             "velocity_fit": {"t_used": t.tolist(), "tip_used": (v * t).tolist()},
         }
         for s, v in ((1.2, 0.5), (1.3, 1.0))
     ]
-    summary = {
-        "levels": levels,
-        "fit": {"status": "ok", "levels_used": [1.2, 1.3]},
-        "gamma_0": 4.0,
-        "gamma_0_stderr": None,
-        "slope": 2.0,
-        "mesh": {"cells": 1, "dofs": 1},
-        "ranks": 1,
-        "wall_seconds": {"total": 3.0},
-        "status": "done",
-    }
+    summary = _fracture_summary(levels, 4.0, None, 2.0)
     filled = with_speed_batches(summary)
     assert "speed_spread" not in levels[0]["velocity_fit"]  # the folder's copy untouched
     assert filled["levels"][1]["velocity_fit"]["speed_batches"] == pytest.approx([1.0] * 4)
@@ -210,9 +217,6 @@ def test_report_fills_in_the_batch_means_of_a_folder_written_before_them():
 
 
 def test_report_lists_the_unsteady_levels():
-    from softfoam_app.measure.report import format_summary
-
-    solver = {"accepted_steps": 10, "rejected_steps": 0, "newton_per_accepted_step": 2.0}
     levels = [
         {
             "stretch": s,
@@ -220,31 +224,18 @@ def test_report_lists_the_unsteady_levels():
             "status": "steady",
             "v": 1.0,
             "wall_seconds": 1.0,
-            "solver": solver,
+            "solver": SOLVER,
             "velocity_fit": {"speed_change": c},
         }
         for s, c in ((1.5, 0.709), (1.6, 0.98), (1.7, None))
     ]
-    summary = {
-        "levels": levels,
-        "fit": {"status": "ok", "levels_used": [1.5, 1.6, 1.7]},
-        "gamma_0": 2.0,
-        "gamma_0_stderr": 0.01,
-        "slope": 0.5,
-        "mesh": {"cells": 1, "dofs": 1},
-        "ranks": 1,
-        "wall_seconds": {"total": 3.0},
-        "status": "done",
-    }
-    text = format_summary(summary)
+    text = format_summary(_fracture_summary(levels, 2.0, 0.01, 0.5))
     assert "   0.709" in text and "   0.980" in text
     flagged = [line for line in text.splitlines() if "has not settled" in line]
     assert len(flagged) == 1 and flagged[0].startswith("stretch 1.500: the crack ran 29% slower")
 
 
 def test_report_of_a_steady_run_tables_G_of_v_and_the_strip_limit():
-    from softfoam_app.measure.report import format_summary
-
     points = [
         {"v": v, "G": g, "stretch": 1.7, "newton_iterations": 3, "start": "continuation"}
         for v, g in ((1.0, 3.16), (0.1, 2.66), (0.01, 2.6151))
@@ -270,8 +261,6 @@ def test_report_of_a_steady_run_tables_G_of_v_and_the_strip_limit():
 
 
 def test_report_of_a_scene_without_levels_lists_its_scalars():
-    from softfoam_app.measure.report import format_summary
-
     summary = {"scene": "magnet_chain", "status": "done", "loop_area": 171.1, "cells": 20}
     summary.update({"opening_stretches": [1.1, 1.2], "wall_seconds": {"total": 2.0}})
     text = format_summary(summary)
