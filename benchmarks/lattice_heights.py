@@ -1,0 +1,159 @@
+"""A lattice strip's Gamma_0 against its height, from runs made one level at a time.
+
+    .venv/bin/python benchmarks/lattice_heights.py RUN_FOLDER [RUN_FOLDER ...]
+        [--reference docs/results/strip_size/2026-12-17_57ae428/strip_size.json
+         --reference-runs results/hc_default results/hc_24x4 results/hc_24x8]
+        [--out benchmarks/out/lattice_heights.json]
+
+`softfoam converge --heights` runs every height itself, its levels one after the other.
+A tall reduced strip's level takes most of an hour, so its levels are better run side by
+side, each its own `softfoam run` (one per core). This gathers them: every RUN_FOLDER
+(a finished `softfoam run` of a lattice strip, summary.json) is grouped with the others
+of the same cell rows, their levels merged, and each height's Gamma_0 fitted over its
+steady levels (`measure.crack.fracture_energy_fit`, the runner's own fit). --reference
+adds heights from a `benchmarks/strip_size.py` JSON (runs of an earlier commit whose
+folders are gone: their Gamma_0 and levels as measured), those of --reference-runs,
+where no RUN_FOLDER has the same height. The answer is the height
+study's (`studies.heights.analyse`): the change a doubling of H, the limit where the last
+three heights level off, G at a speed every height reached, the power and logarithm
+laws, and where each level's G goes (band left behind, dissipated, left in the wake).
+Prints the table, writes the JSON and a PNG beside it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from softfoam_app.measure import crack
+from softfoam_app.studies import heights
+
+OUT = Path(__file__).parent / "out" / "lattice_heights.json"
+
+
+def from_folders(folders: list[Path]) -> dict[int, dict]:
+    """Rows of the height study, one per cell-row count, from run folders."""
+    by_rows: dict[int, dict] = {}
+    for folder in folders:
+        summary = json.loads((folder / "summary.json").read_text())
+        geo = summary["case"]["geometry"]
+        rows = geo["cells_y"]
+        row = by_rows.setdefault(
+            rows,
+            {
+                "height": rows,
+                "height_r": summary["lattice"]["height"],
+                "model": f"reduced, {geo['resolved_rows']} resolved rows"
+                if geo.get("resolved_rows")
+                else "resolved",
+                "strip": f"{geo['cells_x']} x {rows} cells, pre-crack {geo['precrack_cells']}",
+                "dofs": summary["mesh"]["dofs"],
+                "raw_levels": [],
+                "folders": [],
+                "wall_seconds": 0.0,
+            },
+        )
+        row["raw_levels"].extend(summary["levels"])
+        row["folders"].append(str(folder))
+        row["wall_seconds"] += sum(lv.get("wall_seconds", 0.0) for lv in summary["levels"])
+    for row in by_rows.values():
+        fit = crack.fracture_energy_fit(row["raw_levels"])
+        row["fit"] = fit
+        row["gamma_0"] = fit.get("gamma_0")
+        row["gamma_0_stderr"] = fit.get("gamma_0_stderr")
+        row["gamma_0_speed_error"] = fit.get("gamma_0_speed_error")
+        row["levels"] = [heights.energy_split(lv) for lv in row.pop("raw_levels")]
+    return by_rows
+
+
+def from_reference(path: Path, names: list[str]) -> dict[float, dict]:
+    """Rows from a strip_size.py JSON: the measured Gamma_0 and fitted levels of each run
+    whose folder is one of names."""
+    runs = {run["folder"]: run for run in json.loads(path.read_text())["runs"]}
+    missing = [name for name in names if name not in runs]
+    if missing:
+        raise SystemExit(f"{path}: no run of folder {missing} (it has {sorted(runs)})")
+    out = {}
+    for run in (runs[name] for name in names):
+        levels = [
+            {
+                "G": lv["G"],
+                "v": lv["v"],
+                "status": "steady",
+                "speed_change": None,
+                "steady": True,
+                "band_energy": lv["crack_energy"],
+                "G_released": lv["G_released"],
+                "left_in_wake": lv["G"] - lv["G_released"],
+                "dissipated": lv["G_released"] - lv["crack_energy"],
+            }
+            for lv in run["levels"]
+        ]
+        out[run["height"]] = {
+            "height_r": run["height"],
+            "model": "resolved",
+            "strip": f"{run['folder']} ({path})",
+            "dofs": 0,
+            "gamma_0": run["gamma_0"],
+            "gamma_0_stderr": run.get("gamma_0_stderr"),
+            "gamma_0_speed_error": None,
+            "levels": levels,
+            "folders": [],
+            "wall_seconds": 0.0,
+        }
+    return out
+
+
+def study(folders: list[Path], reference: Path | None = None, names: list[str] = ()) -> dict:
+    rows = list(from_folders(folders).values())
+    if reference is not None:
+        measured = {round(r["height_r"], 6) for r in rows}
+        for height_r, row in from_reference(reference, names).items():
+            if round(height_r, 6) not in measured:
+                rows.append(row)
+    cell_height = rows[0]["height_r"] / rows[0]["height"]  # the folders' rows come first
+    for row in rows:
+        row.setdefault("height", round(row["height_r"] / cell_height))
+        row["unsteady_levels"] = sum(
+            1 for lv in row["levels"] if lv["status"] == "steady" and not lv["steady"]
+        )
+        row["curve"] = [[lv["v"], lv["G"]] for lv in row["levels"] if lv["status"] == "steady"]
+    rows.sort(key=lambda r: r["height_r"])
+    return {
+        "case": "lattice strips",
+        "height_unit": "rows",
+        "rows": rows,
+        **heights.analyse(
+            [r["height_r"] for r in rows],
+            [r["gamma_0"] for r in rows],
+            [r["curve"] for r in rows],
+        ),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("folders", nargs="+", type=Path)
+    parser.add_argument("--reference", type=Path)
+    parser.add_argument(
+        "--reference-runs",
+        nargs="+",
+        default=[],
+        metavar="FOLDER",
+        help="the --reference runs to take, by the folder name recorded there",
+    )
+    parser.add_argument("--out", type=Path, default=OUT)
+    args = parser.parse_args()
+    result = study(args.folders, args.reference, args.reference_runs)
+    for row in result["rows"]:
+        print(f"{row['height']:>3} rows: {row['model']}, {row['strip']}")
+    print(heights.format_table(result))
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps(result, indent=1) + "\n")
+    heights.figure(result, args.out.with_suffix(".png"))
+    print(f"wrote {args.out} and {args.out.with_suffix('.png')}")
+
+
+if __name__ == "__main__":
+    main()
