@@ -117,10 +117,15 @@ def curve_arrays(curve: dict) -> dict:
     if "shear_modulus" in curve:  # measured (measure.effective.shear_response)
         data["shear_modulus"] = np.asarray(curve["shear_modulus"], dtype=float)
         if not np.all(data["shear_modulus"] > 0):
+            stretch = np.asarray(curve["stretch"], dtype=float)
+            bad = stretch[~(data["shear_modulus"] > 0)]
             raise FitError(
-                "the structure's cell has no positive shear modulus at every stretch (it "
-                "buckles in shear): no continuum of this kind can stand for it; resolve the "
-                "whole strip"
+                "the structure's cell has no positive shear modulus at stretch "
+                f"{bad.min():.4g}{f'-{bad.max():.4g}' if bad.size > 1 else ''} ({bad.size} of "
+                f"{stretch.size} measured; it buckles in shear there): no continuum of this "
+                "kind can stand for it there; where that is past the strip's stretches, end "
+                f"the fit below it (geometry.continuum.max_stretch < {bad.min():.4g}), else "
+                "resolve the whole strip"
             )
     if "viscous_fraction" in curve:  # measured (measure.effective.viscous_fraction)
         data["viscous_fraction"] = np.asarray(curve["viscous_fraction"], dtype=float)

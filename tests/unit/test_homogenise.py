@@ -305,3 +305,12 @@ def test_a_laterally_unstable_cell_is_refused():
     curve["lateral_states"][20] = [[r, 2 * middle - W] for r, W in rows]  # a maximum
     with pytest.raises(FitError, match="laterally unstable .* at stretch 1.5"):
         fit_continuum(curve)
+
+
+def test_a_cell_that_buckles_in_shear_is_refused_with_where_and_the_key_to_change():
+    curve = closed_form_curve(1.0 + 0.025 * np.arange(41))
+    g = np.full(41, 0.1)
+    g[[30, 33]] = [-1e-4, 0.0]  # stretches 1.75 and 1.825
+    curve["shear_modulus"] = list(g)
+    with pytest.raises(FitError, match=r"stretch 1\.75-1\.825 \(2 of 41 .*max_stretch < 1\.75"):
+        fit_continuum(curve)
