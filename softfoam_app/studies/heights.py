@@ -47,6 +47,10 @@ from softfoam_app.measure import crack
 from softfoam_app.studies.convergence import num, run_or_resume
 
 CONVERGED_WITHIN = 0.01  # the height reported is where Gamma_0 is this close to the limit
+# Differences falling slower than 1/H^MIN_ORDER a height do not extrapolate: the limit
+# would lie many times the last difference away (and the height within 1 % of it beyond
+# any strip).
+MIN_ORDER = 0.25
 
 
 def is_rows(case: Case) -> bool:
@@ -184,7 +188,7 @@ def analyse(heights: list[float], gammas: list[float | None], curves: list | Non
         (h1, _), (h2, _), (h3, _) = pairs[-3:]
         if math.isclose(h2 / h1, h3 / h2, rel_tol=1e-6):
             ext = crack.richardson([1.0 / h for h, _ in pairs[-3:]], [g for _, g in pairs[-3:]])
-            if ext["status"] == "ok" and ext["order"] > 0:
+            if ext["status"] == "ok" and ext["order"] > MIN_ORDER:
                 limit, order, tallest = ext["value"], ext["order"], pairs[-1]
                 c = (limit - tallest[1]) * tallest[0] ** order
                 ext["height_within_1_percent"] = (
@@ -193,9 +197,15 @@ def analyse(heights: list[float], gammas: list[float | None], curves: list | Non
                 ext["relative_error_estimate"] = ext["error_estimate"] / abs(limit)
                 result["extrapolated"] = ext
             else:
+                why = ext["status"]
+                if why == "ok":
+                    why = (
+                        "its differences grow"
+                        if ext["order"] <= 0
+                        else f"they barely fall: order {ext['order']:.3g} in 1/H"
+                    )
                 result["not_extrapolated"] = (
-                    "the values do not level off over the last three heights "
-                    f"({ext['status'] if ext['status'] != 'ok' else 'its differences grow'})"
+                    f"the values do not level off over the last three heights ({why})"
                 )
         else:
             result["not_extrapolated"] = "the last three heights need a constant ratio"
@@ -258,9 +268,11 @@ def height_study(
     unit = "rows" if is_rows(base) else "r"
     rows, finished = [], []
     for height in heights:
-        shift = 0.0 if same_G else level_shift(finished, height)
-        levels = [round(G + shift, 6) for G in base.loading.hold_G]
         sets = [*overrides, *height_overrides(base, height, keep_path)]
+        # the finished heights are in r (a lattice's rows too): predict at this one's r
+        height_r = load_case(case_file, sets).geometry.height
+        shift = 0.0 if same_G else level_shift(finished, height_r)
+        levels = [round(G + shift, 6) for G in base.loading.hold_G]
         case = load_case(case_file, [*sets, f"loading.hold_G={levels}"])
         sub = folder / f"H_{height:g}"
         label = f"height {height:g} {unit}, G = {levels} (shift {shift:+.4f})"

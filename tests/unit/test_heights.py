@@ -142,3 +142,35 @@ def test_energy_split_adds_up_to_G():
     assert split["dissipated"] == pytest.approx(0.55) and split["steady"]
     # a lattice level has no band energy (its ruptures are not a band): no split
     assert energy_split({"G": 1.0, "status": "arrested"})["dissipated"] is None
+
+
+def test_a_lattice_study_shifts_its_levels_by_the_prediction_at_the_heights_in_r(
+    tmp_path, monkeypatch
+):
+    # every doubling of the rows needs 0.05 more G at every speed: the third height's
+    # levels are the first's + 0.10, predicted from the heights in r (rows times the
+    # cell's height), not from the row counts against heights in r
+    from softfoam_app.studies import heights
+
+    held = []
+
+    def fake_run(case, folder, comm, label):
+        held.append(case.loading.hold_G)
+        rise = 0.05 * math.log2(case.geometry.cells_y / 2)
+        levels = [
+            {"G": G, "v": 10.0 * (G - rise - 0.5), "status": "steady", "stretch": G}
+            for G in case.loading.hold_G
+        ]
+        return {"mesh": {"dofs": 1}, "gamma_0": 0.5 + rise, "levels": levels}
+
+    monkeypatch.setattr(heights, "run_or_resume", fake_run)
+    monkeypatch.setattr(heights, "figure", lambda result, path: None)
+    sets = ["loading.hold_stretches=null", "loading.hold_G=[0.6,0.7]", "output.fields=false"]
+    result = heights.height_study(
+        str(TINY_HONEYCOMB), [2, 4, 8], str(tmp_path), sets, keep_path=True
+    )
+    assert held[0] == held[1] == [0.6, 0.7]
+    assert held[2] == pytest.approx([0.7, 0.8])
+    # Gamma_0 grows by the same amount a doubling: no limit to extrapolate to
+    assert result["extrapolated"] is None
+    assert "do not level off" in result["not_extrapolated"]
