@@ -16,7 +16,8 @@ folders are gone: their Gamma_0 and levels as measured), those of --reference-ru
 where no RUN_FOLDER has the same height. The answer is the height
 study's (`studies.heights.analyse`): the change a doubling of H, the limit where the last
 three heights level off, G at a speed every height reached, the power and logarithm
-laws, and where each level's G goes (band left behind, dissipated, left in the wake).
+laws, and where each level's G goes (band left behind, dissipated, left in the wake; the
+band energy from each level's history.csv, as `strip_size.py` takes it).
 Prints the table, writes the JSON and a PNG beside it.
 """
 
@@ -28,6 +29,11 @@ from pathlib import Path
 
 from softfoam_app.measure import crack
 from softfoam_app.studies import heights
+
+try:  # python -m benchmarks.lattice_heights, or imported as benchmarks.lattice_heights
+    from benchmarks import strip_size
+except ImportError:  # python benchmarks/lattice_heights.py: its folder is first on sys.path
+    import strip_size
 
 OUT = Path(__file__).parent / "out" / "lattice_heights.json"
 
@@ -54,7 +60,13 @@ def from_folders(folders: list[Path]) -> dict[int, dict]:
                 "wall_seconds": 0.0,
             },
         )
-        row["raw_levels"].extend(summary["levels"])
+        sides = 2 if geo.get("half_model", True) else 1
+        for level in summary["levels"]:
+            if level.get("band_energy") is None and level.get("velocity_fit"):
+                # a lattice run's summary has no band energy: from its history.csv
+                _, band = strip_size.per_length(folder, level, sides)
+                level = {**level, "band_energy": band}
+            row["raw_levels"].append(level)
         row["folders"].append(str(folder))
         row["wall_seconds"] += sum(lv.get("wall_seconds", 0.0) for lv in summary["levels"])
     for row in by_rows.values():
