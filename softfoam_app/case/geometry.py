@@ -127,7 +127,7 @@ class Lattice(Section):
         if self.resolved_rows is not None:
             problem = resolved_rows_problem(self.resolved_rows, self.cells_y)
             if problem:
-                raise ValueError(problem.removeprefix("geometry.resolved_rows: "))
+                raise ValueError(problem.removeprefix("geometry."))
             if self.kind not in SIX_FOLD:
                 raise ValueError(
                     f"resolved_rows: the reduced strip's continuum takes its shear modulus "
@@ -154,7 +154,8 @@ class Lattice(Section):
                     "built for a half model only (the pre-crack on its free bottom edge); "
                     "set half_model: true or leave resolved_behind out"
                 )
-        if self.resolved_rows is None and "continuum" in self.model_fields_set:
+        # (the defaults themselves are accepted: case.resolved.yaml writes them out)
+        if self.resolved_rows is None and self.continuum != Continuum():
             raise ValueError(
                 "continuum: fit settings without geometry.resolved_rows (a reduced strip) "
                 "are never used; give resolved_rows or leave continuum out"

@@ -108,6 +108,8 @@ def _format_error(source: str, err: dict, root: type[BaseModel] | None = None) -
                 candidates.append((node is not None, loc + parts))
         if candidates:
             loc = next((c for written, c in candidates if written), candidates[0][1])
+        # "key: what is wrong" from the check, the key now in the path: not twice
+        msg = msg.removeprefix(f"{loc[-1]}: ") if loc else msg
     elif "input" in err and not isinstance(err["input"], dict):
         got = repr(err["input"])
         msg += f" (got {got if len(got) <= 300 else got[:200] + ' ...'})"
