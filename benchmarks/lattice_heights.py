@@ -3,7 +3,7 @@
     .venv/bin/python benchmarks/lattice_heights.py RUN_FOLDER [RUN_FOLDER ...]
         [--reference docs/results/strip_size/2026-12-17_57ae428/strip_size.json
          --reference-runs results/hc_default results/hc_24x4 results/hc_24x8]
-        [--out benchmarks/out/lattice_heights.json]
+        [--steady-only] [--out benchmarks/out/lattice_heights.json]
 
 `softfoam converge --heights` runs every height itself, its levels one after the other.
 A tall reduced strip's level takes most of an hour, so its levels are better run side by
@@ -38,8 +38,10 @@ except ImportError:  # python benchmarks/lattice_heights.py: its folder is first
 OUT = Path(__file__).parent / "out" / "lattice_heights.json"
 
 
-def from_folders(folders: list[Path]) -> dict[int, dict]:
-    """Rows of the height study, one per cell-row count, from run folders."""
+def from_folders(folders: list[Path], steady_only: bool = False) -> dict[int, dict]:
+    """Rows of the height study, one per cell-row count, from run folders; steady_only:
+    levels the runner flagged unsteady (far/near speed more than 10 % from 1) are left
+    out of the fits (their status becomes "unsteady")."""
     by_rows: dict[int, dict] = {}
     for folder in folders:
         summary = json.loads((folder / "summary.json").read_text())
@@ -66,6 +68,8 @@ def from_folders(folders: list[Path]) -> dict[int, dict]:
                 # a lattice run's summary has no band energy: from its history.csv
                 _, band = strip_size.per_length(folder, level, sides)
                 level = {**level, "band_energy": band}
+            if steady_only and level.get("unsteady") and level.get("status") == "steady":
+                level = {**level, "status": "unsteady"}
             row["raw_levels"].append(level)
         row["folders"].append(str(folder))
         row["wall_seconds"] += sum(lv.get("wall_seconds", 0.0) for lv in summary["levels"])
@@ -117,8 +121,13 @@ def from_reference(path: Path, names: list[str]) -> dict[float, dict]:
     return out
 
 
-def study(folders: list[Path], reference: Path | None = None, names: list[str] = ()) -> dict:
-    rows = list(from_folders(folders).values())
+def study(
+    folders: list[Path],
+    reference: Path | None = None,
+    names: list[str] = (),
+    steady_only: bool = False,
+) -> dict:
+    rows = list(from_folders(folders, steady_only).values())
     if reference is not None:
         measured = {round(r["height_r"], 6) for r in rows}
         for height_r, row in from_reference(reference, names).items():
@@ -155,9 +164,14 @@ def main() -> None:
         metavar="FOLDER",
         help="the --reference runs to take, by the folder name recorded there",
     )
+    parser.add_argument(
+        "--steady-only",
+        action="store_true",
+        help="leave the levels flagged unsteady (far/near beyond 10 %%) out of the fits",
+    )
     parser.add_argument("--out", type=Path, default=OUT)
     args = parser.parse_args()
-    result = study(args.folders, args.reference, args.reference_runs)
+    result = study(args.folders, args.reference, args.reference_runs, args.steady_only)
     for row in result["rows"]:
         print(f"{row['height']:>3} rows: {row['model']}, {row['strip']}")
     print(heights.format_table(result))

@@ -98,3 +98,14 @@ def test_reference_heights_come_in_where_no_folder_has_them(tmp_path):
     assert change == pytest.approx(0.70 / 0.65 - 1)
     with pytest.raises(SystemExit, match="no run of folder"):
         lattice_heights.study([run], ref, ["results/hc_32"])
+
+
+def test_steady_only_leaves_the_levels_flagged_unsteady_out_of_the_fit(tmp_path):
+    # the two steady levels on G = 0.7 + 0.04 v; the flagged one ran fast, off that line
+    flagged = {**_level(1.02, 10.0), "unsteady": "the crack ran 20% faster ..."}
+    run = _run(tmp_path, "r", 16, [_level(0.90, 5.0), flagged, _level(0.96, 6.5)])
+    every = lattice_heights.study([run])["rows"][0]
+    assert every["gamma_0"] > 0.72
+    steady = lattice_heights.study([run], steady_only=True)["rows"][0]
+    assert steady["gamma_0"] == pytest.approx(0.70)
+    assert [lv["status"] for lv in steady["levels"]] == ["steady", "unsteady", "steady"]
