@@ -1,17 +1,28 @@
-# Full-size version of cases/honeycomb_zigzag.yaml for a cluster (mpirun -n 64 softfoam run
-# cases/paper/honeycomb_zigzag.yaml): the same lattice and solver on a strip 40 cells long and 10 rows high, pre-crack 5 cells;
-# hold levels as G (loading.hold_G), so that the stretches follow the height. Not run on
-# the development machine. Page: docs/examples/honeycomb.md.
+# Tall version of cases/honeycomb_zigzag.yaml for a cluster (mpirun -n 64 softfoam run
+# cases/paper/honeycomb_zigzag.yaml): the same lattice, mesh and solver on a reduced strip
+# of 32 rows (H = 403 r): the lattice resolved in 4 rows along the crack line from 4 cells
+# behind the pre-crack's tip, a fitted continuum above (docs/theory/reduced_strip.md).
+# The pre-crack is as long as the strip is high (a shorter one starts no crack on tall
+# strips), and 40 cells lie ahead of it: the crack speeds up over the last 0.2-0.3 H before
+# the far end, which 20 cells (145 r) do not clear at 32 rows. Not shown size-independent:
+# at the source's discretisation Gamma_0 grows 10.0-10.6 % a doubling of H through 16 rows
+# and its unsteady 32-row levels hint at a levelling off (docs/strip_size.md, "The zigzag
+# honeycomb's height study"). G = 1.0 started a crack on
+# the 52-cell strip at this mesh (2026-12-22: v from 6.8 down to 4.1 after five ligaments);
+# 1.1 and 1.2 have not been run. Its 20-cell twin took about 180 s a time unit on one core
+# of the development machine. Page: docs/examples/honeycomb.md.
 name: honeycomb_zigzag_paper
 geometry:
   kind: honeycomb_zigzag
   ligament_length: 4.2
   volume_fraction: 0.09
   fillet_radius: 1.0
-  cells_x: 40
-  cells_y: 10
-  precrack_cells: 5
+  cells_x: 72
+  cells_y: 32
+  precrack_cells: 32
   half_model: true
+  resolved_rows: 4
+  resolved_behind: 4
 mesh:
   band_half_height: 2.0      # 3 elements across the walls within 2 r of the crack line
   elements_across: 3.0
@@ -21,7 +32,7 @@ material:
   bulk_modulus: 200.0
   viscosity: 1.0e-4
 loading:
-  hold_G: [0.535, 0.597, 0.694]          # the G levels of cases/honeycomb_zigzag.yaml
+  hold_G: [1.0, 1.1, 1.2]
   max_time: 1000.0
   arrest_time: 60.0          # a slow crack here takes 10-20 time units per cell
 solver:
