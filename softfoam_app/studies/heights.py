@@ -262,16 +262,17 @@ def height_study(
 ) -> dict:
     base = load_case(case_file, overrides)
     check_heights(case_file, base, heights)
-    for height in heights:  # every height must make a valid case before any run
-        load_case(case_file, [*overrides, *height_overrides(base, height, keep_path)])
+    heights_r = {}  # every height must make a valid case before any run; its H in r
+    for height in heights:
+        sets = [*overrides, *height_overrides(base, height, keep_path)]
+        heights_r[height] = load_case(case_file, sets).geometry.height
     folder = Path(out) if out else results_dir(base, None).with_name(base.name + "_heights")
     unit = "rows" if is_rows(base) else "r"
     rows, finished = [], []
     for height in heights:
         sets = [*overrides, *height_overrides(base, height, keep_path)]
         # the finished heights are in r (a lattice's rows too): predict at this one's r
-        height_r = load_case(case_file, sets).geometry.height
-        shift = 0.0 if same_G else level_shift(finished, height_r)
+        shift = 0.0 if same_G else level_shift(finished, heights_r[height])
         levels = [round(G + shift, 6) for G in base.loading.hold_G]
         case = load_case(case_file, [*sets, f"loading.hold_G={levels}"])
         sub = folder / f"H_{height:g}"
