@@ -93,17 +93,7 @@ def from_reference(path: Path, names: list[str]) -> dict[float, dict]:
     out = {}
     for run in (runs[name] for name in names):
         levels = [
-            {
-                "G": lv["G"],
-                "v": lv["v"],
-                "status": "steady",
-                "speed_change": None,
-                "steady": True,
-                "band_energy": lv["crack_energy"],
-                "G_released": lv["G_released"],
-                "left_in_wake": lv["G"] - lv["G_released"],
-                "dissipated": lv["G_released"] - lv["crack_energy"],
-            }
+            heights.energy_split({**lv, "status": "steady", "band_energy": lv["crack_energy"]})
             for lv in run["levels"]
         ]
         out[run["height"]] = {

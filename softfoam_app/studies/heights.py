@@ -262,15 +262,14 @@ def height_study(
 ) -> dict:
     base = load_case(case_file, overrides)
     check_heights(case_file, base, heights)
-    heights_r = {}  # every height must make a valid case before any run; its H in r
-    for height in heights:
-        sets = [*overrides, *height_overrides(base, height, keep_path)]
-        heights_r[height] = load_case(case_file, sets).geometry.height
+    # every height must make a valid case before any run: its overrides and H in r
+    height_sets = {h: [*overrides, *height_overrides(base, h, keep_path)] for h in heights}
+    heights_r = {h: load_case(case_file, sets).geometry.height for h, sets in height_sets.items()}
     folder = Path(out) if out else results_dir(base, None).with_name(base.name + "_heights")
     unit = "rows" if is_rows(base) else "r"
     rows, finished = [], []
     for height in heights:
-        sets = [*overrides, *height_overrides(base, height, keep_path)]
+        sets = height_sets[height]
         # the finished heights are in r (a lattice's rows too): predict at this one's r
         shift = 0.0 if same_G else level_shift(finished, heights_r[height])
         levels = [round(G + shift, 6) for G in base.loading.hold_G]
