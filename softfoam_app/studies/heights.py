@@ -161,6 +161,30 @@ def per_doubling(h1: float, g1: float, h2: float, g2: float) -> float:
     return (g2 / g1) ** (math.log(2.0) / math.log(h2 / h1)) - 1.0
 
 
+def neighbours_at_common_speed(heights: list[float], curves: list) -> list[dict]:
+    """For each two neighbouring heights (by H) that both have two steady levels and whose
+    speeds overlap: G of each at the middle of their own overlap and the change a
+    doubling. One speed common to all heights is often missing (a tall strip's levels
+    all run faster than a short one's); a pair's own overlap is not."""
+    usable = sorted((h, c) for h, c in zip(heights, curves) if c and len(c) >= 2)
+    out = []
+    for (h1, c1), (h2, c2) in zip(usable, usable[1:]):
+        v, (g1, g2) = common_speed([c1, c2])
+        if v is not None:
+            out.append(
+                {
+                    "from": h1,
+                    "to": h2,
+                    "v": v,
+                    "G": [g1, g2],
+                    "change_per_doubling": per_doubling(h1, g1, h2, g2),
+                }
+            )
+        else:
+            out.append({"from": h1, "to": h2, "v": None, "status": "their speeds do not overlap"})
+    return out
+
+
 def analyse(heights: list[float], gammas: list[float | None], curves: list | None = None) -> dict:
     """The height study's answer from Gamma_0 at each height (None: no Gamma_0 there);
     with curves (each height's steady (v, G) levels), the same for G at their common
@@ -178,6 +202,7 @@ def analyse(heights: list[float], gammas: list[float | None], curves: list | Non
                 "speeds do not overlap",
             }
         )
+        result["neighbours_at_common_speed"] = neighbours_at_common_speed(heights, curves)
     for (h1, g1), (h2, g2) in zip(pairs, pairs[1:]):
         result["doublings"].append(
             {"from": h1, "to": h2, "change_per_doubling": per_doubling(h1, g1, h2, g2)}
@@ -373,6 +398,15 @@ def format_table(result: dict) -> str:
             lines.append(f"  not extrapolated: {common['not_extrapolated']}")
     elif common:
         lines.append(f"G at a common speed: {common['status']}")
+    for pair in result.get("neighbours_at_common_speed", []):
+        if pair["v"] is None:
+            lines.append(f"H {pair['from']:.4g} -> {pair['to']:.4g} r: {pair['status']}")
+        else:
+            lines.append(
+                f"H {pair['from']:.4g} -> {pair['to']:.4g} r at their common v = "
+                f"{pair['v']:.3g}: G {pair['G'][0]:.4f} -> {pair['G'][1]:.4f} "
+                f"({pair['change_per_doubling']:+.2%} a doubling)"
+            )
     laws = result.get("laws")
     if laws:
         p, q = laws["power"], laws["logarithm"]

@@ -12,6 +12,7 @@ from softfoam_app.studies.heights import (
     analyse,
     common_speed,
     energy_split,
+    format_table,
     height_overrides,
     level_shift,
     per_doubling,
@@ -174,3 +175,20 @@ def test_a_lattice_study_shifts_its_levels_by_the_prediction_at_the_heights_in_r
     # Gamma_0 grows by the same amount a doubling: no limit to extrapolate to
     assert result["extrapolated"] is None
     assert "do not level off" in result["not_extrapolated"]
+
+
+def test_neighbours_compare_at_their_own_common_speed():
+    # no speed common to all three: 10 and 40 do not overlap; each neighbouring pair does
+    curves = [[(0.5, 3.0), (1.5, 4.0)], [(1.0, 3.6), (3.0, 5.6)], [(2.5, 5.9), (3.5, 6.9)]]
+    result = analyse([10.0, 20.0, 40.0], [2.5, 2.6, 3.4], curves)
+    assert result["at_common_speed"]["v"] is None
+    first, second = result["neighbours_at_common_speed"]
+    assert first["v"] == pytest.approx(1.25) and first["G"] == pytest.approx([3.75, 3.85])
+    assert first["change_per_doubling"] == pytest.approx(3.85 / 3.75 - 1)
+    assert second["v"] == pytest.approx(2.75) and second["G"] == pytest.approx([5.35, 6.15])
+    text = format_table({"rows": [], "doublings": [], **result})
+    assert "H 20 -> 40 r at their common v = 2.75: G 5.3500 -> 6.1500" in text
+    # a pair that does not overlap says so
+    curves[2] = [(5.0, 7.0), (6.0, 8.0)]
+    pair = analyse([10.0, 20.0, 40.0], [2.5, 2.6, 3.4], curves)["neighbours_at_common_speed"][1]
+    assert pair["v"] is None and "do not overlap" in pair["status"]
