@@ -28,6 +28,7 @@ import json
 from pathlib import Path
 
 from softfoam_app.measure import crack
+from softfoam_app.measure.report import with_speed_batches
 from softfoam_app.studies import heights
 
 try:  # python -m benchmarks.lattice_heights, or imported as benchmarks.lattice_heights
@@ -44,7 +45,8 @@ def from_folders(folders: list[Path], steady_only: bool = False) -> dict[int, di
     out of the fits (their status becomes "unsteady")."""
     by_rows: dict[int, dict] = {}
     for folder in folders:
-        summary = json.loads((folder / "summary.json").read_text())
+        # batch means of v by the current rule (report's), also for folders run before it
+        summary = with_speed_batches(json.loads((folder / "summary.json").read_text()))
         geo = summary["case"]["geometry"]
         rows = geo["cells_y"]
         row = by_rows.setdefault(

@@ -80,13 +80,16 @@ def crack_velocity(times, tips, window: tuple[float, float], min_points: int = 5
     change = speed_change(times, tips, window)
     if change is not None:
         result["speed_change"] = change
-    result.update(speed_batches(times[inside], tips[inside]))
+    result.update(batch_means(times[inside], tips[inside]))
     return result
 
 
 # The number of equal stretches of crack path the steady window's tip record is cut into
-# for batch means (speed_batches).
+# for batch means (speed_batches), and the fewest it falls back to where the record is
+# too short for them (a lattice crack's record is one point a rupture: 9-11 ruptures in
+# the window fill three stretches, not four).
 SPEED_BATCHES = 4
+FEWEST_BATCHES = 3
 
 
 def speed_batches(times, tips, batches: int = SPEED_BATCHES, min_points: int = 3) -> dict:
@@ -114,6 +117,16 @@ def speed_batches(times, tips, batches: int = SPEED_BATCHES, min_points: int = 3
         "speed_spread": float(np.ptp(speeds) / mean) if mean > 0 else None,
         "v_batch_stderr": float(np.std(speeds, ddof=1) / np.sqrt(batches)),
     }
+
+
+def batch_means(times, tips) -> dict:
+    """speed_batches with SPEED_BATCHES stretches, or the most down to FEWEST_BATCHES that
+    the record fills; {} where it fills none."""
+    for count in range(SPEED_BATCHES, FEWEST_BATCHES - 1, -1):
+        batches = speed_batches(times, tips, batches=count)
+        if batches:
+            return batches
+    return {}
 
 
 # A crack whose speed over the far half of the steady window differs from that over its

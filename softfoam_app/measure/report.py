@@ -9,7 +9,7 @@ import json
 from pathlib import Path
 
 from softfoam_app.errors import SoftfoamError
-from softfoam_app.measure.crack import fracture_energy_fit, speed_batches, unsteady_message
+from softfoam_app.measure.crack import batch_means, fracture_energy_fit, unsteady_message
 
 
 def _num(value, fmt: str) -> str:
@@ -34,7 +34,7 @@ def with_speed_batches(summary: dict) -> dict:
     for lv in summary["levels"]:
         if _without_batches(lv):
             fit = lv["velocity_fit"]
-            fit.update(speed_batches(fit["t_used"], fit["tip_used"]))
+            fit.update(batch_means(fit["t_used"], fit["tip_used"]))
     error = fracture_energy_fit(summary["levels"]).get("gamma_0_speed_error")
     if error is not None and summary.get("fit"):
         summary["fit"]["gamma_0_speed_error"] = error

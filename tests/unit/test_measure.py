@@ -284,3 +284,16 @@ def test_released_per_length_is_the_strain_energy_lost_per_unit_advance():
     flat = crack.released_per_length(t, np.full_like(t, 100.0), vel, sides=2)
     assert flat["value"] == pytest.approx(0.0, abs=1e-12)
     assert crack.released_per_length(t, energy, {"status": "too few points"}) is None
+
+
+def test_a_lattice_crack_of_nine_to_eleven_ruptures_gets_three_batches():
+    # one record a rupture, cells 7.27 r apart, alternately 2.0 and 2.6 time units each
+    for ruptures in (9, 11):
+        tip = 7.27 * np.arange(ruptures)
+        t = np.concatenate([[0.0], np.cumsum(np.resize([2.0, 2.6], ruptures - 1))])
+        assert crack.speed_batches(t, tip) == {}  # four stretches of 3 records do not fill
+        fit = crack.crack_velocity(t, tip, (0.0, tip[-1]))
+        assert len(fit["speed_batches"]) == crack.FEWEST_BATCHES
+        assert fit["v_batch_stderr"] > 0
+    tip = 7.27 * np.arange(8)  # 8 records fill no three stretches of 3
+    assert crack.batch_means(np.arange(8.0), tip) == {}
