@@ -6,8 +6,9 @@
 LEVEL: a level's folder of a finished half-model lattice run (`level_NN` with
 fields.xdmf, `output.fields: true`; every stored frame whose tip lies in the level's
 steady window is measured), or a checkpoint.h5 of a running level (its one state, read
-by dof coordinates; copy it aside first, into a folder below a copy of the run's
-case.resolved.yaml: the run replaces it).
+by dof coordinates, measured where its tip lies in the case's steady window; copy it
+aside first, into a folder below a copy of the run's case.resolved.yaml: the run
+replaces it).
 
 Ahead of the tip the crack line is held (u_y = 0 on the half model's bottom edge), so at
 a node at height y, s = 1 + u_y / y is the mean vertical stretch of the strip between the
@@ -113,8 +114,9 @@ def state_from_checkpoint(path: Path):
     return state, (state["t"], xu, yu, values[uy][order_u], values[phi][order_p])
 
 
-def measure_level(target: Path, excess: list[float]) -> dict:
-    """The tip zone of one level folder (fields) or checkpoint."""
+def measure_level(targets: list[Path], excess: list[float]) -> dict:
+    """The tip zone of one level: its folder (fields), or checkpoints of its run."""
+    target = targets[0]
     if target.suffix == ".h5":
         run = next((p for p in target.parents if (p / "case.resolved.yaml").exists()), None)
         if run is None:
@@ -125,8 +127,15 @@ def measure_level(target: Path, excess: list[float]) -> dict:
         geo, threshold = case.geometry, case.loading.tip_threshold
         kind, l_lig, rows, half = geo.kind, geo.ligament_length, geo.cells_y, geo.half_model
         length, height = geo.length, geo.height
-        state, s = state_from_checkpoint(target)
-        stretch, states = state["stretch"], [s]
+        # the steady window as the fit takes it: fractions of the path to the far end
+        a, b = case.loading.steady_window
+        window = [geo.precrack_length + f * (length - geo.precrack_length) for f in (a, b)]
+        states = []
+        for path in targets:
+            state, s = state_from_checkpoint(path)
+            if window[0] <= tip_position(s[1], s[2], s[4], threshold) <= window[1]:
+                states.append(s)
+        stretch = state["stretch"]
     else:
         summary = json.loads((target.parent / "summary.json").read_text())
         geo, threshold = summary["case"]["geometry"], summary["case"]["loading"]["tip_threshold"]
@@ -159,7 +168,7 @@ def measure_level(target: Path, excess: list[float]) -> dict:
             }
         frames.append(frame)
     result = {
-        "target": str(target),
+        "targets": [str(t) for t in targets],
         "rows": rows,
         "height_r": height,
         "cell": [width, row],
@@ -214,7 +223,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--excess", nargs="+", type=float, default=[0.05, 0.1, 0.5])
     parser.add_argument("--out", type=Path, default=OUT)
     args = parser.parse_args(argv)
-    results = [measure_level(p, args.excess) for p in args.levels]
+    # checkpoints of one run are frames of one level
+    groups: dict[str, list[Path]] = {}
+    for path in args.levels:
+        key = str(path.parent) if path.suffix == ".h5" else str(path)
+        groups.setdefault(key, []).append(path)
+    results = [measure_level(sorted(paths), args.excess) for paths in groups.values()]
     print(format_table(results, args.excess))
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps({"excess": args.excess, "levels": results}, indent=1) + "\n")

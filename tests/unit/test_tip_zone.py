@@ -51,7 +51,7 @@ def test_checkpoint_reads_u_y_and_phi_by_coordinates(tmp_path):
         "scene": "fracture",
         "geometry": {
             "kind": "honeycomb_zigzag",
-            "cells_x": 28,
+            "cells_x": 12,
             "cells_y": 4,
             "precrack_cells": 2,
         },
@@ -69,9 +69,13 @@ def test_checkpoint_reads_u_y_and_phi_by_coordinates(tmp_path):
         f.attrs["state"] = json.dumps({"t": 3.0, "stretch": LAMBDA})
         f["functions/w/keys"] = keys[shuffle]
         f["functions/w/values"] = values[shuffle]
-    result = tip_zone.measure_level(run / "level_00" / "checkpoint.h5", [0.1])
+    result = tip_zone.measure_level([run / "level_00" / "checkpoint.h5"], [0.1])
     row = result["lines"]["one row"]
     assert result["stretch"] == LAMBDA and result["frames"] == 1
     assert row["peak"] == pytest.approx(LAMBDA + PEAK, rel=0.2)
     # one cell (7.27 r) wide bins: the linear reading within about half a bin
     assert row["zones"]["0.1"]["mean"] == pytest.approx(_exact(0.1), abs=4.0)
+    # a state whose tip lies outside the steady window (here 36.6-76.0 r) is not measured
+    case["geometry"]["cells_x"] = 28
+    (run / "case.resolved.yaml").write_text(yaml.safe_dump(case))
+    assert tip_zone.measure_level([run / "level_00" / "checkpoint.h5"], [0.1])["frames"] == 0
