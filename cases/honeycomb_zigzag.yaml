@@ -3,9 +3,9 @@
 # H = 25.2 r), pre-crack 2 cells. The case `make run` runs. Cost here: 3-4 min on one core
 # (23.7k dofs). Small strip: Gamma_0 (0.520 r Wc) grows about 12 % per doubling of the
 # height through 8 rows, and 10.0-10.6 % a doubling through 16 rows at the source's coarser
-# mesh (docs/strip_size.md; 32 rows hint at a levelling off, from unsteady cracks): no
-# height run here gives a size-independent Gamma_0, so compare trends, not absolutes; a
-# 32-row reduced strip: cases/paper/honeycomb_zigzag.yaml.
+# mesh, 3.3 % from 16 to 32 (docs/strip_size.md): no height run here is shown to give a
+# size-independent Gamma_0, so compare trends, not absolutes; a 32-row reduced strip:
+# cases/paper/honeycomb_zigzag.yaml.
 # Page: docs/examples/honeycomb.md.
 name: honeycomb_zigzag
 geometry:

@@ -429,8 +429,11 @@ def figure(result: dict, path: Path) -> None:
     if rows:
         h = np.array([r["height_r"] for r in rows])
         g = np.array([r["gamma_0"] for r in rows])
-        err = np.array([r["gamma_0_stderr"] or 0.0 for r in rows])
-        ax.errorbar(h, g, yerr=err, fmt="o-", capsize=3, label="Gamma_0 (fit stderr)")
+        # the larger of the fit's error and the one from the levels' speeds (batch means)
+        err = np.array(
+            [max(r.get("gamma_0_stderr") or 0.0, r.get("gamma_0_speed_error") or 0.0) for r in rows]
+        )
+        ax.errorbar(h, g, yerr=err, fmt="o-", capsize=3, label="Gamma_0 (fit or speed error)")
         laws = result.get("laws")
         if laws:
             hh = np.geomspace(h.min(), h.max(), 50)
@@ -452,6 +455,7 @@ def figure(result: dict, path: Path) -> None:
                 label="H -> inf (Richardson)",
             )
     ax.set_xscale("log")
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())  # labels overlap
     ax.set_xlabel("strip height H / r")
     ax.set_ylabel("Gamma_0, G / (r Wc)")
     ax.set_title(f"height study: {Path(result['case']).name}")
