@@ -33,6 +33,7 @@ import numpy as np
 
 from softfoam_app.geometry.lattice_layout import cell_size
 from softfoam_app.io.plots import FieldSeries
+from softfoam_app.measure import crack
 
 OUT = Path(__file__).parent / "out" / "tip_zone.json"
 # Checkpoint field ids (io.checkpoint): the mixed space's sub-fields u (1) -> u_x 110,
@@ -78,7 +79,7 @@ def zone_length(centres, values, tip: float, threshold: float) -> float | None:
 
 
 def states_from_fields(level: Path, summary: dict, index: int):
-    """(time, x, y, u_y, phi) of every frame of fields.xdmf whose tip is in the steady
+    """(time, tip, x, y, u_y) of every frame of fields.xdmf whose tip is in the steady
     window of the level's fit."""
     fields = FieldSeries(level / "fields.xdmf")
     points, _ = fields.mesh()
@@ -92,7 +93,7 @@ def states_from_fields(level: Path, summary: dict, index: int):
         phi = fields.at("phi", t).reshape(-1)
         tip = tip_position(points[:, 0], points[:, 1], phi, threshold)
         if window[0] <= tip <= window[1]:
-            yield float(t), points[:, 0], points[:, 1], uy, phi
+            yield float(t), tip, points[:, 0], points[:, 1], uy
     fields.close()
 
 
@@ -127,14 +128,14 @@ def measure_level(targets: list[Path], excess: list[float]) -> dict:
         geo, threshold = case.geometry, case.loading.tip_threshold
         kind, l_lig, rows, half = geo.kind, geo.ligament_length, geo.cells_y, geo.half_model
         length, height = geo.length, geo.height
-        # the steady window as the fit takes it: fractions of the path to the far end
-        a, b = case.loading.steady_window
-        window = [geo.precrack_length + f * (length - geo.precrack_length) for f in (a, b)]
+        # the steady window as the runner takes it
+        window = crack.steady_window(geo.precrack_length, length, case.loading.steady_window)
         states = []
         for path in targets:
-            state, s = state_from_checkpoint(path)
-            if window[0] <= tip_position(s[1], s[2], s[4], threshold) <= window[1]:
-                states.append(s)
+            state, (t, x, y, uy, phi) = state_from_checkpoint(path)
+            tip = tip_position(x, y, phi, threshold)
+            if window[0] <= tip <= window[1]:
+                states.append((t, tip, x, y, uy))
         stretch = state["stretch"]
     else:
         summary = json.loads((target.parent / "summary.json").read_text())
@@ -154,8 +155,7 @@ def measure_level(targets: list[Path], excess: list[float]) -> dict:
     width, row = cell_size(kind, l_lig)
     lines = {"one row": row, "quarter height": 0.25 * height}
     frames = []
-    for t, x, y, uy, phi in states:
-        tip = tip_position(x, y, phi, threshold)
+    for t, tip, x, y, uy in states:
         frame = {"t": t, "tip": tip, "lines": {}}
         for name, y_line in lines.items():
             slab = 0.25 * row if name == "one row" else 0.5 * row
