@@ -307,6 +307,56 @@ def xdmf_times(path: Path) -> list[float]:
     return [float(g.find("Time").get("Value")) for g in series[0].findall("Grid")] if series else []
 
 
+PREVIOUS_SUFFIX = ".prev"  # not .tmp: the folder's lock removes those before a resume
+
+
+def repair_series(path: Path) -> None:
+    """Undo a write of an XDMF series that a kill cut short. dolfinx rewrites the whole .xdmf
+    at each write, so a run killed in that moment leaves it empty or half written: it is put
+    back from the copy FieldWriter keeps of it during each write (path.prev). Datasets of
+    the .h5 that the .xdmf does not list (the rest of that write) are removed, so that the
+    time can be written again."""
+    import h5py
+
+    previous = path.with_name(path.name + PREVIOUS_SUFFIX)
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError:
+        if not previous.is_file():
+            raise SoftfoamError(
+                f"{path} is damaged and has no earlier copy ({previous.name}); move "
+                f"{path.name} and {path.with_suffix('.h5').name} aside to --resume without "
+                "the fields written so far"
+            ) from None
+        os.replace(previous, path)
+        root = ET.parse(path).getroot()
+    remove_quietly(previous)
+    listed = {
+        item.text.split(":", 1)[1].strip()
+        for item in root.iter("DataItem")
+        if item.text and ":" in item.text
+    }
+    h5 = path.with_suffix(".h5")
+    if not h5.is_file():
+        return
+    try:
+        with h5py.File(h5, "a") as f:
+            found: list[str] = []
+            f.visititems(
+                lambda name, obj: (
+                    found.append("/" + name) if isinstance(obj, h5py.Dataset) else None
+                )
+            )
+            for name in found:
+                if name not in listed:
+                    del f[name]
+    except OSError as exc:
+        raise SoftfoamError(
+            f"{h5} is damaged ({exc}); move {path.name} and {h5.name} aside to --resume "
+            "without the fields written so far"
+        ) from None
+
+
 def trim_series(path: Path, t: float) -> float | None:
     """Drop from an XDMF series (and its .h5) every time after t: a run killed after writing
     fields but before its checkpoint writes them again when resumed, and must not list a
@@ -360,12 +410,13 @@ class FieldWriter:
         if not append or not Path(path).is_file():
             with self._open("w") as file:
                 file.write_mesh(msh)
-        elif resume_time is not None:  # times written after the checkpoint are written again
-            kept = None
-            if msh.comm.rank == 0:
-                kept = trim_series(Path(path), resume_time)
-            kept = msh.comm.bcast(kept, root=0)
-            self.last_time = kept
+        else:
+            _collective(msh.comm, lambda: repair_series(Path(path)))
+            if resume_time is not None:  # times written after the checkpoint: again
+                kept = None
+                if msh.comm.rank == 0:
+                    kept = trim_series(Path(path), resume_time)
+                self.last_time = msh.comm.bcast(kept, root=0)
         V1 = fem.functionspace(msh, ("Lagrange", 1))
         V1v = fem.functionspace(msh, ("Lagrange", 1, (2,)))
         self.u = fem.Function(V1v, name="u")
@@ -408,9 +459,15 @@ class FieldWriter:
         self.energy.x.scatter_forward()
         # A model's own cell fields (the DN gel's history xi and dmg), where it has any.
         extra = self.model.output_functions() if hasattr(self.model, "output_functions") else []
+        # dolfinx rewrites the .xdmf at each write: a copy to put back if a kill cuts it short
+        xdmf = Path(self.path)
+        previous = xdmf.with_name(xdmf.name + PREVIOUS_SUFFIX)
+        _collective(self.model.mesh.comm, lambda: write_text_atomic(previous, xdmf.read_text()))
         with self._open("a") as file:
             for f in (self.u, self.p, self.phi, self.energy, *extra):
                 file.write_function(f, t)
+        if self.model.mesh.comm.rank == 0:
+            remove_quietly(previous)
 
     def _open(self, mode: str):
         from dolfinx import io

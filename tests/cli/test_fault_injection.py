@@ -107,7 +107,11 @@ def _assert_like_reference(out: Path, ref: Path) -> None:
     assert summary["figures_drawn"] == expected["figures_drawn"]
     for name in summary["figures_drawn"]:
         assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    leftovers = [p.name for p in out.rglob("*") if ".tmp" in p.name or p.name == "checkpoint.h5"]
+    leftovers = [
+        p.name
+        for p in out.rglob("*")
+        if ".tmp" in p.name or p.suffix == ".prev" or p.name == "checkpoint.h5"
+    ]
     assert not leftovers
 
 
