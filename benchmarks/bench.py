@@ -52,7 +52,7 @@ ROOT = Path(__file__).resolve().parents[1]
 BULK_CASE = "cases/bulk_strip.yaml"
 HONEYCOMB_CASE = "tests/cases/tiny_honeycomb.yaml"
 DEFAULT_CASE = "cases/honeycomb_zigzag.yaml"  # `--only honeycomb_default` (full set only)
-GAMMA_BULK = 2.0268  # r Wc, the 1D profile of MODEL.md section 1 (summary.json's wins if given)
+GAMMA_BULK = 2.0268  # r Wc, the 1D profile of docs/theory/foam.md (summary.json's wins if given)
 
 # --quick: the strip shortened to L = 30 r (15 r of crack path) and the three lowest hold
 # levels of cases/bulk_strip.yaml that run steadily at 0.5 r (1.7 arrests there), v of about

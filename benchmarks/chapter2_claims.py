@@ -3,8 +3,7 @@
     .venv/bin/python benchmarks/chapter2_claims.py [--sweeps results/sweeps]
 
 Reads OUT/sweep.json of sweeps/fig2_5a_small.yaml, fig2_5b_small.yaml and fig2_7_small.yaml
-(run them first with `softfoam sweep`), prints, next to the source's claims (MODEL.md
-section 1):
+(run them first with `softfoam sweep`), prints, next to the source's claims (docs/theory/foam.md):
 the armchair/zigzag ratio of Gamma_0 at each ligament length (ligament-density argument:
 2/sqrt(3) = 1.155), the linear fits of Gamma_0 against l/r (R^2) and against the volume
 fraction (intercept), Gamma_0 and its geometry factor alpha for each cell geometry, and

@@ -1,4 +1,4 @@
-"""A strip of bulk solid with an edge pre-crack on its mid-line (MODEL.md, Fig. 2.2).
+"""A strip of bulk solid with an edge pre-crack on its mid-line (docs/theory/foam.md, Fig. 2.2).
 
 Undeformed frame: the crack line is y = 0, the pre-crack runs from x = 0 to
 x = precrack_length, the strip spans 0 <= x <= length. A half model spans

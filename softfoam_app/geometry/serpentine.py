@@ -1,6 +1,6 @@
 """Serpentine foam: a square lattice whose every ligament is a meander between node blocks.
 
-The source (MODEL.md section 1, Figs. 2.8-2.10) gives the unit cell, a x a with
+The source (docs/theory/foam.md, Figs. 2.8-2.10) gives the unit cell, a x a with
 a = 18.8 r, the wall thickness t = r, and says that the serpentine width sets the
 volume fraction. Everything else is chosen here:
 

@@ -1,4 +1,4 @@
-"""Double-network gel (chapter 5, MODEL.md section 2): the material law and its section.
+"""Double-network gel (chapter 5, docs/theory/dn_gel.md): the material law and its section.
 
 Convention of this material: phi = 0 intact, phi = 1 broken.
 
@@ -143,7 +143,7 @@ def crack_energy(phi, grad_phi_squared, Wc, kappa):
 
 
 def pressure_term(J, p, phi, floor: float = 1.0e-6):
-    """(5.10) as MODEL.md reads it: -p g(phi) (J - 1) - phi^2 p^2 / (2 ((1 - phi)^4 + floor)).
+    """(5.10) of docs/theory/dn_gel.md: -p g(phi) (J - 1) - phi^2 p^2 / (2 ((1 - phi)^4 + floor)).
 
     Stationarity in p: p = -g ((1 - phi)^4 + floor) / phi^2 (J - 1): an infinite bulk
     modulus at phi = 0 (p a true Lagrange multiplier, exact incompressibility) and p -> 0

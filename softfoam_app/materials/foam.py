@@ -1,4 +1,4 @@
-"""The chapter-2 energy (MODEL.md section 1, Eq. 2.2-2.4), written once.
+"""The chapter-2 energy (docs/theory/foam.md, Eqs. 2.2-2.4), written once.
 
     W = g(phi) Ws0(F) + (1 - g(phi)) Wc + kappa/2 |Grad phi|^2
         - p g(phi) (det F - 1) - p^2 / (2 K)

@@ -1,6 +1,6 @@
 """W_eff(stretch): strain energy per unit area of an uncracked periodic foam in tension.
 
-G = W_eff H (MODEL.md section 1, Eq. 2.10) needs the strain-energy density of the
+G = W_eff H (docs/theory/foam.md, Eq. 2.10) needs the strain-energy density of the
 uncracked structure in plane-strain uniaxial tension, averaged over the whole area,
 pores included. By the mirror symmetry of the lattice the smallest model that gives it
 is a rectangular mirror cell [0, a] x [0, b] (pores cut out) with

@@ -1,4 +1,4 @@
-"""The chapter-5 double-network gel on a mesh (MODEL.md section 2, Eqs. 5.6-5.10).
+"""The chapter-5 double-network gel on a mesh (docs/theory/dn_gel.md, Eqs. 5.6-5.10).
 
 Convention: phi = 0 intact, phi = 1 broken; irreversibility is phi_n <= phi <= 1.
 

@@ -1,4 +1,4 @@
-"""The fabric-mesh / VHB-tape DN composite (MODEL.md section 3, Eqs. 3.1-3.4): a 1D shear lag.
+"""The fabric-mesh / VHB-tape DN composite (docs/theory/composites.md, 3.1-3.4): 1D shear lag.
 
 Per unit width and per mesh layer (tape thickness H = (b/a) layer thicknesses for a mesh-to-tape
 ratio a:b), nominal composite stress s = force / H:

@@ -1,4 +1,4 @@
-"""The magnet-chain DN composite (MODEL.md section 3, source Eqs. 4.1-4.8): N unit cells in series.
+"""The magnet-chain DN composite (docs/theory/composites.md, Eqs. 4.1-4.8): N unit cells in series.
 
 Each cell is a pair of dipoles in parallel with a neo-Hookean matrix spring; in units of the
 contact-free magnetic stress 3 mu0 m^2 / (2 pi A L^4) an open cell at stretch lambda carries

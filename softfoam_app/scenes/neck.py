@@ -1,4 +1,4 @@
-"""A DN-gel strip in plane-strain tension nucleates and propagates a neck (MODEL.md sec. 2).
+"""A DN-gel strip in plane-strain tension nucleates and propagates a neck (docs/theory/dn_gel.md).
 
 The homogeneous loading curve of the DN law has a descending branch after its peak (the
 1st network breaking), so a perfect strip has no unique answer beyond the peak: a real one

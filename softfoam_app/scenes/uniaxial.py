@@ -1,4 +1,4 @@
-"""Homogeneous incompressible uniaxial tension of the DN gel (MODEL.md section 2, Fig. 5.8).
+"""Homogeneous incompressible uniaxial tension of the DN gel (docs/theory/dn_gel.md, Fig. 5.8).
 
 A material point, no mesh: F = diag(l, l^-1/2, l^-1/2), I1 = l^2 + 2/l, nominal stress
 s = 2 (l - l^-2) (d mu1/2 + dW2nd/dI1), with d = dmg(max I1 - 3) following the history on

@@ -13,7 +13,7 @@ solid in plane strain that modulus is 4 mu (E/(1 - nu^2) with E = 3 mu, nu = 1/2
 K/mu = 1000 the closed form gives 3.99 mu.
 
 ``peak_driving_energy`` follows the same mirror cell and reports the largest damage
-driving energy Ws0 - p (det F - 1) in it (the bracket of dW/dphi, MODEL.md): where it
+driving energy Ws0 - p (det F - 1) in it (the bracket of dW/dphi, docs/theory/foam.md): where it
 passes Wc the intact structure starts to break everywhere, not only at a crack tip, which
 bounds the useful hold levels of a fracture case.
 """

@@ -38,11 +38,13 @@ def test_no_round_of_work_in_text_or_paths():
     assert not hits, "\n".join(hits)
 
 
-def test_no_page_depends_on_a_file_outside_the_repository():
+def test_no_page_or_source_depends_on_a_file_outside_the_repository():
+    """Pages and code cite the theory pages (docs/theory), never a file a clone lacks."""
+    tests = sorted((ROOT / "tests").rglob("*.py"))
     hits = [
         f"{path.relative_to(ROOT)}:{n}"
-        for path in _files()
-        if path.suffix == ".md"
+        for path in [*_files(), *tests]
+        if path.suffix in {".md", ".py", ".yaml"} and path != Path(__file__)
         for n, line in enumerate(path.read_text().splitlines(), 1)
         if "../shared" in line or "MODEL.md" in line
     ]

@@ -2,7 +2,7 @@
 
 Each UFL expression is assembled over the unit square (area 1) with fem.Constant inputs, so
 the assembled value is the density itself; the closed forms below are written independently
-of foam.py (from MODEL.md section 1).
+of foam.py (from docs/theory/foam.md).
 """
 
 import numpy as np

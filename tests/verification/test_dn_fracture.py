@@ -1,4 +1,4 @@
-"""The double-network gel fracture model (softfoam_app/models/dn_gel.py, MODEL.md section 2).
+"""The double-network gel fracture model (softfoam_app/models/dn_gel.py, docs/theory/dn_gel.md).
 
 Requirements checked here, on a tiny pre-cracked strip:
 - the phase field never decreases (phi_n <= phi, the DN convention) and some node rises;

@@ -1,8 +1,8 @@
-"""The 1D phase-field profile: P1 energy against MODEL.md's mesh-dependence numbers.
+"""The 1D phase-field profile: P1 energy against the mesh-dependence numbers of the theory.
 
 Minimise  E = int_0^Lx ((1 - g(phi)) Wc + kappa/2 phi'^2) dx,  phi(0) = 0, phi free at Lx,
 with Wc = kappa = 1 (so r = 1), Lx = 15 r. Twice the half-profile energy is the bulk
-fracture energy 2.0268 r Wc in the continuum limit; MODEL.md quotes 1.0739 (h = 1 r),
+fracture energy 2.0268 r Wc in the continuum limit; docs/theory/foam.md lists 1.0739 (h = 1 r),
 1.0165 (0.5 r), 1.0044 (0.25 r), 1.0011 (0.125 r) times that value for uniform P1 meshes.
 
 Which discretisation gives those numbers (checked when this test was written):
