@@ -1,14 +1,18 @@
-"""The chapter-2 claims against the small sweeps' results, as one table.
+"""The chapter-2 claims against the sweeps' results, as one table.
 
-    .venv/bin/python benchmarks/chapter2_claims.py [--sweeps results/sweeps]
+    .venv/bin/python benchmarks/chapter2_claims.py [--sweeps results/sweeps] [--earlier [DIR]]
+        [--out results/chapter2]
 
-Reads OUT/sweep.json of sweeps/fig2_5a_small.yaml, fig2_5b_small.yaml and fig2_7_small.yaml
-(run them first with `softfoam sweep`), prints, next to the source's claims (docs/theory/foam.md):
-the armchair/zigzag ratio of Gamma_0 at each ligament length (ligament-density argument:
-2/sqrt(3) = 1.155), the linear fits of Gamma_0 against l/r (R^2) and against the volume
-fraction (intercept), Gamma_0 and its geometry factor alpha for each cell geometry, and
-writes docs/chapter2/claims.md and claims.json. Points not
-finished yet are listed as missing.
+Reads SWEEPS/NAME/sweep.json of sweeps/fig2_5a_small.yaml, fig2_5b_small.yaml and
+fig2_7_small.yaml (run them first with `softfoam sweep ... --out SWEEPS/NAME`), prints,
+next to the source's claims (docs/theory/foam.md): the armchair/zigzag ratio of Gamma_0 at
+each ligament length (ligament-density argument: 2/sqrt(3) = 1.155), the linear fits of
+Gamma_0 against l/r (R^2) and against the volume fraction (intercept), Gamma_0 and its
+geometry factor alpha for each cell geometry. Where SWEEPS holds fig2_5a_tall and
+fig2_5b_tall (the zigzag points on 8-row reduced strips), their Gamma_0 stand in a column
+beside the small strip's, with their own fits. Writes OUT/claims.md and claims.json.
+Points not finished yet are listed as missing. --earlier DIR fills points without a
+Gamma_0 from the tables kept there (default: the committed small-strip run).
 """
 
 from __future__ import annotations
@@ -19,13 +23,15 @@ import math
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
+EARLIER = ROOT / "docs" / "results" / "chapter2" / "2026-12-15_60500f7"
 
 
 def points(folder: Path, earlier: Path | None = None) -> list[dict]:
     """The rows of folder/sweep.json. With earlier (a sweep.json kept from an earlier run of
-    the same sweep, e.g. docs/chapter2/fig2_5a_small.json), a row without a Gamma_0 takes
+    the same sweep, e.g. EARLIER/fig2_5a_small.json), a row without a Gamma_0 takes
     the earlier row of the same point values, marked "earlier": True."""
     path = folder / "sweep.json"
     rows = json.loads(path.read_text())["points"] if path.exists() else []
@@ -56,21 +62,96 @@ def fit(x, y) -> dict | None:
     return {"slope": float(slope), "intercept": float(intercept), "r2": r2, "points": int(x.size)}
 
 
+def _cell(folder: Path, row: dict, earlier: Path | None) -> tuple[float, float]:
+    """The volume fraction and ligament length of a sweep point: from its run's summary,
+    else (a point kept from an earlier run) from the sweep table's point values, its set
+    and its base case."""
+    summary = folder / row["folder"] / "summary.json"
+    if summary.exists():
+        geo = json.loads(summary.read_text())["case"]["geometry"]
+        return geo["volume_fraction"], geo["ligament_length"]
+    table = json.loads((earlier / f"{folder.name}.json").read_text())
+    case = yaml.safe_load((ROOT / table["base"]).read_text())["geometry"]
+    given = {**table["set"], **row["values"]}
+    return (
+        given.get("geometry.volume_fraction", case.get("volume_fraction")),
+        given.get("geometry.ligament_length", case.get("ligament_length")),
+    )
+
+
+def _shown(path: Path) -> str:
+    return str(path.relative_to(ROOT)) if path.is_relative_to(ROOT) else str(path)
+
+
+def _stderr(row: dict) -> str:
+    err = row.get("gamma_0_stderr")
+    return f" +- {err:.4f}" if err else ""
+
+
+def tall(base: Path, small_a: dict, small_b: dict, out: dict) -> list[str]:
+    """The zigzag's Fig. 2.5a and 2.5b points on 8-row reduced strips (sweeps
+    fig2_5a_tall, fig2_5b_tall), each beside the small strip's, with the fits of both."""
+    lines = []
+    for name, key, small, what in (
+        ("fig2_5a_tall", "geometry.ligament_length", small_a, "l/r"),
+        ("fig2_5b_tall", "geometry.volume_fraction", small_b, "volume fraction"),
+    ):
+        rows = points(base / name)
+        if not rows:
+            continue
+        lines += [
+            "",
+            f"{name} (zigzag, {what} varied, on 8 rows of the reduced strip at 0.5 elements "
+            "across every wall, against the small strip at the shipped mesh):",
+            "",
+            f"| {what} | small strip | 8 rows | 8 rows / small strip |",
+            "|---|---|---|---|",
+        ]
+        done = []
+        for row in sorted(rows, key=lambda r: r["values"][key]):
+            x, g = row["values"][key], row.get("gamma_0")
+            g_small = small.get(x)
+            g_small = g_small.get("gamma_0") if isinstance(g_small, dict) else g_small
+            why = {"failed": "failed", "done": "no fit"}.get(row.get("status"), "not run")
+            ratio = f"{g / g_small:.3f}" if g and g_small else "-"
+            lines.append(
+                f"| {x} | {f'{g_small:.4f}' if g_small else '-'} | "
+                f"{f'{g:.4f}{_stderr(row)}' if g else why} | {ratio} |"
+            )
+            if g:
+                done.append((x, g))
+        f = fit(*zip(*done)) if len(done) >= 3 else None
+        out[name] = {"points": done, "fit": f}
+        if f:
+            lines.append(
+                f"\n8 rows: Gamma_0 = {f['intercept']:.4f} + {f['slope']:.4f} x {what} "
+                f"(R^2 = {f['r2']:.4f}, {f['points']} points); intercept / Gamma_0 at the "
+                f"smallest = {f['intercept'] / done[0][1]:+.2f}"
+            )
+    return lines
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sweeps", default=str(ROOT / "results" / "sweeps"))
     parser.add_argument(
         "--earlier",
-        action="store_true",
-        help="fill points without a Gamma_0 from the tables committed in "
-        "docs/chapter2 (an earlier run of the same sweeps), marked *",
+        nargs="?",
+        const=str(EARLIER),
+        default=None,
+        metavar="DIR",
+        help="fill points without a Gamma_0 from the sweep tables kept in DIR (an earlier "
+        f"run of the same sweeps), marked * (default DIR: {EARLIER.relative_to(ROOT)})",
+    )
+    parser.add_argument(
+        "--out", default=str(ROOT / "results" / "chapter2"), help="folder for claims.md/json"
     )
     args = parser.parse_args()
     base = Path(args.sweeps)
     out, lines = {}, []
 
-    docs = ROOT / "docs" / "chapter2"
-    a = points(base / "fig2_5a_small", docs / "fig2_5a_small.json" if args.earlier else None)
+    docs = Path(args.earlier) if args.earlier else None
+    a = points(base / "fig2_5a_small", docs / "fig2_5a_small.json" if docs else None)
     by = {}
     for p in a:
         v = p["values"]
@@ -109,7 +190,7 @@ def main() -> int:
                 f"\n{kind}: Gamma_0 = {f['intercept']:.4f} + {f['slope']:.4f} l/r "
                 f"(R^2 = {f['r2']:.4f}, {f['points']} points)"
             )
-    b = points(base / "fig2_5b_small", docs / "fig2_5b_small.json" if args.earlier else None)
+    b = points(base / "fig2_5b_small", docs / "fig2_5b_small.json" if docs else None)
     done = [(p["values"]["geometry.volume_fraction"], p["gamma_0"]) for p in b if p.get("gamma_0")]
     lines += [
         "",
@@ -134,7 +215,8 @@ def main() -> int:
             f"fraction (R^2 = {f['r2']:.4f}); intercept / Gamma_0 at the smallest "
             f"fraction = {f['intercept'] / done[0][1]:+.2f}"
         )
-    c = points(base / "fig2_7_small")
+    lines += tall(base, by.get("honeycomb_zigzag", {}), dict(done), out)
+    c = points(base / "fig2_7_small", docs / "fig2_7_small.json" if docs else None)
     lines += [
         "",
         "Fig. 2.7 (cell geometries at one volume fraction and l; source: Gamma_0 = "
@@ -149,10 +231,8 @@ def main() -> int:
         kind, g = p["values"]["geometry.kind"], p.get("gamma_0")
         alpha = None
         if g:
-            geo = json.loads((base / "fig2_7_small" / p["folder"] / "summary.json").read_text())[
-                "case"
-            ]["geometry"]
-            alpha = g / (geo["volume_fraction"] * geo["ligament_length"])
+            fraction, length = _cell(base / "fig2_7_small", p, docs)
+            alpha = g / (fraction * length)
         why = {"failed": "failed", "done": "no fit", "interrupted": "stopped"}.get(
             p.get("status"), "not run"
         )
@@ -160,13 +240,14 @@ def main() -> int:
         steady = p.get("steady_levels")
         lines.append(
             f"| {kind} | {'-' if steady is None else steady} | "
-            f"{f'{g:.4f}{err}' if g else why} | {f'{alpha:.3f}' if alpha else '-'} |"
+            f"{f'{g:.4f}{err}' if g else why}{'*' if p.get('earlier') else ''} | "
+            f"{f'{alpha:.3f}' if alpha else '-'} |"
         )
         out["fig2_7"][kind] = {"gamma_0": g, "alpha": alpha, "status": p.get("status")}
-    if args.earlier and any(p.get("earlier") for p in [*a, *b]):
+    if docs and any(p.get("earlier") for p in [*a, *b, *c]):
         lines += [
             "",
-            "\\* from the sweep tables kept in docs/chapter2 (an earlier run of the "
+            f"\\* from the sweep tables kept in {_shown(docs)} (an earlier run of the "
             "same sweep; --earlier)",
         ]
     lines += [
@@ -174,19 +255,17 @@ def main() -> int:
         "no fit: the point ran, but fewer than two levels were steady; failed: it "
         "stopped before any level (its message is in the sweep's sweep.json)",
     ]
-    if args.earlier:  # keep the merged tables, so the next --earlier starts from them
-        for name, rows in (("fig2_5a_small", a), ("fig2_5b_small", b)):
+    folder = Path(args.out)
+    folder.mkdir(parents=True, exist_ok=True)
+    if docs:  # keep the merged tables, so that an --earlier OUT starts from them
+        for name, rows in (("fig2_5a_small", a), ("fig2_5b_small", b), ("fig2_7_small", c)):
             current = base / name / "sweep.json"
             if rows and current.exists():
                 table = json.loads(current.read_text())
                 table["points"] = rows
-                (ROOT / "docs" / "chapter2" / f"{name}.json").write_text(
-                    json.dumps(table, indent=1)
-                )
+                (folder / f"{name}.json").write_text(json.dumps(table, indent=1))
     text = "\n".join(lines)
     print(text)
-    folder = ROOT / "docs" / "chapter2"
-    folder.mkdir(parents=True, exist_ok=True)
     (folder / "claims.md").write_text(text + "\n")
     (folder / "claims.json").write_text(json.dumps(out, indent=1))
     return 0
