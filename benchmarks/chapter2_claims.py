@@ -84,7 +84,8 @@ def _shown(path: Path) -> str:
 
 
 def _stderr(row: dict) -> str:
-    err = row.get("gamma_0_stderr")
+    """The fit's error, else (two levels leave no residual) the error from the speeds."""
+    err = row.get("gamma_0_stderr") or row.get("gamma_0_speed_error")
     return f" +- {err:.4f}" if err else ""
 
 

@@ -2,7 +2,8 @@
 # (28 x 8 cells, 4 resolved rows, 8-cell pre-crack) at the source's discretisation (0.5
 # elements across every wall). Hold levels as G: 0.80 and 0.90 r Wc (where the l = 4.2 r
 # strip's cracks run at v = 5.0 and 7.6) times the small strip's Gamma_0 ratio to l = 4.2 r.
-# Cost here: about 10 min a point on one core. Page: docs/verification/chapter2.md.
+# Cost here (2026-12-23): 9-11 min a point on one core, 55 min at l = 3.0 r (5 times the
+# steps). Page: docs/verification/chapter2.md.
 base: ../cases/honeycomb_zigzag.yaml
 set:
   output.fields: false

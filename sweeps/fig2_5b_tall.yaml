@@ -1,7 +1,8 @@
 # Fig. 2.5b at 8 rows: zigzag honeycomb, l = 4.2 r, solid volume fraction 0.06-0.17, on the
 # reduced strip of sweeps/fig2_5a_tall.yaml (28 x 8 cells, 4 resolved rows) at the source's
 # discretisation. Hold levels as G: 0.80 and 0.90 r Wc times the small strip's Gamma_0 ratio
-# to 9 %. Cost here: about 10 min a point on one core. Page: docs/verification/chapter2.md.
+# to 9 %. Cost here (2026-12-23): 5-9 min a point on one core, 59 min at 6 % (5 times the
+# steps). Page: docs/verification/chapter2.md.
 base: ../cases/honeycomb_zigzag.yaml
 set:
   output.fields: false

@@ -362,6 +362,7 @@ def _row(sweep: Sweep, point: Point) -> dict:
         "values": values,
         "gamma_0": None,
         "gamma_0_stderr": None,
+        "gamma_0_speed_error": None,
         "status": "pending",
         "steady_levels": None,
         "wall_seconds": None,
@@ -375,11 +376,13 @@ def _row(sweep: Sweep, point: Point) -> dict:
 def _fill(row: dict, summary: dict, wall: float) -> None:
     levels = summary.get("levels", [])
     steady_scene = summary.get("scene") == "steady"  # every point a steady state, no levels
+    fit = summary.get("fit") or {}
     row.update(
-        gamma_0=(summary.get("fit") or {}).get("gamma_0")
-        if steady_scene
-        else summary.get("gamma_0"),
+        gamma_0=fit.get("gamma_0") if steady_scene else summary.get("gamma_0"),
         gamma_0_stderr=summary.get("gamma_0_stderr"),
+        # Gamma_0's error from the levels' batch-mean speeds (fit.gamma_0_speed_error): the
+        # one error a two-level point has, where the fit leaves no residual
+        gamma_0_speed_error=None if steady_scene else fit.get("gamma_0_speed_error"),
         status=summary.get("status"),
         wall_seconds=wall,
         steady_levels=len(summary.get("points", []))
@@ -395,6 +398,7 @@ def _fill(row: dict, summary: dict, wall: float) -> None:
 CSV_TAIL = (
     "gamma_0",
     "gamma_0_stderr",
+    "gamma_0_speed_error",
     "status",
     "steady_levels",
     "wall_seconds",
@@ -632,7 +636,7 @@ def format_table(result: dict, dry_run: bool = False) -> str:
     header += (
         ["status", "folder"]
         if dry_run
-        else ["Gamma_0", "+-", "status", "steady", "wall_s", "folder"]
+        else ["Gamma_0", "+-", "+-v", "status", "steady", "wall_s", "folder"]
     )
     table = [header]
     for r in result["points"]:
@@ -643,6 +647,7 @@ def format_table(result: dict, dry_run: bool = False) -> str:
             line += [
                 num(r["gamma_0"], ".4f"),
                 num(r["gamma_0_stderr"], ".4f"),
+                num(r.get("gamma_0_speed_error"), ".4f"),
                 r["status"],
                 num(r["steady_levels"], "d"),
                 num(r["wall_seconds"], ".0f"),

@@ -67,6 +67,7 @@ class FakeRun:
             "status": self.status,
             "gamma_0": 2.0 + 1000 * viscosity + case.mesh.size_band,
             "gamma_0_stderr": 0.01,
+            "fit": {"gamma_0_speed_error": 0.03},
             "gamma_bulk_analytic": 2.0268,
             "levels": [{"status": "arrested"}, {"status": "steady"}, {"status": "steady"}],
             "wall_seconds": {"total": 1.5},
@@ -264,6 +265,7 @@ def test_points_run_then_are_reused(work, fake, capsys):
     first = result["points"][0]
     assert first["values"] == {"material.viscosity": 1e-4, "mesh.size_band": 0.5}
     assert first["gamma_0"] == pytest.approx(2.6) and first["steady_levels"] == 2
+    assert first["gamma_0_speed_error"] == 0.03  # the summary's fit.gamma_0_speed_error
     assert first["folder"] == "points/material.viscosity=0.0001,mesh.size_band=0.5"
     assert (out / first["folder"] / "summary.json").exists()
     assert list(rows[0]) == [
@@ -272,6 +274,7 @@ def test_points_run_then_are_reused(work, fake, capsys):
         "mesh.size_band",
         "gamma_0",
         "gamma_0_stderr",
+        "gamma_0_speed_error",
         "status",
         "steady_levels",
         "wall_seconds",
@@ -281,7 +284,8 @@ def test_points_run_then_are_reused(work, fake, capsys):
     assert [float(r["gamma_0"]) for r in rows] == pytest.approx([2.6, 2.35, 2.7, 2.45])
     assert rows[3]["folder"] == "points/material.viscosity=0.0002,mesh.size_band=0.25"
     assert (out / "sweep.png").read_bytes().startswith(b"\x89PNG")
-    assert "Gamma_0" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "Gamma_0" in printed and "+-v" in printed and "0.0300" in printed
 
     stamps = {p: p.stat().st_mtime_ns for p in out.glob("points/*/summary.json")}
     assert main(["sweep", str(path), "--quiet"]) == 0
