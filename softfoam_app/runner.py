@@ -35,6 +35,10 @@ from softfoam_app.models import StripModel, make_model
 from softfoam_app.solve.integrator import StepTooSmall, TimeIntegrator
 from softfoam_app.steady import run_steady
 
+# Lattices whose reduced strip (geometry.resolved_rows) has been validated against the
+# resolved one (docs/theory/reduced_strip.md).
+VALIDATED_REDUCED = ("honeycomb_zigzag",)
+
 
 @dataclass
 class LevelControl:
@@ -353,6 +357,13 @@ def _run_case(
             f"{len(continuum.law.knots)} knots to stretch {max(continuum.stretches):.3g}, "
             + ", ".join(f"{k} {100 * v:.2g} %" for k, v in errors.items())
         )
+        if case.geometry.kind not in VALIDATED_REDUCED:
+            log.warn(
+                f"geometry.resolved_rows: the reduced strip is validated against the resolved "
+                f"lattice for {', '.join(VALIDATED_REDUCED)} only; for {case.geometry.kind} it "
+                f"is not (the armchair's stopped on the ramp with 2, 3 and 7 resolved rows, "
+                f"docs/theory/reduced_strip.md): compare with a resolved strip before trusting it"
+            )
     mesh_start = time.perf_counter()
     domain = build_domain(case, comm)
     log.info(

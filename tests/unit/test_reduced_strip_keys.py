@@ -25,3 +25,40 @@ def test_fit_settings_without_a_reduced_strip_are_refused_with_the_key():
 def test_a_band_of_no_rows_or_taller_than_the_strip_is_refused(rows):
     with pytest.raises(CaseError, match=r"geometry\.resolved_rows"):
         load_case(str(TINY_HONEYCOMB), [f"geometry.resolved_rows={rows}"])
+
+
+class _Meshing(Exception):
+    """Raised where the run would mesh: what comes before it is all the test needs."""
+
+
+@pytest.mark.parametrize(
+    "kind, warned", [("honeycomb_armchair", True), ("honeycomb_zigzag", False)]
+)
+def test_a_reduced_strip_of_a_lattice_it_is_not_validated_for_warns(
+    kind, warned, monkeypatch, tmp_path, capsys
+):
+    from types import SimpleNamespace
+
+    from mpi4py import MPI
+
+    from softfoam_app import runner
+
+    overrides = [f"geometry.kind={kind}", "geometry.cells_y=4", "geometry.resolved_rows=2"]
+    if kind == "honeycomb_armchair":
+        overrides.append("geometry.half_model=false")
+    case = load_case(str(TINY_HONEYCOMB), overrides)
+    fit = SimpleNamespace(
+        errors={"uniaxial": {"W_eff": 1e-4}}, law=SimpleNamespace(knots=[1.0, 3.6]), stretches=[3.6]
+    )
+    monkeypatch.setattr(runner, "hold_levels", lambda case, comm: ([3.2, 3.6], None))
+    monkeypatch.setattr(runner, "fit_for_case", lambda case, stretches, comm: fit)
+
+    def meshing(case, comm):
+        raise _Meshing
+
+    monkeypatch.setattr(runner, "build_domain", meshing)
+    with pytest.raises(_Meshing):
+        runner._run_case(case, tmp_path / "out", MPI.COMM_WORLD, None, "softfoam run", False)
+    err = capsys.readouterr().err
+    message = "validated against the resolved lattice for honeycomb_zigzag only"
+    assert (message in err) == warned, err
