@@ -16,16 +16,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from softfoam_app.geometry.lattice_layout import band_height  # noqa: E402
-from softfoam_app.io.plots import FieldSeries  # noqa: E402
+from softfoam_app.geometry.lattice_layout import band_height
+from softfoam_app.io.plots import FieldSeries
 
 
 def principal_stretches(points: np.ndarray, cells: np.ndarray, u: np.ndarray) -> np.ndarray:
