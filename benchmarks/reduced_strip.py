@@ -22,8 +22,9 @@ from pathlib import Path
 OUT = Path(__file__).parent / "out" / "reduced_strip.json"
 
 
-def strip_key(geometry: dict) -> tuple[int, int, int]:
-    return geometry["cells_x"], geometry["cells_y"], geometry["precrack_cells"]
+def strip_key(geometry: dict) -> tuple[str, int, int, int]:
+    kind = geometry.get("kind", "honeycomb_zigzag")
+    return kind, geometry["cells_x"], geometry["cells_y"], geometry["precrack_cells"]
 
 
 def from_folder(folder: Path) -> dict:
@@ -44,6 +45,7 @@ def from_folder(folder: Path) -> dict:
                 "v": level.get("v"),
                 "G_released": level.get("G_released"),
                 "wall_seconds": level.get("wall_seconds"),
+                "status": level.get("status"),
             }
             for level in summary["levels"]
         ],
@@ -54,14 +56,14 @@ def compare(run: dict, ref: dict) -> dict:
     levels = []
     for level in run["levels"]:
         match = [r for r in ref["levels"] if abs(r["G"] - level["G"]) < 1e-3 * r["G"]]
-        if not match or level["v"] is None:
+        if not match:
             continue
         r = match[0]
         levels.append(
             {
                 **level,
                 "v_resolved": r["v"],
-                "v_error": level["v"] / r["v"] - 1,
+                "v_error": level["v"] / r["v"] - 1 if level["v"] is not None else None,
                 "wall_ratio": (
                     level["wall_seconds"] / r["wall_seconds"]
                     if level["wall_seconds"] and r.get("wall_seconds")
@@ -91,7 +93,7 @@ def table(rows: list[dict]) -> str:
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for row in rows:
-        cx, cy, pre = row["key"]
+        kind, cx, cy, pre = row["key"]
         rows_text = str(row["resolved_rows"]) + (
             f", from {row['resolved_behind']} behind the tip" if row["resolved_behind"] else ""
         )
@@ -103,11 +105,18 @@ def table(rows: list[dict]) -> str:
                 "| "
                 + " | ".join(
                     [
-                        f"{cx} x {cy} (pre-crack {pre})" if first else "",
+                        f"{kind.removeprefix('honeycomb_')} {cx} x {cy} (pre-crack {pre})"
+                        if first
+                        else "",
                         rows_text if first else "",
                         f"{row['dofs']} ({row['dofs_ratio']:.2f})" if first else "",
                         f"{level['G']:.3f}",
-                        f"{level['v']:.3f} ({level['v_resolved']:.3f})",
+                        (
+                            f"{level['v']:.3f}"
+                            if level["v"] is not None
+                            else level.get("status") or "-"
+                        )
+                        + f" ({level['v_resolved']:.3f})",
                         percent(level["v_error"]),
                         f"{wall:.0f}" + (f" ({ratio:.2f})" if ratio else "") if wall else "-",
                         (

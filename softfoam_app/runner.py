@@ -361,8 +361,8 @@ def _run_case(
             log.warn(
                 f"geometry.resolved_rows: the reduced strip is validated against the resolved "
                 f"lattice for {', '.join(VALIDATED_REDUCED)} only; for {case.geometry.kind} it "
-                f"is not (the armchair's stopped on the ramp with 2, 3 and 7 resolved rows, "
-                f"docs/theory/reduced_strip.md): compare with a resolved strip before trusting it"
+                f"is not (docs/theory/reduced_strip.md): compare with a resolved strip before "
+                f"trusting it"
             )
     mesh_start = time.perf_counter()
     domain = build_domain(case, comm)

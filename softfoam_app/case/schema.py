@@ -351,7 +351,7 @@ class Case(Section):
             ),
             "degree": 1,
             # Bump when a generator draws or meshes differently, to retire cached meshes.
-            "generator_version": 2,
+            "generator_version": 3,
         }
         text = json.dumps(payload, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:16]

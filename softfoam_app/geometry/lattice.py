@@ -118,9 +118,10 @@ def generate(gmsh, geometry: Lattice, mesh: MeshSpec) -> None:
     """Draw and mesh the lattice strip in the current gmsh model (rank 0 only).
 
     A reduced strip (geometry.resolved_rows below cells_y) resolves the lattice only for
-    |y| <= band_height(resolved_rows), a mirror line that the walls cross at right angles,
-    and is a solid rectangle beyond it (cell tag CONTINUUM_TAG), fragmented with the band
-    so that they share nodes over the walls' full width where they meet the rectangle.
+    |y| <= band_height(resolved_rows), a line that crosses walls where they carry no
+    moment (a mirror line, or the walls' midpoints), and is a solid rectangle beyond it
+    (cell tag CONTINUUM_TAG), fragmented with the band so that they share nodes over the
+    walls' full width where they meet the rectangle.
     With geometry.resolved_behind the band starts at band_start, a few cells behind the
     pre-crack's tip, with a free end: before it the pre-cracked band would only hang,
     unloaded, from the continuum, which moves there as a rigid body.

@@ -103,13 +103,27 @@ def strip_height(kind: str, l: float, rows: int) -> float:
     return 2 * row * (rows - offset)
 
 
+# Kinds whose horizontal mirror lines off the crack line run along walls.
+ALONG_WALL_MIRRORS = ("honeycomb_armchair", "triangle")
+
+
 def band_height(kind: str, l: float, rows: int) -> float:
     """y of the top edge of a band of `rows` resolved cell rows above the crack line.
 
     The reduced strip (docs/theory/reduced_strip.md) resolves the lattice up to this line
-    and puts its homogenised continuum above it: it is the top edge of a strip of that many
-    rows, so a horizontal mirror line of the lattice, which the walls cross at right angles.
+    and puts its homogenised continuum above it. The line crosses walls only, never runs
+    along one, and meets them where they carry no bending moment, so that each wall loads
+    the continuum with a force alone:
+
+    - zigzag, square, square45: the top edge of a strip of that many rows, a horizontal
+      mirror line of the lattice, which the walls cross at right angles (or, square45,
+      at junctions split by the mirror);
+    - armchair, triangle: their horizontal mirror lines run along walls, so the band
+      stops half a row above the `rows`-row strip's top, on the line through the
+      midpoints of the slanted walls (centres of the lattice's two-fold rotations).
     """
+    if kind in ALONG_WALL_MIRRORS:
+        return cell_size(kind, l)[1] * rows
     return strip_height(kind, l, rows) / 2
 
 

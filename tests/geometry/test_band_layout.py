@@ -1,7 +1,9 @@
 """The band of the reduced strip (geometry.lattice_layout.band_height, resolved_rows_problem).
 
-- The band's top edge is a horizontal mirror line of every lattice: the pores of a window
-  around it, reflected about it, are the same pores (centres and orientations).
+- The band's top edge crosses walls and never runs along one, where they carry no moment:
+  a horizontal mirror line (the pores of a window around it, reflected about it, are the
+  same pores) or, for the armchair and the triangle, whose mirror lines run along walls,
+  the line through the midpoints of the walls it crosses.
 - A band of 0 rows, or of more rows than the strip has, is refused with the key and what
   to change; 1 to cells_y rows are accepted.
 - A band that starts behind the pre-crack's tip (geometry.resolved_behind) starts within
@@ -43,18 +45,56 @@ def pore_set(pores, y0, y1, flip_about=None):
     return out
 
 
-@pytest.mark.parametrize(
-    "kind", ["honeycomb_zigzag", "honeycomb_armchair", "square", "square45", "triangle"]
-)
-@pytest.mark.parametrize("rows", [1, 2, 3])
-def test_band_edge_is_a_mirror_line(kind, rows):
-    y = band_height(kind, L, rows)
-    assert 0 < y < band_height(kind, L, rows + 1)
+def is_mirror_line(kind, y):
     half = 1.93 * L  # no pore centre on the window edges
     pores = _pore_centres(kind, L, 0.0, 6 * L, y - 2 * half, y + 2 * half)
     original = pore_set(pores, y - half, y + half)
     assert original
-    assert pore_set(pores, y - half, y + half, flip_about=y) == original
+    return pore_set(pores, y - half, y + half, flip_about=y) == original
+
+
+def walls_at(kind, y):
+    """(ligaments with an end on the line y, ligaments crossing it) in a window of 6 l."""
+    pores = _pore_centres(kind, L, 0.0, 6 * L, y - 2 * L, y + 2 * L)
+    ends, crossing = [], []
+    for g in _ligaments(pores, L):
+        if not 0.5 * L < g.midpoint[0] < 5.5 * L:
+            continue
+        side = [round((p[1] - y) / L, 9) for p in (g.start, g.end)]
+        if 0 in side:
+            ends.append(g)
+        elif side[0] * side[1] < 0:
+            crossing.append(g)
+    return ends, crossing
+
+
+@pytest.mark.parametrize(
+    "kind", ["honeycomb_zigzag", "honeycomb_armchair", "square", "square45", "triangle"]
+)
+@pytest.mark.parametrize("rows", [1, 2, 3])
+def test_band_edge_meets_walls_where_they_carry_no_moment(kind, rows):
+    # The edge crosses walls and never runs along one; it is a mirror line, or it passes
+    # through the midpoint of every wall it meets (a centre of the lattice's two-fold
+    # rotation), where no wall of the periodic lattice carries a moment.
+    y = band_height(kind, L, rows)
+    assert 0 < y < band_height(kind, L, rows + 1)
+    ends, crossing = walls_at(kind, y)
+    assert crossing or ends
+    assert not [g for g in ends if abs(g.start[1] - g.end[1]) < 1e-9 * L], "a wall along it"
+    if is_mirror_line(kind, y):
+        return
+    assert not ends
+    assert all(abs(g.midpoint[1] - y) < 1e-9 * L for g in crossing)
+
+
+@pytest.mark.parametrize("kind", ["honeycomb_armchair", "triangle"])
+def test_their_mirror_lines_run_along_walls(kind):
+    # Why those two kinds' bands stop off their mirror lines: the line a row of cells
+    # below the edge is a mirror line, and walls lie along it.
+    y = band_height(kind, L, 2) - lattice_layout.cell_size(kind, L)[1] / 2
+    assert is_mirror_line(kind, y)
+    ends, _ = walls_at(kind, y)
+    assert [g for g in ends if abs(g.start[1] - g.end[1]) < 1e-9 * L]
 
 
 @pytest.mark.parametrize("kind", ["honeycomb_armchair", "triangle"])

@@ -11,7 +11,9 @@ fully resolved strip's with 1 resolved row, closer with 2 (measured 2026-12-22: 
 more (the far field alone is a third of the energy per row). A band that starts one cell
 behind the pre-crack's tip (geometry.resolved_behind, the pre-cracked band before it left
 out) gives the same strain energy after the ramp within 1 % (measured -0.1 %) with fewer
-dofs."""
+dofs. The armchair's band, which ends off its mirror lines (they run along walls), on the
+line through the slanted walls' midpoints, holds its 6 x 4 strip's strain energy within
+2 % with 1 and 2 resolved rows."""
 
 from __future__ import annotations
 
@@ -125,3 +127,21 @@ def test_a_band_that_starts_behind_the_precrack_tip(tmp_path_factory):
     behind, _ = ramped_strain_energy(cache, 1, [*longer, "geometry.resolved_behind=1"], dofs)
     assert behind == pytest.approx(whole, rel=0.01)
     assert dofs[1] < 0.8 * dofs[0], dofs
+
+
+def test_the_armchair_band_edge_through_the_walls_midpoints(tmp_path_factory):
+    # The armchair's horizontal mirror lines run along walls: a band ending on one loaded
+    # the continuum through bent walls (measured 2026-12-23: -11.3 % strain energy with 1
+    # resolved row, the ramp stopped at t = 0.71 with 2). Ending on the line through the
+    # slanted walls' midpoints, where they carry no moment: -1.0 % and -0.7 %.
+    cache = tmp_path_factory.mktemp("armchair_meshes")
+    armchair = [
+        "geometry.kind=honeycomb_armchair",
+        "geometry.half_model=false",
+        "geometry.cells_x=6",
+        "geometry.cells_y=4",
+        "geometry.precrack_cells=2",
+    ]
+    resolved, _ = ramped_strain_energy(cache, None, armchair)
+    errors = [ramped_strain_energy(cache, rows, armchair)[0] / resolved - 1 for rows in (1, 2)]
+    assert all(abs(e) < 0.02 for e in errors), errors
