@@ -320,7 +320,10 @@ def height_study(
         }
         rows.append(row)
         row["curve"] = [[lv["v"], lv["G"]] for lv in levels_out if lv["status"] == "steady"]
-        finished.append((row["height_r"], row["gamma_0"], row["curve"]))
+        # the next heights' levels are predicted from the levels that were steady (far/near
+        # within the bound) only: a flagged one's v still carries its start
+        steady = [[lv["v"], lv["G"]] for lv in levels_out if lv["steady"]]
+        finished.append((row["height_r"], row["gamma_0"], steady))
     result = {
         "case": str(case_file),
         "overrides": overrides,

@@ -177,6 +177,40 @@ def test_a_lattice_study_shifts_its_levels_by_the_prediction_at_the_heights_in_r
     assert "do not level off" in result["not_extrapolated"]
 
 
+def test_flagged_levels_do_not_set_the_next_heights_levels(tmp_path, monkeypatch):
+    # the 4-row levels are flagged unsteady (their v still carries the start) and read
+    # twice the speed: G at a common speed would be off, so the 8-row levels follow the
+    # intercepts (0.05 a doubling), as the steady levels would have
+    from softfoam_app.studies import heights
+
+    held = []
+
+    def fake_run(case, folder, comm, label):
+        held.append(case.loading.hold_G)
+        rise = 0.05 * math.log2(case.geometry.cells_y / 2)
+        flagged = case.geometry.cells_y == 4
+        levels = [
+            {
+                "G": G,
+                "v": (20.0 if flagged else 10.0) * (G - rise - 0.5),
+                "status": "steady",
+                "stretch": G,
+                **({"unsteady": {"far_over_near": 1.3}} if flagged else {}),
+            }
+            for G in case.loading.hold_G
+        ]
+        return {"mesh": {"dofs": 1}, "gamma_0": 0.5 + rise, "levels": levels}
+
+    monkeypatch.setattr(heights, "run_or_resume", fake_run)
+    monkeypatch.setattr(heights, "figure", lambda result, path: None)
+    sets = ["loading.hold_stretches=null", "loading.hold_G=[0.6,0.7]", "output.fields=false"]
+    result = heights.height_study(
+        str(TINY_HONEYCOMB), [2, 4, 8], str(tmp_path), sets, keep_path=True
+    )
+    assert held[2] == pytest.approx([0.7, 0.8])
+    assert result["rows"][1]["unsteady_levels"] == 2
+
+
 def test_neighbours_compare_at_their_own_common_speed():
     # no speed common to all three: 10 and 40 do not overlap; each neighbouring pair does
     curves = [[(0.5, 3.0), (1.5, 4.0)], [(1.0, 3.6), (3.0, 5.6)], [(2.5, 5.9), (3.5, 6.9)]]
