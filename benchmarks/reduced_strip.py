@@ -86,6 +86,15 @@ def percent(x) -> str:
     return "-" if x is None else f"{100 * x:+.2f} %"
 
 
+def speed(level: dict) -> str:
+    """v, and the level's status where it is not steady (a failed level's v is of the
+    part that ran)."""
+    status = level.get("status")
+    if level["v"] is None:
+        return status or "-"
+    return f"{level['v']:.3f}" + (f", {status}" if status and status != "steady" else "")
+
+
 def table(rows: list[dict]) -> str:
     lines = [
         "| strip | resolved rows | dofs (ratio) | G | v (resolved) | v error | level wall s "
@@ -111,12 +120,7 @@ def table(rows: list[dict]) -> str:
                         rows_text if first else "",
                         f"{row['dofs']} ({row['dofs_ratio']:.2f})" if first else "",
                         f"{level['G']:.3f}",
-                        (
-                            f"{level['v']:.3f}"
-                            if level["v"] is not None
-                            else level.get("status") or "-"
-                        )
-                        + f" ({level['v_resolved']:.3f})",
+                        speed(level) + f" ({level['v_resolved']:.3f})",
                         percent(level["v_error"]),
                         f"{wall:.0f}" + (f" ({ratio:.2f})" if ratio else "") if wall else "-",
                         (
