@@ -145,12 +145,10 @@ def test_energy_split_adds_up_to_G():
     assert energy_split({"G": 1.0, "status": "arrested"})["dissipated"] is None
 
 
-def test_a_lattice_study_shifts_its_levels_by_the_prediction_at_the_heights_in_r(
-    tmp_path, monkeypatch
-):
-    # every doubling of the rows needs 0.05 more G at every speed: the third height's
-    # levels are the first's + 0.10, predicted from the heights in r (rows times the
-    # cell's height), not from the row counts against heights in r
+def fake_study(tmp_path, monkeypatch, flagged_rows=None):
+    """A height study of 2, 4 and 8 rows with faked runs: every doubling of the rows needs
+    0.05 more G at every speed; the levels of flagged_rows are flagged unsteady and read
+    twice the speed. (result, the hold_G each height ran)."""
     from softfoam_app.studies import heights
 
     held = []
@@ -158,37 +156,7 @@ def test_a_lattice_study_shifts_its_levels_by_the_prediction_at_the_heights_in_r
     def fake_run(case, folder, comm, label):
         held.append(case.loading.hold_G)
         rise = 0.05 * math.log2(case.geometry.cells_y / 2)
-        levels = [
-            {"G": G, "v": 10.0 * (G - rise - 0.5), "status": "steady", "stretch": G}
-            for G in case.loading.hold_G
-        ]
-        return {"mesh": {"dofs": 1}, "gamma_0": 0.5 + rise, "levels": levels}
-
-    monkeypatch.setattr(heights, "run_or_resume", fake_run)
-    monkeypatch.setattr(heights, "figure", lambda result, path: None)
-    sets = ["loading.hold_stretches=null", "loading.hold_G=[0.6,0.7]", "output.fields=false"]
-    result = heights.height_study(
-        str(TINY_HONEYCOMB), [2, 4, 8], str(tmp_path), sets, keep_path=True
-    )
-    assert held[0] == held[1] == [0.6, 0.7]
-    assert held[2] == pytest.approx([0.7, 0.8])
-    # Gamma_0 grows by the same amount a doubling: no limit to extrapolate to
-    assert result["extrapolated"] is None
-    assert "do not level off" in result["not_extrapolated"]
-
-
-def test_flagged_levels_do_not_set_the_next_heights_levels(tmp_path, monkeypatch):
-    # the 4-row levels are flagged unsteady (their v still carries the start) and read
-    # twice the speed: G at a common speed would be off, so the 8-row levels follow the
-    # intercepts (0.05 a doubling), as the steady levels would have
-    from softfoam_app.studies import heights
-
-    held = []
-
-    def fake_run(case, folder, comm, label):
-        held.append(case.loading.hold_G)
-        rise = 0.05 * math.log2(case.geometry.cells_y / 2)
-        flagged = case.geometry.cells_y == 4
+        flagged = case.geometry.cells_y == flagged_rows
         levels = [
             {
                 "G": G,
@@ -207,6 +175,27 @@ def test_flagged_levels_do_not_set_the_next_heights_levels(tmp_path, monkeypatch
     result = heights.height_study(
         str(TINY_HONEYCOMB), [2, 4, 8], str(tmp_path), sets, keep_path=True
     )
+    return result, held
+
+
+def test_a_lattice_study_shifts_its_levels_by_the_prediction_at_the_heights_in_r(
+    tmp_path, monkeypatch
+):
+    # the third height's levels are the first's + 0.10, predicted from the heights in r
+    # (rows times the cell's height), not from the row counts against heights in r
+    result, held = fake_study(tmp_path, monkeypatch)
+    assert held[0] == held[1] == [0.6, 0.7]
+    assert held[2] == pytest.approx([0.7, 0.8])
+    # Gamma_0 grows by the same amount a doubling: no limit to extrapolate to
+    assert result["extrapolated"] is None
+    assert "do not level off" in result["not_extrapolated"]
+
+
+def test_flagged_levels_do_not_set_the_next_heights_levels(tmp_path, monkeypatch):
+    # the 4-row levels are flagged unsteady (their v still carries the start) and read
+    # twice the speed: G at a common speed would be off, so the 8-row levels follow the
+    # intercepts (0.05 a doubling), as the steady levels would have
+    result, held = fake_study(tmp_path, monkeypatch, flagged_rows=4)
     assert held[2] == pytest.approx([0.7, 0.8])
     assert result["rows"][1]["unsteady_levels"] == 2
 
