@@ -9,8 +9,9 @@ resolved run (no geometry.resolved_rows) is a reference; so is every strip of th
 --reference file (the resolved strips' numbers with their provenance). Each reduced run
 is set against the reference of the same cells_x, cells_y and precrack_cells: per level
 (matched by G) its crack speed and wall time, over the run its dofs and two-level
-Gamma_0, with the relative differences and the ratios. Prints a table and writes the
-JSON.
+Gamma_0, with the relative differences and the ratios. Runs of the same strip and band
+whose levels ran separately (one a core) are pooled into one, their Gamma_0 fitted over
+all their levels. Prints a table and writes the JSON.
 """
 
 from __future__ import annotations
@@ -18,6 +19,8 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
+
+from softfoam_app.measure.crack import fracture_energy_fit
 
 OUT = Path(__file__).parent / "out" / "reduced_strip.json"
 
@@ -39,6 +42,7 @@ def from_folder(folder: Path) -> dict:
         "ranks": summary.get("ranks", 1),
         "dofs": summary["mesh"]["dofs"],
         "gamma_0": summary.get("gamma_0"),
+        "summary_levels": summary["levels"],
         "levels": [
             {
                 "G": level["G"],
@@ -50,6 +54,39 @@ def from_folder(folder: Path) -> dict:
             for level in summary["levels"]
         ],
     }
+
+
+def pooled(runs: list[dict]) -> list[dict]:
+    """Runs of one strip and band (levels run as separate runs, one a core) as one: their
+    levels together, in G order, and Gamma_0 fitted over them as a single run's would be
+    (measure.crack.fracture_energy_fit)."""
+    groups: dict[tuple, list[dict]] = {}
+    for run in runs:
+        groups.setdefault((run["key"], run["resolved_rows"], run["resolved_behind"]), []).append(
+            run
+        )
+    out = []
+    for group in groups.values():
+        if len(group) == 1:
+            out.append({k: v for k, v in group[0].items() if k != "summary_levels"})
+            continue
+        first = group[0]
+        summary_levels = sorted(
+            (lv for run in group for lv in run["summary_levels"]), key=lambda lv: lv["G"]
+        )
+        fit = fracture_energy_fit(summary_levels)
+        out.append(
+            {
+                **{k: v for k, v in first.items() if k != "summary_levels"},
+                "folder": [run["folder"] for run in group],
+                "levels": sorted(
+                    (lv for run in group for lv in run["levels"]), key=lambda x: x["G"]
+                ),
+                "gamma_0": fit.get("gamma_0"),
+                "gamma_0_speed_error": fit.get("gamma_0_speed_error"),
+            }
+        )
+    return out
 
 
 def compare(run: dict, ref: dict) -> dict:
@@ -146,7 +183,7 @@ def main(argv=None) -> None:
     for path in args.reference:
         for strip in json.loads(path.read_text())["strips"]:
             references[strip_key(strip)] = {**strip, "source": str(path)}
-    runs = [from_folder(f) for f in args.folders]
+    runs = pooled([from_folder(f) for f in args.folders])
     for run in runs:
         if run["resolved_rows"] is None:
             references[run["key"]] = run
