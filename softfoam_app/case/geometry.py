@@ -106,7 +106,9 @@ class Lattice(Section):
     docs/theory/reduced_strip.md): G_released within 1 % of the resolved strip's; the
     crack speed 8.5 % slow with 2 rows, 0-4.5 % with 3, 1.8 % with 4 (16 x 8 cells); on
     the 24-cell strips Gamma_0 within 0.9 % and v within 2.1 % of the resolved strips'
-    with 3 of 4 and 4 of 8 rows resolved."""
+    with 3 of 4 and 4 of 8 rows resolved. The armchair's and the triangle's band holds
+    half a row more (it ends on the slanted walls' midpoints); the 9 % armchair runs with
+    6 resolved rows, its crack 6-7 % fast (2026-12-23)."""
     resolved_behind: Annotated[int, Field(ge=1)] | None = None
     """Reduced strip: resolve the band only from this many cells behind the pre-crack's tip
     (from a vertical line that cuts walls between their ends, left free) and leave the
