@@ -356,6 +356,9 @@ def _run_case(
             f"continuum beyond {case.geometry.resolved_rows} resolved row(s): "
             f"{len(continuum.law.knots)} knots to stretch {max(continuum.stretches):.3g}, "
             + ", ".join(f"{k} {100 * v:.2g} %" for k, v in errors.items())
+            + ", lateral stiffness on the path {:.3g}-{:.3g} times the cell's".format(
+                *continuum.errors["lateral"]["stiffness_ratio"]
+            )
         )
         if case.geometry.kind not in VALIDATED_REDUCED:
             log.warn(

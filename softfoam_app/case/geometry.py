@@ -52,9 +52,10 @@ class Continuum(Section):
     fitted to the structure's mirror cell (docs/theory/reduced_strip.md)."""
 
     tolerance: Annotated[float, Field(gt=0, le=0.1)] = 0.005
-    """Largest relative error of the fitted W_eff, nominal stress, lateral stretch and
-    lateral stiffness at the measured stretches the fit leaves out; a fit that misses it
-    is refused before meshing."""
+    """Largest relative error of the fitted W_eff, nominal stress and lateral stretch on
+    the free uniaxial path, and of g(s), at the measured stretches the fit leaves out; a fit
+    that misses it is refused before meshing. The energy off the path (the cell held at
+    other lateral stretches) is fitted by least squares and its error recorded, not held."""
     stretch_step: Annotated[float, Field(gt=0, le=0.2)] = 0.025
     """Stretch step of the mirror-cell curve the continuum is fitted to (from stretch 1)."""
     max_stretch: Annotated[float, Field(gt=1)] | None = None
@@ -69,6 +70,15 @@ class Continuum(Section):
     offset_degree: Annotated[int, Field(ge=2, le=8)] = 2
     """Degree of the polynomial in r = ln(lateral stretch / free lateral stretch) fitted to
     the cell held off its free lateral stretch; 2: the lateral stiffness only (convex)."""
+    offset_limit: Positive | None = None
+    """Fit that polynomial to the cell's states within |r| <= offset_limit only; null: every
+    offset measured (-0.8 to 1.5, as far as the cell converges). A small limit (0.1-0.3)
+    gives the cell's lateral stiffness on its free path (summary.json: the ratio, law over
+    cell, errors.lateral.stiffness_ratio), the full range a stiffness that fits the states
+    far off it."""
+    viscosity_factor: Annotated[float, Field(gt=0, le=100)] = 1.0
+    """Multiplies the continuum's viscosity fraction f(s) (a sensitivity study; 1: as
+    measured on the cell's free path)."""
 
 
 class Lattice(Section):

@@ -22,7 +22,13 @@ that is not a knot. Those left-out stretches are where the fit errors are measur
 - uniaxial: W_eff and the nominal stress, relative errors floored at 1 % of the curve's
   largest value (near stretch 1 both are of order mu^2/K, and a relative error means
   nothing there), and the lateral stretch, relative;
-- lateral: W_eff off the path, relative to the cell's value, floored the same way.
+- lateral: W_eff off the path, relative to the cell's value, floored the same way, and the
+  law's lateral stiffness on the path (d2W/dr2 at r = 0) over the cell's
+  (lateral_stiffness_ratio). These are recorded, not held: the a_j are a least-squares fit
+  over the offsets measured, or over |r| <= offset_limit where one is given, and with the
+  default quadratic over the full range the stiffness on the path is several times the
+  cell's (docs/theory/reduced_strip.md, "What the continuum's lateral stiffness and
+  viscosity change").
 
 The shear modulus g(s): measured at every stretch of the curve by a small shear of the
 balanced mirror cell (measure.effective.shear_response, g = W_,C12C12 C11 C22), interpolated
@@ -140,8 +146,9 @@ def curve_arrays(curve: dict) -> dict:
     return data
 
 
-def offset_range(data) -> tuple[float, float]:
-    """The offsets r measured at every stretch (the law's P is polynomial inside)."""
+def offset_range(data, limit: float | None = None) -> tuple[float, float]:
+    """The offsets r measured at every stretch (the law's P is polynomial inside), within
+    |r| <= limit where a limit is given."""
     lo = max(rows[:, 0].min() for rows in data["lateral_states"])
     hi = min(rows[:, 0].max() for rows in data["lateral_states"])
     if not lo < 0 < hi:
@@ -149,7 +156,39 @@ def offset_range(data) -> tuple[float, float]:
             "the structure's cell could not be held off its free lateral stretch on both "
             "sides at every stretch; resolve the whole strip"
         )
+    if limit is not None:
+        nearest = (
+            min(min(abs(r) for r in rows[:, 0] if r < 0) for rows in data["lateral_states"]),
+            min(min(r for r in rows[:, 0] if r > 0) for rows in data["lateral_states"]),
+        )
+        if limit < max(nearest):
+            raise FitError(
+                f"offset_limit ({limit:g}) keeps no measured state on one side of the free "
+                f"lateral path (the nearest are at r = -{nearest[0]:g} and +{nearest[1]:g}); "
+                f"raise it to {max(nearest):g} or more, or leave it out"
+            )
+        lo, hi = max(lo, -limit), min(hi, limit)
     return float(lo), float(hi)
+
+
+def lateral_stiffness_ratio(law: CellLaw, data) -> np.ndarray:
+    """At every measured stretch, the law's lateral stiffness on the free path over the
+    cell's: d2W/dr2 at r = 0, the cell's from its states nearest the path on both sides
+    (the mean of 2 (W(r) - W(0)) / r^2 over them)."""
+    ratios = []
+    for stretch, l_cell, rows in zip(
+        data["stretch"], data["lateral_stretch"], data["lateral_states"]
+    ):
+        r, W = rows[:, 0], rows[:, 1]
+        base = W[np.argmin(np.abs(r))]
+        nearest = [np.argmin(np.where(r < 0, -r, np.inf)), np.argmin(np.where(r > 0, r, np.inf))]
+        cell = np.mean([2 * (W[k] - base) / r[k] ** 2 for k in nearest])
+        probe = l_cell * np.exp(np.array([r[k] for k in nearest]))
+        model = law.energy_at(probe, np.full(2, stretch)) - law.energy_at(
+            np.array([l_cell]), np.array([stretch])
+        )
+        ratios.append(np.mean(2 * model / r[nearest] ** 2) / cell)
+    return np.asarray(ratios)
 
 
 def offset_coefficients(data, bounds, degree: int) -> np.ndarray:
@@ -171,15 +210,16 @@ def _slopes(x, y):
     return PchipInterpolator(x, y, axis=0).derivative()(x)
 
 
-def _law(data, coefficients, knots, bounds, shear_modulus) -> CellLaw:
+def _law(data, coefficients, knots, bounds, shear_modulus, viscosity_factor=1.0) -> CellLaw:
     """The law on the knots; shear_modulus: a number (g constant) or the measured g at
-    every stretch of data."""
+    every stretch of data; viscosity_factor multiplies the measured viscous fraction."""
     s = data["stretch"][knots]
     lateral = data["lateral_stretch"][knots]
     a = coefficients[knots]
     shear = np.broadcast_to(np.asarray(shear_modulus, dtype=float), data["stretch"].shape)
     shear = shear[knots]
     viscosity = data["viscous_fraction"][knots] if "viscous_fraction" in data else np.zeros(0)
+    viscosity = viscosity_factor * viscosity
     return CellLaw(
         knots=tuple(float(v) for v in s),
         energy=tuple(float(v) for v in data["W_eff"][knots]),
@@ -233,13 +273,17 @@ def fit_continuum(
     shear_modulus: float | None = None,
     shear_factor: float = 1.0,
     offset_degree: int = DEFAULT_OFFSET_DEGREE,
+    offset_limit: float | None = None,
+    viscosity_factor: float = 1.0,
 ) -> ContinuumFit:
     """Fit the cell law to a mirror cell's curve (effective_energy_curve's with
     lateral_offsets, or a closed form's): stretch from 1 upwards, W_eff, nominal_stress,
     lateral_stretch and lateral_states at each, and shear_modulus (g(s), measured) where
     the curve has it. shear_modulus (the argument): a constant g instead; with neither,
     the isotropic small-strain estimate of the module docstring. shear_factor multiplies
-    the g used (a sensitivity study, 1 by default)."""
+    the g used, viscosity_factor the viscous fraction (sensitivity studies, 1 by
+    default); offset_limit: fit the lateral term to the states within |r| <= offset_limit
+    only (None: every offset measured at every stretch)."""
     if not tolerance > 0:
         raise ValueError(f"tolerance must be positive, got {tolerance}")
     data = curve_arrays(curve)
@@ -248,7 +292,7 @@ def fit_continuum(
         raise ValueError(f"curve: at least {2 * START_SPACING + 1} stretches, got {len(s)}")
     if not np.isclose(s[0], 1.0):
         raise ValueError(f"curve: must start at stretch 1 (the undeformed state), not {s[0]}")
-    bounds = offset_range(data)
+    bounds = offset_range(data, offset_limit)
     coefficients = offset_coefficients(data, bounds, offset_degree)
     unstable = coefficients[:, 0] <= 0
     if np.any(unstable):
@@ -296,7 +340,7 @@ def fit_continuum(
             f"of a stable isotropic solid; measure it on a finer stretch grid or give the "
             f"shear modulus"
         )
-    law = _law(data, coefficients, knots, bounds, shear_modulus)
+    law = _law(data, coefficients, knots, bounds, shear_modulus, viscosity_factor)
     fine = np.linspace(s[0], s[-1], 20 * len(s))
     falling = law.functions(fine, 2)["w"] <= 0
     if np.any(falling):
@@ -312,13 +356,21 @@ def fit_continuum(
         "uniaxial": {k: summary[k] for k in ("W_eff", "nominal_stress", "lateral_stretch")},
         "lateral": {"W_eff": summary["lateral_states"]},
     }
+    stiffness = lateral_stiffness_ratio(law, data)
+    fit_errors["lateral"]["stiffness_ratio"] = [float(stiffness.min()), float(stiffness.max())]
     shear = {"source": source, "factor": float(shear_factor)}
     if measured_shear:
         shear["measured"] = [float(v) for v in data["shear_modulus"]]
         fit_errors["shear"] = {"shear_modulus": float(np.max(errors["shear_modulus"][left_out]))}
     if "viscous_fraction" in data:
+        # The law's f against the measured one at the stretches left out, before the factor.
+        unscaled = _law(data, coefficients, knots, bounds, shear_modulus)
+        viscous = np.abs(unscaled.functions(s)["v"] - data["viscous_fraction"]) / np.abs(
+            data["viscous_fraction"]
+        )
         fit_errors["viscosity"] = {
-            "viscous_fraction": float(np.max(errors["viscous_fraction"][left_out]))
+            "viscous_fraction": float(np.max(viscous[left_out])),
+            "factor": float(viscosity_factor),
         }
     return ContinuumFit(
         law=law,
@@ -355,6 +407,8 @@ def fit_for_case(case, stretches, comm) -> ContinuumFit:
             settings.shear_modulus,
             settings.shear_factor,
             settings.offset_degree,
+            settings.offset_limit,
+            settings.viscosity_factor,
         )
     except FitError as exc:
         raise FitError(f"geometry.continuum: {exc}") from None

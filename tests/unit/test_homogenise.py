@@ -16,7 +16,10 @@
   the fit holds g(s) within its tolerance; l and g continue past the knots as positive
   exponentials (C1), and a state with det F < 0 has no finite energy.
 - Refused with what to change: a curve too coarse for its tolerance, a cell that is
-  laterally unstable.
+  laterally unstable, an offset_limit that keeps no state on one side of the path.
+- The default lateral term is several times the zigzag cell's lateral stiffness on its
+  free path; fitted within |r| <= offset_limit it is the cell's; viscosity_factor
+  multiplies the law's viscous fraction and nothing else.
 """
 
 from __future__ import annotations
@@ -314,3 +317,57 @@ def test_a_cell_that_buckles_in_shear_is_refused_with_where_and_the_key_to_chang
     curve["shear_modulus"] = list(g)
     with pytest.raises(FitError, match=r"stretch 1\.75-1\.825 \(2 of 41 .*max_stretch < 1\.75"):
         fit_continuum(curve)
+
+
+def test_offset_limit_gives_the_cells_lateral_stiffness_on_its_path(zigzag_curve):
+    # The default quadratic is a least-squares fit over every offset (-0.05 to 1.5 on this
+    # cell), where the cell stiffens several-fold: on the path it is too stiff, and the
+    # fit says so. Fitted within |r| <= 0.1 it is the cell's (checked here against the
+    # cell's own states at r = -0.05, +0.05, not the fit's report).
+    def ratio(law):
+        out = []
+        for s, lx, rows in zip(
+            zigzag_curve["stretch"],
+            zigzag_curve["lateral_stretch"],
+            zigzag_curve["lateral_states"],
+        ):
+            r, W = np.asarray(rows).T
+            near = np.isin(np.round(r, 6), [-0.05, 0.05])
+            base = W[np.argmin(np.abs(r))]
+            cell = np.mean((W[near] - base) / r[near] ** 2)
+            t = lx * np.exp(r[near])
+            model = law.energy_at(t, np.full(t.shape, s)) - law.energy_at(np.array([lx]), s)
+            out.append(np.mean(model / r[near] ** 2) / cell)
+        return np.asarray(out)
+
+    default = fit_continuum(zigzag_curve)
+    near_path = fit_continuum(zigzag_curve, offset_limit=0.1)
+    assert ratio(default.law).min() > 2.0
+    assert np.all(np.abs(ratio(near_path.law) - 1) < 0.3)
+    np.testing.assert_allclose(
+        near_path.errors["lateral"]["stiffness_ratio"],
+        [ratio(near_path.law).min(), ratio(near_path.law).max()],
+        rtol=1e-6,
+    )
+    assert near_path.law.offset_range == (-0.05, 0.1)
+    # The path itself does not change.
+    s = np.linspace(1.1, 3.3, 9)
+    np.testing.assert_allclose(near_path.law.path(s)["W"], default.law.path(s)["W"], rtol=1e-12)
+
+
+def test_an_offset_limit_inside_the_nearest_states_is_refused(bulk_fit):
+    with pytest.raises(FitError, match=r"offset_limit \(0.01\).*raise it to 0.05"):
+        fit_continuum(closed_form_curve(GRID), offset_limit=0.01)
+
+
+def test_viscosity_factor_multiplies_the_continuums_viscous_fraction():
+    curve = closed_form_curve(GRID)
+    curve["viscous_fraction"] = list(0.2 + 0.05 * (GRID - 1.0))
+    one, two = fit_continuum(curve), fit_continuum(curve, viscosity_factor=2.0)
+    s = np.linspace(1.0, 3.0, 11)
+    np.testing.assert_allclose(two.law.functions(s)["v"], 2 * one.law.functions(s)["v"], rtol=1e-12)
+    # The fit error is that of the measured fraction, the factor recorded beside it.
+    assert (
+        two.errors["viscosity"]["viscous_fraction"] == one.errors["viscosity"]["viscous_fraction"]
+    )
+    assert two.errors["viscosity"]["factor"] == 2.0

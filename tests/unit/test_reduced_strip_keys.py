@@ -48,7 +48,9 @@ def test_a_reduced_strip_of_a_lattice_it_is_not_validated_for_warns(
         overrides.append("geometry.half_model=false")
     case = load_case(str(TINY_HONEYCOMB), overrides)
     fit = SimpleNamespace(
-        errors={"uniaxial": {"W_eff": 1e-4}}, law=SimpleNamespace(knots=[1.0, 3.6]), stretches=[3.6]
+        errors={"uniaxial": {"W_eff": 1e-4}, "lateral": {"stiffness_ratio": [0.9, 1.1]}},
+        law=SimpleNamespace(knots=[1.0, 3.6]),
+        stretches=[3.6],
     )
     monkeypatch.setattr(runner, "hold_levels", lambda case, comm: ([3.2, 3.6], None))
     monkeypatch.setattr(runner, "fit_for_case", lambda case, stretches, comm: fit)
