@@ -18,6 +18,7 @@ reduced strip takes it (docs/theory/reduced_strip.md).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import time
 from pathlib import Path
@@ -63,10 +64,8 @@ def main(argv=None) -> int:
     parser.add_argument("--out", type=Path)
     args = parser.parse_args(argv)
 
-    try:
-        import dolfinx_solver  # noqa: F401  (the PyPI wheel; absent in the Docker image)
-    except ImportError:
-        pass
+    with contextlib.suppress(ImportError):  # the PyPI wheel's; absent in the Docker image
+        import dolfinx_solver  # noqa: F401
     from mpi4py import MPI
 
     from softfoam_app.case.loading import load_case

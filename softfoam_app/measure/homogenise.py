@@ -27,8 +27,8 @@ that is not a knot. Those left-out stretches are where the fit errors are measur
   (lateral_stiffness_ratio). These are recorded, not held: the a_j are a least-squares fit
   over the offsets measured, or over |r| <= offset_limit where one is given, and with the
   default quadratic over the full range the stiffness on the path is several times the
-  cell's (docs/theory/reduced_strip.md, "What the continuum's lateral stiffness and
-  viscosity change").
+  cell's (docs/theory/reduced_strip.md, "What the continuum's lateral stiffness, shear
+  and viscosity change").
 
 The shear modulus g(s): measured at every stretch of the curve by a small shear of the
 balanced mirror cell (measure.effective.shear_response, g = W_,C12C12 C11 C22), interpolated
@@ -340,7 +340,7 @@ def fit_continuum(
             f"of a stable isotropic solid; measure it on a finer stretch grid or give the "
             f"shear modulus"
         )
-    law = _law(data, coefficients, knots, bounds, shear_modulus, viscosity_factor)
+    law = _law(data, coefficients, knots, bounds, shear_modulus)
     fine = np.linspace(s[0], s[-1], 20 * len(s))
     falling = law.functions(fine, 2)["w"] <= 0
     if np.any(falling):
@@ -362,16 +362,13 @@ def fit_continuum(
     if measured_shear:
         shear["measured"] = [float(v) for v in data["shear_modulus"]]
         fit_errors["shear"] = {"shear_modulus": float(np.max(errors["shear_modulus"][left_out]))}
-    if "viscous_fraction" in data:
-        # The law's f against the measured one at the stretches left out, before the factor.
-        unscaled = _law(data, coefficients, knots, bounds, shear_modulus)
-        viscous = np.abs(unscaled.functions(s)["v"] - data["viscous_fraction"]) / np.abs(
-            data["viscous_fraction"]
-        )
+    if "viscous_fraction" in data:  # the measured f's error; the factor applied after it
         fit_errors["viscosity"] = {
-            "viscous_fraction": float(np.max(viscous[left_out])),
+            "viscous_fraction": float(np.max(errors["viscous_fraction"][left_out])),
             "factor": float(viscosity_factor),
         }
+    if viscosity_factor != 1.0:
+        law = _law(data, coefficients, knots, bounds, shear_modulus, viscosity_factor)
     return ContinuumFit(
         law=law,
         stretches=tuple(float(v) for v in s),
