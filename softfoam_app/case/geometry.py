@@ -435,6 +435,13 @@ class MeshSpec(Section):
     y -> Y s(y/Y) with s(t) = t - (1 - a) t (1 - t)^2 (Y = band_half_height), no nodes
     added; the rows grow back to size_band at the band's edge. 0.25 removes most of the
     error of slow cracks that the first row's height makes (docs/steady_state.md)."""
+    band_pattern: Literal["unstructured", "structured"] = "unstructured"
+    """Bulk strips: how the band (|y| <= band_half_height, the strip's whole length) is
+    triangulated. unstructured: gmsh's frontal-Delaunay triangles of about size_band.
+    structured: a grid of size_band squares, each cut into two right triangles with
+    alternating diagonals, so that every stretch of the crack line meets the same cells
+    (length, precrack_length and band_half_height must then be whole multiples of
+    size_band)."""
     size_far: Positive = 4.0
     """Element size far from the band."""
     transition: Positive = 10.0

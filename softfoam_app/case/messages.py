@@ -109,7 +109,8 @@ def _format_error(source: str, err: dict, root: type[BaseModel] | None = None) -
         if candidates:
             loc = next((c for written, c in candidates if written), candidates[0][1])
         # "key: what is wrong" from the check, the key now in the path: not twice
-        msg = msg.removeprefix(f"{loc[-1]}: ") if loc else msg
+        if loc:
+            msg = msg.removeprefix(f"{'.'.join(loc)}: ").removeprefix(f"{loc[-1]}: ")
     elif "input" in err and not isinstance(err["input"], dict):
         got = repr(err["input"])
         msg += f" (got {got if len(got) <= 300 else got[:200] + ' ...'})"

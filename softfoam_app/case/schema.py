@@ -266,6 +266,8 @@ class Case(Section):
                 f"towards its straight crack line; geometry.kind {self.geometry.kind!r} has "
                 f"none (leave mesh.line_grading out)"
             )
+        if self.mesh.band_pattern == "structured":
+            self._structured_band_checks()
         # An external mesh is not refined by the mesh section: its band does not apply.
         if (
             self.geometry.kind != "mesh_file"
@@ -340,6 +342,27 @@ class Case(Section):
                 "variable follows accepted monolithic steps)"
             )
 
+    def _structured_band_checks(self) -> None:
+        if self.geometry.kind != "bulk_strip":
+            raise ValueError(
+                f"mesh.band_pattern: structured grids a bulk strip's straight band; "
+                f"geometry.kind {self.geometry.kind!r} has none (leave mesh.band_pattern out)"
+            )
+        h = self.mesh.size_band
+        lengths = {
+            "geometry.length": self.geometry.length,
+            "geometry.precrack_length": self.geometry.precrack_length,
+            "mesh.band_half_height": self.mesh.band_half_height,
+        }
+        for key, value in lengths.items():
+            n = round(value / h)
+            if n < 1 or abs(value - n * h) > 1e-9 * max(value, h):
+                raise ValueError(
+                    f"mesh.band_pattern: structured needs {key} ({value:g}) to be a whole "
+                    f"multiple of mesh.size_band ({h:g}); use {max(n, 1) * h:g}, or "
+                    f"band_pattern: unstructured"
+                )
+
     def mesh_key(self) -> str:
         """A stable hash of what determines the mesh (geometry and mesh sections)."""
         payload = {
@@ -347,7 +370,10 @@ class Case(Section):
             "geometry": self.geometry.model_dump(mode="json", exclude={"continuum"}),
             # line_grading moves the file's nodes after reading (geometry.grading).
             "mesh": self.mesh.model_dump(
-                mode="json", exclude={"cache_dir", "max_cells", "line_grading"}
+                mode="json",
+                exclude={"cache_dir", "max_cells", "line_grading"}
+                # the default pattern keeps the keys of meshes cached before it was a key
+                | ({"band_pattern"} if self.mesh.band_pattern == "unstructured" else set()),
             ),
             "degree": 1,
             # Bump when a generator draws or meshes differently, to retire cached meshes.

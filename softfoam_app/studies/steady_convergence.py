@@ -197,7 +197,9 @@ def figure(result, path: Path) -> None:
             a.plot(run["v"], run["G"], "o-", label=f"h = {run['size_band']:.3g} r")
     for a in (ax, bx):
         a.plot(result["speeds"], result["limit_G"], "k^--", label="h -> 0 (Richardson)")
-        a.axhline(result["analytic"], color="gray", lw=0.8, label="2.0268 (1D profile)")
+        a.axhline(
+            result["analytic"], color="gray", lw=0.8, label=f"{result['analytic']:.4f} (1D profile)"
+        )
         if result.get("strip_limit", {}).get("gamma_0"):
             a.axhline(
                 result["strip_limit"]["gamma_0"],
