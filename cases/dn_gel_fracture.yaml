@@ -8,7 +8,9 @@
 # the time step's control, and a crack at G = 13 needs over 100 r of path to settle and
 # then runs 9.5 % slower under a tighter step control with the same band energy (0.14 %);
 # tightening the control to 0.00025 does not converge the speed (docs/examples/dn_gel.md).
-# Why: the crack runs in bursts, its 1st network yielding cell by cell ahead of the tip;
+# Why: the crack runs in bursts, its 1st network yielding cell by cell ahead of the tip
+# (a band meshed as a regular grid, mesh.band_pattern: structured, makes the bursts
+# regular but not the speeds: 0.918-0.969 at G = 13 under three step controls);
 # `softfoam report` gives Gamma_0 = 7.354 +- 1.05 (14 %) from the batch means of its
 # speeds (docs/dn_gel/fracture.md); full size: cases/paper/dn_gel_fracture.yaml.
 # Page: docs/examples/dn_gel.md (details: docs/dn_gel/fracture.md).
