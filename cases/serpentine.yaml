@@ -1,9 +1,10 @@
 # Serpentine foam (Figs. 2.8-2.10): square lattice of node spacing 18.8 r, walls 1 r,
 # 75 % solid, 3 folds a ligament; half strip 7 cells long, 2 rows high (H = 75.2 r).
 # Cost here: about 2 min on one core (60.6k dofs). Every level arrests: no crack grows from
-# the pre-crack at these G (0.34-1.15 r Wc), nor up to 6.69 on taller strips.
-# No Gamma_0 at any height run here (up to 16 rows): a running crack needs more than 32
-# rows (docs/examples/serpentine.md).
+# the pre-crack at these G (0.34-1.15 r Wc), below the folds' damage threshold. Past it
+# cracks start, at G = 3.8-4.6, 6.0-7.6 and 9.2-12.0 r Wc on 4, 8 and 16 rows (stretches
+# 4.25-4.5 down to 3.75-4.0), and run fast (v = 28-107): no Gamma_0 at any height run here
+# (docs/examples/serpentine.md).
 # Page: docs/examples/serpentine.md.
 name: serpentine
 geometry:
