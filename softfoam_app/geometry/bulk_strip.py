@@ -101,8 +101,9 @@ def _generate_structured(gmsh, geometry: BulkStrip, mesh: MeshSpec) -> None:
     path = geo.addLine(p_line[1], p_line[2])
     for curve, n in ((precrack, n_pre), (path, n_path)):
         geo.mesh.setTransfiniteCurve(curve, n + 1)
-    lines = {"precrack": [precrack], "right": [], "left": [], "top": [], "bottom": []}
-    lines["symmetry" if geometry.half_model else "crack_path"] = [path]
+    lines = {"precrack": [precrack], "right": [], "left": []}
+    if geometry.half_model:  # in a full model the path is the two rectangles' shared side
+        lines["symmetry"] = [path]
     surfaces = []
     sides = (1,) if geometry.half_model else (1, -1)
     for side in sides:
@@ -139,6 +140,5 @@ def _generate_structured(gmsh, geometry: BulkStrip, mesh: MeshSpec) -> None:
     geo.synchronize()
     gmsh.model.addPhysicalGroup(2, surfaces, 1, name="solid")
     for name, tags in lines.items():
-        if name in MARKERS and tags:
-            gmsh.model.addPhysicalGroup(1, tags, MARKERS[name], name=name)
+        gmsh.model.addPhysicalGroup(1, tags, MARKERS[name], name=name)
     _mesh_with_band_field(gmsh, geometry, mesh)
