@@ -305,6 +305,16 @@ class Case(Section):
                 f"foam structure; material.kind {self.material.kind!r} is not one (leave "
                 f"resolved_rows out)"
             )
+        if self.solver.elements == "P2P1":
+            # Measured (docs/theory/reduced_strip.md, "P2P1 walls in the fracture strip"):
+            # the quadratic continuum cells at the band's edge fold under the walls' ends
+            # on the loading ramp, and every step then fails.
+            raise ValueError(
+                "solver.elements: P2P1 does not run in a reduced strip (geometry."
+                "resolved_rows): the continuum's quadratic cells at the band's edge fold "
+                "under the walls' ends on the loading ramp; use P1P1, or leave resolved_rows "
+                "out to resolve every row with P2P1"
+            )
         edge = band_height(geo.kind, geo.ligament_length, geo.resolved_rows)
         if self.mesh.band_half_height >= edge:
             raise ValueError(
