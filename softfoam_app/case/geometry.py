@@ -443,6 +443,15 @@ class MeshSpec(Section):
     alternating diagonals, so that every stretch of the crack line meets the same cells
     (length, precrack_length and band_half_height must then be whole multiples of
     size_band)."""
+    cell_block: Annotated[int, Field(ge=1, le=8)] = 1
+    """Lattices: W_eff (and a reduced strip's continuum) are measured on a block of
+    cell_block x cell_block mirror cells, meshed as one. 1: the smallest mirror cell,
+    whose walls on its edges are cut in half along their length or across it. Where
+    elements are as wide as the walls or wider (elements_across_far near 1 or below),
+    those half walls mesh differently from the strip's whole ones, and the cell can be
+    stiffer than the strip: the 9 % armchair at 0.5 across stores 4.2 % more than its
+    strip at stretch 2.08 with 1, 1.8 % with 2, 0.4 % with 4 (docs/theory/reduced_strip.md,
+    "The armchair's far field"). Each doubling costs four times the cell's solves."""
     size_far: Positive = 4.0
     """Element size far from the band."""
     transition: Positive = 10.0

@@ -23,7 +23,7 @@ from softfoam_app.case.fields import (
     ResultsFolder,
     Section,
 )
-from softfoam_app.case.geometry import Geometry, MeshSpec
+from softfoam_app.case.geometry import LATTICE_KINDS, Geometry, MeshSpec
 from softfoam_app.case.material import Material
 from softfoam_app.case.steady import Steady
 from softfoam_app.case.steady import check_case as check_steady_case
@@ -268,6 +268,12 @@ class Case(Section):
             )
         if self.mesh.band_pattern == "structured":
             self._structured_band_checks()
+        if self.mesh.cell_block != 1 and self.geometry.kind not in LATTICE_KINDS:
+            raise ValueError(
+                f"mesh.cell_block: a block of {self.mesh.cell_block} x {self.mesh.cell_block} "
+                f"mirror cells measures a lattice's W_eff; geometry.kind "
+                f"{self.geometry.kind!r} is none (leave mesh.cell_block out)"
+            )
         # An external mesh is not refined by the mesh section: its band does not apply.
         if (
             self.geometry.kind != "mesh_file"
@@ -383,7 +389,8 @@ class Case(Section):
                 mode="json",
                 exclude={"cache_dir", "max_cells", "line_grading"}
                 # the default pattern keeps the keys of meshes cached before it was a key
-                | ({"band_pattern"} if self.mesh.band_pattern == "unstructured" else set()),
+                | ({"band_pattern"} if self.mesh.band_pattern == "unstructured" else set())
+                | ({"cell_block"} if self.mesh.cell_block == 1 else set()),
             ),
             "degree": 1,
             # Bump when a generator draws or meshes differently, to retire cached meshes.

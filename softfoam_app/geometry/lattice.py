@@ -230,12 +230,15 @@ def mesh_strip(
 
 
 def generate_cell(
-    gmsh, geometry: Lattice, mesh: MeshSpec, rows: int = 1, columns: int = 1
+    gmsh, geometry: Lattice, mesh: MeshSpec, rows: int | None = None, columns: int | None = None
 ) -> tuple[float, float]:
-    """Mesh rows x columns mirror cells of the uncracked lattice (for W_eff).
+    """Mesh rows x columns mirror cells of the uncracked lattice (for W_eff), as one block;
+    both mesh.cell_block where not given.
 
     Markers: left, right, bottom, top. Returns the rectangle's (width, height).
     """
+    rows = mesh.cell_block if rows is None else rows
+    columns = mesh.cell_block if columns is None else columns
     x0, y0, a, b = mirror_cell(geometry.kind, geometry.ligament_length)
     x1, y1 = x0 + columns * a, y0 + rows * b
     lay = layout(geometry, window=(x0, y0, x1, y1), warn_fillet=False)

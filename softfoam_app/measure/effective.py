@@ -582,7 +582,7 @@ def mirror_cell_curve(case: Case, stretches, comm: MPI.Comm, **options) -> dict:
     """effective_energy_curve on the case's own mirror cell (its mesh, material and
     solver.elements), options passed on; with the cell's mesh file, cells and size."""
     cell = build_domain(case, comm, part="cell")
-    _, _, width, height = mirror_rectangle(case.geometry)
+    _, _, width, height = mirror_rectangle(case.geometry, case.mesh.cell_block)
     curve = effective_energy_curve(
         cell.mesh,
         cell.facet_tags,
@@ -603,11 +603,13 @@ def mirror_cell_curve(case: Case, stretches, comm: MPI.Comm, **options) -> dict:
     }
 
 
-def mirror_rectangle(geometry) -> tuple[float, float, float, float]:
-    """(x0, y0, width, height) of the geometry's mirror cell."""
+def mirror_rectangle(geometry, block: int = 1) -> tuple[float, float, float, float]:
+    """(x0, y0, width, height) of the geometry's mirror cell, or of a block x block block
+    of them (mesh.cell_block)."""
     if geometry.kind == "serpentine":
         return serpentine_layout.mirror_cell(geometry)
-    return lattice_layout.mirror_cell(geometry.kind, geometry.ligament_length)
+    x0, y0, a, b = lattice_layout.mirror_cell(geometry.kind, geometry.ligament_length)
+    return x0, y0, block * a, block * b
 
 
 def effective_energies_at(

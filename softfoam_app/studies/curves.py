@@ -168,7 +168,7 @@ def peak_driving_energy(case: Case, stretches, comm: MPI.Comm = MPI.COMM_WORLD) 
 
     mat = case.material
     cell_domain = build_domain(case, comm, part="cell")
-    _, _, width, height = mirror_rectangle(case.geometry)
+    _, _, width, height = mirror_rectangle(case.geometry, case.mesh.cell_block)
     cell = MirrorCell(
         cell_domain.mesh,
         cell_domain.facet_tags,

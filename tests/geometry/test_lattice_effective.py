@@ -78,3 +78,36 @@ def test_quadratic_walls_give_the_modulus_at_the_shipped_elements_across():
     reference = modulus("P2P1", 3.0)
     assert modulus("P2P1", 1.5) == pytest.approx(reference, rel=0.05)
     assert modulus("P1P1", 1.5) > 1.2 * reference
+
+
+def test_cell_block_measures_w_eff_on_a_block_meshed_as_one(tmp_path):
+    """mesh.cell_block: W_eff on n x n mirror cells meshed as one. Where elements are wider
+    than the walls (0.5 across) the single cell's half walls on its edges mesh differently
+    from whole ones: the 9 % armchair's block of 2 stores 2.3 % less than its cell at
+    stretch 2.08 (measured 2026-12-23; its strip 4.2 % less). The key's value is exactly the
+    block's own curve, per unit of the block's area."""
+    from softfoam_app.measure.effective import effective_energies
+
+    def armchair(block):
+        return case_from_dict(
+            {
+                "geometry": {"kind": "honeycomb_armchair", "half_model": False},
+                "mesh": {
+                    "band_half_height": 1.0,
+                    "elements_across": 0.5,
+                    "elements_across_far": 0.5,
+                    "cell_block": block,
+                    "cache_dir": str(tmp_path),
+                },
+                "material": {"scatter": {"relative_std": 0.0}},
+                "loading": {"hold_stretches": [2.08]},
+                "solver": {},
+                "output": {},
+            }
+        )
+
+    single = effective_energies(armchair(1), MPI.COMM_SELF)["W_eff"][0]
+    blocked = effective_energies(armchair(2), MPI.COMM_SELF)["W_eff"][0]
+    by_hand = block_curve(armchair(1), 2, 2, [2.08])["W_eff"][0]
+    assert blocked == pytest.approx(by_hand, rel=1e-6)
+    assert 0.015 < 1 - blocked / single < 0.035
