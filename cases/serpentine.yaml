@@ -2,9 +2,9 @@
 # 75 % solid, 3 folds a ligament; half strip 7 cells long, 2 rows high (H = 75.2 r).
 # Cost here: about 2 min on one core (60.6k dofs). Every level arrests: no crack grows from
 # the pre-crack at these G (0.34-1.15 r Wc), below the folds' damage threshold. Past it
-# cracks start, at G = 3.8-4.6, 6.0-7.6 and 9.2-12.0 r Wc on 4, 8 and 16 rows (stretches
-# 4.25-4.5 down to 3.75-4.0), and run fast (v = 28-107): no Gamma_0 at any height run here
-# (docs/examples/serpentine.md).
+# cracks start, at G = 3.8-4.0, 6.0-7.6 and 9.2-12.0 r Wc on 4, 8 and 16 rows (stretches
+# 4.25-4.31 down to 3.75-4.0), and run at v = 15-107, never slower: no Gamma_0 at any
+# height run here (docs/examples/serpentine.md).
 # Page: docs/examples/serpentine.md.
 name: serpentine
 geometry:
