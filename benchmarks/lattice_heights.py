@@ -3,7 +3,7 @@
     .venv/bin/python benchmarks/lattice_heights.py RUN_FOLDER [RUN_FOLDER ...]
         [--reference docs/results/strip_size/2026-12-17_57ae428/strip_size.json
          --reference-runs results/hc_default results/hc_24x4 results/hc_24x8]
-        [--steady-only] [--out benchmarks/out/lattice_heights.json]
+        [--steady-only] [--earlier EARLIER.json] [--out benchmarks/out/lattice_heights.json]
 
 `softfoam converge --heights` runs every height itself, its levels one after the other.
 A tall reduced strip's level takes most of an hour, so its levels are better run side by
@@ -13,7 +13,8 @@ of the same cell rows, their levels merged, and each height's Gamma_0 fitted ove
 steady levels (`measure.crack.fracture_energy_fit`, the runner's own fit). --reference
 adds heights from a `benchmarks/strip_size.py` JSON (runs of an earlier commit whose
 folders are gone: their Gamma_0 and levels as measured), those of --reference-runs,
-where no RUN_FOLDER has the same height. The answer is the height
+where no RUN_FOLDER has the same height; --earlier, an earlier JSON of this benchmark,
+adds its levels (a height the folders ran too is fitted again over both). The answer is the height
 study's (`studies.heights.analyse`): the change a doubling of H, the limit where the last
 three heights level off, G at a speed every height reached, the power and logarithm
 laws, and where each level's G goes (band left behind, dissipated, left in the wake; the
@@ -75,6 +76,47 @@ def from_folders(folders: list[Path], steady_only: bool = False) -> dict[int, di
             row["raw_levels"].append(level)
         row["folders"].append(str(folder))
         row["wall_seconds"] += sum(lv.get("wall_seconds", 0.0) for lv in summary["levels"])
+    return by_rows
+
+
+def add_earlier(by_rows: dict[int, dict], path: Path) -> None:
+    """Merge an earlier lattice_heights JSON (its folders gone): a height the folders ran
+    too takes the earlier levels at the G the folders did not hold (their v, status and
+    energy split as measured; no batch errors) and is fitted again with them; a height
+    they did not run is taken with its levels as they were."""
+    for old in json.loads(path.read_text())["rows"]:
+        levels = [
+            {
+                "G": lv["G"],
+                "v": lv["v"],
+                "stretch": None,
+                "status": lv["status"],
+                "band_energy": lv.get("band_energy"),
+                "G_released": lv.get("G_released"),
+                "velocity_fit": {"speed_change": lv.get("speed_change")},
+                **({} if lv.get("steady") or lv["status"] != "steady" else {"unsteady": True}),
+            }
+            for lv in old["levels"]
+        ]
+        row = by_rows.get(old["height"])
+        if row is None:
+            by_rows[old["height"]] = {
+                **{k: old[k] for k in ("height", "height_r", "model", "strip", "dofs")},
+                "raw_levels": levels,
+                "folders": [f"{f} ({path})" for f in old.get("folders", [])],
+                "wall_seconds": old.get("wall_seconds", 0.0),
+            }
+            continue
+        held = [lv["G"] for lv in row["raw_levels"]]
+        for level in levels:
+            if all(abs(level["G"] - G) > 1e-6 * abs(G) for G in held):
+                row["raw_levels"].append(level)
+        row["folders"] += [f"{f} ({path})" for f in old.get("folders", [])]
+        row["wall_seconds"] += old.get("wall_seconds", 0.0)
+
+
+def fit_rows(by_rows: dict[int, dict]) -> dict[int, dict]:
+    """Each row's Gamma_0 over its steady levels, and their energy split."""
     for row in by_rows.values():
         fit = crack.fracture_energy_fit(row["raw_levels"])
         row["fit"] = fit
@@ -118,8 +160,12 @@ def study(
     reference: Path | None = None,
     names: list[str] = (),
     steady_only: bool = False,
+    earlier: Path | None = None,
 ) -> dict:
-    rows = list(from_folders(folders, steady_only).values())
+    by_rows = from_folders(folders, steady_only)
+    if earlier is not None:
+        add_earlier(by_rows, earlier)
+    rows = list(fit_rows(by_rows).values())
     if reference is not None:
         measured = {round(r["height_r"], 6) for r in rows}
         for height_r, row in from_reference(reference, names).items():
@@ -161,9 +207,16 @@ def main() -> None:
         action="store_true",
         help="leave the levels flagged unsteady (far/near beyond 10 %%) out of the fits",
     )
+    parser.add_argument(
+        "--earlier",
+        type=Path,
+        help="an earlier JSON of this benchmark whose levels join the folders' (by height)",
+    )
     parser.add_argument("--out", type=Path, default=OUT)
     args = parser.parse_args()
-    result = study(args.folders, args.reference, args.reference_runs, args.steady_only)
+    result = study(
+        args.folders, args.reference, args.reference_runs, args.steady_only, args.earlier
+    )
     for row in result["rows"]:
         print(f"{row['height']:>3} rows: {row['model']}, {row['strip']}")
     print(heights.format_table(result))
