@@ -38,6 +38,7 @@ def from_folder(folder: Path) -> dict:
         "key": strip_key(geo),
         "resolved_rows": geo.get("resolved_rows"),
         "resolved_behind": geo.get("resolved_behind"),
+        "cell_block": summary["case"]["mesh"].get("cell_block", 1),
         "elements": summary["case"]["solver"]["elements"],
         "ranks": summary.get("ranks", 1),
         "dofs": summary["mesh"]["dofs"],
@@ -46,6 +47,7 @@ def from_folder(folder: Path) -> dict:
         "levels": [
             {
                 "G": level["G"],
+                "stretch": level.get("stretch"),
                 "v": level.get("v"),
                 "G_released": level.get("G_released"),
                 "wall_seconds": level.get("wall_seconds"),
@@ -62,9 +64,8 @@ def pooled(runs: list[dict]) -> list[dict]:
     (measure.crack.fracture_energy_fit)."""
     groups: dict[tuple, list[dict]] = {}
     for run in runs:
-        groups.setdefault((run["key"], run["resolved_rows"], run["resolved_behind"]), []).append(
-            run
-        )
+        band = (run["key"], run["resolved_rows"], run["resolved_behind"], run["cell_block"])
+        groups.setdefault(band, []).append(run)
     out = []
     for group in groups.values():
         if len(group) == 1:
@@ -92,7 +93,17 @@ def pooled(runs: list[dict]) -> list[dict]:
 def compare(run: dict, ref: dict) -> dict:
     levels = []
     for level in run["levels"]:
-        match = [r for r in ref["levels"] if abs(r["G"] - level["G"]) < 1e-3 * r["G"]]
+        # the same hold stretch where both have one (a run's G follows its own W_eff:
+        # mesh.cell_block), else the same G
+        match = [
+            r
+            for r in ref["levels"]
+            if (
+                abs(r["stretch"] - level["stretch"]) < 1e-5 * r["stretch"]
+                if r.get("stretch") and level.get("stretch")
+                else abs(r["G"] - level["G"]) < 1e-3 * r["G"]
+            )
+        ]
         if not match:
             continue
         r = match[0]
@@ -140,8 +151,10 @@ def table(rows: list[dict]) -> str:
     ]
     for row in rows:
         kind, cx, cy, pre = row["key"]
-        rows_text = str(row["resolved_rows"]) + (
-            f", from {row['resolved_behind']} behind the tip" if row["resolved_behind"] else ""
+        rows_text = (
+            str(row["resolved_rows"])
+            + (f", from {row['resolved_behind']} behind the tip" if row["resolved_behind"] else "")
+            + (f", cell_block {row['cell_block']}" if row.get("cell_block", 1) != 1 else "")
         )
         for k, level in enumerate(row["levels"]):
             first = k == 0
@@ -162,7 +175,7 @@ def table(rows: list[dict]) -> str:
                         f"{wall:.0f}" + (f" ({ratio:.2f})" if ratio else "") if wall else "-",
                         (
                             f"{row['gamma_0']:.4f} ({row['gamma_0_resolved']:.4f})"
-                            if first and row["gamma_0"] is not None
+                            if first and None not in (row["gamma_0"], row["gamma_0_resolved"])
                             else ""
                         ),
                         percent(row["gamma_0_error"]) if first else "",

@@ -119,7 +119,8 @@ class Lattice(Section):
     with 3 of 4 and 4 of 8 rows resolved. The armchair's and the triangle's band holds
     half a row more (it ends on the slanted walls' midpoints); the 9 % armchair runs with
     6 or 9 resolved rows, its crack 6-7 % fast at 0.5 elements across, where its mirror
-    cell (and so the continuum) is 4-5 % stiffer than the strip's walls (2026-12-23)."""
+    cell (and so the continuum) is 4-5 % stiffer than the strip's walls; 3.2 % fast with
+    mesh.cell_block 2 (2026-12-23)."""
     resolved_behind: Annotated[int, Field(ge=1)] | None = None
     """Reduced strip: resolve the band only from this many cells behind the pre-crack's tip
     (from a vertical line that cuts walls between their ends, left free) and leave the
