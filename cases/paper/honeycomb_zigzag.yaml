@@ -6,10 +6,11 @@
 # strips), and 40 cells lie ahead of it: the crack speeds up over the last 0.2-0.3 H before
 # the far end, which 20 cells (145 r) do not clear at 32 rows. Not shown size-independent:
 # at the source's discretisation Gamma_0 grows 10.0-10.6 % a doubling of H through 16 rows
-# and 3.3 % from 16 to 32 (0.687 +- 0.024 r Wc on this strip, steady; G at a common speed
-# still +7.5 %; docs/strip_size.md, "The zigzag honeycomb's height study"). At that mesh
-# G = 0.91 and 1.01 ran steadily here (v = 4.8, 7.0; 85-92 min a level, serial, with the
-# steady window at 0.3-0.7 and loading.stop_before_end = 75). G = 1.0 started a crack on
+# and 6.8 % from 16 to 32 (0.711 +- 0.010 r Wc on this strip from three levels; G at a
+# common speed +7.1 %; docs/strip_size.md, "The zigzag honeycomb's height study"). At that
+# mesh G = 0.91 and 1.01 ran steadily here (v = 4.8, 7.0; 85-92 min a level, serial, with
+# the steady window at 0.3-0.7 and loading.stop_before_end = 75), 0.81 at v = 2.28 (76 min,
+# flagged unsteady, far/near 1.13). G = 1.0 started a crack on
 # the 52-cell strip at this mesh (2026-12-22: v from 6.8 down to 4.1 after five ligaments);
 # 1.1 and 1.2 have not been run. Its 20-cell twin took about 180 s a time unit on one core
 # of the development machine. Page: docs/examples/honeycomb.md.
