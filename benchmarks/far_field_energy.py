@@ -113,11 +113,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", required=True, help="the run's results folder")
     parser.add_argument("--json", type=Path)
     args = parser.parse_args(argv)
-    try:
-        import dolfinx_solver  # noqa: F401  (the PyPI wheel's PETSc, before dolfinx)
-    except ImportError:
-        pass
-    from softfoam_app import runner
+    from softfoam_app import runner  # (the package imports dolfinx_solver first, where present)
     from softfoam_app.cli import main as softfoam
     from softfoam_app.geometry.lattice_layout import band_height
     from softfoam_app.solve import integrator
