@@ -12,6 +12,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 from mpi4py import MPI
 
 from softfoam_app import log
@@ -38,6 +39,18 @@ from softfoam_app.steady import run_steady
 # Lattices whose reduced strip (geometry.resolved_rows) has been validated against the
 # resolved one (docs/theory/reduced_strip.md).
 VALIDATED_REDUCED = ("honeycomb_zigzag",)
+
+# level_NN/history.csv, a row per accepted step: the time, the tip, the crack band's and
+# the strain energy, and the energy the viscous stress and the phase kinetics have
+# dissipated since the level began (time integrals of their power over the steps).
+HISTORY_COLUMNS = (
+    "t",
+    "tip",
+    "crack_energy",
+    "strain_energy",
+    "viscous_dissipation",
+    "kinetic_dissipation",
+)
 
 
 @dataclass
@@ -81,7 +94,7 @@ def run_level(
     integrator.reset()
     if tracker:
         tracker.reset()
-    history = {"t": [], "tip": [], "crack_energy": [], "strain_energy": []}
+    history = {name: [] for name in HISTORY_COLUMNS}
     end = geo.length - load.stop_before_end
     if tracker:  # a lattice's crack has reached the end when its last ligament broke
         end = min(end, tracker.last_on_crack_line())
@@ -91,6 +104,8 @@ def run_level(
         state = restart.load_level(folder, model, integrator, tracker)
         t, next_output, hold_start = state["t"], state["next_output"], state["hold_start"]
         history = state["history"]
+        for name in HISTORY_COLUMNS:  # a checkpoint written before a column existed
+            history.setdefault(name, [float("nan")] * len(history["t"]))
         attempts = results.read_columns(folder / "steps.csv", integrator.attempts)
         if state.get("attempts") is not None:  # rows written after the checkpoint: again
             attempts = {k: v[: state["attempts"]] for k, v in attempts.items()}
@@ -109,7 +124,7 @@ def run_level(
         else None
     )
 
-    def record(t: float) -> float:
+    def record(t: float, dt: float = 0.0) -> float:
         if tracker:
             tracker.update(t)
             tip = tracker.tip()
@@ -119,6 +134,9 @@ def run_level(
         history["tip"].append(max(tip, geo.precrack_length))
         history["crack_energy"].append(model.assemble_scalar(model.crack_energy_form))
         history["strain_energy"].append(model.assemble_scalar(model.strain_energy_form))
+        for name, form in model.dissipation_forms.items():  # time integrals over the steps
+            before = history[name][-1] if history[name] else 0.0
+            history[name].append(before + dt * model.assemble_scalar(form))
         return tip
 
     def save() -> None:
@@ -168,7 +186,7 @@ def run_level(
             status, message = "solver_failed", str(exc)
             break
         start = time.perf_counter()
-        tip = record(t)
+        tip = record(t, dt)
         integrator.stats.add_time("measure", time.perf_counter() - start)
         wrote = False
         if writer and t >= next_output - 1e-12:
@@ -285,10 +303,26 @@ def summarise_level(
     if released:
         level["G_released"] = released["value"]
         level["G_released_stderr"] = released["stderr"]
-    band = crack.energy_per_length(history["tip"], history["crack_energy"], window)
-    if band and events is None:
-        level["band_energy"] = band["value"] * sides
-        level["band_energy_stderr"] = (band["stderr"] or 0.0) * sides
+    if events is None:
+        band = crack.energy_per_length(history["tip"], history["crack_energy"], window)
+        if band:
+            level["band_energy"] = band["value"] * sides
+            level["band_energy_stderr"] = (band["stderr"] or 0.0) * sides
+    else:  # a lattice's tip moves in steps: the band's energy at the ruptures v used
+        band = crack.released_per_length(history["t"], history["crack_energy"], vel, sides)
+        if band:
+            level["band_energy"] = -band["value"]
+            level["band_energy_stderr"] = band["stderr"] or 0.0
+    for name in ("viscous_dissipation", "kinetic_dissipation"):
+        # per unit advance, at the times v was fitted from, as G_released
+        spent = history.get(name) and crack.released_per_length(
+            history["t"], history[name], vel, sides
+        )
+        if spent and np.isfinite(spent["value"]):
+            level[name] = -spent["value"]
+    balance = crack.energy_balance(level)
+    if balance is not None:
+        level["energy_balance"] = balance
     # A level the solver could not finish is reported with its v, never fitted: what it
     # measured before it stopped is not known to be right.
     level["status"] = "solver_failed" if status == "solver_failed" else "steady"

@@ -4,7 +4,7 @@ Layout of a run's folder:
     case.resolved.yaml       the case with every default filled in
     summary.json             versions, mesh, solver statistics, measurements (see README)
     level_NN/fields.xdmf/.h5 u, p, phi and W/Wc of hold level NN over time
-    level_NN/history.csv     t, tip position, energies at every accepted step
+    level_NN/history.csv     t, tip position, energies and dissipations at every accepted step
     level_NN/steps.csv       every step tried: t, dt, accepted, converged, Newton
                              iterations, phi drop, local error estimate
     .softfoam.lock           held (flock) by the run writing the folder: one run at a time

@@ -203,6 +203,22 @@ def released_per_length(times, energies, velocity: dict, sides: int = 1):
     }
 
 
+def energy_balance(level: dict) -> dict | None:
+    """A steady level's energy per unit crack advance: what the far field released
+    (G_released) against what the band left behind holds (band_energy) and what the
+    viscous stress and the phase kinetics dissipated (viscous_dissipation,
+    kinetic_dissipation). rest: the released energy these do not account for (a model's
+    other dissipation, the DN gel's 1st network, and the time discretisation's error),
+    relative_rest that over G_released. None where a part is not measured."""
+    names = ("G_released", "band_energy", "viscous_dissipation", "kinetic_dissipation")
+    parts = [level.get(name) for name in names]
+    if None in parts or not parts[0]:
+        return None
+    released, band, viscous, kinetic = parts
+    rest = released - band - viscous - kinetic
+    return {"accounted": band + viscous + kinetic, "rest": rest, "relative_rest": rest / released}
+
+
 def arrested(times, tips, arrest_time: float, arrest_distance: float) -> bool:
     """True when the tip moved less than arrest_distance over the last arrest_time."""
     times = np.asarray(times, float)

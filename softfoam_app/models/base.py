@@ -202,8 +202,9 @@ class StripModel(ABC):
     ) -> None:
         """Add the rate terms every strip model has, the viscous stress (eta/2) Grad(du/dt)
         and the phase kinetics (phi - phi_n)/(m dt) psi on the vertex rule, to the residual;
-        set residual, its Jacobian and the forms of the measured energies (strain_density
-        and crack_density over dx, or the integrals strain_form and crack_form given).
+        set residual, its Jacobian, the forms of the measured energies (strain_density
+        and crack_density over dx, or the integrals strain_form and crack_form given) and
+        of the two terms' dissipation rates (dissipation_forms).
         viscous_measures: (factor, measure) pairs the viscous term is integrated over, each
         with eta times its factor (a reduced strip: the lattice's cells and the
         continuum's); None: eta over dx."""
@@ -234,6 +235,23 @@ class StripModel(ABC):
             crack_form = self.crack_density * dx
         self.strain_energy_form = fem.form(strain_form, jit_options=JIT_OPTIONS)
         self.crack_energy_form = fem.form(crack_form, jit_options=JIT_OPTIONS)
+        # The power of the two rate terms at a step's mean rate, (w - w_n) / dt, which
+        # accept() leaves in self.rate: the residual's rate terms tested with that rate,
+        # so that the runner's time integral of them is the energy they dissipated.
+        u_dot, phi_dot = rates[self.fields["u"]], rates[self.fields["phi"]]
+        viscous_power = sum(
+            (eta if factor == 1 else eta * factor)
+            / 2
+            * ufl.inner(ufl.grad(u_dot), ufl.grad(u_dot))
+            * measure
+            for factor, measure in viscous_measures
+        )
+        self.dissipation_forms = {
+            "viscous_dissipation": fem.form(viscous_power, jit_options=JIT_OPTIONS),
+            "kinetic_dissipation": fem.form(
+                kinetics * phi_dot**2 * dx_vertex, jit_options=JIT_OPTIONS
+            ),
+        }
 
     def block_jacobian(self, free: str):
         """The Jacobian of one block only, `free` "mechanics" (u and p) or "phi": the

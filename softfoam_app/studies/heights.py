@@ -261,8 +261,11 @@ def energy_split(level: dict) -> dict:
     steady window: the phase-field band left behind (band_energy), the strain energy left
     in the wake (G - G_released: what the far field released less than G), and the rest
     of the released energy, dissipated by the phase kinetics and the viscous stress
-    together (G_released - band_energy, by the energy balance of a steady crack)."""
+    together (G_released - band_energy, by the energy balance of a steady crack), and,
+    where the run measured them, each of the two (kinetic_dissipation,
+    viscous_dissipation) and the balance's rest (G_released less the three parts)."""
     G, released, band = level.get("G"), level.get("G_released"), level.get("band_energy")
+    balance = crack.energy_balance(level)
     return {
         "G": G,
         "v": level.get("v"),
@@ -273,6 +276,9 @@ def energy_split(level: dict) -> dict:
         "G_released": released,
         "left_in_wake": G - released if None not in (G, released) else None,
         "dissipated": released - band if None not in (released, band) else None,
+        "kinetic_dissipation": level.get("kinetic_dissipation"),
+        "viscous_dissipation": level.get("viscous_dissipation"),
+        "balance_rest": balance and balance["rest"],
     }
 
 
@@ -366,9 +372,16 @@ def format_table(result: dict) -> str:
     if split:
         lines.append("where G goes, per unit advance: band left behind / dissipated / left in wake")
         for height, lv in split:
+            parts = ""
+            if lv.get("balance_rest") is not None:  # the run measured each dissipation
+                parts = (
+                    f" (kinetics {lv['kinetic_dissipation']:.4f}, viscous "
+                    f"{lv['viscous_dissipation']:.4f}, unaccounted {lv['balance_rest']:+.4f})"
+                )
             lines.append(
                 f"  H {height:g}, G {lv['G']:.4g} (v {num(lv['v'], '.4g')}): "
-                f"{lv['band_energy']:.4f} / {lv['dissipated']:.4f} / {lv['left_in_wake']:.4f}"
+                f"{lv['band_energy']:.4f} / {lv['dissipated']:.4f}{parts} / "
+                f"{lv['left_in_wake']:.4f}"
             )
     for d in result["doublings"]:
         lines.append(

@@ -75,7 +75,7 @@ def test_fields_are_written_for_paraview(finished_run):
         phi_end = f[f"Function/phi/{times[-1]}"][...]
         assert phi_end.min() < 0.05 and phi_end.max() <= 1.0
     history = (level / "history.csv").read_text().splitlines()
-    assert history[0] == "t,tip,crack_energy,strain_energy"
+    assert history[0] == "t,tip,crack_energy,strain_energy,viscous_dissipation,kinetic_dissipation"
 
 
 def test_a_level_that_cannot_go_on_stops_cleanly_with_results(tmp_path):
