@@ -68,7 +68,7 @@ def from_folders(folders: list[Path], steady_only: bool = False) -> dict[int, di
         sides = 2 if geo.get("half_model", True) else 1
         for level in summary["levels"]:
             if level.get("band_energy") is None and level.get("velocity_fit"):
-                # a lattice run's summary has no band energy: from its history.csv
+                # a lattice run made before summaries had its band energy: from history.csv
                 _, band = strip_size.per_length(folder, level, sides)
                 level = {**level, "band_energy": band}
             if steady_only and level.get("unsteady") and level.get("status") == "steady":
