@@ -124,6 +124,7 @@ def fit_rows(by_rows: dict[int, dict]) -> dict[int, dict]:
         row["gamma_0_stderr"] = fit.get("gamma_0_stderr")
         row["gamma_0_speed_error"] = fit.get("gamma_0_speed_error")
         row["levels"] = [heights.energy_split(lv) for lv in row.pop("raw_levels")]
+        row["gamma_0_split"] = heights.gamma_0_split(row["levels"])
     return by_rows
 
 

@@ -282,6 +282,39 @@ def energy_split(level: dict) -> dict:
     }
 
 
+# The parts of a level's G per unit advance (energy_split), which add up to G.
+SPLIT_PARTS = (
+    "band_energy",
+    "kinetic_dissipation",
+    "viscous_dissipation",
+    "balance_rest",
+    "left_in_wake",
+)
+
+
+SPLIT_LABELS = ("band left behind", "phase kinetics", "viscous", "unaccounted", "left in wake")
+
+
+def gamma_0_split(levels: list[dict]) -> dict | None:
+    """Gamma_0 split as G is: each part of the steady levels' energy split (SPLIT_PARTS)
+    fitted linearly in v over the same levels as G = Gamma_0 + c v, and taken at v = 0.
+    The lines are linear in the data, so the parts add up to the intercept of G (sum),
+    which is Gamma_0 where every steady level has every part. None where fewer than two
+    steady levels (at two speeds) have them all."""
+    used = [
+        lv
+        for lv in levels
+        if lv.get("status") == "steady"
+        and lv.get("v") is not None
+        and all(lv.get(part) is not None for part in SPLIT_PARTS)
+    ]
+    if len({lv["v"] for lv in used}) < 2:
+        return None
+    v = np.array([lv["v"] for lv in used], float)
+    split = {part: float(np.polyfit(v, [lv[part] for lv in used], 1)[1]) for part in SPLIT_PARTS}
+    return {**split, "sum": sum(split.values()), "levels": len(used)}
+
+
 def height_study(
     case_file: str,
     heights: list[float],
@@ -318,6 +351,7 @@ def height_study(
             "gamma_0": summary.get("gamma_0"),
             "gamma_0_stderr": summary.get("gamma_0_stderr"),
             "levels": levels_out,
+            "gamma_0_split": gamma_0_split(levels_out),
             "unsteady_levels": sum(
                 1 for lv in levels_out if lv["status"] == "steady" and not lv["steady"]
             ),
@@ -383,6 +417,18 @@ def format_table(result: dict) -> str:
                 f"{lv['band_energy']:.4f} / {lv['dissipated']:.4f}{parts} / "
                 f"{lv['left_in_wake']:.4f}"
             )
+    splits = [(r["height"], r["gamma_0_split"]) for r in result["rows"] if r.get("gamma_0_split")]
+    if splits:
+        lines.append(
+            "Gamma_0 split at v -> 0 (each part's line in v over the steady levels): "
+            "band / phase kinetics / viscous / unaccounted / left in wake = sum"
+        )
+        for height, sp in splits:
+            lines.append(
+                f"  H {height:g}: {sp['band_energy']:.4f} / {sp['kinetic_dissipation']:.4f} / "
+                f"{sp['viscous_dissipation']:.4f} / {sp['balance_rest']:+.4f} / "
+                f"{sp['left_in_wake']:.4f} = {sp['sum']:.4f} ({sp['levels']} levels)"
+            )
     for d in result["doublings"]:
         lines.append(
             f"H {d['from']:.4g} -> {d['to']:.4g} r: {d['change_per_doubling']:+.2%} a doubling"
@@ -441,7 +487,20 @@ def figure(result: dict, path: Path) -> None:
     import matplotlib.pyplot as plt
 
     rows = [r for r in result["rows"] if r["gamma_0"] is not None]
-    fig, ax = plt.subplots(figsize=(6, 4))
+    splits = [r for r in result["rows"] if r.get("gamma_0_split")]
+    if splits:  # a second panel: where Gamma_0 goes, against H
+        fig, (ax, parts) = plt.subplots(1, 2, figsize=(11, 4))
+        h = [r["height_r"] for r in splits]
+        for part, label in zip(SPLIT_PARTS, SPLIT_LABELS):
+            parts.plot(h, [r["gamma_0_split"][part] for r in splits], "o-", label=label)
+        parts.plot(h, [r["gamma_0_split"]["sum"] for r in splits], "k--", label="sum")
+        parts.set_xscale("log")
+        parts.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        parts.set_xlabel("strip height H / r")
+        parts.set_ylabel("part of Gamma_0 / (r Wc), at v -> 0")
+        parts.legend(fontsize=8)
+    else:
+        fig, ax = plt.subplots(figsize=(6, 4))
     if rows:
         h = np.array([r["height_r"] for r in rows])
         g = np.array([r["gamma_0"] for r in rows])

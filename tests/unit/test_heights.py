@@ -145,6 +145,55 @@ def test_energy_split_adds_up_to_G():
     assert energy_split({"G": 1.0, "status": "arrested"})["dissipated"] is None
 
 
+def test_gamma_0_split_takes_each_part_at_v_0_and_adds_up_to_the_intercept(tmp_path):
+    from softfoam_app.measure.crack import fracture_energy_fit
+    from softfoam_app.studies.heights import figure, gamma_0_split
+
+    # G = 0.6 + 0.04 v: band 0.12 + 0.002 v, kinetics 0.40 + 0.02 v, viscous 0.015 v,
+    # rest 0.01 - 0.001 v and the wake's share the remainder
+    levels = []
+    for v in (2.0, 5.0, 8.0):
+        G, band, kinetic, viscous, rest = (
+            0.6 + 0.04 * v,
+            0.12 + 0.002 * v,
+            0.40 + 0.02 * v,
+            0.015 * v,
+            0.01 - 0.001 * v,
+        )
+        released = band + kinetic + viscous + rest
+        levels.append(
+            energy_split(
+                {
+                    "G": G,
+                    "v": v,
+                    "status": "steady",
+                    "G_released": released,
+                    "band_energy": band,
+                    "kinetic_dissipation": kinetic,
+                    "viscous_dissipation": viscous,
+                }
+            )
+        )
+    split = gamma_0_split(levels)
+    assert split["levels"] == 3
+    assert split["band_energy"] == pytest.approx(0.12)
+    assert split["kinetic_dissipation"] == pytest.approx(0.40)
+    assert split["viscous_dissipation"] == pytest.approx(0.0, abs=1e-12)
+    assert split["balance_rest"] == pytest.approx(0.01)
+    assert split["left_in_wake"] == pytest.approx(0.6 - 0.53)
+    fitted = [{**lv, "stretch": lv["G"]} for lv in levels]  # the fit names levels by stretch
+    assert split["sum"] == pytest.approx(fracture_energy_fit(fitted)["gamma_0"])
+    # one level, or levels without the dissipations (runs made before they were measured)
+    assert gamma_0_split(levels[:1]) is None
+    assert gamma_0_split([{**lv, "kinetic_dissipation": None} for lv in levels]) is None
+    rows = [
+        {"height": h, "height_r": 10.0 * h, "gamma_0": split["sum"], "gamma_0_split": split}
+        for h in (1, 2)
+    ]
+    figure({"case": "x.yaml", "rows": rows}, tmp_path / "heights.png")
+    assert (tmp_path / "heights.png").stat().st_size > 0
+
+
 def fake_study(tmp_path, monkeypatch, flagged_rows=None):
     """A height study of 2, 4 and 8 rows with faked runs: every doubling of the rows needs
     0.05 more G at every speed; the levels of flagged_rows are flagged unsteady and read
