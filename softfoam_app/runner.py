@@ -42,7 +42,9 @@ VALIDATED_REDUCED = ("honeycomb_zigzag",)
 
 # level_NN/history.csv, a row per accepted step: the time, the tip, the crack band's and
 # the strain energy, and the energy the viscous stress and the phase kinetics have
-# dissipated since the level began (time integrals of their power over the steps).
+# dissipated since the level began (time integrals of their power over the steps); a
+# model with a dissipation of its own adds its column (the DN gel: damage_dissipation,
+# what its 1st network's damage dissipated).
 HISTORY_COLUMNS = (
     "t",
     "tip",
@@ -94,7 +96,9 @@ def run_level(
     integrator.reset()
     if tracker:
         tracker.reset()
-    history = {name: [] for name in HISTORY_COLUMNS}
+    own = tuple(getattr(model, "step_dissipation", {}))  # a model's own dissipations
+    columns = (*HISTORY_COLUMNS, *own)
+    history = {name: [] for name in columns}
     end = geo.length - load.stop_before_end
     if tracker:  # a lattice's crack has reached the end when its last ligament broke
         end = min(end, tracker.last_on_crack_line())
@@ -104,7 +108,7 @@ def run_level(
         state = restart.load_level(folder, model, integrator, tracker)
         t, next_output, hold_start = state["t"], state["next_output"], state["hold_start"]
         history = state["history"]
-        for name in HISTORY_COLUMNS:  # a checkpoint written before a column existed
+        for name in columns:  # a checkpoint written before a column existed
             history.setdefault(name, [float("nan")] * len(history["t"]))
         attempts = results.read_columns(folder / "steps.csv", integrator.attempts)
         if state.get("attempts") is not None:  # rows written after the checkpoint: again
@@ -134,9 +138,12 @@ def run_level(
         history["tip"].append(max(tip, geo.precrack_length))
         history["crack_energy"].append(model.assemble_scalar(model.crack_energy_form))
         history["strain_energy"].append(model.assemble_scalar(model.strain_energy_form))
-        for name, form in model.dissipation_forms.items():  # time integrals over the steps
-            before = history[name][-1] if history[name] else 0.0
-            history[name].append(before + dt * model.assemble_scalar(form))
+        spent = {  # this step's, from the time integrals of the powers and the model's own
+            **{name: dt * model.assemble_scalar(f) for name, f in model.dissipation_forms.items()},
+            **{name: model.step_dissipation[name] if dt > 0 else 0.0 for name in own},
+        }
+        for name, value in spent.items():
+            history[name].append((history[name][-1] if history[name] else 0.0) + value)
         return tip
 
     def save() -> None:
@@ -313,7 +320,7 @@ def summarise_level(
         if band:
             level["band_energy"] = -band["value"]
             level["band_energy_stderr"] = band["stderr"] or 0.0
-    for name in ("viscous_dissipation", "kinetic_dissipation"):
+    for name in crack.DISSIPATIONS:
         # per unit advance, at the times v was fitted from, as G_released
         spent = history.get(name) and crack.released_per_length(
             history["t"], history[name], vel, sides

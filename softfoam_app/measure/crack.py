@@ -203,20 +203,26 @@ def released_per_length(times, energies, velocity: dict, sides: int = 1):
     }
 
 
+# What a level measures as dissipated per unit advance: the viscous stress, the phase
+# kinetics and, in the DN gel, its 1st network's damage.
+DISSIPATIONS = ("viscous_dissipation", "kinetic_dissipation", "damage_dissipation")
+
+
 def energy_balance(level: dict) -> dict | None:
     """A steady level's energy per unit crack advance: what the far field released
-    (G_released) against what the band left behind holds (band_energy) and what the
-    viscous stress and the phase kinetics dissipated (viscous_dissipation,
-    kinetic_dissipation). rest: the released energy these do not account for (a model's
-    other dissipation, the DN gel's 1st network, and the time discretisation's error),
-    relative_rest that over G_released. None where a part is not measured."""
+    (G_released) against what the band left behind holds (band_energy) and what was
+    dissipated (viscous_dissipation, kinetic_dissipation, and damage_dissipation where
+    the model has one). rest: the released energy these do not account for (the time
+    discretisation's error, mostly), relative_rest that over G_released. None where the
+    band, G_released or the viscous or kinetic part is not measured."""
     names = ("G_released", "band_energy", "viscous_dissipation", "kinetic_dissipation")
     parts = [level.get(name) for name in names]
     if None in parts or not parts[0]:
         return None
-    released, band, viscous, kinetic = parts
-    rest = released - band - viscous - kinetic
-    return {"accounted": band + viscous + kinetic, "rest": rest, "relative_rest": rest / released}
+    released, band = parts[:2]
+    accounted = band + sum(level.get(name) or 0.0 for name in DISSIPATIONS)
+    rest = released - accounted
+    return {"accounted": accounted, "rest": rest, "relative_rest": rest / released}
 
 
 def arrested(times, tips, arrest_time: float, arrest_distance: float) -> bool:

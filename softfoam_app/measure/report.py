@@ -79,7 +79,12 @@ def format_summary(summary: dict) -> str:
                 f"stretch {lv['stretch']:.3f}, per unit advance: G_rel {lv['G_released']:.4f} "
                 f"= band {lv['band_energy']:.4f} + phase kinetics "
                 f"{lv['kinetic_dissipation']:.4f} + viscous {lv['viscous_dissipation']:.4f} "
-                f"+ rest {balance['rest']:+.4f} ({balance['relative_rest']:+.2%})"
+                + (
+                    f"+ 1st network {lv['damage_dissipation']:.4f} "
+                    if lv.get("damage_dissipation") is not None
+                    else ""
+                )
+                + f"+ rest {balance['rest']:+.4f} ({balance['relative_rest']:+.2%})"
             )
     lines.append(
         "G = W_eff H; G_rel: the strain energy released per unit crack advance over "
@@ -87,8 +92,8 @@ def format_summary(summary: dict) -> str:
         "far/near: v over the window's far half / over its near half (1 when "
         "steady); spread: (max - min) / mean of v over four equal stretches of the "
         "window (0 for a crack that runs evenly); rest: the released energy that the "
-        "band and the two rate terms' dissipation do not account for (0 in an exact "
-        "steady state but for a model's other dissipation, such as a DN gel's 1st network)"
+        "band and the dissipation do not account for (0 in an exact steady state: the "
+        "time steps' own error)"
     )
     for lv in summary["levels"]:  # from speed_change: folders made before `unsteady` too
         unsteady = lv.get("v") is not None and unsteady_message(

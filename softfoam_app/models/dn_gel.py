@@ -31,6 +31,7 @@ from softfoam_app.materials import closed_form
 from softfoam_app.materials import dn_gel as law
 from softfoam_app.materials.foam import pressure_stabilisation
 from softfoam_app.models.base import DEGREES, PressureOscillation, StripModel, displacement_element
+from softfoam_app.models.kernels import JIT_OPTIONS
 
 # Quadrature degree of the cell integrals: the Yeoh energy is a high polynomial of Grad u,
 # and the estimated degree would make P2 assembly needlessly slow.
@@ -133,6 +134,12 @@ class DNGelModel(StripModel):
         residual = ufl.derivative(self.variational_density * dx, self.w, ufl.TestFunction(self.W))
         residual += ufl.inner(self.first_network_stress, ufl.grad(v)) * dx
         self._complete_residual(residual, dx, u, u_old, v, phi, phi_old, psi)
+        # The 1st network's stored energy at the recorded history: accept_step's update of
+        # xi lowers it by what the network's damage dissipated in the step.
+        self._first_network_form = fem.form(
+            g * mat.damage(self.xi) * W1 * dx, jit_options=JIT_OPTIONS
+        )
+        self.step_dissipation = {"damage_dissipation": 0.0}
 
         self.oscillation = PressureOscillation(msh, p) if deg_p == 1 else None
         self._index_fields()
@@ -182,10 +189,15 @@ class DNGelModel(StripModel):
         upper[owned] = 1.0
 
     def accept_step(self) -> None:
-        """xi = max(xi_n, I1 - 3) per cell: called after an accepted step only."""
+        """xi = max(xi_n, I1 - 3) per cell: called after an accepted step only. The
+        energy the 1st network's damage dissipated in the step (its stored energy before
+        the update less after) goes to step_dissipation for the runner's history."""
+        before = self.assemble_scalar(self._first_network_form)
         self._xi_trial.interpolate(self._invariant_excess)
         np.maximum(self.xi.x.array, self._xi_trial.x.array, out=self.xi.x.array)
         self.xi.x.scatter_forward()
+        after = self.assemble_scalar(self._first_network_form)
+        self.step_dissipation = {"damage_dissipation": before - after}
 
     def checkpoint_functions(self) -> dict:
         return {"xi": self.xi}

@@ -278,6 +278,8 @@ def energy_split(level: dict) -> dict:
         "dissipated": released - band if None not in (released, band) else None,
         "kinetic_dissipation": level.get("kinetic_dissipation"),
         "viscous_dissipation": level.get("viscous_dissipation"),
+        # the DN gel's 1st network; a foam has none
+        "damage_dissipation": level.get("damage_dissipation") or 0.0,
         "balance_rest": balance and balance["rest"],
     }
 
@@ -287,12 +289,20 @@ SPLIT_PARTS = (
     "band_energy",
     "kinetic_dissipation",
     "viscous_dissipation",
+    "damage_dissipation",
     "balance_rest",
     "left_in_wake",
 )
 
 
-SPLIT_LABELS = ("band left behind", "phase kinetics", "viscous", "unaccounted", "left in wake")
+SPLIT_LABELS = (
+    "band left behind",
+    "phase kinetics",
+    "viscous",
+    "1st network's damage",
+    "unaccounted",
+    "left in wake",
+)
 
 
 def gamma_0_split(levels: list[dict]) -> dict | None:
@@ -421,12 +431,13 @@ def format_table(result: dict) -> str:
     if splits:
         lines.append(
             "Gamma_0 split at v -> 0 (each part's line in v over the steady levels): "
-            "band / phase kinetics / viscous / unaccounted / left in wake = sum"
+            "band / phase kinetics / viscous / 1st network / unaccounted / left in wake = sum"
         )
         for height, sp in splits:
             lines.append(
                 f"  H {height:g}: {sp['band_energy']:.4f} / {sp['kinetic_dissipation']:.4f} / "
-                f"{sp['viscous_dissipation']:.4f} / {sp['balance_rest']:+.4f} / "
+                f"{sp['viscous_dissipation']:.4f} / {sp['damage_dissipation']:.4f} / "
+                f"{sp['balance_rest']:+.4f} / "
                 f"{sp['left_in_wake']:.4f} = {sp['sum']:.4f} ({sp['levels']} levels)"
             )
     for d in result["doublings"]:

@@ -371,3 +371,53 @@ def test_steady_state_fit_sets_aside_levels_whose_crack_slowed(tmp_path):
     everything = steady_state_fit({"levels": levels}, tmp_path, tolerance=np.inf)
     # kept, the slowed level (its v is too low for its G) drags the intercept far off
     assert everything["levels_used"] == [1.1, 2.1, 3.1] and everything["gamma_0"] < 1.5
+
+
+def test_damage_dissipation_of_a_homogeneous_stretch_is_the_closed_form(tmp_path):
+    """Loaded in incompressible pure shear, F = diag(1/s, s), in small steps: the energy
+    accept_step books as the 1st network's damage dissipation adds up to
+    int_0^xi W1st (-dmg') dxi = mu1/2 int_0^xi x (-dmg'(x)) dx per unit area (W1st =
+    mu1/2 x with x = I1 - 3, J = 1), over the cells the pre-crack has not broken already;
+    once the network is fully damaged that is mu1/2 (onset + final)/2 (a symmetric step)."""
+    from scipy.integrate import quad
+
+    case = tiny_case(tmp_path, scatter=Scatter(relative_std=0.0).model_dump())  # mu1 uniform
+    mat = case.material
+    model = DNGelModel(build_domain(case), case)
+    model.initial_state()
+    model.w.x.array[model.phi_dofs] = 0.0  # intact 2nd network: g = 1
+    V, dofs = model.W.sub(0).collapse()
+    u = fem.Function(V)
+    onset, final = mat.damage_onset_value, mat.damage_final_value
+    V0 = model.xi.function_space
+    cell_area = fem.assemble_vector(fem.form(ufl.TestFunction(V0) * ufl.dx)).array
+    n_owned = V0.dofmap.index_map.size_local
+    broken = model.xi.x.array[:n_owned] >= final  # the pre-crack's cells
+    free_area = model.mesh.comm.allreduce(cell_area[:n_owned][~broken].sum())
+    mu1 = mat.first_network_modulus
+
+    def density(xi):
+        return quad(
+            lambda x: mu1 / 2 * x * -law.damage_slope(x, onset, final, mat.damage_shape),
+            0.0,
+            xi,
+            points=[onset, final],
+        )[0]
+
+    total, checked = 0.0, 0
+    s_end = 1.5
+    stretches = np.linspace(1.0, s_end, 3001)[1:]
+    for s in stretches:
+        u.interpolate(lambda x, s=s: np.vstack([(1 / s - 1) * x[0], (s - 1) * x[1]]))
+        model.w.x.array[np.asarray(dofs)] = u.x.array
+        model.w.x.scatter_forward()
+        model.accept_step()
+        total += model.step_dissipation["damage_dissipation"]
+        xi = s**2 + s**-2 - 2
+        if checked == 0 and onset < xi < final and density(xi) > 0.3 * density(final):
+            # part way through the damage: the sum follows the integral
+            assert total == pytest.approx(free_area * density(xi), rel=1e-3)
+            checked += 1
+    assert checked == 1
+    assert s_end**2 + s_end**-2 - 2 > final  # fully damaged by the end
+    assert total == pytest.approx(free_area * mu1 / 2 * (onset + final) / 2, rel=1e-3)
