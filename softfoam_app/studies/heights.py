@@ -503,13 +503,15 @@ def figure(result: dict, path: Path) -> None:
         fig, (ax, parts) = plt.subplots(1, 2, figsize=(11, 4))
         h = [r["height_r"] for r in splits]
         for part, label in zip(SPLIT_PARTS, SPLIT_LABELS):
-            parts.plot(h, [r["gamma_0_split"][part] for r in splits], "o-", label=label)
+            values = [r["gamma_0_split"][part] for r in splits]
+            if any(values):  # a foam has no 1st network
+                parts.plot(h, values, "o-", label=label)
         parts.plot(h, [r["gamma_0_split"]["sum"] for r in splits], "k--", label="sum")
         parts.set_xscale("log")
         parts.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         parts.set_xlabel("strip height H / r")
         parts.set_ylabel("part of Gamma_0 / (r Wc), at v -> 0")
-        parts.legend(fontsize=8)
+        parts.legend(fontsize=8, loc="center left")
     else:
         fig, ax = plt.subplots(figsize=(6, 4))
     if rows:
@@ -542,6 +544,8 @@ def figure(result: dict, path: Path) -> None:
             )
     ax.set_xscale("log")
     ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())  # labels overlap
+    if splits:
+        parts.set_xlim(ax.get_xlim())
     ax.set_xlabel("strip height H / r")
     ax.set_ylabel("Gamma_0, G / (r Wc)")
     ax.set_title(f"height study: {Path(result['case']).name}")
