@@ -43,7 +43,7 @@ VALIDATED_REDUCED = ("honeycomb_zigzag",)
 # level_NN/history.csv, a row per accepted step: the time, the tip, the crack band's and
 # the strain energy, and the energy the viscous stress and the phase kinetics have
 # dissipated since the level began (time integrals of their power over the steps); a
-# model with a dissipation of its own adds its column (the DN gel: damage_dissipation,
+# model with a dissipation of its own adds its column (the DN gel: first_network_dissipation,
 # what its 1st network's damage dissipated).
 HISTORY_COLUMNS = (
     "t",

@@ -205,13 +205,13 @@ def released_per_length(times, energies, velocity: dict, sides: int = 1):
 
 # What a level measures as dissipated per unit advance: the viscous stress, the phase
 # kinetics and, in the DN gel, its 1st network's damage.
-DISSIPATIONS = ("viscous_dissipation", "kinetic_dissipation", "damage_dissipation")
+DISSIPATIONS = ("viscous_dissipation", "kinetic_dissipation", "first_network_dissipation")
 
 
 def energy_balance(level: dict) -> dict | None:
     """A steady level's energy per unit crack advance: what the far field released
     (G_released) against what the band left behind holds (band_energy) and what was
-    dissipated (viscous_dissipation, kinetic_dissipation, and damage_dissipation where
+    dissipated (viscous_dissipation, kinetic_dissipation, and first_network_dissipation where
     the model has one). rest: the released energy these do not account for (the time
     discretisation's error, mostly), relative_rest that over G_released. None where the
     band, G_released or the viscous or kinetic part is not measured."""

@@ -80,8 +80,8 @@ def format_summary(summary: dict) -> str:
                 f"= band {lv['band_energy']:.4f} + phase kinetics "
                 f"{lv['kinetic_dissipation']:.4f} + viscous {lv['viscous_dissipation']:.4f} "
                 + (
-                    f"+ 1st network {lv['damage_dissipation']:.4f} "
-                    if lv.get("damage_dissipation") is not None
+                    f"+ 1st network {lv['first_network_dissipation']:.4f} "
+                    if lv.get("first_network_dissipation") is not None
                     else ""
                 )
                 + f"+ rest {balance['rest']:+.4f} ({balance['relative_rest']:+.2%})"

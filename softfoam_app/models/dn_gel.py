@@ -134,12 +134,24 @@ class DNGelModel(StripModel):
         residual = ufl.derivative(self.variational_density * dx, self.w, ufl.TestFunction(self.W))
         residual += ufl.inner(self.first_network_stress, ufl.grad(v)) * dx
         self._complete_residual(residual, dx, u, u_old, v, phi, phi_old, psi)
-        # The 1st network's stored energy at the recorded history: accept_step's update of
-        # xi lowers it by what the network's damage dissipated in the step.
-        self._first_network_form = fem.form(
-            g * mat.damage(self.xi) * W1 * dx, jit_options=JIT_OPTIONS
+        # The 1st network is not variational (its stress is dmg at the step's end times
+        # dW1/dF, and phi's kinetics does not see it), so what it dissipates is what its
+        # stress works less what it stores: a step's work at the step's end, as the
+        # residual has it, less the change of its stored energy g dmg(xi) W1 at the
+        # recorded history (accept_step).
+        stored = g * mat.damage(self.xi) * W1
+        F_old = ufl.Identity(2) + ufl.grad(u_old)
+        I1_old = ufl.inner(F_old, F_old) + 1
+        W1_old = law.first_network_energy(I1_old, mu1) + reference_correction(ufl.det(F_old), mu1)
+        stored_old = law.degradation(phi_old) * mat.damage(self.xi) * W1_old
+        self._first_network_stored = [
+            fem.form(form * dx, jit_options=JIT_OPTIONS) for form in (stored_old, stored)
+        ]
+        self._first_network_work = fem.form(
+            ufl.inner(self.first_network_stress, ufl.grad(u - u_old)) * dx,
+            jit_options=JIT_OPTIONS,
         )
-        self.step_dissipation = {"damage_dissipation": 0.0}
+        self.step_dissipation = {"first_network_dissipation": 0.0}
 
         self.oscillation = PressureOscillation(msh, p) if deg_p == 1 else None
         self._index_fields()
@@ -189,15 +201,18 @@ class DNGelModel(StripModel):
         upper[owned] = 1.0
 
     def accept_step(self) -> None:
-        """xi = max(xi_n, I1 - 3) per cell: called after an accepted step only. The
-        energy the 1st network's damage dissipated in the step (its stored energy before
-        the update less after) goes to step_dissipation for the runner's history."""
-        before = self.assemble_scalar(self._first_network_form)
+        """xi = max(xi_n, I1 - 3) per cell: called after an accepted step (w_old to w)
+        only. What the 1st network dissipated in the step (its stress's work less the
+        change of its stored energy) goes to step_dissipation for the runner's history."""
+        # the work with xi_n, as solved; stored at the step's start with xi_n, at its end
+        # with the updated xi
+        work = self.assemble_scalar(self._first_network_work)
+        before = self.assemble_scalar(self._first_network_stored[0])
         self._xi_trial.interpolate(self._invariant_excess)
         np.maximum(self.xi.x.array, self._xi_trial.x.array, out=self.xi.x.array)
         self.xi.x.scatter_forward()
-        after = self.assemble_scalar(self._first_network_form)
-        self.step_dissipation = {"damage_dissipation": before - after}
+        after = self.assemble_scalar(self._first_network_stored[1])
+        self.step_dissipation = {"first_network_dissipation": work - (after - before)}
 
     def checkpoint_functions(self) -> dict:
         return {"xi": self.xi}

@@ -279,7 +279,7 @@ def energy_split(level: dict) -> dict:
         "kinetic_dissipation": level.get("kinetic_dissipation"),
         "viscous_dissipation": level.get("viscous_dissipation"),
         # the DN gel's 1st network; a foam has none
-        "damage_dissipation": level.get("damage_dissipation") or 0.0,
+        "first_network_dissipation": level.get("first_network_dissipation") or 0.0,
         "balance_rest": balance and balance["rest"],
     }
 
@@ -289,7 +289,7 @@ SPLIT_PARTS = (
     "band_energy",
     "kinetic_dissipation",
     "viscous_dissipation",
-    "damage_dissipation",
+    "first_network_dissipation",
     "balance_rest",
     "left_in_wake",
 )
@@ -436,7 +436,7 @@ def format_table(result: dict) -> str:
         for height, sp in splits:
             lines.append(
                 f"  H {height:g}: {sp['band_energy']:.4f} / {sp['kinetic_dissipation']:.4f} / "
-                f"{sp['viscous_dissipation']:.4f} / {sp['damage_dissipation']:.4f} / "
+                f"{sp['viscous_dissipation']:.4f} / {sp['first_network_dissipation']:.4f} / "
                 f"{sp['balance_rest']:+.4f} / "
                 f"{sp['left_in_wake']:.4f} = {sp['sum']:.4f} ({sp['levels']} levels)"
             )

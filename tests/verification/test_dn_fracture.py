@@ -373,12 +373,15 @@ def test_steady_state_fit_sets_aside_levels_whose_crack_slowed(tmp_path):
     assert everything["levels_used"] == [1.1, 2.1, 3.1] and everything["gamma_0"] < 1.5
 
 
-def test_damage_dissipation_of_a_homogeneous_stretch_is_the_closed_form(tmp_path):
-    """Loaded in incompressible pure shear, F = diag(1/s, s), in small steps: the energy
-    accept_step books as the 1st network's damage dissipation adds up to
+def test_first_network_dissipation_of_a_homogeneous_stretch_is_the_closed_form(tmp_path):
+    """Loaded in incompressible pure shear, F = diag(1/s, s), in small steps: what
+    accept_step books as the 1st network's dissipation (its stress's work less the change
+    of its stored energy) adds up to
     int_0^xi W1st (-dmg') dxi = mu1/2 int_0^xi x (-dmg'(x)) dx per unit area (W1st =
     mu1/2 x with x = I1 - 3, J = 1), over the cells the pre-crack has not broken already;
-    once the network is fully damaged that is mu1/2 (onset + final)/2 (a symmetric step)."""
+    once the network is fully damaged that is mu1/2 (onset + final)/2 (a symmetric step).
+    The work is taken at each step's end, as the residual is: an error of the order of the
+    step, 0.1 % with these 3000 steps."""
     from scipy.integrate import quad
 
     case = tiny_case(tmp_path, scatter=Scatter(relative_std=0.0).model_dump())  # mu1 uniform
@@ -408,16 +411,17 @@ def test_damage_dissipation_of_a_homogeneous_stretch_is_the_closed_form(tmp_path
     s_end = 1.5
     stretches = np.linspace(1.0, s_end, 3001)[1:]
     for s in stretches:
+        model.w_old.x.array[:] = model.w.x.array  # the step from the last state, as advance()
         u.interpolate(lambda x, s=s: np.vstack([(1 / s - 1) * x[0], (s - 1) * x[1]]))
         model.w.x.array[np.asarray(dofs)] = u.x.array
         model.w.x.scatter_forward()
         model.accept_step()
-        total += model.step_dissipation["damage_dissipation"]
+        total += model.step_dissipation["first_network_dissipation"]
         xi = s**2 + s**-2 - 2
         if checked == 0 and onset < xi < final and density(xi) > 0.3 * density(final):
             # part way through the damage: the sum follows the integral
-            assert total == pytest.approx(free_area * density(xi), rel=1e-3)
+            assert total == pytest.approx(free_area * density(xi), rel=3e-3)
             checked += 1
     assert checked == 1
     assert s_end**2 + s_end**-2 - 2 > final  # fully damaged by the end
-    assert total == pytest.approx(free_area * mu1 / 2 * (onset + final) / 2, rel=1e-3)
+    assert total == pytest.approx(free_area * mu1 / 2 * (onset + final) / 2, rel=3e-3)
