@@ -5,9 +5,9 @@
 # The pre-crack is as long as the strip is high (a shorter one starts no crack on tall
 # strips), and 40 cells lie ahead of it: the crack speeds up over the last 0.2-0.3 H before
 # the far end, which 20 cells (145 r) do not clear at 32 rows. Not shown size-independent:
-# at the source's discretisation Gamma_0 grows 10.0-10.6 % a doubling of H through 16 rows
-# and 6.8 % from 16 to 32 (0.711 +- 0.010 r Wc on this strip from three levels; G at a
-# common speed +7.1 %; docs/strip_size.md, "The zigzag honeycomb's height study"). At that
+# at the source's discretisation Gamma_0 grows 8.7 % a doubling of H from 8 to 16 rows
+# and 6.6 % from 16 to 32 (0.711 +- 0.010 r Wc on this strip from three levels; G at a
+# common speed +7.2 %; docs/strip_size.md, "The zigzag honeycomb's height study"). At that
 # mesh G = 0.91 and 1.01 ran steadily here (v = 4.8, 7.0; 85-92 min a level, serial, with
 # the steady window at 0.3-0.7 and loading.stop_before_end = 75), 0.81 at v = 2.28 (76 min,
 # flagged unsteady, far/near 1.13). G = 1.0 started a crack on
