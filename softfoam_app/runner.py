@@ -44,7 +44,7 @@ VALIDATED_REDUCED = ("honeycomb_zigzag",)
 # the strain energy, and the energy the viscous stress and the phase kinetics have
 # dissipated since the level began (time integrals of their power over the steps); a
 # model with a dissipation of its own adds its column (the DN gel: first_network_dissipation,
-# what its 1st network's damage dissipated).
+# what its 1st network dissipated).
 HISTORY_COLUMNS = (
     "t",
     "tip",

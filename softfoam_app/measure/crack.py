@@ -204,7 +204,7 @@ def released_per_length(times, energies, velocity: dict, sides: int = 1):
 
 
 # What a level measures as dissipated per unit advance: the viscous stress, the phase
-# kinetics and, in the DN gel, its 1st network's damage.
+# kinetics and, in the DN gel, its 1st network.
 DISSIPATIONS = ("viscous_dissipation", "kinetic_dissipation", "first_network_dissipation")
 
 

@@ -299,7 +299,7 @@ SPLIT_LABELS = (
     "band left behind",
     "phase kinetics",
     "viscous",
-    "1st network's damage",
+    "1st network",
     "unaccounted",
     "left in wake",
 )
