@@ -93,6 +93,8 @@ def add_earlier(by_rows: dict[int, dict], path: Path) -> None:
                 "status": lv["status"],
                 "band_energy": lv.get("band_energy"),
                 "G_released": lv.get("G_released"),
+                # the dissipations, where the earlier study's runs measured them
+                **{name: lv.get(name) for name in crack.DISSIPATIONS},
                 "velocity_fit": {"speed_change": lv.get("speed_change")},
                 **({} if lv.get("steady") or lv["status"] != "steady" else {"unsteady": True}),
             }
