@@ -2,8 +2,10 @@
 # 9 % solid, fillets 1 r; whole strip (the crack line is no mirror line), 10 cells (63 r)
 # long, H = 18.2 r; hold levels G of about 0.6-0.8 r Wc. Cost: not timed as shipped
 # (the Fig. 2.5a armchair points took 15-20 min here). Full size: cases/paper/honeycomb_armchair.yaml. Page: docs/examples/honeycomb.md.
-# Not size-independent, and its height effect is not measured: the zigzag honeycomb's Gamma_0
-# grows about 12 % a doubling of the height through 8 rows (docs/strip_size.md).
+# Not size-independent: on a strip of 98 r (32 x 14 cells, the source's mesh) its crack
+# arrests at G = 1.0, runs at 1.1 and 1.25 without a v -> 0 intercept, and branches at 1.4
+# (docs/verification/chapter2.md, "The armchair at about 100 r"); the zigzag honeycomb's
+# Gamma_0 grows about 12 % a doubling of the height through 8 rows (docs/strip_size.md).
 name: honeycomb_armchair
 geometry:
   kind: honeycomb_armchair

@@ -2,9 +2,10 @@
 # fillets 1 r (walls 0.308 r), half strip 8 cells long and 2 rows high (L = 58.2 r,
 # H = 25.2 r), pre-crack 2 cells. The case `make run` runs. Cost here: 3-4 min on one core
 # (23.7k dofs). Small strip: Gamma_0 (0.520 r Wc) grows about 12 % per doubling of the
-# height through 8 rows, and 10.0-10.6 % a doubling through 16 rows at the source's coarser
-# mesh, 3.3 % from 16 to 32 (docs/strip_size.md): no height run here is shown to give a
-# size-independent Gamma_0, so compare trends, not absolutes; a 32-row reduced strip:
+# height through 8 rows; at the source's coarser mesh it grows 11 %, 9 % and 7 % a doubling
+# from 4 to 32 rows (0.711 r Wc at 32 rows, H = 403 r), and G at equal crack speed 7 % a
+# doubling from 8 to 32 (docs/strip_size.md): no height run here gives a size-independent
+# Gamma_0, so compare trends, not absolutes; a 32-row reduced strip:
 # cases/paper/honeycomb_zigzag.yaml.
 # Page: docs/examples/honeycomb.md.
 name: honeycomb_zigzag

@@ -2,8 +2,9 @@
 # machine, hold levels from `softfoam effective`. Cost: not timed as shipped; the thin walls make it
 # the costliest small case. Full size: cases/paper/triangle.yaml.
 # Page: docs/examples/honeycomb.md (all straight-ligament lattices).
-# Not size-independent, and its height effect is not measured: the zigzag honeycomb's Gamma_0
-# grows about 12 % a doubling of the height through 8 rows (docs/strip_size.md).
+# Not size-independent: this 9 % cell's height effect is not measured; Fig. 2.7's 20 %
+# triangle needs 11-13 % more G at equal crack speed on 8 rows than on 4 (at the source's
+# mesh, docs/verification/chapter2.md), about the zigzag honeycomb's growth a doubling.
 name: triangle
 geometry:
   kind: triangle

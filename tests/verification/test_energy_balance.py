@@ -14,6 +14,12 @@ a factor wrong in either breaks the balance by percents. Measured 2026-12-23: th
 -0.03 % and -0.07 % of G_released at stretches 2.3 and 2.6, and over the whole hold the
 stored energy's fall and the dissipation differ by 2.5 % and 0.08 % (the time steps'
 own error: backward Euler dissipates a little more than the rate terms measure).
+
+That the rest is the time steps' error, and not a part missing from the balance, shows in
+its convergence: under BDF2's local-error control it halves with the tolerance (measured
+2026-12-23 at stretch 2.6: per unit advance 0.069 %, 0.035 %, 0.017 % of G_released, over
+the hold -0.21 %, -0.10 %, -0.055 %, at tolerances 0.004, 0.002, 0.001), where a factor
+wrong in a dissipation would leave a rest that does not shrink.
 """
 
 import numpy as np
@@ -72,3 +78,38 @@ def test_over_the_hold_the_stored_energy_falls_by_what_is_dissipated(viscous_run
         fall, dissipated = stored[start] - stored[-1], spent[-1] - spent[start]
         assert fall > 1.0  # the crack ran: most of the stored energy went
         assert dissipated == pytest.approx(fall, rel=0.04)
+
+
+def _hold_balance(summary, out):
+    """(rest per unit advance, relative gap over the hold) of a one-level run."""
+    ramp = summary["case"]["loading"]["ramp_time"]
+    h = results.read_columns(out / "level_00" / "history.csv", {})
+    start = int(np.searchsorted(np.asarray(h["t"]), ramp - 1e-12))
+    stored = np.asarray(h["strain_energy"]) + np.asarray(h["crack_energy"])
+    spent = np.asarray(h["viscous_dissipation"]) + np.asarray(h["kinetic_dissipation"])
+    fall, dissipated = stored[start] - stored[-1], spent[-1] - spent[start]
+    return summary["levels"][0]["energy_balance"]["relative_rest"], (dissipated - fall) / fall
+
+
+def test_the_rest_is_the_time_steps_error_it_halves_with_the_tolerance(tmp_path):
+    gaps = []
+    for tolerance in (4e-3, 2e-3):
+        out = tmp_path / f"tol_{tolerance}"
+        case = load_case(
+            TINY_STRIP,
+            [
+                "loading.hold_stretches=[2.6]",
+                "material.viscosity=0.02",
+                "output.fields=false",
+                "solver.time_scheme=bdf2",
+                f"solver.error_tolerance={tolerance}",
+                f"mesh.cache_dir={tmp_path / 'meshes'}",
+            ],
+        )
+        summary = run_case(case, str(out), progress=False)
+        assert summary["levels"][0]["status"] == "steady"
+        gaps.append(_hold_balance(summary, out))
+    (rest_a, hold_a), (rest_b, hold_b) = gaps
+    assert 1e-4 < abs(hold_a) < 1e-2  # measurable, and small
+    assert 0.35 < rest_b / rest_a < 0.65
+    assert 0.35 < hold_b / hold_a < 0.65
