@@ -123,7 +123,13 @@ class DNGelModel(StripModel):
             )
         d_now = mat.history_damage(I1, self.xi)  # dmg(max(xi_n, I1 - 3))
         self.first_network_stress = first_network_stress(F2, d_now, mu1, g)
-        W1 = law.first_network_energy(I1, mu1) + reference_correction(J, mu1)
+
+        def first_network_energy(disp):  # W1 of the deformation disp, as the stress has it
+            F = ufl.Identity(2) + ufl.grad(disp)
+            I1_disp = ufl.inner(F, F) + 1
+            return law.first_network_energy(I1_disp, mu1) + reference_correction(ufl.det(F), mu1)
+
+        W1 = first_network_energy(u)
         self.strain_density = g * mat.damage(self.xi) * W1 + g * W2 + pressure
         self.crack_density = law.crack_energy(phi, grad_phi2, Wc, kappa)
         self._invariant_excess = fem.Expression(I1 - 3, V0.element.interpolation_points)
@@ -140,10 +146,7 @@ class DNGelModel(StripModel):
         # residual has it, less the change of its stored energy g dmg(xi) W1 at the
         # recorded history (accept_step).
         stored = g * mat.damage(self.xi) * W1
-        F_old = ufl.Identity(2) + ufl.grad(u_old)
-        I1_old = ufl.inner(F_old, F_old) + 1
-        W1_old = law.first_network_energy(I1_old, mu1) + reference_correction(ufl.det(F_old), mu1)
-        stored_old = law.degradation(phi_old) * mat.damage(self.xi) * W1_old
+        stored_old = law.degradation(phi_old) * mat.damage(self.xi) * first_network_energy(u_old)
         self._first_network_stored = [
             fem.form(form * dx, jit_options=JIT_OPTIONS) for form in (stored_old, stored)
         ]

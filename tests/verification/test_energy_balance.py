@@ -47,6 +47,16 @@ def viscous_run(tmp_path_factory):
     return run_case(case, str(out), progress=False), out
 
 
+def _over_the_hold(level_folder, ramp):
+    """(fall of the stored energy, energy dissipated, the dissipation's record) from the
+    hold's first record to the level's end, from its history.csv."""
+    h = results.read_columns(level_folder / "history.csv", {})
+    start = int(np.searchsorted(np.asarray(h["t"]), ramp - 1e-12))  # the hold's first record
+    stored = np.asarray(h["strain_energy"]) + np.asarray(h["crack_energy"])
+    spent = np.asarray(h["viscous_dissipation"]) + np.asarray(h["kinetic_dissipation"])
+    return stored[start] - stored[-1], spent[-1] - spent[start], spent
+
+
 def test_released_energy_is_the_band_plus_what_the_rate_terms_dissipate(viscous_run):
     summary, _ = viscous_run
     levels = summary["levels"]
@@ -69,25 +79,15 @@ def test_over_the_hold_the_stored_energy_falls_by_what_is_dissipated(viscous_run
     summary, out = viscous_run
     ramp = summary["case"]["loading"]["ramp_time"]
     for k in range(len(summary["levels"])):
-        h = results.read_columns(out / f"level_{k:02d}" / "history.csv", {})
-        t = np.asarray(h["t"])
-        start = int(np.searchsorted(t, ramp - 1e-12))  # the hold's first record
-        stored = np.asarray(h["strain_energy"]) + np.asarray(h["crack_energy"])
-        spent = np.asarray(h["viscous_dissipation"]) + np.asarray(h["kinetic_dissipation"])
+        fall, dissipated, spent = _over_the_hold(out / f"level_{k:02d}", ramp)
         assert np.all(np.diff(spent) >= 0)  # a dissipation never runs backwards
-        fall, dissipated = stored[start] - stored[-1], spent[-1] - spent[start]
         assert fall > 1.0  # the crack ran: most of the stored energy went
         assert dissipated == pytest.approx(fall, rel=0.04)
 
 
 def _hold_balance(summary, out):
     """(rest per unit advance, relative gap over the hold) of a one-level run."""
-    ramp = summary["case"]["loading"]["ramp_time"]
-    h = results.read_columns(out / "level_00" / "history.csv", {})
-    start = int(np.searchsorted(np.asarray(h["t"]), ramp - 1e-12))
-    stored = np.asarray(h["strain_energy"]) + np.asarray(h["crack_energy"])
-    spent = np.asarray(h["viscous_dissipation"]) + np.asarray(h["kinetic_dissipation"])
-    fall, dissipated = stored[start] - stored[-1], spent[-1] - spent[start]
+    fall, dissipated, _ = _over_the_hold(out / "level_00", summary["case"]["loading"]["ramp_time"])
     return summary["levels"][0]["energy_balance"]["relative_rest"], (dissipated - fall) / fall
 
 
