@@ -310,6 +310,10 @@ def summarise_level(
     if released:
         level["G_released"] = released["value"]
         level["G_released_stderr"] = released["stderr"]
+        off = crack.release_message(level.get("G"), released["value"])
+        if off:
+            level["release_mismatch"] = off
+            log.warn(f"stretch {stretch:.6g}: {off}")
     if events is None:
         band = crack.energy_per_length(history["tip"], history["crack_energy"], window)
         if band:

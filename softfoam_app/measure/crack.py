@@ -148,6 +148,30 @@ def unsteady_message(change: float | None) -> str | None:
     )
 
 
+# A steady crack in an elastic strip releases G = W_eff H per unit advance. A level whose
+# strip released more than this fraction more or less than G is not in that state: its far
+# field yields (the DN gel near its damage onset), or the crack draws on the strip's store
+# as it accelerates towards the far end; its G is then not the energy that drives it.
+RELEASE_TOLERANCE = 0.1
+
+
+def release_message(G: float | None, released: float | None) -> str | None:
+    """The warning for a level whose G_released is beyond RELEASE_TOLERANCE of G, else
+    None (also where either is not measured)."""
+    if G is None or released is None or not G > 0:
+        return None
+    ratio = released / G
+    if abs(ratio - 1.0) <= RELEASE_TOLERANCE:
+        return None
+    return (
+        f"the strip released {ratio:.2f} G per unit crack advance over the steady window "
+        f"(G_released {released:.4g}, G = {G:.4g}): this is not the steady state of an "
+        "elastic strip (a far field that yields, or a crack drawing on the strip's store), "
+        "so G is not the energy that drives this crack; a lower G, or a taller strip at "
+        "the same G, keeps the far field elastic"
+    )
+
+
 def speed_change(times, tips, window: tuple[float, float], min_points: int = 3):
     """v over the far half of window divided by v over the near half (1 for a steady
     crack, below 1 for one that slows down, as on a rising R-curve); None where a half

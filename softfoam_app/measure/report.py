@@ -9,7 +9,12 @@ import json
 from pathlib import Path
 
 from softfoam_app.errors import SoftfoamError
-from softfoam_app.measure.crack import batch_means, fracture_energy_fit, unsteady_message
+from softfoam_app.measure.crack import (
+    batch_means,
+    fracture_energy_fit,
+    release_message,
+    unsteady_message,
+)
 
 
 def _num(value, fmt: str) -> str:
@@ -101,6 +106,9 @@ def format_summary(summary: dict) -> str:
         )
         if unsteady:
             lines.append(f"stretch {lv['stretch']:.3f}: {unsteady}")
+        off = lv.get("v") is not None and release_message(lv.get("G"), lv.get("G_released"))
+        if off:
+            lines.append(f"stretch {lv['stretch']:.3f}: {off}")
     fit = summary["fit"]
     if summary.get("gamma_0") is not None:
         lines.append(

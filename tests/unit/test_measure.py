@@ -173,6 +173,18 @@ def test_unsteady_message_flags_a_crack_whose_speed_drifts_beyond_the_tolerance(
     assert "29% slower" in crack.unsteady_message(0.709)
 
 
+def test_release_message_flags_a_strip_that_released_far_more_or_less_than_G():
+    assert crack.release_message(None, 1.0) is None
+    assert crack.release_message(1.0, None) is None
+    assert crack.release_message(0.0, 1.0) is None
+    assert crack.release_message(9.25, 9.25 * (1 + 0.99 * crack.RELEASE_TOLERANCE)) is None
+    assert crack.release_message(9.25, 9.25 * (1 - 0.99 * crack.RELEASE_TOLERANCE)) is None
+    # the DN gel's shipped G = 9.25 level, whose far field yields: 24.7 per unit advance
+    yielding = crack.release_message(9.25, 24.7)
+    assert "2.67 G" in yielding and "24.7" in yielding and "taller strip" in yielding
+    assert "0.50 G" in crack.release_message(2.0, 1.0)
+
+
 SOLVER = {"accepted_steps": 10, "rejected_steps": 0, "newton_per_accepted_step": 2.0}
 
 
@@ -233,6 +245,24 @@ def test_report_lists_the_unsteady_levels():
     assert "   0.709" in text and "   0.980" in text
     flagged = [line for line in text.splitlines() if "has not settled" in line]
     assert len(flagged) == 1 and flagged[0].startswith("stretch 1.500: the crack ran 29% slower")
+
+
+def test_report_lists_the_levels_whose_strip_released_far_more_than_G():
+    levels = [
+        {
+            "stretch": s,
+            "G": g,
+            "G_released": released,
+            "status": "steady",
+            "v": 1.0,
+            "wall_seconds": 1.0,
+            "solver": SOLVER,
+        }
+        for s, g, released in ((1.5, 8.5, 8.475), (1.6, 9.25, 24.7))
+    ]
+    text = format_summary(_fracture_summary(levels, 2.0, 0.01, 0.5))
+    flagged = [line for line in text.splitlines() if "not the steady state" in line]
+    assert len(flagged) == 1 and flagged[0].startswith("stretch 1.600: the strip released 2.67 G")
 
 
 def test_report_of_a_steady_run_tables_G_of_v_and_the_strip_limit():

@@ -80,3 +80,18 @@ def test_arrest_status_asks_whether_the_window_was_crossed():
     assert arrest_status(case, tracker, tracker.tip()) == "arrested"
     tracker.ruptured[inside[-1]] = True  # every one broken, stopped beyond the window
     assert arrest_status(case, tracker, tracker.tip()) == "arrested_past_window"
+
+
+@pytest.mark.parametrize("ratio", [1.0, 0.95, 2.7])
+def test_a_strip_that_released_far_more_than_G_is_flagged_and_still_fitted(ratio):
+    case = load_case(CASE)
+    G = 0.35 * case.geometry.height
+    history = _history()
+    # the stored energy falls by ratio G per unit advance, both halves of the half model
+    history["strain_energy"] = list(50.0 - 0.5 * ratio * G * (np.asarray(history["tip"]) - 4.0))
+    level = summarise_level(case, 2.3, 0.35, history, "reached_end", None)
+    assert level["G_released"] == pytest.approx(ratio * G)
+    assert level["status"] == "steady" and level["v"] == pytest.approx(0.5)
+    assert ("release_mismatch" in level) == (ratio > 1.1)
+    if ratio > 1.1:
+        assert level["release_mismatch"].startswith("the strip released 2.70 G")
