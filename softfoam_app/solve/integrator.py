@@ -585,16 +585,11 @@ class TimeIntegrator:
             self.stats.accepted += 1
             self.accept(dt)
             self._attempt(t, dt, 1, 1, its, drop, self.error)
-            by_error = 2.0
-            if self.error:
-                by_error = max(0.1, 0.9 * (cfg.error_tolerance / self.error) ** 0.5)
             if hasattr(model, "accept_step"):  # history variables follow accepted steps only
                 model.accept_step()
             self._check(t + dt)
             self.dt_cap *= CAP_RECOVERY
-            by_damage = 0.9 * target / drop if drop > 0 else 2.0
-            by_newton = (cfg.target_iterations / max(its, 1)) ** 0.5
-            growth = min(2.0, max(0.5, min(by_damage, by_newton)), by_error)
+            growth, _ = step_growth(cfg, its, drop, self.error)
             clipped = dt < self.dt  # by dt_max or t_stop: keep the controller's size
             if not clipped:
                 self.dt = dt * growth
@@ -626,6 +621,25 @@ class TimeIntegrator:
             f"{now} to {self.stats.mumps_workspace_percent} % for the rest of the run"
         )
         return True
+
+
+def step_growth(solver, its: int, drop: float, error: float | None) -> tuple[float, str]:
+    """The factor by which an accepted step's size grows for the next step, and what set
+    it: "newton" (Newton's iterations against solver.target_iterations) or "damage" (the
+    step's largest phi drop against solver.damage_increment), both within a halving and a
+    "doubling" (the most a step grows), or "error" (the local error estimate against
+    solver.error_tolerance, down to a tenth). steps.csv logs its, drop and error of every
+    step, so a finished level's step sizes can be traced to their limits
+    (benchmarks/step_log.py)."""
+    by_damage = 0.9 * solver.damage_increment / drop if drop > 0 else 2.0
+    by_newton = (solver.target_iterations / max(its, 1)) ** 0.5
+    growth = min(2.0, max(0.5, min(by_damage, by_newton)))
+    limit = "doubling" if growth == 2.0 else "newton" if by_newton <= by_damage else "damage"
+    if error and solver.error_tolerance is not None:
+        by_error = max(0.1, 0.9 * (solver.error_tolerance / error) ** 0.5)
+        if by_error < growth:
+            return by_error, "error"
+    return growth, limit
 
 
 class StepTooSmall(Exception):

@@ -53,3 +53,45 @@ def test_time_steps_errors_against_the_last_row():
     assert rows[0]["v_error_max"] == pytest.approx(0.2)  # max(|1.2 - 1|, |2 / 2.5 - 1|)
     assert rows[1]["v_error_max"] == pytest.approx(0.0)  # a level without v is skipped
     assert rows[2]["gamma_0_error"] == 0.0 and rows[2]["wall_ratio"] == 4.0
+
+
+def test_step_growth_names_the_limit_that_set_the_next_step():
+    from softfoam_app.case.schema import Solver
+    from softfoam_app.solve.integrator import step_growth
+
+    solver = Solver(target_iterations=3, damage_increment=0.1, error_tolerance=5e-3)
+    assert step_growth(solver, 2, 0.01, None) == (pytest.approx(1.5**0.5), "newton")
+    assert step_growth(solver, 1, 0.09, None) == (pytest.approx(1.0), "damage")
+    assert step_growth(solver, 1, 0.0, None) == (pytest.approx(3**0.5), "newton")
+    assert step_growth(Solver(target_iterations=5), 1, 0.0, None) == (2.0, "doubling")
+    assert step_growth(solver, 13, 0.0, None) == (0.5, "newton")  # halving at most
+    # The error estimate caps the growth below the other two, down to a tenth.
+    assert step_growth(solver, 2, 0.01, 2e-2) == (pytest.approx(0.45), "error")
+    assert step_growth(solver, 2, 0.01, 1e-6) == (pytest.approx(1.5**0.5), "newton")
+    assert step_growth(solver, 2, 0.01, 10.0) == (0.1, "error")
+    # Without error_tolerance an estimate is not a limit.
+    assert step_growth(Solver(target_iterations=3), 2, 0.01, 2e-2)[1] == "newton"
+
+
+def test_step_limits_counts_each_limit_and_the_short_steps():
+    from softfoam_app.case.schema import Solver
+
+    nan = float("nan")
+    rows = [
+        (0.0, 1.0, 1, 1, 1, 0.0, nan),  # doubling (sqrt(5 / 1) and no drop: 2 at most)
+        (1.0, 1.0, 1, 1, 1, 0.2, nan),  # damage: 0.9 * 0.1 / 0.2 = 0.45
+        (2.0, 0.01, 1, 1, 3, 0.0, 0.5),  # error: 0.9 * sqrt(5e-3 / 0.5) = 0.09 -> 0.1
+        (2.01, 0.02, 0, 0, 12, nan, nan),  # a failure: its iterations count as rejected
+        (2.01, 0.01, 1, 1, 4, 0.0, 1e-9),  # newton: sqrt(5 / 4)
+    ]
+    found = step_log.step_limits(_steps(rows), Solver(error_tolerance=5e-3))
+    assert found["accepted"] == 4 and found["newton_iterations"] == 21
+    assert found["newton_in_rejected"] == 12
+    assert found["newton"]["steps"] == 1 and found["newton"]["newton"] == 4
+    assert found["doubling"]["steps"] == 1
+    assert found["damage"]["steps"] == 1 and found["error"]["steps"] == 1
+    # The two steps of 0.01 together cover under a tenth of the 2.02 time units.
+    assert found["short_steps"] == 2 and found["short_newton"] == 7
+    assert found["short_newton_histogram"] == [0, 0, 0, 1, 1]
+    line = step_log.limits_line("x", found)
+    assert "short steps 2 of 4" in line and "33 % of the 21 Newton" in line
