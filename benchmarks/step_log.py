@@ -14,11 +14,12 @@ Then what limited the size of each accepted step's successor, from the folder's 
 control (case.resolved.yaml's solver keys, through the integrator's step_growth): Newton's
 iterations against target_iterations, the phi drop against damage_increment, the local
 error against error_tolerance, or none of them (the step doubled, the most it may); for
-each, the steps, the Newton iterations they took and the time they covered, and the Newton
-iterations' histogram over the short steps (the shortest, which together cover a tenth of
-the level's time), and the steps and iterations per unit of crack advance (history.csv's
-tip). Where most of a level's iterations go to short steps limited by Newton,
-a larger target_iterations lets them grow faster after each rupture.
+each limit the steps, the Newton iterations they took and the time they covered. Also how
+many steps the cap after a Newton failure held down (the integrator's CAP_AFTER_FAILURE
+and CAP_RECOVERY, replayed), the Newton iterations' histogram over the short steps (the
+shortest, which together cover a tenth of the level's time: a lattice's snaps), and the
+steps and iterations per unit of crack advance (history.csv's tip). What was measured with
+it is in docs/performance.md, "What was measured and not adopted".
 """
 
 from __future__ import annotations
@@ -84,6 +85,7 @@ def step_limits(steps: dict[str, np.ndarray], solver) -> dict:
             for n, d, e in zip(its, drops, errors)
         ]
     )
+    out_capped = capped(steps)
     order = np.argsort(dt, kind="stable")
     short = np.zeros(len(dt), bool)
     short[order[np.cumsum(dt[order]) <= SHORT * dt.sum()]] = True
@@ -96,6 +98,9 @@ def step_limits(steps: dict[str, np.ndarray], solver) -> dict:
         "short_time": float(dt[short].sum()),
         "time": float(dt.sum()),
         "short_newton_histogram": np.bincount(its[short], minlength=1).tolist(),
+        "newton_failures": int((steps["converged"] == 0).sum()),
+        "capped_steps": int(out_capped.sum()),
+        "capped_newton": int(steps["newton"][out_capped].sum()),
     }
     for limit in LIMITS:
         mask = limits == limit
@@ -105,6 +110,21 @@ def step_limits(steps: dict[str, np.ndarray], solver) -> dict:
             "newton": int(its[mask].sum()),
             "time": float(dt[mask].sum()),
         }
+    return out
+
+
+def capped(steps: dict[str, np.ndarray]) -> np.ndarray:
+    """The accepted steps whose size was the cap a Newton failure left (CAP_AFTER_FAILURE of
+    the failed size, growing CAP_RECOVERY an accepted step), replayed over steps.csv."""
+    from softfoam_app.solve.integrator import CAP_AFTER_FAILURE, CAP_RECOVERY
+
+    cap, out = np.inf, np.zeros(len(steps["t"]), bool)
+    for k in range(len(steps["t"])):
+        if steps["accepted"][k]:
+            out[k] = np.isfinite(cap) and abs(steps["dt"][k] - cap) <= 1e-9 * cap
+            cap *= CAP_RECOVERY
+        elif not steps["converged"][k]:
+            cap = CAP_AFTER_FAILURE * steps["dt"][k]
     return out
 
 
@@ -132,7 +152,8 @@ def limits_line(name: str, found: dict) -> str:
             f"{found['newton_iterations'] / moved:.3g} Newton iterations a unit of crack advance"
         )
     return (
-        f"{name}: next step set by {parts}; short steps {found['short_steps']} of "
+        f"{name}: next step set by {parts}; {found['capped_steps']} steps at the cap of "
+        f"one of {found['newton_failures']} Newton failures; short steps {found['short_steps']} of "
         f"{found['accepted']}, covering {found['short_time']:.3g} of {found['time']:.3g} "
         f"time units with {100 * share:.0f} % of the {found['newton_iterations']} Newton "
         f"iterations; their iterations {found['short_newton_histogram']} (steps taking "

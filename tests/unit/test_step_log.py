@@ -86,6 +86,8 @@ def test_step_limits_counts_each_limit_and_the_short_steps():
     ]
     found = step_log.step_limits(_steps(rows), Solver(error_tolerance=5e-3))
     assert found["accepted"] == 4 and found["newton_iterations"] == 21
+    # After the failure at 0.02 the cap is 0.7 x 0.02 = 0.014: the step of 0.01 is below it.
+    assert found["newton_failures"] == 1 and found["capped_steps"] == 0
     assert found["newton_in_rejected"] == 12
     assert found["newton"]["steps"] == 1 and found["newton"]["newton"] == 4
     assert found["doubling"]["steps"] == 1
@@ -95,3 +97,18 @@ def test_step_limits_counts_each_limit_and_the_short_steps():
     assert found["short_newton_histogram"] == [0, 0, 0, 1, 1]
     line = step_log.limits_line("x", found)
     assert "short steps 2 of 4" in line and "33 % of the 21 Newton" in line
+
+
+def test_capped_replays_the_cap_after_each_failure():
+    nan = float("nan")
+    rows = [
+        (0.0, 0.1, 1, 1, 2, 0.0, nan),
+        (0.1, 0.1, 0, 0, 12, nan, nan),  # fails: the cap is 0.07
+        (0.1, 0.025, 1, 1, 2, 0.0, nan),  # a quarter, under the cap
+        (0.125, 0.07 * 1.05, 1, 1, 2, 0.0, nan),  # at the cap, grown once
+        (0.2, 0.07 * 1.05**2, 1, 1, 2, 0.0, nan),  # at the cap again
+        (0.3, 0.05, 1, 1, 2, 0.0, nan),
+    ]
+    np.testing.assert_array_equal(
+        step_log.capped(_steps(rows)), [False, False, False, True, True, False]
+    )
