@@ -112,3 +112,16 @@ def test_capped_replays_the_cap_after_each_failure():
     np.testing.assert_array_equal(
         step_log.capped(_steps(rows)), [False, False, False, True, True, False]
     )
+
+
+def test_step_cap_runs_softfoam_with_the_cap_replaced(monkeypatch):
+    from benchmarks import step_cap
+    from softfoam_app.solve import integrator
+
+    # monkeypatch restores the shipped constants after the test
+    monkeypatch.setattr(integrator, "CAP_RECOVERY", integrator.CAP_RECOVERY)
+    monkeypatch.setattr(integrator, "CAP_AFTER_FAILURE", integrator.CAP_AFTER_FAILURE)
+    assert step_cap.main(["1.25", "1e30", "validate", "cases/bulk_strip.yaml"]) == 0
+    assert integrator.CAP_RECOVERY == 1.25 and integrator.CAP_AFTER_FAILURE == 1e30
+    with pytest.raises(SystemExit):
+        step_cap.main(["1.25"])
