@@ -296,6 +296,13 @@ def fracture_energy_fit(levels: list[dict]) -> dict:
         band = linear_fit(v, [lv["band_energy"] for lv in used])
         out["band_energy_0"] = band["intercept"]
         out["band_energy_0_stderr"] = band["intercept_stderr"]
+    # G = W_eff H holds where the strip's far field stores what the mirror cell does; the
+    # strain energy the strip itself releases per unit advance (G_released) need not, and
+    # its line meets v = 0 where the strip's own energy release puts Gamma_0.
+    if all(lv.get("G_released") is not None for lv in used):
+        released = linear_fit(v, [lv["G_released"] for lv in used])
+        out["gamma_0_released"] = released["intercept"]
+        out["gamma_0_released_stderr"] = released["intercept_stderr"]
     return out
 
 

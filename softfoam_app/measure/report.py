@@ -127,6 +127,15 @@ def format_summary(summary: dict) -> str:
             )
         if fit.get("band_energy_0") is not None:
             lines.append(f"band energy at v -> 0: {fit['band_energy_0']:.4f} r Wc")
+        # from the levels, for folders written before the fit carried it too
+        released = fit.get("gamma_0_released")
+        if released is None:
+            released = fracture_energy_fit(summary["levels"]).get("gamma_0_released")
+        if released is not None:
+            lines.append(
+                f"Gamma_0 by the energy the strip released (G_rel against v): {released:.4f} "
+                f"r Wc ({released / summary['gamma_0'] - 1:+.1%} against G = W_eff H's)"
+            )
     else:
         lines.append(f"no Gamma_0: {fit['status']}")
     mesh = summary["mesh"]

@@ -50,7 +50,34 @@ def test_fracture_energy_fit_recovers_line_and_skips_arrested_levels():
     assert fit["slope"] == pytest.approx(0.5)
     assert fit["gamma_0_stderr"] == pytest.approx(0.0, abs=1e-9)
     assert fit["band_energy_0"] == pytest.approx(2.0)
+    assert "gamma_0_released" not in fit  # the levels carry no G_released
     assert crack.fracture_energy_fit(levels[:1])["status"].startswith("needs at least two")
+
+
+def test_fracture_energy_fit_by_the_energy_released_and_its_report_line():
+    # a strip whose far field stores 4 % less than its mirror cell: G_released = 0.96 G
+    levels = [
+        {
+            "stretch": s,
+            "status": "steady",
+            "v": v,
+            "G": 0.4 + 0.08 * v,
+            "G_released": 0.96 * (0.4 + 0.08 * v),
+            "wall_seconds": 1.0,
+            "solver": SOLVER,
+        }
+        for s, v in ((1.68, 1.5), (1.71, 2.0), (1.75, 3.0))
+    ]
+    fit = crack.fracture_energy_fit(levels)
+    assert fit["gamma_0"] == pytest.approx(0.4)
+    assert fit["gamma_0_released"] == pytest.approx(0.384)
+    assert fit["gamma_0_released_stderr"] == pytest.approx(0.0, abs=1e-9)
+    line = "Gamma_0 by the energy the strip released (G_rel against v): 0.3840 r Wc (-4.0% against"
+    # the fit as the run wrote it, and that of a folder written before the fit carried it
+    summary = _fracture_summary(levels, fit["gamma_0"], 0.0, fit["slope"])
+    summary["fit"] = fit
+    assert line in format_summary(summary)
+    assert line in format_summary(_fracture_summary(levels, 0.4, 0.0, 0.08))
 
 
 def test_linear_fit_stderr_matches_textbook():
