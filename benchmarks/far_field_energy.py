@@ -2,7 +2,7 @@
 mirror cell's W_eff that sets its G = W_eff H.
 
     .venv/bin/python benchmarks/far_field_energy.py CASE --box X0 X1 Y0 Y1 [--box ...]
-        [--set KEY=VALUE ...] --out FOLDER [--json JSON]
+        [--set KEY=VALUE ...] --out FOLDER [--json JSON] [--figure PNG --window X0 X1 Y0 Y1]
 
 Runs CASE (its first hold level) to the end of its loading ramp, in this process, and
 there, in each box (lengths in r; give whole periods of the lattice, so that where a box
@@ -12,7 +12,8 @@ and t, lateral, from the mean u_x along its left and right edges. The mirror cel
 at s is W_eff(hold) + P(hold) (s - hold) (P its nominal stress, both from the run's own
 mirror-cell solve). A box lies wholly in the lattice or, in a reduced strip
 (`geometry.resolved_rows`), wholly in its continuum, whose energy is its fitted law's; a box
-across the band's edge is refused. Prints a line a box and writes the JSON.
+across the band's edge is refused. Prints a line a box and writes the JSON. With
+--figure, draws the deformed solid whose undeformed points lie in the window (serial runs).
 
 If the strip stores less than W_eff(s), its walls are softer than the mirror cell's (for
 example meshed differently: docs/theory/reduced_strip.md, "The armchair's far field").
@@ -93,6 +94,10 @@ def _measure(model, law, boxes, edge) -> list[dict]:
         d = BOX_EDGE_STRIP
         s = 1 + (mean(1, x0, x1, y1 - d, y1 + d) - mean(1, x0, x1, y0 - d, y0 + d)) / (y1 - y0)
         t = 1 + (mean(0, x1 - d, x1 + d, y0, y1) - mean(0, x0 - d, x0 + d, y0, y1)) / (x1 - x0)
+        # the box's mean shears: F12 from u_x along its top and bottom, F21 from u_y
+        # along its sides (zero in a strip that deforms as the mirror cell does)
+        F12 = (mean(0, x0, x1, y1 - d, y1 + d) - mean(0, x0, x1, y0 - d, y0 + d)) / (y1 - y0)
+        F21 = (mean(1, x1 - d, x1 + d, y0, y1) - mean(1, x0 - d, x0 + d, y0, y1)) / (x1 - x0)
         rows.append(
             {
                 "box": [x0, x1, y0, y1],
@@ -100,9 +105,50 @@ def _measure(model, law, boxes, edge) -> list[dict]:
                 "density": density,
                 "s": s,
                 "t": t,
+                "F12": F12,
+                "F21": F21,
             }
         )
     return rows
+
+
+def _draw(model, window, path: Path) -> None:
+    """The deformed solid of the cells whose undeformed vertices all lie in window."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from dolfinx import fem
+    from matplotlib.tri import Triangulation
+
+    msh = model.mesh
+    if msh.comm.size > 1:
+        raise SystemExit("--figure needs a serial run")
+    V = fem.functionspace(msh, ("Lagrange", 1, (2,)))
+    u = fem.Function(V)
+    u.interpolate(model.w.sub(model.fields["u"]).collapse())
+    X = msh.geometry.x[:, :2]
+    cells = msh.geometry.dofmap
+    x0, x1, y0, y1 = window
+    inside = (X[:, 0] >= x0) & (X[:, 0] <= x1) & (X[:, 1] >= y0) & (X[:, 1] <= y1)
+    keep = cells[inside[cells].all(axis=1)]
+    disp = np.empty_like(X)  # P1 dofs and the P1 geometry's nodes, cell by cell
+    disp[cells.reshape(-1)] = u.x.array.reshape(-1, 2)[V.dofmap.list.reshape(-1)]
+    x = X + disp
+    fig, ax = plt.subplots(figsize=(7, 7))
+    ax.tripcolor(
+        Triangulation(x[:, 0], x[:, 1], keep), np.ones(len(keep)), cmap="Greys", vmin=0, vmax=1.6
+    )
+    used = x[np.unique(keep)]
+    ax.set_xlim(used[:, 0].min(), used[:, 0].max())
+    ax.set_ylim(used[:, 1].min(), used[:, 1].max())
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (r), deformed")
+    ax.set_ylabel("y (r), deformed")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -112,6 +158,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     parser.add_argument("--out", required=True, help="the run's results folder")
     parser.add_argument("--json", type=Path)
+    parser.add_argument("--figure", type=Path, help="PNG of the deformed solid in --window")
+    parser.add_argument("--window", nargs=4, type=float, default=None)
     args = parser.parse_args(argv)
     from softfoam_app import runner  # (the package imports dolfinx_solver first, where present)
     from softfoam_app.cli import main as softfoam
@@ -138,6 +186,8 @@ def main(argv: list[str] | None = None) -> int:
                 else None
             )
             captured["rows"] = _measure(self.model, captured["law"], args.box, edge)
+            if args.figure:
+                _draw(self.model, args.window or args.box[0], args.figure)
             captured["stretch"] = stretch
         return out
 
@@ -153,13 +203,15 @@ def main(argv: list[str] | None = None) -> int:
         row["W_eff_at_s"] = W + P * (row["s"] - hold)
         row["against_W_eff"] = row["density"] / row["W_eff_at_s"] - 1
         print(
-            "box x {:.4g}-{:.4g}, y {:.4g}-{:.4g} ({}): W {:.6g} at s = {:.4f}, t = {:.4f}; "
-            "mirror cell {:.6g} ({:+.2%})".format(
+            "box x {:.4g}-{:.4g}, y {:.4g}-{:.4g} ({}): W {:.6g} at s = {:.4f}, t = {:.4f}, "
+            "F12 = {:+.4f}, F21 = {:+.4f}; mirror cell {:.6g} ({:+.2%})".format(
                 *row["box"],
                 row["in"],
                 row["density"],
                 row["s"],
                 row["t"],
+                row["F12"],
+                row["F21"],
                 row["W_eff_at_s"],
                 row["against_W_eff"],
             )

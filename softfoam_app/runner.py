@@ -28,7 +28,11 @@ from softfoam_app.io.restart import StopRequest
 from softfoam_app.io.results import results_dir
 from softfoam_app.measure import crack
 from softfoam_app.measure.crack import front_events
-from softfoam_app.measure.effective import effective_energies_at, hold_levels
+from softfoam_app.measure.effective import (
+    effective_energies_at,
+    hold_levels,
+    mirror_cell_caveat,
+)
 from softfoam_app.measure.homogenise import fit_for_case
 from softfoam_app.measure.ruptures import RuptureTracker
 from softfoam_app.measure.solid_fraction import lattice_report
@@ -393,6 +397,9 @@ def _run_case(
     results.prepare_folder(folder, case.model_dump(mode="json"), comm, fresh=not resume)
     t0 = time.perf_counter()
     stretches, from_G = hold_levels(case, comm)
+    caveat = mirror_cell_caveat(case.geometry.kind)
+    if caveat:
+        log.warn(caveat)
     continuum = None
     if getattr(case.geometry, "reduced", False):  # refused before meshing if it misses
         continuum = fit_for_case(case, stretches, comm)

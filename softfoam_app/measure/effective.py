@@ -91,6 +91,9 @@ class MirrorCell:
         elements: str = "P1P1",
         petsc_options: dict | None = None,
     ):
+        """body_force (self.body_force, 0 by default): a uniform load per unit area in -y on
+        the solid, an imperfection that lets walls along the block's inner mirror lines
+        bow (buckled_block_curve); it does no work in energy_form."""
         missing = [name for name in EDGES if name not in markers]
         if missing:
             raise ValueError(f"markers lack {', '.join(missing)} (need {', '.join(EDGES)})")
@@ -123,7 +126,10 @@ class MirrorCell:
         K = fem.Constant(mesh, self.bulk_modulus)
         density = foam.strain_energy(F2, p, intact, mu, K)
         dx = ufl.dx(mesh)
+        self.body_force = fem.Constant(mesh, 0.0)
+        v, _ = ufl.split(ufl.TestFunction(self.W))
         residual = ufl.derivative(density * dx, self.w, ufl.TestFunction(self.W))
+        residual += self.body_force * v[1] * dx
         jacobian = ufl.derivative(residual, self.w, ufl.TrialFunction(self.W))
         self.energy_form = fem.form(density * dx)
         self.jacobian_form = fem.form(jacobian)
@@ -576,6 +582,83 @@ def effective_energies(case: Case, comm: MPI.Comm, partial: bool = False) -> dic
             },
         }
     return mirror_cell_curve(case, stretches, comm, partial=partial)
+
+
+def buckled_column_curve(
+    case: Case, rows: int, imperfection: float, stretches, columns: int = 1
+) -> list[dict]:
+    """W_eff and lateral stretch of a block of rows x columns mirror cells (a column, by
+    default) at each stretch (serial).
+
+    Its inner walls along mirror lines are free to bow: a load imperfection mu / H per unit
+    area in -y (H the column's height) drives it to each stretch, which is then balanced
+    again without it (benchmarks/buckled_column.py). rows = 1, imperfection = 0: the
+    mirror cell's path."""
+    import gmsh
+    from dolfinx.io import gmsh as dolfinx_gmsh
+
+    from softfoam_app.geometry import lattice
+
+    gmsh.initialize(interruptible=False)
+    try:
+        gmsh.option.setNumber("General.Terminal", 0)
+        gmsh.model.add("column")
+        width, height = lattice.generate_cell(gmsh, case.geometry, case.mesh, rows, columns)
+        data = dolfinx_gmsh.model_to_mesh(gmsh.model, MPI.COMM_SELF, 0, gdim=2)
+    finally:
+        gmsh.finalize()
+    markers = {name: lattice.MARKERS[name] for name in ("left", "right", "bottom", "top")}
+    mat = case.material
+    cell = MirrorCell(
+        data.mesh,
+        data.facet_tags,
+        markers,
+        mat.shear_modulus,
+        mat.bulk_modulus,
+        (width, height),
+        case.solver.elements,
+    )
+    balancer = Balancer(cell, MAX_STEP)
+    balancer.start()
+    out = []
+    for target in sorted(stretches):
+        cell.body_force.value = imperfection * mat.shear_modulus / height
+        balancer.advance_to(target)
+        stretch, c, state = balancer.history[-1]
+        cell.body_force.value = 0.0
+        balanced = balancer.balance(stretch, c, state.copy())
+        c = cell.right_displacement.value.item()
+        out.append(
+            {
+                "stretch": stretch,
+                "W_eff": cell.energy_density(),
+                "lateral_stretch": (width + c) / width,
+                "balanced": balanced,
+            }
+        )
+        # go on from the released state
+        balancer.history = [(stretch, c, cell.w.x.array.copy())]
+    return out
+
+
+# Kinds whose mirror cell holds straight, on its mirror lines, walls that a lateral
+# contraction compresses and that the lattice itself buckles: the triangle's horizontal
+# walls (docs/theory/reduced_strip.md, "The triangle's horizontal walls buckle").
+BUCKLING_MIRROR_WALLS = ("triangle",)
+
+
+def mirror_cell_caveat(kind: str) -> str | None:
+    """The warning for a lattice whose W_eff (so G = W_eff H) the mirror cell overstates,
+    else None."""
+    if kind not in BUCKLING_MIRROR_WALLS:
+        return None
+    return (
+        f"geometry.kind {kind}: its horizontal walls lie on the mirror cell's mirror lines, "
+        f"which hold them straight, while in the strip they buckle as it contracts "
+        f"sideways; so W_eff, and G = W_eff H, overstate what the strip stores (by 4-5 % at "
+        f"20 %, l = 4.2 r, stretch 1.68; 8 % at 1.3): read Gamma_0 from the energy the strip "
+        f"releases (gamma_0_released, softfoam report)"
+    )
 
 
 def mirror_cell_curve(case: Case, stretches, comm: MPI.Comm, **options) -> dict:

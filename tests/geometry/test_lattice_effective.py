@@ -111,3 +111,51 @@ def test_cell_block_measures_w_eff_on_a_block_meshed_as_one(tmp_path):
     by_hand = block_curve(armchair(1), 2, 2, [2.08])["W_eff"][0]
     assert blocked == pytest.approx(by_hand, rel=1e-6)
     assert 0.015 < 1 - blocked / single < 0.035
+
+
+def _triangle(cache_dir):
+    return case_from_dict(
+        {
+            "geometry": {
+                "kind": "triangle",
+                "half_model": False,
+                "volume_fraction": 0.2,
+                "fillet_radius": 0.5,
+            },
+            "mesh": {
+                "band_half_height": 1.0,
+                "elements_across": 0.5,
+                "elements_across_far": 0.5,
+                "cache_dir": str(cache_dir),
+            },
+            "material": {"scatter": {"relative_std": 0.0}},
+            "loading": {"hold_stretches": [1.3]},
+            "solver": {},
+            "output": {},
+        }
+    )
+
+
+def test_a_column_lets_the_triangles_horizontal_walls_buckle(tmp_path):
+    """The mirror cell holds the triangle's horizontal walls straight on its mirror lines. A
+    column of two cells with a load imperfection, released, bows its inner row: it stores
+    less than the cell (about 1 % at stretch 1.3, measured 2026-12-24) and narrows more. On
+    one cell (every wall on a mirror line) the released state is the cell's own."""
+    from softfoam_app.measure.effective import buckled_column_curve, mirror_cell_curve
+
+    case = _triangle(tmp_path)
+    cell = mirror_cell_curve(case, [1.3], MPI.COMM_SELF)
+    (one,) = buckled_column_curve(case, 1, 0.1, [1.3])
+    (two,) = buckled_column_curve(case, 2, 0.1, [1.3])
+    assert one["balanced"] and two["balanced"]
+    assert one["W_eff"] == pytest.approx(cell["W_eff"][0], rel=1e-6)
+    assert one["lateral_stretch"] == pytest.approx(cell["lateral_stretch"][0], rel=1e-6)
+    assert 0.005 < 1 - two["W_eff"] / cell["W_eff"][0] < 0.02
+    assert two["lateral_stretch"] < cell["lateral_stretch"][0] - 0.01
+
+
+def test_the_triangle_warns_that_its_mirror_cell_overstates_g():
+    from softfoam_app.measure.effective import mirror_cell_caveat
+
+    assert "gamma_0_released" in mirror_cell_caveat("triangle")
+    assert mirror_cell_caveat("honeycomb_zigzag") is None
