@@ -108,9 +108,11 @@ def run_level(
         end = min(end, tracker.last_on_crack_line())
     t, next_output, status, message = 0.0, 0.0, "max_time", None
     hold_start = None  # index of the first record of the hold
+    far_field = None  # the strip's own G ahead of the crack at the end of the ramp
     if control.resume:
         state = restart.load_level(folder, model, integrator, tracker)
         t, next_output, hold_start = state["t"], state["next_output"], state["hold_start"]
+        far_field = state.get("far_field_G")
         history = state["history"]
         for name in columns:  # a checkpoint written before a column existed
             history.setdefault(name, [float("nan")] * len(history["t"]))
@@ -166,6 +168,7 @@ def run_level(
                 "t": t,
                 "next_output": next_output,
                 "hold_start": hold_start,
+                "far_field_G": far_field,
                 "history": history,
                 "attempts": len(next(iter(integrator.attempts.values()), [])),
                 "wall_seconds": prior_wall + time.perf_counter() - started,
@@ -211,6 +214,7 @@ def run_level(
             break
         if hold_start is None and t >= load.ramp_time:
             hold_start = len(history["t"]) - 1
+            far_field = model.far_field_G()
         if hold_start is not None and crack.arrested(
             history["t"][hold_start:],
             history["tip"][hold_start:],
@@ -244,7 +248,9 @@ def run_level(
     results.write_history(folder / "history.csv", history, comm)
     results.write_history(folder / "steps.csv", integrator.attempts, comm)
     events = tracker.events if tracker else None
-    level = summarise_level(case, stretch, w_eff, history, status, message, events)
+    level = summarise_level(
+        case, stretch, w_eff, history, status, message, events, far_field, model.far_field_window
+    )
     model.level_extras(level)
     if control.resumed_from:
         level["resumed_from"] = control.resumed_from
@@ -269,6 +275,8 @@ def summarise_level(
     status: str,
     message,
     events: list[dict] | None = None,
+    far_field: float | None = None,
+    far_field_window: tuple[float, float] | None = None,
 ) -> dict:
     geo, load = case.geometry, case.loading
     level = {
@@ -279,6 +287,13 @@ def summarise_level(
         "final_tip": history["tip"][-1],
         "run_status": status,
     }
+    if far_field is not None:
+        level["G_far_field"] = far_field
+        level["far_field_window"] = list(far_field_window)
+        off = crack.far_field_message(level["G"], far_field)
+        if off:
+            level["far_field_mismatch"] = off
+            log.warn(f"stretch {stretch:.6g}: {off}")
     if message:
         level["message"] = message
     window = crack.steady_window(geo.precrack_length, geo.length, load.steady_window)

@@ -222,9 +222,11 @@ def plot_G_v(summary: dict, path: Path) -> Path:
     ax.set_ylabel("G = W_eff H [r Wc]")
     ax.set_title(f"{_name(summary)}: G against v (labels: hold stretch)")
     ax.grid(alpha=0.3)
-    ax.legend(
-        fontsize="small", loc="upper left" if summary.get("gamma_0") is not None else "lower right"
-    )
+    if ax.get_legend_handles_labels()[0]:  # nothing to list where no level ran
+        ax.legend(
+            fontsize="small",
+            loc="upper left" if summary.get("gamma_0") is not None else "lower right",
+        )
     fig.tight_layout()
     return _save(fig, path)
 

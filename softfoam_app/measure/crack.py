@@ -172,6 +172,28 @@ def release_message(G: float | None, released: float | None) -> str | None:
     )
 
 
+# The strip's own far field (its strain energy per unit length ahead of the crack at the
+# end of the ramp) against G = W_eff H from the structure's mirror cell or closed form.
+FAR_FIELD_TOLERANCE = 0.02
+
+
+def far_field_message(G: float | None, far_field: float | None) -> str | None:
+    """The warning for a level whose strip stores, ahead of its crack, beyond
+    FAR_FIELD_TOLERANCE more or less than G = W_eff H per unit length, else None."""
+    if G is None or far_field is None or not G > 0:
+        return None
+    ratio = far_field / G
+    if abs(ratio - 1.0) <= FAR_FIELD_TOLERANCE:
+        return None
+    return (
+        f"ahead of the crack the strip stores {far_field:.4g} per unit length at the end of "
+        f"the ramp, {ratio - 1:+.1%} off G = W_eff H = {G:.4g}: its far field is not the "
+        "mirror cell's (walls that buckle, or are meshed unlike the cell's), so G is not "
+        "the energy this strip holds; read Gamma_0 from the energy it releases "
+        "(gamma_0_released, softfoam report)"
+    )
+
+
 def speed_change(times, tips, window: tuple[float, float], min_points: int = 3):
     """v over the far half of window divided by v over the near half (1 for a steady
     crack, below 1 for one that slows down, as on a rising R-curve); None where a half

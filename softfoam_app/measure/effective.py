@@ -38,7 +38,7 @@ from mpi4py import MPI
 from softfoam_app.case.geometry import is_lattice
 from softfoam_app.case.schema import MAX_STRETCH, Case
 from softfoam_app.errors import CaseError, SolverError
-from softfoam_app.geometry import lattice_layout, serpentine_layout
+from softfoam_app.geometry import lattice, lattice_layout, serpentine_layout
 from softfoam_app.geometry.cache import build_domain
 from softfoam_app.materials import closed_form, foam
 from softfoam_app.materials.closed_form import uniaxial_state
@@ -596,8 +596,6 @@ def buckled_column_curve(
     mirror cell's path."""
     import gmsh
     from dolfinx.io import gmsh as dolfinx_gmsh
-
-    from softfoam_app.geometry import lattice
 
     gmsh.initialize(interruptible=False)
     try:

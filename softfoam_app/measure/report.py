@@ -11,6 +11,7 @@ from pathlib import Path
 from softfoam_app.errors import SoftfoamError
 from softfoam_app.measure.crack import (
     batch_means,
+    far_field_message,
     fracture_energy_fit,
     release_message,
     unsteady_message,
@@ -109,6 +110,9 @@ def format_summary(summary: dict) -> str:
         off = lv.get("v") is not None and release_message(lv.get("G"), lv.get("G_released"))
         if off:
             lines.append(f"stretch {lv['stretch']:.3f}: {off}")
+        far = far_field_message(lv.get("G"), lv.get("G_far_field"))
+        if far:
+            lines.append(f"stretch {lv['stretch']:.3f}: {far}")
     fit = summary["fit"]
     if summary.get("gamma_0") is not None:
         lines.append(

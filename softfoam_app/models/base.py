@@ -50,6 +50,23 @@ def displacement_element(cell, elements: str):
 OSCILLATION_FLOOR = 1.0e-2
 
 
+def far_field_window(geometry) -> tuple[float, float] | None:
+    """The x-range whose strain energy per unit length is the strip's far-field G: from
+    one strip height ahead of the pre-crack's tip (half the uncracked ligament where that
+    is shorter) to the right end, which u_x = 0 makes a mirror line of the uniform state;
+    whole cells of a periodic structure. None for a strip without those lengths."""
+    try:
+        L, a0, H = geometry.length, geometry.precrack_length, geometry.height
+    except AttributeError:
+        return None
+    x0 = a0 + min(H, (L - a0) / 2)
+    cells = getattr(geometry, "cells_x", None)
+    if cells:
+        period = L / cells
+        x0 = L - max(1, int(np.floor((L - x0) / period + 1e-9))) * period
+    return float(x0), float(L)
+
+
 class PressureOscillation:
     """Checkerboard indicator of a P1 pressure, a number in [0, 4]:
 
@@ -234,6 +251,18 @@ class StripModel(ABC):
         if crack_form is None:
             crack_form = self.crack_density * dx
         self.strain_energy_form = fem.form(strain_form, jit_options=JIT_OPTIONS)
+        # The same energy in the far-field window only (far_field_G). Not for a model whose
+        # W_eff is its loading work (loading_path: the DN gel), which its strip need not store.
+        self.far_field_window = far_field_window(self.case.geometry)
+        self.far_field_form = None
+        if self.far_field_window is not None and self.loading_path is None:
+            x0, x1 = self.far_field_window
+            X = ufl.SpatialCoordinate(msh)
+            inside = ufl.conditional(ufl.And(ufl.gt(X[0], x0), ufl.lt(X[0], x1)), 1.0, 0.0)
+            far = ufl.Form(
+                [i.reconstruct(integrand=i.integrand() * inside) for i in strain_form.integrals()]
+            )
+            self.far_field_form = fem.form(far, jit_options=JIT_OPTIONS)
         self.crack_energy_form = fem.form(crack_form, jit_options=JIT_OPTIONS)
         # The power of the two rate terms at a step's mean rate, (w - w_n) / dt, which
         # accept() leaves in self.rate: the residual's rate terms tested with that rate,
@@ -345,6 +374,15 @@ class StripModel(ABC):
         self.top_displacement.value = (stretch - 1.0) * span * ramp
 
     # ------------------------------------------------------------------ measurements
+    def far_field_G(self) -> float | None:
+        """The strain energy per unit length of the strip (both halves) in the far-field
+        window: what G = W_eff H stands for, measured on the strip itself."""
+        if self.far_field_form is None:
+            return None
+        x0, x1 = self.far_field_window
+        sides = 2 if self.case.geometry.half_model else 1
+        return sides * self.assemble_scalar(self.far_field_form) / (x1 - x0)
+
     def assemble_scalar(self, form) -> float:
         return self.mesh.comm.allreduce(fem.assemble_scalar(form), op=MPI.SUM)
 

@@ -53,6 +53,11 @@ def test_energy_released_by_the_strip_is_W_H(finished_run):
         assert level["G_released"] == pytest.approx(level["G"], rel=0.05)
         assert level["G_released_stderr"] < 0.01 * level["G"]
     assert "G_released" not in summary["levels"][0]  # arrested: nothing is released
+    # what the strip stores ahead of its crack at the end of each ramp: the closed form's
+    # W_eff H, within what the pre-crack's field leaves in the window (0.5 % on the shipped strip)
+    for level in summary["levels"]:
+        assert level["G_far_field"] == pytest.approx(level["G"], rel=0.01)
+        assert "far_field_mismatch" not in level
 
 
 def test_resolved_case_reloads_to_the_same_case(finished_run):

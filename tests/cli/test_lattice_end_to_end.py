@@ -66,6 +66,17 @@ def test_strain_energy_falls_by_W_eff_H_per_unit_advance(summary):
         assert level["G_released"] == pytest.approx(level["G"], rel=0.03)
 
 
+def test_the_strip_stores_W_eff_H_ahead_of_its_crack(summary):
+    # At the end of the ramp the strip's strain energy per unit length in the window
+    # ahead of the crack is the far field G = W_eff H stands for; this lattice has no wall
+    # that its mirror cell holds straight, so the two agree and the run does not warn.
+    for level in summary["levels"]:
+        x0, x1 = level["far_field_window"]
+        assert x0 < x1 == pytest.approx(summary["lattice"]["length"])
+        assert level["G_far_field"] == pytest.approx(level["G"], rel=0.02)
+        assert "far_field_mismatch" not in level
+
+
 def test_gamma_0_and_geometry_report(summary):
     assert summary["gamma_0"] is not None and summary["gamma_0_error"] is None
     lat = summary["lattice"]

@@ -354,3 +354,25 @@ def test_a_lattice_crack_of_nine_to_eleven_ruptures_gets_three_batches():
         assert fit["v_batch_stderr"] > 0
     tip = 7.27 * np.arange(8)  # 8 records fill no three stretches of 3
     assert crack.batch_means(np.arange(8.0), tip) == {}
+
+
+def test_far_field_window_from_a_height_ahead_to_the_right_end():
+    from types import SimpleNamespace
+
+    from softfoam_app.models.base import far_field_window
+
+    # a continuum strip: one height ahead of the pre-crack, to the end
+    bulk = SimpleNamespace(length=60.0, precrack_length=10.0, height=10.0)
+    assert far_field_window(bulk) == (20.0, 60.0)
+    # a short ligament: its far half; a lattice: whole cells of 4.2
+    short = SimpleNamespace(length=67.2, precrack_length=16.8, height=54.6, cells_x=16)
+    assert far_field_window(short) == pytest.approx((42.0, 67.2))
+    assert far_field_window(SimpleNamespace(kind="mesh_file")) is None
+
+
+def test_far_field_message_beyond_two_per_cent():
+    from softfoam_app.measure.crack import far_field_message
+
+    assert far_field_message(0.55, 0.545) is None
+    assert "-3.3%" in far_field_message(0.55, 0.5321)
+    assert far_field_message(None, 0.5) is None and far_field_message(0.5, None) is None
