@@ -2,9 +2,12 @@
 # machine, hold levels from `softfoam effective`. Cost: not timed as shipped; the thin walls make it
 # the costliest small case. Full size: cases/paper/triangle.yaml.
 # Page: docs/examples/honeycomb.md (all straight-ligament lattices).
-# Not size-independent: this 9 % cell's height effect is not measured; Fig. 2.7's 20 %
-# triangle needs 11-13 % more G at equal crack speed on 8 rows than on 4 (at the source's
-# mesh, docs/verification/chapter2.md), about the zigzag honeycomb's growth a doubling.
+# Its horizontal walls buckle in the strip, where the mirror cell holds them straight, so
+# G = W_eff H overstates what the strip holds (the run warns; Fig. 2.7's 20 % triangle at
+# the source's mesh: 3-5 %, docs/theory/reduced_strip.md); read Gamma_0 from the energy
+# the strip releases (gamma_0_released). Not size-independent: this 9 % cell's height
+# effect is not measured; the 20 % triangle's, by the energy released, is -1.8 % from 4
+# to 8 rows at slow cracks (docs/verification/chapter2.md).
 name: triangle
 geometry:
   kind: triangle

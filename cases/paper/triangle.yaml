@@ -1,7 +1,9 @@
 # Full-size version of cases/triangle.yaml for a cluster (mpirun -n 64 softfoam run
 # cases/paper/triangle.yaml): the same lattice and solver on a strip 70 cells long and 18 rows high, pre-crack 8 cells;
 # hold levels as G (loading.hold_G), so that the stretches follow the height. Not run on
-# the development machine. Page: docs/examples/honeycomb.md.
+# the development machine. Page: docs/examples/honeycomb.md. Its horizontal walls buckle in
+# the strip, not in the mirror cell, so G = W_eff H overstates what the strip holds (the
+# run warns): read Gamma_0 from the energy it releases (gamma_0_released).
 name: triangle_paper
 geometry:
   kind: triangle
