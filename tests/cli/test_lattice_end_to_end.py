@@ -135,3 +135,31 @@ def test_curve_of_the_solid_is_the_closed_form(tmp_path):
     assert curve["modulus_ratio"] == pytest.approx(1.0, rel=1e-9)
     # Plane-strain incompressible neo-Hookean: initial modulus 4 mu (K/mu = 1000: 3.99).
     assert curve["solid_initial_modulus"] == pytest.approx(4 * 0.2, rel=0.01)
+
+
+def test_the_triangle_strip_stores_less_than_its_mirror_cell(tmp_path):
+    # The triangle's horizontal walls lie on its mirror cell's mirror lines, which hold
+    # them straight; in the strip they buckle, and it stores less than W_eff H ahead of its
+    # crack (an 8 x 4 strip at 20 %, 0.5 elements across, stretch 1.5: -2.4 %, measured
+    # 2026-12-24). The run records it and warns; the ramp alone, 13 s.
+    overrides = {
+        "geometry.kind": "triangle",
+        "geometry.volume_fraction": 0.2,
+        "geometry.fillet_radius": 0.5,
+        "geometry.half_model": "false",
+        "geometry.cells_x": 8,
+        "geometry.cells_y": 4,
+        "geometry.precrack_cells": 1,
+        "mesh.elements_across": 0.5,
+        "mesh.elements_across_far": 0.5,
+        "mesh.cache_dir": tmp_path / "meshes",
+        "loading.hold_stretches": "[1.5]",
+        "loading.max_time": 1.05,
+        "output.fields": "false",
+    }
+    sets = [item for k, v in overrides.items() for item in ("--set", f"{k}={v}")]
+    case = Path(__file__).parents[2] / "cases" / "honeycomb_zigzag.yaml"
+    assert main(["run", str(case), "--out", str(tmp_path / "run"), "--quiet", *sets]) == 0
+    (level,) = json.loads((tmp_path / "run" / "summary.json").read_text())["levels"]
+    assert 0.01 < 1 - level["G_far_field"] / level["G"] < 0.05
+    assert "W_eff H" in level["far_field_mismatch"]
