@@ -113,6 +113,8 @@ def run_level(
         state = restart.load_level(folder, model, integrator, tracker)
         t, next_output, hold_start = state["t"], state["next_output"], state["hold_start"]
         far_field = state.get("far_field_G")
+        if state.get("far_field_window"):
+            model.far_field_window = tuple(state["far_field_window"])
         history = state["history"]
         for name in columns:  # a checkpoint written before a column existed
             history.setdefault(name, [float("nan")] * len(history["t"]))
@@ -169,6 +171,7 @@ def run_level(
                 "next_output": next_output,
                 "hold_start": hold_start,
                 "far_field_G": far_field,
+                "far_field_window": list(model.far_field_window or []),
                 "history": history,
                 "attempts": len(next(iter(integrator.attempts.values()), [])),
                 "wall_seconds": prior_wall + time.perf_counter() - started,
@@ -214,7 +217,7 @@ def run_level(
             break
         if hold_start is None and t >= load.ramp_time:
             hold_start = len(history["t"]) - 1
-            far_field = model.far_field_G()
+            far_field = model.far_field_G(tip)
         if hold_start is not None and crack.arrested(
             history["t"][hold_start:],
             history["tip"][hold_start:],

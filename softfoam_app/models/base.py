@@ -50,15 +50,17 @@ def displacement_element(cell, elements: str):
 OSCILLATION_FLOOR = 1.0e-2
 
 
-def far_field_window(geometry) -> tuple[float, float] | None:
+def far_field_window(geometry, tip: float | None = None) -> tuple[float, float] | None:
     """The x-range whose strain energy per unit length is the strip's far-field G: from
-    one strip height ahead of the pre-crack's tip (half the uncracked ligament where that
-    is shorter) to the right end, which u_x = 0 makes a mirror line of the uniform state;
-    whole cells of a periodic structure. None for a strip without those lengths."""
+    one strip height ahead of the crack's tip (the pre-crack's, or tip; half the uncracked
+    ligament where that is shorter) to the right end, which u_x = 0 makes a mirror line of
+    the uniform state; whole cells of a periodic structure. None for a strip without
+    those lengths."""
     try:
         L, a0, H = geometry.length, geometry.precrack_length, geometry.height
     except AttributeError:
         return None
+    a0 = a0 if tip is None else min(max(a0, tip), L)
     x0 = a0 + min(H, (L - a0) / 2)
     cells = getattr(geometry, "cells_x", None)
     if cells:
@@ -257,8 +259,11 @@ class StripModel(ABC):
         self.far_field_form = None
         if self.far_field_window is not None and self.loading_path is None:
             x0, x1 = self.far_field_window
+            self._far_field_start = fem.Constant(msh, x0)
             X = ufl.SpatialCoordinate(msh)
-            inside = ufl.conditional(ufl.And(ufl.gt(X[0], x0), ufl.lt(X[0], x1)), 1.0, 0.0)
+            inside = ufl.conditional(
+                ufl.And(ufl.gt(X[0], self._far_field_start), ufl.lt(X[0], x1)), 1.0, 0.0
+            )
             far = ufl.Form(
                 [i.reconstruct(integrand=i.integrand() * inside) for i in strain_form.integrals()]
             )
@@ -374,12 +379,15 @@ class StripModel(ABC):
         self.top_displacement.value = (stretch - 1.0) * span * ramp
 
     # ------------------------------------------------------------------ measurements
-    def far_field_G(self) -> float | None:
+    def far_field_G(self, tip: float | None = None) -> float | None:
         """The strain energy per unit length of the strip (both halves) in the far-field
-        window: what G = W_eff H stands for, measured on the strip itself."""
+        window ahead of tip (far_field_window, kept in self.far_field_window): what G =
+        W_eff H stands for, measured on the strip itself."""
         if self.far_field_form is None:
             return None
+        self.far_field_window = far_field_window(self.case.geometry, tip)
         x0, x1 = self.far_field_window
+        self._far_field_start.value = x0
         sides = 2 if self.case.geometry.half_model else 1
         return sides * self.assemble_scalar(self.far_field_form) / (x1 - x0)
 

@@ -364,6 +364,8 @@ def test_far_field_window_from_a_height_ahead_to_the_right_end():
     # a continuum strip: one height ahead of the pre-crack, to the end
     bulk = SimpleNamespace(length=60.0, precrack_length=10.0, height=10.0)
     assert far_field_window(bulk) == (20.0, 60.0)
+    assert far_field_window(bulk, tip=25.0) == (35.0, 60.0)  # from a tip that has moved
+    assert far_field_window(bulk, tip=5.0) == (20.0, 60.0)  # never behind the pre-crack
     # a short ligament: its far half; a lattice: whole cells of 4.2
     short = SimpleNamespace(length=67.2, precrack_length=16.8, height=54.6, cells_x=16)
     assert far_field_window(short) == pytest.approx((42.0, 67.2))
