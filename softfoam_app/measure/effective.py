@@ -781,4 +781,7 @@ def effective_table(case: Case, stretches=None, targets=None) -> str:
         lines.append(f"{'G/(r Wc)':>10} {'stretch':>8}")
         for g, s in zip(targets, stretches_for_G(case, targets)[0]):
             lines.append(f"{g:10.4f} {'out of range' if s is None else f'{s:8.4f}':>8}")
+    caveat = mirror_cell_caveat(case.geometry.kind)
+    if caveat:
+        lines.append(f"note: {caveat}")
     return "\n".join(lines)
