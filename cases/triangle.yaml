@@ -1,6 +1,9 @@
-# Triangular cells (Fig. 2.7): l = 4.2 r, 9 % solid, fillets 1 r; a small strip for this
-# machine, hold levels from `softfoam effective`. Cost: not timed as shipped; the thin walls make it
-# the costliest small case. Full size: cases/paper/triangle.yaml.
+# Triangular cells (Fig. 2.7): l = 4.2 r, 9 % solid, fillets 0.4 r; a small strip (12 x 3
+# cells), hold levels from `softfoam effective`. Cost: its 0.11 r walls at 3 elements
+# across make 924k dofs; serially its first ramp steps were 3e-5 long (MUMPS's working
+# space raised twice), hours a level at least (2026-12-24, stopped after 6 min): a cluster
+# case. The Fig. 2.7 triangle that runs here is sweeps/fig2_7_small.yaml's (20 %, 0.5
+# elements across, 31k dofs, 3-8 min a level). Full size: cases/paper/triangle.yaml.
 # Page: docs/examples/honeycomb.md (all straight-ligament lattices).
 # Its horizontal walls buckle in the strip, where the mirror cell holds them straight, so
 # G = W_eff H overstates what the strip holds (the run warns; Fig. 2.7's 20 % triangle at
@@ -13,7 +16,7 @@ geometry:
   kind: triangle
   ligament_length: 4.2
   volume_fraction: 0.09
-  fillet_radius: 1.0
+  fillet_radius: 0.4  # the largest below the 0.409 r that fits these pores
   cells_x: 12
   cells_y: 3
   precrack_cells: 2

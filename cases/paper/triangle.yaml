@@ -9,7 +9,7 @@ geometry:
   kind: triangle
   ligament_length: 4.2
   volume_fraction: 0.09
-  fillet_radius: 1.0
+  fillet_radius: 0.4  # the largest below the 0.409 r that fits these pores
   cells_x: 70
   cells_y: 18
   precrack_cells: 8
