@@ -93,7 +93,7 @@ class MirrorCell:
     ):
         """body_force (self.body_force, 0 by default): a uniform load per unit area in -y on
         the solid, an imperfection that lets walls along the block's inner mirror lines
-        bow (buckled_block_curve); it does no work in energy_form."""
+        bow (buckled_column_curve); it does no work in energy_form."""
         missing = [name for name in EDGES if name not in markers]
         if missing:
             raise ValueError(f"markers lack {', '.join(missing)} (need {', '.join(EDGES)})")
