@@ -61,6 +61,9 @@ def test_parallel_run_matches_serial(shared_tmp):
         assert parallel["levels"][1]["G_released"] == pytest.approx(
             serial["levels"][1]["G_released"], rel=1e-6
         )
+        for par, ser in zip(parallel["levels"], serial["levels"]):  # summed over the ranks
+            assert par["G_far_field"] == pytest.approx(ser["G_far_field"], rel=1e-6)
+            assert par["far_field_window"] == ser["far_field_window"]
     world.Barrier()
 
 
@@ -95,5 +98,8 @@ def test_lattice_ruptures_match_serial(shared_tmp):
         np.testing.assert_allclose([e["t"] for e in ev_par], [e["t"] for e in ev_ser], rtol=1e-6)
         assert parallel["levels"][0]["W_eff"] == pytest.approx(
             serial["levels"][0]["W_eff"], rel=1e-8
+        )
+        assert parallel["levels"][0]["G_far_field"] == pytest.approx(
+            serial["levels"][0]["G_far_field"], rel=1e-6
         )
     world.Barrier()
