@@ -127,9 +127,9 @@ class MirrorCell:
         density = foam.strain_energy(F2, p, intact, mu, K)
         dx = ufl.dx(mesh)
         self.body_force = fem.Constant(mesh, 0.0)
-        v, _ = ufl.split(ufl.TestFunction(self.W))
-        residual = ufl.derivative(density * dx, self.w, ufl.TestFunction(self.W))
-        residual += self.body_force * v[1] * dx
+        test = ufl.TestFunction(self.W)
+        residual = ufl.derivative(density * dx, self.w, test)
+        residual += self.body_force * ufl.split(test)[0][1] * dx
         jacobian = ufl.derivative(residual, self.w, ufl.TrialFunction(self.W))
         self.energy_form = fem.form(density * dx)
         self.jacobian_form = fem.form(jacobian)
@@ -584,6 +584,23 @@ def effective_energies(case: Case, comm: MPI.Comm, partial: bool = False) -> dic
     return mirror_cell_curve(case, stretches, comm, partial=partial)
 
 
+def mesh_block(case: Case, rows: int, columns: int):
+    """A block of rows x columns mirror cells of the case's lattice, meshed as one on
+    this rank alone (gmsh's mesh data, with its facet tags lattice_layout.MARKERS), and
+    its (width, height)."""
+    import gmsh
+    from dolfinx.io import gmsh as dolfinx_gmsh
+
+    gmsh.initialize(interruptible=False)
+    try:
+        gmsh.option.setNumber("General.Terminal", 0)
+        gmsh.model.add("block")
+        size = lattice.generate_cell(gmsh, case.geometry, case.mesh, rows, columns)
+        return dolfinx_gmsh.model_to_mesh(gmsh.model, MPI.COMM_SELF, 0, gdim=2), size
+    finally:
+        gmsh.finalize()
+
+
 def buckled_column_curve(
     case: Case, rows: int, imperfection: float, stretches, columns: int = 1
 ) -> list[dict]:
@@ -594,23 +611,12 @@ def buckled_column_curve(
     area in -y (H the column's height) drives it to each stretch, which is then balanced
     again without it (benchmarks/buckled_column.py). rows = 1, imperfection = 0: the
     mirror cell's path."""
-    import gmsh
-    from dolfinx.io import gmsh as dolfinx_gmsh
-
-    gmsh.initialize(interruptible=False)
-    try:
-        gmsh.option.setNumber("General.Terminal", 0)
-        gmsh.model.add("column")
-        width, height = lattice.generate_cell(gmsh, case.geometry, case.mesh, rows, columns)
-        data = dolfinx_gmsh.model_to_mesh(gmsh.model, MPI.COMM_SELF, 0, gdim=2)
-    finally:
-        gmsh.finalize()
-    markers = {name: lattice.MARKERS[name] for name in ("left", "right", "bottom", "top")}
+    data, (width, height) = mesh_block(case, rows, columns)
     mat = case.material
     cell = MirrorCell(
         data.mesh,
         data.facet_tags,
-        markers,
+        lattice_layout.MARKERS,
         mat.shear_modulus,
         mat.bulk_modulus,
         (width, height),

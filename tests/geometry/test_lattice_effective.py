@@ -7,22 +7,12 @@ import pytest
 from mpi4py import MPI
 
 from softfoam_app.case.loading import case_from_dict
-from softfoam_app.geometry import lattice, lattice_layout
-from softfoam_app.measure.effective import effective_energy_curve
+from softfoam_app.geometry import lattice_layout
+from softfoam_app.measure.effective import effective_energy_curve, mesh_block
 
 
 def block_curve(case, rows, columns, stretches, elements="P1P1"):
-    import gmsh
-    from dolfinx.io import gmsh as dolfinx_gmsh
-
-    gmsh.initialize(interruptible=False)
-    gmsh.option.setNumber("General.Terminal", 0)
-    gmsh.model.add("block")
-    try:
-        size = lattice.generate_cell(gmsh, case.geometry, case.mesh, rows=rows, columns=columns)
-        data = dolfinx_gmsh.model_to_mesh(gmsh.model, MPI.COMM_SELF, 0, gdim=2)
-    finally:
-        gmsh.finalize()
+    data, size = mesh_block(case, rows, columns)
     return effective_energy_curve(
         data.mesh, data.facet_tags, lattice_layout.MARKERS, case.material, stretches, size, elements
     )
