@@ -1,15 +1,19 @@
 """Time one assembly of a case's Newton system (and of its strain energy, assembled after
-every step): dolfinx's PETSc assembler against the CSR route of softfoam_app.solve.assembly, and
-the kernels compiled with dolfinx's default flags against softfoam_app.models.kernels.JIT_OPTIONS.
+every step): dolfinx's PETSc assembler against the CSR route of softfoam_app.solve.assembly,
+dolfinx's Newton residual (with its lifting of the Dirichlet conditions) against the
+integrator's lifting-free one, and the kernels compiled with dolfinx's default flags against
+softfoam_app.models.kernels.JIT_OPTIONS; and the Jacobian's integrals one by one (by cell
+tag: a reduced strip's lattice and its continuum).
 
     .venv/bin/python benchmarks/assembly.py cases/honeycomb_zigzag.yaml [--set KEY=VALUE]
     .venv/bin/mpiexec -n 2 .venv/bin/python benchmarks/assembly.py cases/honeycomb_zigzag.yaml
     ... --repeat 20 --out results/assembly.json
 
-The state is the case's initial one at its first hold stretch (the matrix values do not
-change the cost). Each variant is timed --repeat times after one warm-up; the table gives
-the median and the smallest, in ms, the largest over ranks, and each median's ratio to
-dolfinx's default (PETSc assembler, default flags). It also prints the largest difference
+The state is the case's initial one with the top at its first hold stretch (the matrix
+values do not change the cost); a reduced strip's continuum is fitted first. Each variant
+is timed --repeat times after one warm-up; the table gives the median and the smallest, in
+ms, the largest over ranks, and each median's ratio to the first row of its quantity
+(dolfinx's default: PETSc assembler, default flags). It also prints the largest difference
 between the Jacobians of the two routes, relative to the matrix norm, which must be
 round-off. The machine is shared: compare the ratios of one invocation.
 """
@@ -21,6 +25,9 @@ import json
 import time
 from pathlib import Path
 
+import softfoam_app  # noqa: F401, I001  (dolfinx_solver, where present, before dolfinx)
+
+# isort: split
 import numpy as np
 import ufl
 from dolfinx import fem
@@ -29,13 +36,13 @@ from dolfinx.jit import get_options as get_jit_options
 from mpi4py import MPI
 from petsc4py import PETSc
 
-import softfoam_app  # noqa: F401  (orders the MPI libraries before dolfinx)
 from softfoam_app.case.loading import load_case
 from softfoam_app.geometry.cache import build_domain
 from softfoam_app.measure.effective import hold_levels
+from softfoam_app.measure.homogenise import fit_for_case
 from softfoam_app.models import make_model
 from softfoam_app.models.kernels import JIT_OPTIONS
-from softfoam_app.solve.assembly import CsrJacobian
+from softfoam_app.solve.assembly import CsrJacobian, LiftingFreeResidual, satisfy_bcs
 
 DEFAULT_FLAGS = {"cffi_extra_compile_args": get_jit_options()["cffi_extra_compile_args"]}
 
@@ -60,10 +67,13 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     comm = MPI.COMM_WORLD
     case = load_case(args.case, args.overrides)
-    model = make_model(build_domain(case, comm), case)
-    model.initial_state()
     stretches, _ = hold_levels(case, comm)
-    model.set_time(0.0, stretches[0])
+    reduced = getattr(case.geometry, "reduced", False)  # (a lattice's key only)
+    law = fit_for_case(case, stretches, comm).law if reduced else None
+    model = make_model(build_domain(case, comm), case, law)
+    model.initial_state()
+    model.set_time(case.loading.ramp_time, stretches[0])
+    satisfy_bcs(model.w, model.bcs)
     x = fem_petsc.create_vector(model.W)
     fem_petsc.assign(model.w, x)
 
@@ -79,6 +89,12 @@ def main(argv=None) -> int:
                 local.set(0.0)
             fem_petsc.assemble_vector(b, residual)
             b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
+
+        newton_b = fem_petsc.create_vector(model.W)
+        lifting_free = LiftingFreeResidual(residual, model.bcs, model.w)
+
+        def dolfinx_newton_residual():
+            fem_petsc.assemble_residual(None, x, newton_b, model.w, residual, jacobian, model.bcs)
 
         A_petsc = fem_petsc.create_matrix(jacobian)
 
@@ -97,6 +113,16 @@ def main(argv=None) -> int:
                 lambda: model.assemble_scalar(energy),
             ),
             ("residual", "residual", assemble_residual),
+            (
+                "Newton residual",
+                "residual, lifting and conditions (dolfinx's)",
+                dolfinx_newton_residual,
+            ),
+            (
+                "Newton residual",
+                "residual and conditions, no lifting",
+                lambda: lifting_free(None, x, newton_b),
+            ),
             ("Jacobian", "Jacobian, PETSc assembler", assemble_petsc),
             ("Jacobian", "Jacobian, CSR route", lambda: csr(None, x, A_csr, A_csr)),
         )
@@ -112,6 +138,26 @@ def main(argv=None) -> int:
                 }
             )
         matrices[flags_name] = (A_petsc, A_csr)
+
+    by_integral = []  # the Jacobian's integrals one by one, through the CSR route
+    for tag in sorted({i.subdomain_id() for i in model.jacobian.integrals()}, key=str):
+        part = ufl.Form([i for i in model.jacobian.integrals() if i.subdomain_id() == tag])
+        compiled = fem.form(part, jit_options=JIT_OPTIONS)
+        csr = fem.create_matrix(compiled)
+
+        def assemble_part(compiled=compiled, csr=csr):
+            csr.set_value(0.0)
+            fem.assemble_matrix(csr, compiled)  # (its pattern lacks other tags' rows)
+
+        median, best = timed(assemble_part, args.repeat, comm)
+        by_integral.append(
+            {
+                "cell_tag": str(tag),
+                "metadata": [dict(i.metadata()) for i in part.integrals()],
+                "median_ms": 1e3 * median,
+                "min_ms": 1e3 * best,
+            }
+        )
 
     reference = matrices["default flags"][0]
     norm = reference.norm()
@@ -138,6 +184,10 @@ def main(argv=None) -> int:
                 f"{r['min_ms']:.2f} | {r['ratio_to_default']:.2f}x |"
             )
         print(
+            "Jacobian by cell tag (CSR route, JIT_OPTIONS): "
+            + ", ".join(f"{r['cell_tag']} {r['median_ms']:.2f} ms" for r in by_integral)
+        )
+        print(
             "Jacobian against the PETSc assembler with default flags, relative to its norm: "
             + ", ".join(f"{k} {v:.1e}" for k, v in differences.items())
         )
@@ -154,6 +204,7 @@ def main(argv=None) -> int:
                         "repeat": args.repeat,
                         "jit_options": JIT_OPTIONS,
                         "rows": rows,
+                        "jacobian_by_cell_tag": by_integral,
                         "relative_difference": differences,
                     },
                     indent=1,

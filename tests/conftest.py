@@ -218,6 +218,34 @@ def check_csr_jacobian_equals_petsc_assembly(comm, tmp_path):
     assert difference.norm() <= 1e-12 * reference.norm()
 
 
+def check_lifting_free_residual(comm, tmp_path):
+    """The integrator's residual without lifting (solve.assembly.LiftingFreeResidual) is
+    dolfinx's assemble_residual at a state that satisfies the Dirichlet conditions, and
+    not at one that does not (the condition its use rests on: satisfy_bcs first)."""
+    from dolfinx import fem
+    from dolfinx.fem import petsc as fem_petsc
+
+    from softfoam_app.solve.assembly import LiftingFreeResidual, satisfy_bcs
+
+    model = deformed_model(comm, tmp_path)
+    model.set_time(model.case.loading.ramp_time, 1.3)  # the top's condition is not zero
+    residual, jacobian = fem.form(model.residual), fem.form(model.jacobian)
+    x = fem_petsc.create_vector(model.W)
+    reference, lifting_free = x.duplicate(), x.duplicate()
+    callback = LiftingFreeResidual(residual, model.bcs, model.w)
+    differences = []
+    for satisfied in (False, True):
+        if satisfied:
+            satisfy_bcs(model.w, model.bcs)
+        fem_petsc.assign(model.w, x)
+        fem_petsc.assemble_residual(None, x, reference, model.w, residual, jacobian, model.bcs)
+        callback(None, x, lifting_free)
+        lifting_free.axpy(-1.0, reference)
+        differences.append(lifting_free.norm() / reference.norm())
+    assert differences[0] > 1e-3
+    assert differences[1] <= 1e-14
+
+
 def check_nan_state_gives_nan_residual(comm, tmp_path):
     from dolfinx import fem
     from dolfinx.fem import petsc as fem_petsc

@@ -252,33 +252,39 @@ class CellLaw:
         C = F2.T * F2
         s, t = ufl.sqrt(C[1, 1]), ufl.sqrt(C[0, 0])
         shear_ratio = C[0, 1] ** 2 * ufl.exp(-2 * ufl.ln(ufl.det(F2)))  # q / (1 - q)
-        pieces = self.pieces()
-        origins = self._origins()
-        last = len(origins) - 1
+        value = {name: self._ufl_function(s, name) for name in self.pieces() if name != "v"}
+        r = ufl.ln(t / value["l"])
+        a = [value[f"a{j}"] for j in range(2, self.degree + 1)]
         ops = {"max": ufl.max_value, "where": ufl.conditional}
+        return value["w"] + lateral * self._offset_energy(r, a, ops) + value["g"] / 2 * shear_ratio
 
-        def piece(index):
-            d = s - float(origins[index])
-            value = {}
-            for name, p in pieces.items():
-                if name == "v":
-                    continue
-                if name in POSITIVE and index in (0, last):
-                    value[name] = ufl.exp(float(p[index][0]) + float(p[index][1]) * d)
-                else:
-                    value[name] = _poly(p[index], d)
-            r = ufl.ln(t / value["l"])
-            a = [value[f"a{j}"] for j in range(2, self.degree + 1)]
-            return (
-                value["w"] + lateral * self._offset_energy(r, a, ops) + value["g"] / 2 * shear_ratio
-            )
+    def _ufl_function(self, s, name: str):
+        """One of the law's functions of s (w, l, g, v or an a_j) in UFL: its piece's
+        coefficients and origin picked by s (a chain of conditionals over constants, whose
+        derivatives vanish), then one polynomial in d = s - origin, or the exponential of
+        its linear part below the first knot and above the last for the positive ones.
+        One expression however many knots, where a chain of whole pieces would make the
+        kernels evaluate, and differentiate, every piece at every point."""
+        import ufl
 
-        expression = piece(len(origins) - 1)
-        for index in range(len(origins) - 2, -1, -1):
-            expression = ufl.conditional(
-                ufl.lt(s, float(origins[index + 1])), piece(index), expression
-            )
-        return expression
+        origins = self._origins()
+        coefficients = np.asarray(self.pieces()[name])
+
+        def pick(values):
+            expression = ufl.as_ufl(float(values[-1]))
+            for index in range(len(values) - 2, -1, -1):
+                expression = ufl.conditional(
+                    ufl.lt(s, float(origins[index + 1])), float(values[index]), expression
+                )
+            return expression
+
+        d = s - pick(origins)
+        c = [pick(coefficients[:, k]) for k in range(4)]
+        inner = _poly(c, d)
+        if name not in POSITIVE:
+            return inner
+        outside = ufl.Or(ufl.lt(s, float(origins[1])), ufl.ge(s, float(origins[-1])))
+        return ufl.conditional(outside, ufl.exp(c[0] + c[1] * d), inner)
 
     def viscosity_fraction(self, F2):
         """f(s) of a UFL in-plane deformation gradient F2 (s = sqrt(C22)): the continuum's
@@ -287,23 +293,7 @@ class CellLaw:
             return None
         import ufl
 
-        s = ufl.sqrt((F2.T * F2)[1, 1])
-        pieces, origins = self.pieces()["v"], self._origins()
-        last = len(origins) - 1
-
-        def piece(index):
-            d = s - float(origins[index])
-            c = pieces[index]
-            if index in (0, last):
-                return ufl.exp(float(c[0]) + float(c[1]) * d)
-            return _poly(c, d)
-
-        expression = piece(last)
-        for index in range(last - 1, -1, -1):
-            expression = ufl.conditional(
-                ufl.lt(s, float(origins[index + 1])), piece(index), expression
-            )
-        return expression
+        return self._ufl_function(ufl.sqrt((F2.T * F2)[1, 1]), "v")
 
     def summary(self) -> dict:
         return {

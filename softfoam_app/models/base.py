@@ -26,7 +26,7 @@ import ufl
 from dolfinx import fem
 from mpi4py import MPI
 
-from softfoam_app.geometry.lattice_layout import CONTINUUM_TAG
+from softfoam_app.geometry.lattice_layout import CONTINUUM_TAG, SOLID_TAG
 from softfoam_app.materials.scatter import scatter_factor
 from softfoam_app.models.kernels import JIT_OPTIONS
 
@@ -228,7 +228,14 @@ class StripModel(ABC):
         with eta times its factor (a reduced strip: the lattice's cells and the
         continuum's); None: eta over dx."""
         msh, mat = self.mesh, self.case.material
-        dx_vertex = ufl.dx(msh, metadata={"quadrature_rule": "vertex", "quadrature_degree": 1})
+        vertex_rule = {"quadrature_rule": "vertex", "quadrature_degree": 1}
+        if self.resolved is None:
+            dx_vertex = ufl.dx(msh, metadata=vertex_rule)
+        else:  # a reduced strip: the kinetics are zero on the continuum's cells, skip them
+            tags = self.domain.cell_tags
+            dx_vertex = ufl.Measure("dx", domain=msh, subdomain_data=tags)(
+                SOLID_TAG, metadata=vertex_rule
+            )
         eta = fem.Constant(msh, mat.viscosity)
         mobility = fem.Constant(msh, mat.mobility)
         rates = ufl.split(self.rate)

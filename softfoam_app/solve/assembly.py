@@ -8,6 +8,14 @@ rank; docs/bench/README.md, "Assembly through dolfinx's CSR matrix"):
   owned rows into the PETSc matrix through a map PETSc builds once: a Jacobian in 31 ms
   instead of 45 ms, the same matrix (difference 0 serial, 2e-18 on 2 ranks).
 - The form kernels are compiled with models.kernels.JIT_OPTIONS (see there).
+
+The residual skips dolfinx's lifting (apply_lifting), which adds J (g - x) for the
+Dirichlet dofs' values g: the integrator starts every Newton solve from a state that
+already holds g (satisfy_bcs), and Newton keeps it there (the Jacobian's rows there are
+the identity and the residual's entries x - g are zero), so the lifting adds exact zeros.
+It cost as much as the residual itself: on a reduced strip every continuum node's phi and
+p are Dirichlet dofs, so the lifting computes the Jacobian of each continuum cell
+(26 ms against 9 ms for the residual on a 32-row strip; docs/performance.md).
 """
 
 from __future__ import annotations
@@ -46,6 +54,39 @@ class CsrJacobian:
         fem.assemble_matrix(self.csr, self.form, self.bcs, diag=1.0)
         self.csr.scatter_reverse()
         A.setValuesCOO(self.csr.data[: self.entries], addv=PETSc.InsertMode.INSERT_VALUES)
+
+
+def satisfy_bcs(function: fem.Function, bcs) -> None:
+    """Set the Dirichlet dofs of function (owned and ghosts) to their conditions' values."""
+    for bc in bcs:
+        bc.set(function.x.array)
+
+
+class LiftingFreeResidual:
+    """SNES residual callback: the residual at x with x - g in the Dirichlet rows, as
+    dolfinx's assemble_residual, without the lifting (valid where x satisfies the
+    conditions, as satisfy_bcs makes the starting guess; see the module docstring)."""
+
+    def __init__(self, form: fem.Form, bcs, u: fem.Function):
+        self.form, self.bcs, self.u = form, list(bcs), u
+
+    def __call__(self, snes, x: PETSc.Vec, b: PETSc.Vec) -> None:
+        x.ghostUpdate(PETSc.InsertMode.INSERT, PETSc.ScatterMode.FORWARD)
+        fem_petsc.assign(x, self.u)
+        with b.localForm() as local:
+            local.set(0.0)
+        fem_petsc.assemble_vector(b, self.form)
+        b.ghostUpdate(PETSc.InsertMode.ADD, PETSc.ScatterMode.REVERSE)
+        fem_petsc.set_bc(b, self.bcs, x0=x, alpha=-1.0)
+        b.ghostUpdate(PETSc.InsertMode.INSERT, PETSc.ScatterMode.FORWARD)
+
+
+def use_lifting_free_residual(problem: fem_petsc.NonlinearProblem, bcs) -> LiftingFreeResidual:
+    """Replace a NonlinearProblem's residual assembly (one form) by LiftingFreeResidual;
+    every solve must then start from a state that satisfies bcs (satisfy_bcs)."""
+    callback = LiftingFreeResidual(problem.F, bcs, problem.u)
+    problem.solver.setFunction(callback, problem.b)
+    return callback
 
 
 def use_csr_jacobian(problem: fem_petsc.NonlinearProblem, bcs) -> CsrJacobian:

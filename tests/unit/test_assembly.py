@@ -1,5 +1,7 @@
 """The Jacobian assembled through dolfinx's CSR matrix (softfoam_app.solve.assembly) equals
-dolfinx's own PETSc assembly, and the kernels' compiler flags keep NaN visible.
+dolfinx's own PETSc assembly, the residual without lifting equals dolfinx's at a state that
+satisfies the Dirichlet conditions (and not at one that does not), and the kernels' compiler
+flags keep NaN visible.
 
 tests/mpi/test_assembly_parallel.py runs the same checks on 2 ranks."""
 
@@ -7,6 +9,7 @@ import numpy as np
 from conftest import (
     TINY_STRIP,
     check_csr_jacobian_equals_petsc_assembly,
+    check_lifting_free_residual,
     check_nan_state_gives_nan_residual,
     deformed_model,
 )
@@ -15,6 +18,10 @@ from mpi4py import MPI
 
 def test_csr_jacobian_equals_petsc_assembly(tmp_path):
     check_csr_jacobian_equals_petsc_assembly(MPI.COMM_SELF, tmp_path)
+
+
+def test_lifting_free_residual(tmp_path):
+    check_lifting_free_residual(MPI.COMM_SELF, tmp_path)
 
 
 def test_nan_state_gives_nan_residual(tmp_path):
@@ -44,7 +51,8 @@ def test_assembly_benchmark_runs_and_compares(tmp_path):
         == 0
     )
     result = json.loads(out.read_text())
-    assert len(result["rows"]) == 8
+    assert len(result["rows"]) == 12
+    assert result["jacobian_by_cell_tag"]
     assert all(r["median_ms"] > 0 for r in result["rows"])
     assert max(result["relative_difference"].values()) < 1e-12
 

@@ -371,3 +371,61 @@ def test_viscosity_factor_multiplies_the_continuums_viscous_fraction():
         two.errors["viscosity"]["viscous_fraction"] == one.errors["viscosity"]["viscous_fraction"]
     )
     assert two.errors["viscosity"]["factor"] == 2.0
+
+
+def test_ufl_law_is_the_numpy_law_on_every_piece():
+    """The UFL density and viscous fraction equal the numpy law's at states on every piece
+    of s (below the first knot, each interval, above the last) and on both sides of the
+    offset range, with shear: one cell's F each (P1, constant in a cell)."""
+    import ufl
+    from dolfinx import fem
+    from dolfinx import mesh as dmesh
+    from mpi4py import MPI
+
+    from softfoam_app.materials.continuum import CellLaw
+    from softfoam_app.models.kernels import JIT_OPTIONS
+
+    knots = (1.0, 1.3, 1.7, 2.2, 2.6)
+    law = CellLaw(
+        knots=knots,
+        energy=(0.0, 0.02, 0.07, 0.15, 0.22),
+        stress=(0.0, 0.12, 0.13, 0.17, 0.19),
+        lateral=(1.0, 0.93, 0.86, 0.8, 0.77),
+        lateral_slope=(-0.3, -0.2, -0.15, -0.1, -0.05),
+        offsets=((0.05, 0.01), (0.06, 0.012), (0.08, -0.01), (0.1, 0.02), (0.12, 0.0)),
+        offset_slopes=((0.0, 0.0), (0.02, 0.01), (0.05, 0.0), (0.04, 0.01), (0.02, 0.0)),
+        offset_range=(-0.1, 0.15),
+        shear=(0.01, 0.012, 0.02, 0.03, 0.035),
+        shear_slope=(0.004, 0.01, 0.03, 0.02, 0.01),
+        viscosity=(0.09, 0.12, 0.3, 0.5, 0.6),
+        viscosity_slope=(0.1, 0.3, 0.5, 0.3, 0.1),
+    )
+    msh = dmesh.create_rectangle(MPI.COMM_SELF, [[0.0, 0.0], [1.0, 1.0]], [24, 2])
+    u = fem.Function(fem.functionspace(msh, ("Lagrange", 1, (2,))))
+    # s from 0.8 to 3.0 along x, t from 0.4 to 1.2 (r from about -0.8 to 0.4), J > 0
+    u.interpolate(
+        lambda x: np.stack([0.05 * np.sin(8 * x[0]) - 0.2 * x[0], (2.2 * x[0] - 0.2) * x[1]])
+    )
+    F2 = ufl.Identity(2) + ufl.grad(u)
+    point = np.array([[1 / 3, 1 / 3]])
+    cells = np.arange(msh.topology.index_map(2).size_local, dtype=np.int32)
+
+    def at_cells(expression):
+        compiled = fem.Expression(expression, point, jit_options=JIT_OPTIONS)
+        return compiled.eval(msh, cells).reshape(len(cells), -1)
+
+    F = at_cells(F2).reshape(-1, 2, 2)
+    C = np.einsum("nki,nkj->nij", F, F)
+    t, s = np.sqrt(C[:, 0, 0]), np.sqrt(C[:, 1, 1])
+    q = C[:, 0, 1] ** 2 / (C[:, 0, 0] * C[:, 1, 1])
+    r = np.log(t / law.functions(s)["l"])
+    pieces = np.searchsorted(np.array(knots), s, side="right")
+    assert set(pieces) == set(range(len(knots) + 1))  # every piece visited
+    assert r.min() < law.offset_range[0] and r.max() > law.offset_range[1]
+    assert np.abs(q).max() > 1e-3
+    np.testing.assert_allclose(
+        at_cells(law.density(F2))[:, 0], law.energy_at(t, s, q), rtol=1e-12, atol=1e-14
+    )
+    np.testing.assert_allclose(
+        at_cells(law.viscosity_fraction(F2))[:, 0], law.functions(s)["v"], rtol=1e-12
+    )
