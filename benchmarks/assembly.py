@@ -42,7 +42,7 @@ from softfoam_app.measure.effective import hold_levels
 from softfoam_app.measure.homogenise import fit_for_case
 from softfoam_app.models import make_model
 from softfoam_app.models.kernels import JIT_OPTIONS
-from softfoam_app.solve.assembly import CsrJacobian, LiftingFreeResidual, satisfy_bcs
+from softfoam_app.solve.assembly import CsrJacobian, LiftingFreeResidual
 
 DEFAULT_FLAGS = {"cffi_extra_compile_args": get_jit_options()["cffi_extra_compile_args"]}
 
@@ -73,7 +73,8 @@ def main(argv=None) -> int:
     model = make_model(build_domain(case, comm), case, law)
     model.initial_state()
     model.set_time(case.loading.ramp_time, stretches[0])
-    satisfy_bcs(model.w, model.bcs)
+    for bc in model.bcs:  # the state holds its conditions, as Newton's does in a hold
+        bc.set(model.w.x.array)
     x = fem_petsc.create_vector(model.W)
     fem_petsc.assign(model.w, x)
 
@@ -91,7 +92,7 @@ def main(argv=None) -> int:
             b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
 
         newton_b = fem_petsc.create_vector(model.W)
-        lifting_free = LiftingFreeResidual(residual, model.bcs, model.w)
+        lifting_free = LiftingFreeResidual(residual, model.bcs, model.w, jacobian)
 
         def dolfinx_newton_residual():
             fem_petsc.assemble_residual(None, x, newton_b, model.w, residual, jacobian, model.bcs)

@@ -219,31 +219,36 @@ def check_csr_jacobian_equals_petsc_assembly(comm, tmp_path):
 
 
 def check_lifting_free_residual(comm, tmp_path):
-    """The integrator's residual without lifting (solve.assembly.LiftingFreeResidual) is
-    dolfinx's assemble_residual at a state that satisfies the Dirichlet conditions, and
-    not at one that does not (the condition its use rests on: satisfy_bcs first)."""
+    """The integrator's residual (solve.assembly.LiftingFreeResidual) is dolfinx's
+    assemble_residual: without its lifting at a state that holds the Dirichlet conditions
+    (holds_bcs), with it at one that does not (where leaving it out would differ)."""
     from dolfinx import fem
     from dolfinx.fem import petsc as fem_petsc
 
-    from softfoam_app.solve.assembly import LiftingFreeResidual, satisfy_bcs
+    from softfoam_app.solve.assembly import LiftingFreeResidual, holds_bcs
 
     model = deformed_model(comm, tmp_path)
     model.set_time(model.case.loading.ramp_time, 1.3)  # the top's condition is not zero
     residual, jacobian = fem.form(model.residual), fem.form(model.jacobian)
     x = fem_petsc.create_vector(model.W)
-    reference, lifting_free = x.duplicate(), x.duplicate()
-    callback = LiftingFreeResidual(residual, model.bcs, model.w)
-    differences = []
-    for satisfied in (False, True):
-        if satisfied:
-            satisfy_bcs(model.w, model.bcs)
+    reference, ours = x.duplicate(), x.duplicate()
+    callback = LiftingFreeResidual(residual, model.bcs, model.w, jacobian)
+
+    def difference(lift: bool) -> float:
         fem_petsc.assign(model.w, x)
         fem_petsc.assemble_residual(None, x, reference, model.w, residual, jacobian, model.bcs)
-        callback(None, x, lifting_free)
-        lifting_free.axpy(-1.0, reference)
-        differences.append(lifting_free.norm() / reference.norm())
-    assert differences[0] > 1e-3
-    assert differences[1] <= 1e-14
+        callback.lift = lift
+        callback(None, x, ours)
+        ours.axpy(-1.0, reference)
+        return ours.norm() / reference.norm()
+
+    assert not holds_bcs(model.w, model.bcs)
+    assert difference(lift=False) > 1e-3
+    assert difference(lift=True) <= 1e-14
+    for bc in model.bcs:
+        bc.set(model.w.x.array)
+    assert holds_bcs(model.w, model.bcs)
+    assert difference(lift=False) <= 1e-14
 
 
 def check_nan_state_gives_nan_residual(comm, tmp_path):

@@ -10,12 +10,15 @@ rank; docs/bench/README.md, "Assembly through dolfinx's CSR matrix"):
 - The form kernels are compiled with models.kernels.JIT_OPTIONS (see there).
 
 The residual skips dolfinx's lifting (apply_lifting), which adds J (g - x) for the
-Dirichlet dofs' values g: the integrator starts every Newton solve from a state that
-already holds g (satisfy_bcs), and Newton keeps it there (the Jacobian's rows there are
-the identity and the residual's entries x - g are zero), so the lifting adds exact zeros.
-It cost as much as the residual itself: on a reduced strip every continuum node's phi and
-p are Dirichlet dofs, so the lifting computes the Jacobian of each continuum cell
-(26 ms against 9 ms for the residual on a 32-row strip; docs/performance.md).
+Dirichlet dofs' values g, where Newton starts from a state that already holds g
+(holds_bcs): Newton keeps it there (the Jacobian's rows there are the identity and the
+residual's entries x - g are zero), so the lifting would add zeros. It cost as much as
+the residual itself: on a reduced strip every continuum node's phi and p are Dirichlet
+dofs, so the lifting computes the Jacobian of each continuum cell (26 ms against 9 ms for
+the residual on a 32-row strip; docs/performance.md). Where the values have moved since
+the last solve (the loading ramp) the residual lifts as dolfinx's does: the first Newton
+step then carries the boundary's increment into the interior, where a state with the
+increment on the boundary's nodes alone can fold the cells beside it.
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ from __future__ import annotations
 import numpy as np
 from dolfinx import fem
 from dolfinx.fem import petsc as fem_petsc
+from mpi4py import MPI
 from petsc4py import PETSc
 
 
@@ -56,19 +60,29 @@ class CsrJacobian:
         A.setValuesCOO(self.csr.data[: self.entries], addv=PETSc.InsertMode.INSERT_VALUES)
 
 
-def satisfy_bcs(function: fem.Function, bcs) -> None:
-    """Set the Dirichlet dofs of function (owned and ghosts) to their conditions' values."""
+def holds_bcs(function: fem.Function, bcs, rtol: float = 1e-12) -> bool:
+    """Whether function's Dirichlet dofs hold their conditions' values within rtol (of
+    the largest value) on every rank; where they do, they are set to them exactly."""
+    values = function.x.array.copy()
     for bc in bcs:
-        bc.set(function.x.array)
+        bc.set(values)
+    scale = 1.0 + float(np.abs(values).max(initial=0.0))
+    near = bool(np.abs(values - function.x.array).max(initial=0.0) <= rtol * scale)
+    comm = function.function_space.mesh.comm
+    if not comm.allreduce(near, op=MPI.LAND):
+        return False
+    function.x.array[:] = values
+    return True
 
 
 class LiftingFreeResidual:
     """SNES residual callback: the residual at x with x - g in the Dirichlet rows, as
-    dolfinx's assemble_residual, without the lifting (valid where x satisfies the
-    conditions, as satisfy_bcs makes the starting guess; see the module docstring)."""
+    dolfinx's assemble_residual, with its lifting only while `lift` is set (needed where
+    x does not hold the conditions; see the module docstring)."""
 
-    def __init__(self, form: fem.Form, bcs, u: fem.Function):
-        self.form, self.bcs, self.u = form, list(bcs), u
+    def __init__(self, form: fem.Form, bcs, u: fem.Function, jacobian: fem.Form):
+        self.form, self.bcs, self.u, self.jacobian = form, list(bcs), u, jacobian
+        self.lift = False
 
     def __call__(self, snes, x: PETSc.Vec, b: PETSc.Vec) -> None:
         x.ghostUpdate(PETSc.InsertMode.INSERT, PETSc.ScatterMode.FORWARD)
@@ -76,15 +90,17 @@ class LiftingFreeResidual:
         with b.localForm() as local:
             local.set(0.0)
         fem_petsc.assemble_vector(b, self.form)
+        if self.lift:
+            fem_petsc.apply_lifting(b, [self.jacobian], bcs=[self.bcs], x0=[x], alpha=-1.0)
         b.ghostUpdate(PETSc.InsertMode.ADD, PETSc.ScatterMode.REVERSE)
         fem_petsc.set_bc(b, self.bcs, x0=x, alpha=-1.0)
         b.ghostUpdate(PETSc.InsertMode.INSERT, PETSc.ScatterMode.FORWARD)
 
 
 def use_lifting_free_residual(problem: fem_petsc.NonlinearProblem, bcs) -> LiftingFreeResidual:
-    """Replace a NonlinearProblem's residual assembly (one form) by LiftingFreeResidual;
-    every solve must then start from a state that satisfies bcs (satisfy_bcs)."""
-    callback = LiftingFreeResidual(problem.F, bcs, problem.u)
+    """Replace a NonlinearProblem's residual assembly (one form) by LiftingFreeResidual,
+    returned: set its `lift` before each solve (not holds_bcs)."""
+    callback = LiftingFreeResidual(problem.F, bcs, problem.u, problem.J)
     problem.solver.setFunction(callback, problem.b)
     return callback
 

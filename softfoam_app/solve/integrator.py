@@ -53,7 +53,7 @@ from softfoam_app import log
 from softfoam_app.models.base import StripModel
 from softfoam_app.models.kernels import JIT_OPTIONS
 from softfoam_app.solve.assembly import (
-    satisfy_bcs,
+    holds_bcs,
     use_csr_jacobian,
     use_lifting_free_residual,
 )
@@ -191,7 +191,7 @@ class TimeIntegrator:
         )
         self.snes = self.problem.solver
         self.jacobian = use_csr_jacobian(self.problem, model.bcs)
-        use_lifting_free_residual(self.problem, model.bcs)
+        self.residual = use_lifting_free_residual(self.problem, model.bcs)
         # Staggered halves assemble only the block they solve (same pattern, fewer terms).
         self.block_jacobians = None
         if solver.strategy == "staggered" and hasattr(model, "block_jacobian"):
@@ -316,7 +316,8 @@ class TimeIntegrator:
         """One bound-constrained Newton solve from the current state and bounds:
         (converged, iterations)."""
         start = time.perf_counter()
-        satisfy_bcs(self.model.w, self.model.bcs)  # the residual has no lifting (assembly)
+        # Lift the residual only where the conditions' values have moved (assembly).
+        self.residual.lift = not holds_bcs(self.model.w, self.model.bcs)
         if self.fixed_pattern:
             ok, its, linear = self._fixed_pattern_newton()
         else:
