@@ -162,20 +162,23 @@ class Solver(Section):
     """SNES relative tolerance on the residual norm."""
     atol: Positive = 1.0e-9
     """SNES absolute tolerance on the residual norm."""
-    active_set: Literal["reduced", "fixed_pattern"] = "reduced"
+    active_set: Literal["reduced", "fixed_pattern", "reduced_kept"] = "reduced"
     """How the bound-constrained Newton solves its linear systems. reduced: PETSc's
     vinewtonrsls, which extracts the matrix of the free dofs, a different size whenever the
     active set changes, so the direct solver analyses it afresh every iteration.
     fixed_pattern: the same active-set Newton with the bound dofs eliminated in place (rows
     and columns zeroed, 1 on the diagonal), so the matrix keeps one sparsity pattern and
-    its symbolic factorisation is reused. See docs/bench for what each costs."""
+    its symbolic factorisation is reused. reduced_kept: vinewtonrsls's reduced matrix,
+    kept while the active set does not change, so that the direct solver analyses it only
+    when it does: the same iterates as reduced, 1.3-1.4x faster on tall reduced strips.
+    See docs/performance.md for what each costs."""
     linear_solver: Literal["lu", "lagged_lu"] = "lu"
     """How each Newton iteration's linear system is solved. lu: a fresh LU factorisation
     (MUMPS) of the Jacobian every iteration. lagged_lu (needs active_set fixed_pattern):
     GMRES on the current Jacobian, right-preconditioned by the last LU factorisation, which
     is kept across Newton iterations and time steps and redone only when GMRES needed more
     than lagged_lu_iterations iterations or failed. The Newton iterates agree with lu's to
-    lagged_lu_rtol. See docs/bench for what each costs."""
+    lagged_lu_rtol. See docs/performance.md for what each costs."""
     lagged_lu_iterations: Annotated[int, Field(ge=1, le=200)] = 8
     """lagged_lu: refactorise for the next solve when GMRES needed more iterations than
     this; a solve that fails within 5 times as many is redone on a fresh factorisation."""

@@ -4,7 +4,8 @@ Each step solves the fully coupled (u, p, phi) system with backward Euler in the
 (or variable-step BDF2 through the last two accepted states, solver.time_scheme bdf2) and
 0 <= phi <= phi_n as SNES variable bounds (vinewtonrsls; or the same active-set Newton
 on a matrix of fixed sparsity, solver.active_set fixed_pattern, whose systems
-solver.linear_solver lagged_lu solves by GMRES on a kept factorisation), starting from the
+solver.linear_solver lagged_lu solves by GMRES on a kept factorisation; or on
+vinewtonrsls's reduced matrix kept while the active set holds, reduced_kept), starting from the
 last accepted state carried on at its rate (solver.predictor linear) or from that state
 itself (constant). Step control:
 - a step whose SNES fails is rejected and retried at a quarter of its size;
@@ -117,6 +118,7 @@ class Statistics:
     rejected_nonfinite: int = 0  # failed steps whose state held NaN or inf
     direct_solver: bool = True  # a (possibly lagged) LU factorisation is counted
     factorisations: int = 0  # numeric LU factorisations (one per solve unless lagged_lu)
+    analyses: int = 0  # reduced_kept: submatrices extracted afresh (the solver's analyses)
     max_healing: float = 0.0  # largest rise of phi over an accepted step
     max_pressure_oscillation: float = 0.0  # largest checkerboard indicator seen
     mumps_workspace_percent: int | None = None  # ICNTL(14) once raised, else None
@@ -148,6 +150,7 @@ class Statistics:
             "newton_per_accepted_step": self.newton_iterations / steps,
             "linear_solves": self.linear_solves,
             "lu_factorisations": self.factorisations if self.direct_solver else None,
+            "reduced_kept_analyses": self.analyses,
             "linear_solves_per_accepted_step": self.linear_solves / steps,
             "alternate_iterations": self.alternate_iterations,
             "alternate_iterations_per_accepted_step": self.alternate_iterations / steps,
@@ -202,6 +205,7 @@ class TimeIntegrator:
         self.lower = self.problem.x.duplicate()
         self.upper = self.problem.x.duplicate()
         self.fixed_pattern = solver.active_set == "fixed_pattern"
+        self.own_newton = solver.active_set in ("fixed_pattern", "reduced_kept")
         self.lagged = solver.linear_solver == "lagged_lu"
         self.direct = self.lagged or (
             options.get("ksp_type") == "preonly" and options.get("pc_type") in ("lu", "cholesky")
@@ -209,6 +213,7 @@ class TimeIntegrator:
         if self.fixed_pattern:
             # Zeroed rows and columns keep their entries: the pattern never changes.
             self.problem.A.setOption(PETSc.Mat.Option.KEEP_NONZERO_PATTERN, True)
+        if self.own_newton:
             self._dx = self.problem.x.duplicate()
             self._rhs = self.problem.x.duplicate()
             self.ksp = (
@@ -217,6 +222,9 @@ class TimeIntegrator:
                 else self.snes.getKSP()
             )  # from the same options
             self._kept = None  # lagged_lu: the matrix whose factorisation is kept
+            # reduced_kept: the free dofs' submatrix, its index set and vectors, kept
+            # while the free set does not change (so MUMPS keeps its analysis).
+            self._free_set = None
         n_owned = self.lower.getLocalSize()
         mechanics = np.ones(n_owned, dtype=bool)
         mechanics[model.phi_owned] = False
@@ -318,8 +326,8 @@ class TimeIntegrator:
         start = time.perf_counter()
         # Lift the residual only where the conditions' values have moved (assembly).
         self.residual.lift = not holds_bcs(self.model.w, self.model.bcs)
-        if self.fixed_pattern:
-            ok, its, linear = self._fixed_pattern_newton()
+        if self.own_newton:
+            ok, its, linear = self._own_newton()
         else:
             self.problem.solve()
             its = self.snes.getIterationNumber()
@@ -352,7 +360,7 @@ class TimeIntegrator:
         return ksp
 
     def _linear_solve(self, A: PETSc.Mat, rhs: PETSc.Vec, dx: PETSc.Vec) -> tuple[bool, int]:
-        """Solve A dx = rhs for _fixed_pattern_newton: (converged, linear iterations).
+        """Solve A dx = rhs for _own_newton (fixed_pattern): (converged, linear iterations).
 
         lu: the KSP of the SNES (preonly LU), a numeric factorisation of A every call.
         lagged_lu: GMRES on A preconditioned by the factorisation of a kept copy of an
@@ -386,13 +394,16 @@ class TimeIntegrator:
                 return False, total
             fresh = True
 
-    def _fixed_pattern_newton(self) -> tuple[bool, int, int]:
-        """solver.active_set fixed_pattern: the reduced-space active-set Newton of
-        vinewtonrsls (same active set, same step, same projection, same convergence
-        tests) with the active dofs eliminated in place, by zeroing their rows and columns
-        and putting 1 on the diagonal, instead of extracting the inactive submatrix. The
-        matrix keeps its size and sparsity, so the direct solver's symbolic factorisation
-        (ordering and analysis) is done once and reused by every later factorisation.
+    def _own_newton(self) -> tuple[bool, int, int]:
+        """solver.active_set fixed_pattern or reduced_kept: the reduced-space active-set
+        Newton of vinewtonrsls (same active set, same step, same projection, same
+        convergence tests) with its linear systems solved so that the direct solver's
+        symbolic factorisation (ordering and analysis) is reused. fixed_pattern eliminates
+        the active dofs in place, by zeroing their rows and columns and putting 1 on the
+        diagonal: the matrix keeps its size and sparsity, so the analysis is done once.
+        reduced_kept extracts the free dofs' submatrix as vinewtonrsls does, but keeps it
+        (and so MUMPS's analysis) for as long as the free set stays the same, refilling its
+        values each iteration (_reduced_solve).
 
         Returns (converged, Newton iterations, linear iterations)."""
         problem, snes, cfg = self.problem, self.snes, self.model.case.solver
@@ -414,7 +425,10 @@ class TimeIntegrator:
             free = ((xa > lower + ACTIVE_TOLERANCE) | (f < 0.0)) & (
                 (xa < upper - ACTIVE_TOLERANCE) | (f > 0.0)
             )
-            fnorm = np.sqrt(comm.allreduce(float(np.dot(f[free], f[free]))))
+            # Not np.dot: numpy's BLAS threads would keep spinning on the cores that the
+            # other ranks assemble on (a 2-rank Jacobian took twice as long).
+            free_f = f[free]
+            fnorm = np.sqrt(comm.allreduce(float(np.sum(free_f * free_f))))
             if not np.isfinite(fnorm):
                 break
             if its == 0:
@@ -427,17 +441,20 @@ class TimeIntegrator:
             if its >= cfg.max_iterations:
                 break
             snes.computeJacobian(x, A, A)
-            active = np.nonzero(~free)[0].astype(PETSc.IntType) + start_row
-            A.zeroRowsColumns(active, diag=1.0)
-            r = rhs.getArray()
-            r[:] = -f
-            r[~free] = 0.0
-            del r
-            solved, n = self._linear_solve(A, rhs, dx)
+            if self.fixed_pattern:
+                active = np.nonzero(~free)[0].astype(PETSc.IntType) + start_row
+                A.zeroRowsColumns(active, diag=1.0)
+                r = rhs.getArray()
+                r[:] = -f
+                r[~free] = 0.0
+                del r
+                solved, n = self._linear_solve(A, rhs, dx)
+            else:
+                solved, n = self._reduced_solve(A, free, f, dx, start_row)
             linear += n
-            its += 1
-            if not solved:
+            if not solved:  # as vinewtonrsls: a failed linear solve is no iteration
                 break
+            its += 1
             x.axpy(1.0, dx)
             x.pointwiseMax(x, self.lower)
             x.pointwiseMin(x, self.upper)
@@ -445,6 +462,39 @@ class TimeIntegrator:
         x.ghostUpdate(PETSc.InsertMode.INSERT, PETSc.ScatterMode.FORWARD)
         fem_petsc.assign(x, self.model.w)
         return ok, its, linear
+
+    def _reduced_solve(
+        self, A: PETSc.Mat, free: np.ndarray, f: np.ndarray, dx: PETSc.Vec, start_row: int
+    ) -> tuple[bool, int]:
+        """reduced_kept: solve the free dofs' block of A dx = -f (dx = 0 on the active
+        dofs), in a submatrix kept from the last solve where the free set is the same on
+        every rank (its values refilled, so the LU factorisation reuses its analysis) and
+        extracted afresh, with the solver reset, where it changed. Returns (converged,
+        linear iterations)."""
+        comm = self.model.mesh.comm
+        kept = self._free_set
+        same = kept is not None and kept[0].shape == free.shape and np.array_equal(kept[0], free)
+        same = comm.allreduce(same, op=_land())
+        ksp = self.ksp
+        if same:
+            _, rows, sub, sub_x, sub_b = kept
+            A.createSubMatrix(rows, rows, submat=sub)
+        else:
+            self._forget_factorisation()
+            index = (np.nonzero(free)[0] + start_row).astype(PETSc.IntType)
+            rows = PETSc.IS().createGeneral(index, comm=comm)
+            sub = A.createSubMatrix(rows, rows)
+            sub_x, sub_b = sub.createVecs()
+            self._free_set = (free.copy(), rows, sub, sub_x, sub_b)
+            self.stats.analyses += 1
+        sub_b.getArray()[:] = -f[free]
+        ksp.setOperators(sub, sub)
+        ksp.solve(sub_b, sub_x)
+        step = dx.getArray()
+        step[:] = 0.0
+        step[free] = sub_x.getArray(readonly=True)
+        del step
+        return ksp.getConvergedReason() > 0, ksp.getIterationNumber()
 
     def _staggered(self) -> tuple[bool, int]:
         """Alternate (u, p) and phi solves until phi changes by < staggered_tolerance.
@@ -605,13 +655,22 @@ class TimeIntegrator:
             self.dt = min(self.dt, cfg.dt_max)
             return t + dt, dt
 
+    def _forget_factorisation(self) -> None:
+        """fixed_pattern and reduced_kept: drop the kept factorisation (and reduced_kept's
+        submatrix), so that the next solve analyses its matrix afresh."""
+        if self._free_set is not None:
+            for obj in self._free_set[1:]:
+                obj.destroy()
+            self._free_set = None
+        self.ksp.reset()
+
     def _raise_mumps_workspace(self, t: float) -> bool:
         """After a solve that failed at its first factorisation: when MUMPS ran out of
         working space there on any rank, double ICNTL(14) for every later factorisation
         and say so (True); False otherwise, or once it is at MUMPS_WORKSPACE_MAX."""
         if not self.direct:
             return False
-        ksp = self.ksp if self.fixed_pattern else self.snes.getKSP()
+        ksp = self.ksp if self.own_newton else self.snes.getKSP()
         short = ksp.getPC().getFailedReason() == PETSc.PC.FailedReason.FACTOR_OUTMEMORY
         comm = self.model.mesh.comm
         if not comm.allreduce(bool(short), op=MPI.LOR):
@@ -623,6 +682,8 @@ class TimeIntegrator:
             return False
         database[key] = min(max(2 * now, 2 * MUMPS_WORKSPACE_DEFAULT), MUMPS_WORKSPACE_MAX)
         self.stats.mumps_workspace_percent = int(database.getInt(key))
+        if self.own_newton:
+            self._forget_factorisation()  # its analysis sized the space: analyse again
         log.info(
             f"t = {t:.6g}: MUMPS ran out of working space; its ICNTL(14) goes from "
             f"{now} to {self.stats.mumps_workspace_percent} % for the rest of the run"

@@ -145,7 +145,8 @@ class BorderedNewton:
         self.free = ((xa > self.lower + ACTIVE_TOLERANCE) | (f < 0.0)) & (
             (xa < self.upper - ACTIVE_TOLERANCE) | (f > 0.0)
         )
-        local = float(np.dot(f[self.free], f[self.free]))
+        free_f = f[self.free]  # not np.dot: its BLAS threads spin on other ranks' cores
+        local = float(np.sum(free_f * free_f))
         return float(np.sqrt(m.mesh.comm.allreduce(local)))
 
     def _project(self) -> None:

@@ -211,3 +211,36 @@ def test_three_size_extrapolations_of_both_methods():
     assert result["steady"]["wall_seconds"] == 15.0 and result["steady"]["factorisations"] == 30
     assert result["time_stepping"]["gamma_0"] == pytest.approx(g, rel=1e-4)
     assert result["time_stepping"]["factorisations"] is None
+
+
+def test_solver_phases_splits_a_run_by_phase(tmp_path, capsys):
+    import json
+
+    from benchmarks import solver_phases
+
+    log = """\
+MatSolve             200 1.0 1.0000e+00 1.0 6.47e+08 1.0 0.0e+00 0.0e+00 0.0e+00  3 52  0
+MatLUFactorSym        50 1.0 2.0000e+00 1.0 0.00e+00 0.0 0.0e+00 0.0e+00 0.0e+00 11  0  0
+MatLUFactorNum       200 1.0 4.0000e+00 1.0 2.72e+08 1.0 0.0e+00 0.0e+00 0.0e+00 25 22  0
+MatCreateSubMats     200 1.0 5.0000e-01 1.0 0.00e+00 0.0 0.0e+00 0.0e+00 0.0e+00  3  0  0
+SNESFunctionEval     300 1.0 1.5000e+00 1.0 0.00e+00 0.0 0.0e+00 0.0e+00 0.0e+00 11  0  0
+SNESJacobianEval     200 1.0 3.0000e+00 1.0 2.94e+08 1.0 0.0e+00 0.0e+00 0.0e+00 37 24  0
+"""
+    for name, solve in (("a", 20.0), ("b", 10.0)):
+        folder = tmp_path / name
+        folder.mkdir()
+        level = {"solver": {"newton_iterations": 200, "accepted_steps": 80}, "final_tip": 1.0}
+        summary = {"ranks": 1, "levels": [level], "wall_seconds": {"solve": solve}}
+        (folder / "summary.json").write_text(json.dumps(summary))
+        (tmp_path / f"{name}.log_view.txt").write_text(log)
+    out = tmp_path / "phases.json"
+    solver_phases.main([f"a={tmp_path / 'a'}", f"b={tmp_path / 'b'}", "--json", str(out)])
+    rows = json.loads(out.read_text())
+    assert [r["speed_up"] for r in rows] == [1.0, 2.0]
+    assert rows[0]["analyses"] == 50
+    assert rows[0]["ms_per_iteration"]["lu_numeric"] == pytest.approx(20.0)
+    assert rows[0]["ms_per_iteration"]["submatrix"] == pytest.approx(2.5)
+    assert rows[1]["ms_per_iteration"]["solve"] == pytest.approx(50.0)
+    assert "b " in capsys.readouterr().out
+    with pytest.raises(SystemExit, match="no -log_view output"):
+        solver_phases.main([f"c={tmp_path / 'a' / 'missing'}"])

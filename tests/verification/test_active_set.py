@@ -1,4 +1,5 @@
-"""solver.active_set = fixed_pattern against PETSc's reduced-space VI (vinewtonrsls).
+"""solver.active_set = fixed_pattern and reduced_kept against PETSc's reduced-space VI
+(vinewtonrsls).
 
 fixed_pattern is the same active-set Newton with the bound dofs eliminated in place
 (rows and columns zeroed, 1 on the diagonal) instead of cut out: the same active set, step,
@@ -9,7 +10,9 @@ convergence may stop one iteration apart, at the same state). What it is for: th
 sparsity pattern, so the direct solver analyses it once, where vinewtonrsls analyses the
 reduced matrix at every iteration; PETSc's own event counts check both. With the fixed
 pattern, solver.linear_solver lagged_lu keeps a factorisation inside GMRES: the same
-iterates again, with fewer numeric factorisations (PETSc's count).
+iterates again, with fewer numeric factorisations (PETSc's count). reduced_kept solves
+vinewtonrsls's own reduced matrix, kept while the active set does not change: the same
+iterations again, with an analysis only where the set changed (PETSc's count).
 
 The tests marked mpi pass under `mpiexec -n 2 python -m mpi4py -m pytest -m mpi FILE`.
 """
@@ -27,16 +30,17 @@ def symbolic_factorisations() -> int:
 
 
 @pytest.mark.mpi
+@pytest.mark.parametrize("own", ["fixed_pattern", "reduced_kept"])
 @pytest.mark.parametrize("strategy", ["monolithic", "staggered"])
-def test_fixed_pattern_takes_the_same_iterations(tmp_path, strategy):
+def test_own_newton_takes_the_same_iterations(tmp_path, strategy, own):
     runs = {}
-    for active_set in ("reduced", "fixed_pattern"):
+    for active_set in ("reduced", own):
         case = tiny_strip(
             tmp_path, {"strategy": strategy, "active_set": active_set, "staggered_tolerance": 1e-9}
         )
         _, integrator, history = fixed_steps(case, f"as_{strategy}_{active_set}_")
         runs[active_set] = (integrator.stats, history)
-    (reduced, phi_reduced), (fixed, phi_fixed) = runs["reduced"], runs["fixed_pattern"]
+    (reduced, phi_reduced), (fixed, phi_fixed) = runs["reduced"], runs[own]
     assert float((phi_reduced[0] - phi_reduced[-1]).max()) > 1e-3  # the damage moved
     for k, (a, b) in enumerate(zip(phi_reduced, phi_fixed)):
         assert np.abs(a - b).max() < 1e-10, k
@@ -70,6 +74,20 @@ def test_fixed_pattern_analyses_the_matrix_once(tmp_path):
     assert newton > 6 and symbolic == newton  # one analysis per iteration
     symbolic, newton = counts["fixed_pattern"]
     assert newton > 6 and symbolic == 1  # one analysis for all of them
+
+
+def test_reduced_kept_analyses_only_a_changed_active_set(tmp_path):
+    """reduced_kept: one analysis per submatrix extracted afresh (its own count equals
+    PETSc's), fewer than the iterations, and more than one (the set changes as the
+    damage grows)."""
+    PETSc.Log.begin()
+    before = symbolic_factorisations()
+    case = tiny_strip(tmp_path, {"active_set": "reduced_kept"})
+    _, integrator, _ = fixed_steps(case, "as_kept_")
+    stats = integrator.stats.as_dict()
+    symbolic = symbolic_factorisations() - before
+    assert symbolic == stats["reduced_kept_analyses"]
+    assert 1 < symbolic < stats["newton_iterations"]
 
 
 def numeric_factorisations() -> int:

@@ -173,7 +173,8 @@ def test_cli_level_reports_the_failure(tmp_path):
 
 
 @pytest.mark.mpi
-def test_a_factorisation_short_of_working_space_is_redone_with_more(tmp_path):
+@pytest.mark.parametrize("active_set", ["reduced", "reduced_kept"])
+def test_a_factorisation_short_of_working_space_is_redone_with_more(tmp_path, active_set):
     # A negative ICNTL(14) gives MUMPS less working space than its own estimate: the DN
     # gel's incompressible u-p system then runs out of it (MUMPS error -9), as the shipped
     # DN strip did at steps of 1e-4 and below with the default 20 %. The step is redone at
@@ -185,7 +186,9 @@ def test_a_factorisation_short_of_working_space_is_redone_with_more(tmp_path):
 
     dn_case = Path(__file__).parents[1] / "cases" / "tiny_dn_strip.yaml"
     overrides = [f"mesh.cache_dir={tmp_path}", "output.fields=false"]
-    short = [*overrides, "material.pressure_law=degrading"]
+    # reduced_kept analyses its kept matrix again with the new space (a kept analysis
+    # would keep the old one).
+    short = [*overrides, "material.pressure_law=degrading", f"solver.active_set={active_set}"]
     case = load_case(dn_case, [*short, "solver.petsc_options={mat_mumps_icntl_14: -90}"])
     model = DNGelModel(build_domain(case), case)
     integrator = TimeIntegrator(model, prefix="fail_workspace_")
