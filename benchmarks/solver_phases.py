@@ -4,7 +4,8 @@
     .venv/bin/python benchmarks/solver_phases.py NAME=DIR ... [--json FILE]
 
 For each run (NAME=DIR: its results folder, whose -log_view output is DIR.log_view.txt
-beside it or DIR/log_view.txt inside): Newton iterations, accepted steps, the levels'
+beside it or DIR/log_view.txt inside; or NAME=X.summary.json, a kept summary with
+X.log_view.txt beside it): Newton iterations, accepted steps, the levels'
 solve seconds and the seconds of each PETSc phase (the Jacobian and the residual
 assembly, the LU factorisation's numeric and symbolic parts with the number of analyses,
 the triangular solves, the extraction of the reduced matrix), each phase's milliseconds
@@ -34,12 +35,17 @@ PHASES = {
 
 
 def read_run(name: str, folder: Path) -> dict:
-    candidates = (folder.with_name(folder.name + ".log_view.txt"), folder / "log_view.txt")
+    if folder.name.endswith(".summary.json"):  # a kept summary, its log beside it
+        stem = folder.name.removesuffix(".summary.json")
+        candidates, summary_file = (folder.with_name(stem + ".log_view.txt"),), folder
+    else:
+        candidates = (folder.with_name(folder.name + ".log_view.txt"), folder / "log_view.txt")
+        summary_file = folder / "summary.json"
     log = next((p for p in candidates if p.exists()), None)
     if log is None:
         raise SystemExit(f"{name}: no -log_view output beside or in {folder}")
     events = parse_log_view(log.read_text())
-    summary = json.loads((folder / "summary.json").read_text())
+    summary = json.loads(summary_file.read_text())
     levels = summary["levels"]
     iterations = sum(lv["solver"]["newton_iterations"] for lv in levels)
     row = {

@@ -244,3 +244,8 @@ SNESJacobianEval     200 1.0 3.0000e+00 1.0 2.94e+08 1.0 0.0e+00 0.0e+00 0.0e+00
     assert "b " in capsys.readouterr().out
     with pytest.raises(SystemExit, match="no -log_view output"):
         solver_phases.main([f"c={tmp_path / 'a' / 'missing'}"])
+    # a kept summary with its log beside it, as in docs/results
+    (tmp_path / "k.summary.json").write_text((tmp_path / "a" / "summary.json").read_text())
+    (tmp_path / "k.log_view.txt").write_text(log)
+    solver_phases.main([f"k={tmp_path / 'k.summary.json'}", "--json", str(out)])
+    assert json.loads(out.read_text())[0]["analyses"] == 50
