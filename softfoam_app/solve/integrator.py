@@ -494,7 +494,10 @@ class TimeIntegrator:
         step[:] = 0.0
         step[free] = sub_x.getArray(readonly=True)
         del step
-        return ksp.getConvergedReason() > 0, ksp.getIterationNumber()
+        solved, its = ksp.getConvergedReason() > 0, ksp.getIterationNumber()
+        if not solved:  # a failed factorisation is not reused: the next solve starts afresh
+            self._forget_factorisation()
+        return solved, its
 
     def _staggered(self) -> tuple[bool, int]:
         """Alternate (u, p) and phi solves until phi changes by < staggered_tolerance.
