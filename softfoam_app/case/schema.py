@@ -170,7 +170,7 @@ class Solver(Section):
     and columns zeroed, 1 on the diagonal), so the matrix keeps one sparsity pattern and
     its symbolic factorisation is reused. reduced_kept: vinewtonrsls's reduced matrix,
     kept while the active set does not change, so that the direct solver analyses it only
-    when it does: the same iterates as reduced, 1.3-1.4x faster on tall reduced strips.
+    when it does: the same iterates as reduced, 1.2-1.4x faster on tall reduced strips.
     See docs/performance.md for what each costs."""
     linear_solver: Literal["lu", "lagged_lu"] = "lu"
     """How each Newton iteration's linear system is solved. lu: a fresh LU factorisation
