@@ -33,7 +33,7 @@ invocation (reused runs keep the times they were measured with: delete a folder 
 A run whose folder holds run.json and a finished summary.json is reused, so an interrupted
 benchmark goes on where it stopped. Writes bench.json, bench.png (|error| against wall time,
 log-log, Pareto front per scene) and table.md to the output folder and prints the table.
-docs/bench/README.md holds a --quick run's output, with what each column means.
+docs/results/bench_quick/ holds --quick runs' output (table.md: what each column means).
 """
 
 from __future__ import annotations

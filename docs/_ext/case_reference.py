@@ -64,13 +64,13 @@ def _reference() -> str:
 
 
 _PAGES = {
-    "docs/bench": "performance",
+    "docs/performance.md": "performance",
     "docs/stability.md": "stability",
     "docs/scenes/uniaxial.md": "DN gel, uniaxial",
     "docs/scenes/dn_composite.md": "shear lag",
 }
 _PAGE_FILES = {
-    "docs/bench": "performance.md",
+    "docs/performance.md": "performance.md",
     "docs/stability.md": "stability.md",
     "docs/scenes/uniaxial.md": "scenes/uniaxial.md",
     "docs/scenes/dn_composite.md": "scenes/dn_composite.md",

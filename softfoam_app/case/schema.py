@@ -144,16 +144,16 @@ class Solver(Section):
     which grows like dt^2 phi''. The next step is sized to meet it (it may shrink to a tenth
     a step), so steps shorten while a ligament's damage accelerates towards its rupture,
     before Newton fails. null: off (the steps follow target_iterations and damage_increment
-    only). See docs/bench, "Time discretisation and step control"."""
+    only). See docs/performance.md, "Time stepping: the honeycomb"."""
     time_scheme: Literal["euler", "bdf2"] = "euler"
     """Time discretisation of the rates (the phase kinetics and the viscous stress): euler,
     backward Euler (first order); bdf2, the variable-step two-step backward differentiation
     formula through the last two accepted states (second order; backward Euler for a
-    level's first step). See docs/bench, "Time discretisation and step control"."""
+    level's first step). See docs/performance.md, "Time stepping: the honeycomb"."""
     predictor: Literal["constant", "linear"] = "linear"
     """Newton's starting guess for a step: the last accepted state (constant), or that state
     carried on at the last accepted step's rate, w_n + dt (w_n - w_n-1)/dt_n (linear; the
-    bounds then project it). See docs/bench for what each costs."""
+    bounds then project it). See docs/performance.md for what each costs."""
     target_iterations: Annotated[int, Field(ge=1, le=50)] = 5
     """Steps grow while Newton needs fewer iterations than this and shrink above it."""
     max_iterations: Annotated[int, Field(ge=2, le=200)] = 12

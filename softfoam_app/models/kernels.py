@@ -1,7 +1,8 @@
 """Compiler flags for the form kernels of every model (and the mirror cell's).
 
 Measured with benchmarks/assembly.py on the default honeycomb (24k dofs, 8.9k cells, one
-rank; docs/bench/README.md, "Assembly through dolfinx's CSR matrix"):
+rank; docs/performance.md, "What was measured and not adopted", its last item, and
+docs/results/assembly/):
 - The kernels of finite-strain energies are chains of divisions, powers and logarithms.
   -funsafe-math-optimizations (reassociation, reciprocals) with -fno-math-errno lets the C
   compiler vectorise them: residual 5.6 -> 2.3 ms, strain energy 3.1 -> 0.8 ms, and with

@@ -2,7 +2,8 @@
 matrix.
 
 Measured with benchmarks/assembly.py on the default honeycomb (24k dofs, 8.9k cells, one
-rank; docs/bench/README.md, "Assembly through dolfinx's CSR matrix"):
+rank; docs/performance.md, "What was measured and not adopted", its last item, and
+docs/results/assembly/):
 - dolfinx's PETSc assembler places each cell's 12 x 12 block with MatSetValuesLocal;
   dolfinx's MatrixCSR places it directly, and one MatSetValuesCOO call then copies the
   owned rows into the PETSc matrix through a map PETSc builds once: a Jacobian in 31 ms

@@ -81,7 +81,7 @@ DEFAULT_PETSC = {
     "mat_mumps_icntl_7": 2,
     # No MUMPS scaling (its automatic choice scales rows and columns at every numeric
     # factorisation): 0.86x the LU time on the default honeycomb, 2.3-2.5 % fewer Newton
-    # iterations on the bulk strip, the same steps and Gamma_0 (docs/bench, "MUMPS scaling").
+    # iterations on the bulk strip, the same steps and Gamma_0 (docs/results/mumps_scaling/).
     "mat_mumps_icntl_8": 0,
 }
 # Options of the MUMPS factor, created after SNES set-up: they must stay in the options

@@ -1,6 +1,6 @@
 """The integrator's PETSc defaults reach the MUMPS factorisation, and a case's
 solver.petsc_options override them: AMF ordering (ICNTL(7) = 2) and no scaling
-(ICNTL(8) = 0, docs/bench "MUMPS scaling"), read back from the factor MUMPS used."""
+(ICNTL(8) = 0, docs/results/mumps_scaling/), read back from the factor MUMPS used."""
 
 import pytest
 from conftest import fixed_steps, tiny_strip
