@@ -473,7 +473,7 @@ class TimeIntegrator:
         linear iterations)."""
         comm = self.model.mesh.comm
         kept = self._free_set
-        same = kept is not None and kept[0].shape == free.shape and np.array_equal(kept[0], free)
+        same = kept is not None and np.array_equal(kept[0], free)
         same = comm.allreduce(same, op=_land())
         ksp = self.ksp
         if same:
