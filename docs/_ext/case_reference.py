@@ -58,23 +58,24 @@ def _reference() -> str:
     text = re.sub(r"^#(#+) ", r"\1 ", text, flags=re.MULTILINE)
     text = text.replace(f"`{reference.COMMAND}`", "`softfoam_app.reference.markdown()`")
     # The docstrings name documentation files by path; make those links of this site.
-    for path, title in _PAGES.items():
-        text = text.replace(path, f"[{title}](../{_PAGE_FILES[path]})")
-    return text
+    return _DOC_PATH.sub(_page_link, text)
 
 
-_PAGES = {
-    "docs/performance.md": "performance",
-    "docs/stability.md": "stability",
-    "docs/scenes/uniaxial.md": "DN gel, uniaxial",
-    "docs/scenes/dn_composite.md": "shear lag",
-}
-_PAGE_FILES = {
-    "docs/performance.md": "performance.md",
-    "docs/stability.md": "stability.md",
-    "docs/scenes/uniaxial.md": "scenes/uniaxial.md",
-    "docs/scenes/dn_composite.md": "scenes/dn_composite.md",
-}
+# A documentation page named by its path from the repository root (docs/....md).
+_DOC_PATH = re.compile(r"docs/([A-Za-z0-9_/.-]+?\.md)")
+DOCS = Path(__file__).resolve().parents[1]
+
+
+def _page_link(match: re.Match) -> str:
+    """A link to the page a path names, titled by the page's first heading (the path is
+    left as written where no such page exists)."""
+    page = DOCS / match.group(1)
+    if not page.is_file():
+        return match.group(0)
+    titles = [line[2:].strip() for line in page.read_text().splitlines() if line.startswith("# ")]
+    title = titles[0] if titles else match.group(1)
+    # The reference page sits one folder below docs/.
+    return f"[{title}](../{match.group(1)})"
 
 
 def _optional_entries(app, docname, text):
