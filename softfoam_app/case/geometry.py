@@ -455,6 +455,13 @@ class MeshSpec(Section):
     cell 1.2 % less than its blocks (docs/theory/reduced_strip.md, "The armchair's far
     field"); on the shipped mesh 1 and 2 agree within 0.05 %. Each doubling costs four
     times the cell's solves."""
+    continuum_growth: Annotated[float, Field(ge=0, le=1)] = 0.0
+    """Reduced strips (geometry.resolved_rows): how fast the continuum's elements grow
+    away from the band, per unit distance from its edge: size = cell width + growth x
+    distance. 0: a cell's width throughout. The far field's uniform stretch is the same on
+    any mesh of P1 triangles, so G = W_eff H holds at any growth; what growth changes is
+    how finely the continuum resolves the field about the tip (docs/theory/reduced_strip.md,
+    "A graded continuum")."""
     size_far: Positive = 4.0
     """Element size far from the band."""
     transition: Positive = 10.0

@@ -271,6 +271,12 @@ class Case(Section):
             )
         if self.mesh.band_pattern == "structured":
             self._structured_band_checks()
+        if self.mesh.continuum_growth != 0 and not getattr(self.geometry, "reduced", False):
+            raise ValueError(
+                f"mesh.continuum_growth ({self.mesh.continuum_growth:g}) grades a reduced "
+                f"strip's continuum; this strip has none (give geometry.resolved_rows below "
+                f"cells_y, or leave mesh.continuum_growth out)"
+            )
         if self.mesh.cell_block != 1 and self.geometry.kind not in LATTICE_KINDS:
             raise ValueError(
                 f"mesh.cell_block: a block of {self.mesh.cell_block} x {self.mesh.cell_block} "
@@ -393,7 +399,8 @@ class Case(Section):
                 exclude={"cache_dir", "max_cells", "line_grading"}
                 # the default pattern keeps the keys of meshes cached before it was a key
                 | ({"band_pattern"} if self.mesh.band_pattern == "unstructured" else set())
-                | ({"cell_block"} if self.mesh.cell_block == 1 else set()),
+                | ({"cell_block"} if self.mesh.cell_block == 1 else set())
+                | ({"continuum_growth"} if self.mesh.continuum_growth == 0 else set()),
             ),
             "degree": 1,
             # Bump when a generator draws or meshes differently, to retire cached meshes.

@@ -166,10 +166,13 @@ def continuum_size(geometry, mesh: MeshSpec) -> float:
     return cell_size(geometry.kind, geometry.ligament_length)[0]
 
 
-def _continuum_sizes(gmsh, band_field: int, band, h_continuum: float):
+def _continuum_sizes(
+    gmsh, band_field: int, band, h_continuum: float, edge: float, growth: float
+) -> None:
     """Sizes of a reduced strip: the band's field inside the band, h_continuum (about a
-    cell) throughout the continuum: a homogenised solid carries nothing finer than its
-    cell, and a finer mesh would resolve the point loads of the walls' tips."""
+    cell) at the band's edge |y| = edge, growing by `growth` per unit distance from it: a
+    homogenised solid carries nothing finer than its cell, and a finer mesh would resolve
+    the point loads of the walls' tips."""
     field = gmsh.model.mesh.field
     curves = sorted(
         {abs(t) for _, t in gmsh.model.getBoundary([(2, s) for s in band], oriented=False)}
@@ -181,7 +184,10 @@ def _continuum_sizes(gmsh, band_field: int, band, h_continuum: float):
     # Not on the continuum's own edges between the walls' tips (their ends are band points).
     field.setNumber(inside, "IncludeBoundary", 0)
     coarse = field.add("MathEval")
-    field.setString(coarse, "F", repr(float(h_continuum)))
+    size = repr(float(h_continuum))
+    if growth > 0:
+        size = f"{size} + {float(growth)!r} * Fabs(Fabs(y) - {float(edge)!r})"
+    field.setString(coarse, "F", size)
     smallest = field.add("Min")
     field.setNumbers(smallest, "FieldsList", [inside, coarse])
     field.setAsBackgroundMesh(smallest)
@@ -225,7 +231,14 @@ def mesh_strip(
     h_in, h_out = element_sizes(lay, mesh)
     band_field = _size_field(gmsh, h_in, h_out, mesh.band_half_height, mesh.transition, 0.0, L)
     if continuum_edge is not None:
-        _continuum_sizes(gmsh, band_field, band, continuum_size(geometry, mesh))
+        _continuum_sizes(
+            gmsh,
+            band_field,
+            band,
+            continuum_size(geometry, mesh),
+            continuum_edge,
+            mesh.continuum_growth,
+        )
     gmsh.model.mesh.generate(2)
 
 

@@ -13,7 +13,9 @@ behind the pre-crack's tip (geometry.resolved_behind, the pre-cracked band befor
 out) gives the same strain energy after the ramp within 1 % (measured -0.1 %) with fewer
 dofs. The armchair's band, which ends off its mirror lines (they run along walls), on the
 line through the slanted walls' midpoints, holds its 6 x 4 strip's strain energy within
-2 % with 1 and 2 resolved rows."""
+2 % with 1 and 2 resolved rows. A continuum whose elements grow away from the band
+(mesh.continuum_growth) holds the uniform continuum's strain energy after the ramp on a
+taller strip within 0.5 % with fewer cells."""
 
 from __future__ import annotations
 
@@ -145,3 +147,16 @@ def test_the_armchair_band_edge_through_the_walls_midpoints(tmp_path_factory):
     resolved, _ = ramped_strain_energy(cache, None, armchair)
     errors = [ramped_strain_energy(cache, rows, armchair)[0] / resolved - 1 for rows in (1, 2)]
     assert all(abs(e) < 0.02 for e in errors), errors
+
+
+def test_a_graded_continuum_holds_the_uniform_one(tmp_path_factory):
+    # 6 rows, 1 resolved: a continuum 5 rows tall, its elements a cell wide at the band's
+    # edge, then growing by 0.3 per unit distance (the ramp loads it with the pre-crack's
+    # field about the tip, which a coarser continuum resolves less finely).
+    cache = tmp_path_factory.mktemp("graded_meshes")
+    taller = ["geometry.cells_x=8", "geometry.cells_y=6", "geometry.precrack_cells=3"]
+    dofs = []
+    uniform, _ = ramped_strain_energy(cache, 1, taller, dofs)
+    graded, _ = ramped_strain_energy(cache, 1, [*taller, "mesh.continuum_growth=0.3"], dofs)
+    assert dofs[1] < dofs[0], dofs
+    assert graded == pytest.approx(uniform, rel=0.005)
