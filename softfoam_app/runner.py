@@ -418,6 +418,12 @@ def _run_case(
     caveat = mirror_cell_caveat(case.geometry.kind)
     if caveat:
         log.warn(caveat)
+    if case.mesh.continuum_growth > 0:
+        log.warn(
+            f"mesh.continuum_growth ({case.mesh.continuum_growth:g}): a graded continuum is "
+            f"not validated; on the 32-row zigzag strip it ran the crack 9-10 % slower than "
+            f"the uniform one (docs/theory/reduced_strip.md, 'A graded continuum')"
+        )
     continuum = None
     if getattr(case.geometry, "reduced", False):  # refused before meshing if it misses
         continuum = fit_for_case(case, stretches, comm)

@@ -460,8 +460,10 @@ class MeshSpec(Section):
     away from the band, per unit distance from its edge: size = cell width + growth x
     distance. 0: a cell's width throughout. The far field's uniform stretch is the same on
     any mesh of P1 triangles, so G = W_eff H holds at any growth; what growth changes is
-    how finely the continuum resolves the field about the tip (docs/theory/reduced_strip.md,
-    "A graded continuum")."""
+    how finely the continuum resolves the field about the tip. Not validated: on the
+    32-row zigzag strip at the source's mesh 0.1 and 0.2 cut the dofs by 11-13 % and the
+    time to t = 13 1.8-2.2x, but ran the crack 9-10 % slower (2026-12-24,
+    docs/theory/reduced_strip.md, "A graded continuum"); a run with it warns."""
     size_far: Positive = 4.0
     """Element size far from the band."""
     transition: Positive = 10.0
