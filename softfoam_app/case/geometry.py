@@ -464,6 +464,13 @@ class MeshSpec(Section):
     32-row zigzag strip at the source's mesh 0.1 and 0.2 cut the dofs by 11-13 % and the
     time to t = 13 1.8-2.2x, but ran the crack 9-10 % slower (2026-12-24,
     docs/theory/reduced_strip.md, "A graded continuum"); a run with it warns."""
+    continuum_growth_from: Annotated[float, Field(ge=0)] = 0.0
+    """Reduced strips with continuum_growth: the distance (in r) from the band's edge over
+    which the continuum's elements stay a cell wide before they grow (size = cell width +
+    continuum_growth x max(0, distance - continuum_growth_from)). 0: they grow from the
+    edge. On the 32-row zigzag strip at the source's mesh, 25.2 r (four rows) at growth 0.2
+    halved the graded crack's slowdown, to 4.6 % (2026-12-24,
+    docs/theory/reduced_strip.md, "A graded continuum")."""
     size_far: Positive = 4.0
     """Element size far from the band."""
     transition: Positive = 10.0

@@ -261,7 +261,8 @@ class Case(Section):
             self._dn_gel_checks()
         if self.steady is not None:
             check_steady_case(self)
-        if getattr(self.geometry, "reduced", False):
+        reduced = getattr(self.geometry, "reduced", False)
+        if reduced:
             self._reduced_strip_checks()
         if self.mesh.line_grading != 1 and self.geometry.kind != "bulk_strip":
             raise ValueError(
@@ -271,11 +272,17 @@ class Case(Section):
             )
         if self.mesh.band_pattern == "structured":
             self._structured_band_checks()
-        if self.mesh.continuum_growth != 0 and not getattr(self.geometry, "reduced", False):
+        if self.mesh.continuum_growth != 0 and not reduced:
             raise ValueError(
                 f"mesh.continuum_growth ({self.mesh.continuum_growth:g}) grades a reduced "
                 f"strip's continuum; this strip has none (give geometry.resolved_rows below "
                 f"cells_y, or leave mesh.continuum_growth out)"
+            )
+        if self.mesh.continuum_growth_from != 0 and self.mesh.continuum_growth == 0:
+            raise ValueError(
+                f"mesh.continuum_growth_from ({self.mesh.continuum_growth_from:g}) is where "
+                f"a graded continuum starts to grow; mesh.continuum_growth is 0, so nothing "
+                f"grows (give mesh.continuum_growth, or leave mesh.continuum_growth_from out)"
             )
         if self.mesh.cell_block != 1 and self.geometry.kind not in LATTICE_KINDS:
             raise ValueError(
@@ -400,7 +407,8 @@ class Case(Section):
                 # the default pattern keeps the keys of meshes cached before it was a key
                 | ({"band_pattern"} if self.mesh.band_pattern == "unstructured" else set())
                 | ({"cell_block"} if self.mesh.cell_block == 1 else set())
-                | ({"continuum_growth"} if self.mesh.continuum_growth == 0 else set()),
+                | ({"continuum_growth"} if self.mesh.continuum_growth == 0 else set())
+                | ({"continuum_growth_from"} if self.mesh.continuum_growth_from == 0 else set()),
             ),
             "degree": 1,
             # Bump when a generator draws or meshes differently, to retire cached meshes.

@@ -167,12 +167,18 @@ def continuum_size(geometry, mesh: MeshSpec) -> float:
 
 
 def _continuum_sizes(
-    gmsh, band_field: int, band, h_continuum: float, edge: float, growth: float
+    gmsh,
+    band_field: int,
+    band,
+    h_continuum: float,
+    edge: float,
+    growth: float,
+    growth_from: float = 0.0,
 ) -> None:
     """Sizes of a reduced strip: the band's field inside the band, h_continuum (about a
-    cell) at the band's edge |y| = edge, growing by `growth` per unit distance from it: a
-    homogenised solid carries nothing finer than its cell, and a finer mesh would resolve
-    the point loads of the walls' tips."""
+    cell) at the band's edge |y| = edge and for growth_from beyond it, then growing by
+    `growth` per unit distance: a homogenised solid carries nothing finer than its cell,
+    and a finer mesh would resolve the point loads of the walls' tips."""
     field = gmsh.model.mesh.field
     curves = sorted(
         {abs(t) for _, t in gmsh.model.getBoundary([(2, s) for s in band], oriented=False)}
@@ -186,7 +192,9 @@ def _continuum_sizes(
     coarse = field.add("MathEval")
     size = repr(float(h_continuum))
     if growth > 0:
-        size = f"{size} + {float(growth)!r} * Fabs(Fabs(y) - {float(edge)!r})"
+        # max(0, z) = (z + |z|) / 2 of the distance past growth_from
+        z = f"(Fabs(Fabs(y) - {float(edge)!r}) - {float(growth_from)!r})"
+        size = f"{size} + {float(growth) / 2!r} * ({z} + Fabs({z}))"
     field.setString(coarse, "F", size)
     smallest = field.add("Min")
     field.setNumbers(smallest, "FieldsList", [inside, coarse])
@@ -238,6 +246,7 @@ def mesh_strip(
             continuum_size(geometry, mesh),
             continuum_edge,
             mesh.continuum_growth,
+            mesh.continuum_growth_from,
         )
     gmsh.model.mesh.generate(2)
 

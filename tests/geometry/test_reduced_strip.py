@@ -15,7 +15,9 @@ dofs. The armchair's band, which ends off its mirror lines (they run along walls
 line through the slanted walls' midpoints, holds its 6 x 4 strip's strain energy within
 2 % with 1 and 2 resolved rows. A continuum whose elements grow away from the band
 (mesh.continuum_growth) holds the uniform continuum's strain energy after the ramp on a
-taller strip within 0.5 % with fewer cells."""
+taller strip within 0.5 % with fewer cells; one that starts to grow only past the
+continuum's top (mesh.continuum_growth_from) is the uniform mesh, cell for cell, and one
+that starts halfway has as many cells as lie between the two."""
 
 from __future__ import annotations
 
@@ -149,14 +151,37 @@ def test_the_armchair_band_edge_through_the_walls_midpoints(tmp_path_factory):
     assert all(abs(e) < 0.02 for e in errors), errors
 
 
-def test_a_graded_continuum_holds_the_uniform_one(tmp_path_factory):
+@pytest.fixture(scope="module")
+def graded_cache(tmp_path_factory):
+    """One mesh cache for the graded strips: the uniform and graded meshes are made once."""
+    return tmp_path_factory.mktemp("graded_meshes")
+
+
+def test_a_graded_continuum_holds_the_uniform_one(graded_cache):
     # 6 rows, 1 resolved: a continuum 5 rows tall, its elements a cell wide at the band's
     # edge, then growing by 0.3 per unit distance (the ramp loads it with the pre-crack's
     # field about the tip, which a coarser continuum resolves less finely).
-    cache = tmp_path_factory.mktemp("graded_meshes")
+    cache = graded_cache
     taller = ["geometry.cells_x=8", "geometry.cells_y=6", "geometry.precrack_cells=3"]
     dofs = []
     uniform, _ = ramped_strain_energy(cache, 1, taller, dofs)
     graded, _ = ramped_strain_energy(cache, 1, [*taller, "mesh.continuum_growth=0.3"], dofs)
     assert dofs[1] < dofs[0], dofs
     assert graded == pytest.approx(uniform, rel=0.005)
+
+
+def test_growth_from_keeps_cell_wide_elements_by_the_band(graded_cache):
+    # the strip of the test above (its uniform and graded meshes cached)
+    taller = ["geometry.cells_x=8", "geometry.cells_y=6", "geometry.precrack_cells=3"]
+    taller += ["geometry.resolved_rows=1"]
+
+    def cells(*extra):
+        mesh = build_domain(tiny_honeycomb(graded_cache, [*taller, *extra])).mesh
+        return mesh.topology.index_map(mesh.topology.dim).size_global
+
+    uniform = cells()
+    graded = cells("mesh.continuum_growth=0.3")
+    # past the strip's top (6 rows of 6.3 r): nothing grows
+    assert cells("mesh.continuum_growth=0.3", "mesh.continuum_growth_from=40") == uniform
+    halfway = cells("mesh.continuum_growth=0.3", "mesh.continuum_growth_from=6.3")
+    assert graded < halfway < uniform, (graded, halfway, uniform)
