@@ -422,7 +422,8 @@ def _run_case(
         log.warn(
             f"mesh.continuum_growth ({case.mesh.continuum_growth:g}): a graded continuum is "
             f"not validated; on the 32-row zigzag strip it ran the crack 9-10 % slower than "
-            f"the uniform one (docs/theory/reduced_strip.md, 'A graded continuum')"
+            f"the uniform one, 4.6 % with mesh.continuum_growth_from four rows "
+            f"(docs/theory/reduced_strip.md, 'A graded continuum')"
         )
     continuum = None
     if getattr(case.geometry, "reduced", False):  # refused before meshing if it misses

@@ -451,7 +451,8 @@ class MeshSpec(Section):
     elements are as wide as the walls or wider (elements_across_far near 1 or below),
     those half walls mesh differently from the strip's whole ones, and the cell can be
     stiffer or softer than the strip: the 9 % armchair at 0.5 across stores 4.2 % more
-    than its strip at stretch 2.08 with 1, 1.8 % with 2, 0.4 % with 4, the 9 % zigzag's
+    than its strip at stretch 2.08 with 1, 1.8 % with 2, 0.4 % with 4 (3 puts its reduced
+    strip's crack within 1 % of the resolved one's where they take one path), the 9 % zigzag's
     cell 1.2 % less than its blocks (docs/theory/reduced_strip.md, "The armchair's far
     field"); on the shipped mesh 1 and 2 agree within 0.05 %. Each doubling costs four
     times the cell's solves."""
