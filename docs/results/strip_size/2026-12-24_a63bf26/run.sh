@@ -12,5 +12,13 @@ L="--set geometry.cells_x=72 --set geometry.cells_y=32 --set geometry.precrack_c
 S=".venv/bin/softfoam run cases/honeycomb_zigzag.yaml $C $R $L --set solver.active_set=reduced_kept"
 $S --set mesh.continuum_growth=0.2 --set mesh.continuum_growth_from=25.2 \
    --out results/graded/zz72x32_G0.9104_growth0.2_from25.2
+# the upper level G = 1.0104, graded from the edge and from 25.2 r, the two side by side
+# (commit 1df62f8, the key itself)
+L2="${L/0.9104/1.0104}"
+for D in 0 25.2; do
+  .venv/bin/softfoam run cases/honeycomb_zigzag.yaml $C $R $L2 --set solver.active_set=reduced_kept \
+     --set mesh.continuum_growth=0.2 --set mesh.continuum_growth_from=$D \
+     --out results/graded/zz72x32_G1.0104_growth0.2_from$D &
+done; wait
 # tip_advances.csv: the times the tip moved on by more than 1 r (each wall rupture), from
 # level_00/history.csv
