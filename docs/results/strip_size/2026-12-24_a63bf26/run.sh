@@ -20,5 +20,16 @@ for D in 0 25.2; do
      --set mesh.continuum_growth=0.2 --set mesh.continuum_growth_from=$D \
      --out results/graded/zz72x32_G1.0104_growth0.2_from$D &
 done; wait
+# the 64-row level G = 0.98 of docs/strip_size.md to t = 5, uniform and graded (0.2 from
+# 25.2 r), serial, side by side (commit 72fbeff)
+R64="$R --set solver.active_set=reduced_kept"
+L64="--set geometry.cells_x=144 --set geometry.cells_y=64 --set geometry.precrack_cells=64 \
+   --set loading.hold_stretches=null --set loading.stop_before_end=150 \
+   --set loading.steady_window=[0.3,0.7] --set loading.max_time=5 --set loading.hold_G=[0.98]"
+S64=".venv/bin/softfoam run cases/honeycomb_zigzag.yaml $C $R64 $L64"
+$S64 --out results/graded/zz144x64_G0.98_to_t5_uniform &
+$S64 --set mesh.continuum_growth=0.2 --set mesh.continuum_growth_from=25.2 \
+   --out results/graded/zz144x64_G0.98_to_t5_growth0.2_from25.2 &
+wait
 # tip_advances.csv: the times the tip moved on by more than 1 r (each wall rupture), from
 # level_00/history.csv
