@@ -422,7 +422,7 @@ def _run_case(
         log.warn(
             f"mesh.continuum_growth ({case.mesh.continuum_growth:g}): a graded continuum is "
             f"not validated; on the 32-row zigzag strip it ran the crack 9-10 % slower than "
-            f"the uniform one, 4.6 % with mesh.continuum_growth_from four rows "
+            f"the uniform one, 4.6-15 % with mesh.continuum_growth_from 4-8 rows "
             f"(docs/theory/reduced_strip.md, 'A graded continuum')"
         )
     continuum = None

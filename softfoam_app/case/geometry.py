@@ -469,9 +469,9 @@ class MeshSpec(Section):
     """Reduced strips with continuum_growth: the distance (in r) from the band's edge over
     which the continuum's elements stay a cell wide before they grow (size = cell width +
     continuum_growth x max(0, distance - continuum_growth_from)). 0: they grow from the
-    edge. On the 32-row zigzag strip at the source's mesh, 25.2 r (four rows) at growth 0.2
-    halved the graded crack's slowdown, to 4.6 % (2026-12-24,
-    docs/theory/reduced_strip.md, "A graded continuum")."""
+    edge. On the 32-row zigzag strip at the source's mesh, at growth 0.2, 25.2 r (four
+    rows) halved the graded crack's slowdown at G = 0.9104, to 4.6 %, and 50.4 r made it
+    15 % (2026-12-24, docs/theory/reduced_strip.md, "A graded continuum")."""
     size_far: Positive = 4.0
     """Element size far from the band."""
     transition: Positive = 10.0

@@ -15,7 +15,7 @@ $S --set mesh.continuum_growth=0.2 --set mesh.continuum_growth_from=25.2 \
 # the upper level G = 1.0104, graded from the edge and from 25.2 r, the two side by side
 # (commit 1df62f8, the key itself)
 L2="${L/0.9104/1.0104}"
-for D in 0 25.2; do
+for D in 0 25.2; do   # and 50.4 for both levels, at 72fbeff
   .venv/bin/softfoam run cases/honeycomb_zigzag.yaml $C $R $L2 --set solver.active_set=reduced_kept \
      --set mesh.continuum_growth=0.2 --set mesh.continuum_growth_from=$D \
      --out results/graded/zz72x32_G1.0104_growth0.2_from$D &
