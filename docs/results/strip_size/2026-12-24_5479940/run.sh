@@ -25,3 +25,12 @@ for G in 0.9104 1.0104; do
      --set geometry.continuum.stretch_step=0.02 \
      --out results/graded/zz72x32_G${G}_fitstep0.02 > results/graded/G${G}_fitstep0.02.log 2>&1 &
 done; wait
+# the 8-row reduced strip of docs/theory/reduced_strip.md ("What the continuum's lateral
+# stiffness ...", 24 x 8 cells, 4 resolved rows, G = 0.85 and 0.95), uniform and at g = 0.01
+Z=".venv/bin/softfoam run cases/honeycomb_zigzag.yaml $C --set geometry.cells_x=24 \
+   --set geometry.cells_y=8 --set geometry.precrack_cells=4 --set loading.hold_stretches=null \
+   --set loading.hold_G=[0.85,0.95] --set geometry.resolved_rows=4 --set geometry.continuum.max_stretch=2.45"
+$Z --out results/graded/zz24x8_k4_uniform > results/graded/zz24x8_uniform.log 2>&1
+$Z --set mesh.continuum_growth=0.01 --out results/graded/zz24x8_k4_growth0.01 > results/graded/zz24x8_growth0.01.log 2>&1
+# (the refitted runs' rupture times against the uniform strip's: its tip_advances in
+# docs/results/strip_size/2026-12-24_4bc6986/tip_advances.csv, run zz72x32_G0.9104_uniform_n2)
