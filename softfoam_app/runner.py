@@ -421,9 +421,9 @@ def _run_case(
     if case.mesh.continuum_growth > 0:
         log.warn(
             f"mesh.continuum_growth ({case.mesh.continuum_growth:g}): a graded continuum is "
-            f"not validated; on the 32-row zigzag strip it ran the crack 9-10 % slower than "
-            f"the uniform one, 4.6-15 % with mesh.continuum_growth_from 4-8 rows "
-            f"(docs/theory/reduced_strip.md, 'A graded continuum')"
+            f"not validated; on the 32-row zigzag strip it ran the crack 6-10 % slower than "
+            f"the uniform one (growth 0.01-0.2), 4.6-15 % with mesh.continuum_growth_from "
+            f"4-8 rows (docs/theory/reduced_strip.md, 'A graded continuum')"
         )
     continuum = None
     if getattr(case.geometry, "reduced", False):  # refused before meshing if it misses

@@ -463,8 +463,9 @@ class MeshSpec(Section):
     any mesh of P1 triangles, so G = W_eff H holds at any growth; what growth changes is
     how finely the continuum resolves the field about the tip. Not validated: on the
     32-row zigzag strip at the source's mesh 0.1 and 0.2 cut the dofs by 11-13 % and the
-    time to t = 13 1.8-2.2x, but ran the crack 9-10 % slower (2026-12-24,
-    docs/theory/reduced_strip.md, "A graded continuum"); a run with it warns."""
+    time to t = 13 1.8-2.2x, but ran the crack 9-10 % slower, and 0.01 (3 % fewer dofs)
+    6.3 % slower, Gamma_0 4.9 % higher (2026-12-24, docs/theory/reduced_strip.md, "A
+    graded continuum"); a run with it warns."""
     continuum_growth_from: Annotated[float, Field(ge=0)] = 0.0
     """Reduced strips with continuum_growth: the distance (in r) from the band's edge over
     which the continuum's elements stay a cell wide before they grow (size = cell width +
