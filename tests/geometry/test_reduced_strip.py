@@ -157,23 +157,25 @@ def graded_cache(tmp_path_factory):
     return tmp_path_factory.mktemp("graded_meshes")
 
 
+# 6 rows, 1 resolved (the graded tests' strip)
+TALLER = ["geometry.cells_x=8", "geometry.cells_y=6", "geometry.precrack_cells=3"]
+
+
 def test_a_graded_continuum_holds_the_uniform_one(graded_cache):
     # 6 rows, 1 resolved: a continuum 5 rows tall, its elements a cell wide at the band's
     # edge, then growing by 0.3 per unit distance (the ramp loads it with the pre-crack's
     # field about the tip, which a coarser continuum resolves less finely).
     cache = graded_cache
-    taller = ["geometry.cells_x=8", "geometry.cells_y=6", "geometry.precrack_cells=3"]
     dofs = []
-    uniform, _ = ramped_strain_energy(cache, 1, taller, dofs)
-    graded, _ = ramped_strain_energy(cache, 1, [*taller, "mesh.continuum_growth=0.3"], dofs)
+    uniform, _ = ramped_strain_energy(cache, 1, TALLER, dofs)
+    graded, _ = ramped_strain_energy(cache, 1, [*TALLER, "mesh.continuum_growth=0.3"], dofs)
     assert dofs[1] < dofs[0], dofs
     assert graded == pytest.approx(uniform, rel=0.005)
 
 
 def test_growth_from_keeps_cell_wide_elements_by_the_band(graded_cache):
     # the strip of the test above (its uniform and graded meshes cached)
-    taller = ["geometry.cells_x=8", "geometry.cells_y=6", "geometry.precrack_cells=3"]
-    taller += ["geometry.resolved_rows=1"]
+    taller = [*TALLER, "geometry.resolved_rows=1"]
 
     def cells(*extra):
         mesh = build_domain(tiny_honeycomb(graded_cache, [*taller, *extra])).mesh
