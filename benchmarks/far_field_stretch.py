@@ -18,7 +18,10 @@ Gamma_0 / E_t (the length the tip deforms) and H over it, H over Gamma_0 / E0. F
 heights in --rows (beyond the study) Gamma_0 is taken from the study's fitted logarithm
 (and, as a bound, held at the tallest measured value). Also printed: the stretch where E_t
 first departs from E0 by 10 % and by 50 %, and the height whose far field sits there at
-the tallest Gamma_0 (docs/strip_size.md, "How tall a linear far field is").
+the tallest Gamma_0 (docs/strip_size.md, "How tall a linear far field is"), and Gamma_0
+against the far-field strain at e -> 0 by the fits of `softfoam converge --heights`
+(studies.heights.strain_laws; here with W_eff(1), the energy's prestress, taken off G,
+as a linear far field needs: the runs' G = W_eff H keeps it).
 """
 
 from __future__ import annotations
@@ -29,6 +32,8 @@ import math
 from pathlib import Path
 
 import numpy as np
+
+from softfoam_app.studies.heights import strain_laws
 
 
 def load_curve(path: Path) -> dict:
@@ -73,32 +78,6 @@ def linear_range(curve: dict, departure: float) -> float:
     return float(np.interp(departure, off[i - 1 : i + 1], curve["stretch"][i - 1 : i + 1]))
 
 
-def stretch_laws(rows: list[dict]) -> list[dict]:
-    """Gamma_0 as a polynomial in the far-field strain e = lambda - 1 over the tallest
-    measured heights, taken at e = 0 (the linear far field of a very tall strip), each
-    with what the same fit without the tallest height predicts for it."""
-    measured = [r for r in rows if r["source"] == "measured" and r["stretch"] is not None]
-    e = np.array([r["stretch"] - 1.0 for r in measured])
-    g = np.array([r["gamma_0"] for r in measured])
-    out = []
-    for degree in (1, 2):
-        for points in range(degree + 2, len(measured) + 1):
-            fit = np.polyfit(e[-points:], g[-points:], degree)
-            held_out = np.polyfit(e[-points:-1], g[-points:-1], degree)
-            out.append(
-                {
-                    "degree": degree,
-                    "points": points,
-                    "at_zero": float(np.polyval(fit, 0.0)),
-                    "rms": float(
-                        np.sqrt(np.mean((np.polyval(fit, e[-points:]) - g[-points:]) ** 2))
-                    ),
-                    "predicts_tallest": float(np.polyval(held_out, e[-1])),
-                }
-            )
-    return out
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("heights", type=Path)
@@ -141,7 +120,13 @@ def main(argv: list[str] | None = None) -> int:
                     **far_field(curve, gamma, h),
                 }
             )
-    extrapolations = stretch_laws(rows)
+    measured_rows = [r for r in rows if r["source"] == "measured" and r["stretch"] is not None]
+    laws = strain_laws(
+        [r["height_r"] for r in measured_rows],
+        [r["stretch"] - 1.0 for r in measured_rows],
+        [r["gamma_0"] for r in measured_rows],
+    )
+    extrapolations = laws.get("fits", [])
     ranges = {}
     for departure in (0.1, 0.5):
         stretch = linear_range(curve, departure)

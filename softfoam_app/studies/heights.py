@@ -23,7 +23,14 @@ reports Gamma_0 against H:
   Gamma_inf - c H^-q extrapolated to H -> infinity (Richardson in 1/H) with the distance of
   the tallest from it as the error estimate and the height where Gamma_0 is within 1 % of
   the limit; and always the power law Gamma_0 = A H^b and the logarithm a + b ln H fitted
-  over every height, with their residuals.
+  over every height, with their residuals;
+- each height's far-field strain e = lambda - 1, where the uncracked strip's G = W_eff H
+  equals its Gamma_0 (the far field its slowest crack runs in), and Gamma_0 as a line and
+  a quadratic in e over the tallest heights, taken at e -> 0 (the linear far field of a
+  very tall strip), each with what the same fit without the tallest height predicts for
+  it: on a structure whose stiffness changes with its stretch the far field of every
+  height is a differently stretched material, and a strip is large only once e lies in
+  the structure's linear range (docs/strip_size.md, "How tall a linear far field is").
 
 Finished heights are reused and a height stopped part-way goes on from its finished levels
 and its checkpoint, so an interrupted study resumes where it stopped.
@@ -44,6 +51,7 @@ from softfoam_app.errors import CaseError
 from softfoam_app.io import results
 from softfoam_app.io.results import results_dir
 from softfoam_app.measure import crack
+from softfoam_app.measure.effective import stretches_for_G
 from softfoam_app.studies.convergence import num, run_or_resume
 
 CONVERGED_WITHIN = 0.01  # the height reported is where Gamma_0 is this close to the limit
@@ -185,10 +193,59 @@ def neighbours_at_common_speed(heights: list[float], curves: list) -> list[dict]
     return out
 
 
-def analyse(heights: list[float], gammas: list[float | None], curves: list | None = None) -> dict:
+def far_field_strain(case: Case, gamma: float | None, comm: MPI.Comm) -> float | None:
+    """e = lambda - 1 of the uncracked strip's far field where G = W_eff H equals gamma
+    (a height's Gamma_0); None without a Gamma_0 or where the structure's curve does not
+    reach it."""
+    if gamma is None or gamma <= 0:
+        return None
+    try:
+        (stretch,), _ = stretches_for_G(case, [gamma], comm)
+    except CaseError:  # G = W_eff H does not rise monotonically: no stretch for it
+        return None
+    return None if stretch is None else stretch - 1.0
+
+
+def strain_laws(heights: list[float], strains: list, gammas: list) -> dict:
+    """Gamma_0 as a polynomial in the far-field strain e (degree 1 over the tallest 3 or
+    more heights, degree 2 over the tallest 4 or more) at e = 0, each fit with its rms and
+    what it predicts for the tallest height when fitted without it."""
+    pts = sorted((h, e, g) for h, e, g in zip(heights, strains, gammas) if None not in (e, g))
+    if len(pts) < 3:
+        return {"status": "fewer than three heights with a far-field strain"}
+    e = np.array([p[1] for p in pts])
+    g = np.array([p[2] for p in pts])
+    if np.any(np.diff(e) >= 0):
+        return {"status": "the far-field strain does not fall with H", "strains": e.tolist()}
+    fits = []
+    for degree in (1, 2):
+        for points in range(degree + 2, len(pts) + 1):
+            fit = np.polyfit(e[-points:], g[-points:], degree)
+            held_out = np.polyfit(e[-points:-1], g[-points:-1], degree)
+            rms = np.sqrt(np.mean((np.polyval(fit, e[-points:]) - g[-points:]) ** 2))
+            fits.append(
+                {
+                    "degree": degree,
+                    "points": points,
+                    "at_zero": float(np.polyval(fit, 0.0)),
+                    "rms": float(rms),
+                    "predicts_tallest": float(np.polyval(held_out, e[-1])),
+                    "tallest": float(g[-1]),
+                }
+            )
+    return {"status": "ok", "strains": e.tolist(), "fits": fits}
+
+
+def analyse(
+    heights: list[float],
+    gammas: list[float | None],
+    curves: list | None = None,
+    strains: list | None = None,
+) -> dict:
     """The height study's answer from Gamma_0 at each height (None: no Gamma_0 there);
     with curves (each height's steady (v, G) levels), the same for G at their common
-    speed under "at_common_speed"."""
+    speed under "at_common_speed"; with strains (each height's far-field strain at its
+    Gamma_0), Gamma_0 against it under laws.far_field_strain."""
     pairs = sorted((h, g) for h, g in zip(heights, gammas) if g is not None)
     result: dict = {"doublings": [], "extrapolated": None, "laws": {}}
     if curves is not None:
@@ -253,6 +310,8 @@ def analyse(heights: list[float], gammas: list[float | None], curves: list | Non
                 "rms_relative": float(np.sqrt(np.mean((logarithm / g - 1) ** 2))),
             },
         }
+    if strains is not None:
+        result["laws"]["far_field_strain"] = strain_laws(heights, strains, gammas)
     return result
 
 
@@ -368,6 +427,7 @@ def height_study(
             "wall_seconds": sum(lv.get("wall_seconds", 0.0) for lv in summary["levels"]),
             "folder": str(sub),
         }
+        row["far_field_strain"] = far_field_strain(case, row["gamma_0"], comm)
         rows.append(row)
         row["curve"] = [[lv["v"], lv["G"]] for lv in levels_out if lv["status"] == "steady"]
         # the next heights' levels are predicted from the levels that were steady (far/near
@@ -385,6 +445,7 @@ def height_study(
             [r["height_r"] for r in rows],
             [r["gamma_0"] for r in rows],
             [r["curve"] for r in rows],
+            [r["far_field_strain"] for r in rows],
         ),
     }
     if comm.rank == 0:
@@ -488,7 +549,24 @@ def format_table(result: dict) -> str:
             f"(rms {p['rms_relative']:.2%}); logarithm: {q['a']:.4g} + {q['b']:.4g} ln H "
             f"(rms {q['rms_relative']:.2%})"
         )
+        lines.extend(format_strain_laws(laws.get("far_field_strain")))
     return "\n".join(lines)
+
+
+def format_strain_laws(law: dict | None) -> list[str]:
+    if not law:
+        return []
+    if law["status"] != "ok":
+        return [f"Gamma_0 against the far-field strain: {law['status']}"]
+    strains = ", ".join(f"{e:.3f}" for e in law["strains"])
+    lines = [f"far-field strain e = lambda - 1 at each Gamma_0: {strains}; Gamma_0 at e -> 0:"]
+    for fit in law["fits"]:
+        lines.append(
+            f"  {('line', 'quadratic')[fit['degree'] - 1]} over the tallest {fit['points']}: "
+            f"{fit['at_zero']:.4f} (rms {fit['rms']:.2g}; fitted without the tallest, it "
+            f"misses it by {fit['predicts_tallest'] / fit['tallest'] - 1:+.2%})"
+        )
+    return lines
 
 
 def figure(result: dict, path: Path) -> None:

@@ -67,6 +67,23 @@ def test_each_height_runs_its_scaled_strip(study):
     assert (Path(result["rows"][0]["folder"]).parent / "heights.png").stat().st_size > 0
 
 
+def test_each_height_has_the_far_field_its_gamma_0_holds(study):
+    # G = W_eff H of the uncracked strip at stretch 1 + e is the height's Gamma_0, and the
+    # taller strip holds it at a smaller stretch; two heights are too few for its laws
+    from softfoam_app.case.loading import load_case
+    from softfoam_app.measure.effective import effective_energies_at
+
+    tmp, proc, result = study
+    strains = [r["far_field_strain"] for r in result["rows"]]
+    assert 0 < strains[1] < strains[0]
+    for row in result["rows"]:
+        case = load_case(str(Path(row["folder"]) / "case.resolved.yaml"))
+        (W,) = effective_energies_at(case, [1.0 + row["far_field_strain"]])["W_eff"]
+        assert W * row["height_r"] == pytest.approx(row["gamma_0"], rel=1e-4)
+    assert "fewer than three" in result["laws"]["far_field_strain"]["status"]
+    assert "far-field strain" in proc.stdout
+
+
 def test_finished_heights_are_reused(study):
     tmp, _, result = study
     proc = _heights(tmp)

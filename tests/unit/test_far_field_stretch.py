@@ -48,18 +48,3 @@ def test_linear_range_finds_where_the_tangent_departs(tmp_path):
     curve = linear_curve(tmp_path, stiffening=5.0)
     assert far_field_stretch.linear_range(curve, 0.1) == pytest.approx(1.01, abs=1e-6)
     assert far_field_stretch.linear_range(curve, 0.5) == pytest.approx(1.05, abs=1e-6)
-
-
-def test_stretch_laws_recover_a_quadratic_in_the_far_field_strain():
-    e = np.array([1.2, 0.9, 0.7, 0.55, 0.45])
-    gamma = 0.9 - 0.4 * e + 0.1 * e**2
-    rows = [{"source": "measured", "stretch": 1 + x, "gamma_0": g} for x, g in zip(e, gamma)]
-    laws = far_field_stretch.stretch_laws(rows)
-    quadratic = [law for law in laws if law["degree"] == 2]
-    assert {law["points"] for law in quadratic} == {4, 5}
-    for law in quadratic:
-        assert law["at_zero"] == pytest.approx(0.9, abs=1e-9)
-        assert law["predicts_tallest"] == pytest.approx(gamma[-1], abs=1e-9)
-    # a straight line cannot hold the curvature: it misses the held-out point
-    line = next(law for law in laws if law["degree"] == 1 and law["points"] == 5)
-    assert abs(line["predicts_tallest"] - gamma[-1]) > 1e-3

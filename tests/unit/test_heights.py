@@ -4,6 +4,7 @@ a closed form."""
 
 import math
 
+import numpy as np
 import pytest
 from conftest import TINY_HONEYCOMB, TINY_STRIP
 
@@ -17,6 +18,7 @@ from softfoam_app.studies.heights import (
     level_shift,
     per_doubling,
     predicted_shift,
+    strain_laws,
 )
 
 
@@ -219,6 +221,12 @@ def fake_study(tmp_path, monkeypatch, flagged_rows=None):
         return {"mesh": {"dofs": 1}, "gamma_0": 0.5 + rise, "levels": levels}
 
     monkeypatch.setattr(heights, "run_or_resume", fake_run)
+    # the far field's strain from a stand-in for the mirror cell: falls as 1/sqrt(H)
+    monkeypatch.setattr(
+        heights,
+        "far_field_strain",
+        lambda case, gamma, comm: math.sqrt(gamma / case.geometry.height),
+    )
     monkeypatch.setattr(heights, "figure", lambda result, path: None)
     sets = ["loading.hold_stretches=null", "loading.hold_G=[0.6,0.7]", "output.fields=false"]
     result = heights.height_study(
@@ -235,6 +243,11 @@ def test_a_lattice_study_shifts_its_levels_by_the_prediction_at_the_heights_in_r
     result, held = fake_study(tmp_path, monkeypatch)
     assert held[0] == held[1] == [0.6, 0.7]
     assert held[2] == pytest.approx([0.7, 0.8])
+    strains = [r["far_field_strain"] for r in result["rows"]]
+    assert strains == pytest.approx(
+        [math.sqrt(r["gamma_0"] / r["height_r"]) for r in result["rows"]]
+    )
+    assert result["laws"]["far_field_strain"]["status"] == "ok"  # three heights: a line
     # Gamma_0 grows by the same amount a doubling: no limit to extrapolate to
     assert result["extrapolated"] is None
     assert "do not level off" in result["not_extrapolated"]
@@ -264,3 +277,31 @@ def test_neighbours_compare_at_their_own_common_speed():
     curves[2] = [(5.0, 7.0), (6.0, 8.0)]
     pair = analyse([10.0, 20.0, 40.0], [2.5, 2.6, 3.4], curves)["neighbours_at_common_speed"][1]
     assert pair["v"] is None and "do not overlap" in pair["status"]
+
+
+def test_strain_laws_recover_a_quadratic_in_the_far_field_strain():
+    heights = [25.0, 50.0, 100.0, 200.0, 400.0]
+    e = np.array([1.2, 0.9, 0.7, 0.55, 0.45])
+    gamma = 0.9 - 0.4 * e + 0.1 * e**2
+    law = strain_laws(heights, list(e), list(gamma))
+    assert law["status"] == "ok"
+    quadratic = [fit for fit in law["fits"] if fit["degree"] == 2]
+    assert {fit["points"] for fit in quadratic} == {4, 5}
+    for fit in quadratic:
+        assert fit["at_zero"] == pytest.approx(0.9, abs=1e-9)
+        assert fit["predicts_tallest"] == pytest.approx(gamma[-1], abs=1e-9)
+    # a straight line cannot hold the curvature: it misses the held-out height
+    line = next(fit for fit in law["fits"] if fit["degree"] == 1 and fit["points"] == 5)
+    assert abs(line["predicts_tallest"] - gamma[-1]) > 1e-3
+    # in the study's answer, with the strains of each height
+    result = analyse(heights, list(gamma), strains=list(e))
+    assert result["laws"]["far_field_strain"]["fits"] == law["fits"]
+
+
+def test_strain_laws_refuse_a_far_field_that_does_not_relax_with_height():
+    assert "fewer than three" in strain_laws([1.0, 2.0], [0.5, 0.4], [1.0, 1.1])["status"]
+    grows = strain_laws([1.0, 2.0, 4.0], [0.5, 0.6, 0.4], [1.0, 1.1, 1.2])
+    assert grows["status"] == "the far-field strain does not fall with H"
+    # a height without a Gamma_0 (or without a strain) drops out
+    law = strain_laws([1.0, 2.0, 4.0, 8.0], [0.5, None, 0.4, 0.3], [1.0, 1.1, 1.2, 1.3])
+    assert law["status"] == "ok" and law["strains"] == [0.5, 0.4, 0.3]
