@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from softfoam_app.studies.heights import strain_laws
+from softfoam_app.studies.heights import format_strain_laws, strain_laws
 
 
 def load_curve(path: Path) -> dict:
@@ -126,7 +126,6 @@ def main(argv: list[str] | None = None) -> int:
         [r["stretch"] - 1.0 for r in measured_rows],
         [r["gamma_0"] for r in measured_rows],
     )
-    extrapolations = laws.get("fits", [])
     ranges = {}
     for departure in (0.1, 0.5):
         stretch = linear_range(curve, departure)
@@ -161,17 +160,11 @@ def main(argv: list[str] | None = None) -> int:
             f"a far field there needs H = {h:.3g} r ({h / per_row:.0f} rows) at Gamma_0 = "
             f"{tallest:.4f}"
         )
-    print("Gamma_0 against the far-field strain e = lambda - 1 (measured heights), at e -> 0:")
-    for x in extrapolations:
-        print(
-            f"  degree {x['degree']} over the tallest {x['points']}: {x['at_zero']:.4f} "
-            f"(rms {x['rms']:.2g}); without the tallest it predicts {x['predicts_tallest']:.4f} "
-            f"against {tallest:.4f} ({x['predicts_tallest'] / tallest - 1:+.2%})"
-        )
+    print("\n".join(format_strain_laws(laws)))
     if args.out:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         result = {
-            "extrapolated_in_far_field_strain": extrapolations,
+            "far_field_strain_laws": laws,
             "heights": str(args.heights),
             "curve": str(args.curve),
             "E0": curve["E0"],
