@@ -18,7 +18,7 @@ from mpi4py import MPI
 from softfoam_app import log
 from softfoam_app.case.geometry import is_lattice
 from softfoam_app.case.schema import Case
-from softfoam_app.errors import SoftfoamError
+from softfoam_app.errors import CaseError, SoftfoamError
 from softfoam_app.geometry.cache import build_domain
 from softfoam_app.io import restart, results
 from softfoam_app.io.checkpoint import readable
@@ -38,6 +38,7 @@ from softfoam_app.measure.ruptures import RuptureTracker
 from softfoam_app.measure.solid_fraction import lattice_report
 from softfoam_app.models import StripModel, make_model
 from softfoam_app.solve.integrator import StepTooSmall, TimeIntegrator
+from softfoam_app.solve.treadmill import Treadmill
 from softfoam_app.steady import run_steady
 
 # Lattices whose reduced strip (geometry.resolved_rows) has been validated against the
@@ -86,6 +87,7 @@ def run_level(
     w_eff: float,
     tracker: RuptureTracker | None = None,
     control: LevelControl | None = None,
+    treadmill: Treadmill | None = None,
 ) -> dict:
     """Ramp to stretch, hold, track the tip until it nears the far end or arrests.
 
@@ -100,12 +102,16 @@ def run_level(
     integrator.reset()
     if tracker:
         tracker.reset()
+    if treadmill:
+        treadmill.reset(model, tracker)
     own = tuple(getattr(model, "step_dissipation", {}))  # a model's own dissipations
     columns = (*HISTORY_COLUMNS, *own)
     history = {name: [] for name in columns}
     end = geo.length - load.stop_before_end
     if tracker:  # a lattice's crack has reached the end when its last ligament broke
         end = min(end, tracker.last_on_crack_line())
+    if treadmill:
+        end = path_end(case)
     t, next_output, status, message = 0.0, 0.0, "max_time", None
     hold_start = None  # index of the first record of the hold
     far_field = None  # the strip's own G ahead of the crack at the end of the ramp
@@ -116,6 +122,8 @@ def run_level(
         if state.get("far_field_window"):
             model.far_field_window = tuple(state["far_field_window"])
         history = state["history"]
+        if treadmill:
+            treadmill.restore(state["treadmill"], model, tracker)
         for name in columns:  # a checkpoint written before a column existed
             history.setdefault(name, [float("nan")] * len(history["t"]))
         attempts = results.read_columns(folder / "steps.csv", integrator.attempts)
@@ -144,8 +152,9 @@ def run_level(
             tip = crack.crack_tip(*model.crack_line(), load.tip_threshold)
         history["t"].append(t)
         history["tip"].append(max(tip, geo.precrack_length))
-        history["crack_energy"].append(model.assemble_scalar(model.crack_energy_form))
-        history["strain_energy"].append(model.assemble_scalar(model.strain_energy_form))
+        for name in ("crack_energy", "strain_energy"):  # a treadmill's jumps added back
+            offset = treadmill.offsets[name] if treadmill else 0.0
+            history[name].append(model.assemble_scalar(getattr(model, f"{name}_form")) + offset)
         spent = {  # this step's, from the time integrals of the powers and the model's own
             **{name: dt * model.assemble_scalar(f) for name, f in model.dissipation_forms.items()},
             **{name: model.step_dissipation[name] if dt > 0 else 0.0 for name in own},
@@ -175,6 +184,7 @@ def run_level(
                 "history": history,
                 "attempts": len(next(iter(integrator.attempts.values()), [])),
                 "wall_seconds": prior_wall + time.perf_counter() - started,
+                **({"treadmill": treadmill.state()} if treadmill else {}),
             },
         )
 
@@ -218,6 +228,10 @@ def run_level(
         if hold_start is None and t >= load.ramp_time:
             hold_start = len(history["t"]) - 1
             far_field = model.far_field_G(tip)
+        while treadmill and hold_start is not None and treadmill.due(tracker):
+            start = time.perf_counter()
+            treadmill.shift(model, integrator, tracker)
+            integrator.stats.add_time("treadmill", time.perf_counter() - start)
         if hold_start is not None and crack.arrested(
             history["t"][hold_start:],
             history["tip"][hold_start:],
@@ -254,10 +268,19 @@ def run_level(
     level = summarise_level(
         case, stretch, w_eff, history, status, message, events, far_field, model.far_field_window
     )
+    if treadmill:
+        level["treadmill"] = {"period": treadmill.period, "shifts": treadmill.shifts}
     model.level_extras(level)
     if control.resumed_from:
         level["resumed_from"] = control.resumed_from
     return level
+
+
+def path_end(case: Case) -> float:
+    """Where the crack's path ends, in the material's frame: the strip's far end, or on a
+    treadmill the pre-crack tip plus loading.treadmill_path."""
+    geo, path = case.geometry, case.loading.treadmill_path
+    return geo.length if path is None else geo.precrack_length + path
 
 
 def arrest_status(case: Case, tracker: RuptureTracker | None, tip: float) -> str:
@@ -265,8 +288,9 @@ def arrest_status(case: Case, tracker: RuptureTracker | None, tip: float) -> str
     crossed the whole steady window first (on a lattice: broke every watched ligament up
     to its end) and stopped beyond it, near the far end, where v is not measured."""
     geo = case.geometry
-    end = crack.steady_window(geo.precrack_length, geo.length, case.loading.steady_window)[1]
-    crossed = not tracker.unbroken_before(end) if tracker else tip >= end
+    end = crack.steady_window(geo.precrack_length, path_end(case), case.loading.steady_window)[1]
+    treadmill = case.loading.treadmill_path is not None
+    crossed = not tracker.unbroken_before(end) if tracker and not treadmill else tip >= end
     return "arrested_past_window" if crossed else "arrested"
 
 
@@ -299,7 +323,7 @@ def summarise_level(
             log.warn(f"stretch {stretch:.6g}: {off}")
     if message:
         level["message"] = message
-    window = crack.steady_window(geo.precrack_length, geo.length, load.steady_window)
+    window = crack.steady_window(geo.precrack_length, path_end(case), load.steady_window)
     if events is not None:
         level["ruptures"] = events
     if status == "arrested":
@@ -444,6 +468,12 @@ def _run_case(
                 f"is not (docs/theory/reduced_strip.md): compare with a resolved strip before "
                 f"trusting it"
             )
+    if case.loading.treadmill_path is not None and comm.size > 1:
+        raise CaseError(
+            f"loading.treadmill_path: a treadmill runs on one rank (its shift interpolates "
+            f"the fields in serial), not {comm.size}; run without mpiexec, or leave "
+            f"treadmill_path out"
+        )
     mesh_start = time.perf_counter()
     domain = build_domain(case, comm)
     log.info(
@@ -468,6 +498,7 @@ def _run_case(
     if is_lattice(case.geometry.kind):
         tracker = RuptureTracker(model, case.loading.tip_threshold, case.mesh.band_half_height)
     integrator = TimeIntegrator(model)
+    treadmill = Treadmill(model, tracker) if case.loading.treadmill_path is not None else None
     setup_seconds = time.perf_counter() - t0
     mat = case.material
     summary = {
@@ -526,7 +557,14 @@ def _run_case(
                     summary.setdefault("resumes", []).append({"level": index})
                 t_level = time.perf_counter()
                 level = run_level(
-                    model, integrator, stretch, level_dir, w_eff[stretch], tracker, control
+                    model,
+                    integrator,
+                    stretch,
+                    level_dir,
+                    w_eff[stretch],
+                    tracker,
+                    control,
+                    treadmill,
                 )
                 if control.resume:
                     summary["resumes"][-1]["t"] = level["resumed_from"]["t"]

@@ -27,7 +27,7 @@ from softfoam_app.case.geometry import LATTICE_KINDS, Geometry, MeshSpec
 from softfoam_app.case.material import Material
 from softfoam_app.case.steady import Steady
 from softfoam_app.case.steady import check_case as check_steady_case
-from softfoam_app.geometry.lattice_layout import band_height
+from softfoam_app.geometry.lattice_layout import band_height, cell_size
 
 MAX_STRETCH = 20.0
 """Largest hold stretch: far beyond any foam or gel (they break below about 10)."""
@@ -66,6 +66,12 @@ class Loading(Section):
     """Fractions of the path from pre-crack tip to the far end between which v is fitted."""
     tip_threshold: Fraction = 0.5
     """The tip is the farthest point of the crack line where phi is below this value."""
+    treadmill_path: Positive | None = None
+    """A lattice strip only: run the crack this far beyond the pre-crack tip (lengths in
+    r) on a treadmill, whose every field is shifted back one cell width each time the tip
+    has advanced one, so the tip stays near the pre-crack tip and a short strip holds any
+    path; steady_window is then a fraction of this path, and stop_before_end does not
+    apply. One rank, P1 elements. null: no shifts, the crack runs to the far end."""
 
     @model_validator(mode="after")
     def _consistent(self) -> Loading:
@@ -299,8 +305,10 @@ class Case(Section):
                 f"mesh.band_half_height ({self.mesh.band_half_height}) must be smaller than "
                 f"half the geometry height ({self.geometry.height / 2})"
             )
+        if self.loading.treadmill_path is not None:
+            self._treadmill_checks()
         path = self.geometry.length - self.geometry.precrack_length
-        if self.loading.stop_before_end >= path:
+        if self.loading.treadmill_path is None and self.loading.stop_before_end >= path:
             raise ValueError(
                 f"loading.stop_before_end ({self.loading.stop_before_end}) must be shorter than "
                 f"the crack's path, geometry.length - precrack_length ({path:.6g}): every "
@@ -343,6 +351,30 @@ class Case(Section):
                 f"mesh.band_half_height ({self.mesh.band_half_height:g}) reaches the edge of "
                 f"the resolved band (y = {edge:.4g} for geometry.resolved_rows = "
                 f"{geo.resolved_rows}): resolve more rows or narrow the refined band"
+            )
+
+    def _treadmill_checks(self) -> None:
+        """What a treadmill (solve/treadmill.py) needs: a periodic lattice, P1 fields."""
+        geo = self.geometry
+        if geo.kind not in LATTICE_KINDS:
+            raise ValueError(
+                f"loading.treadmill_path: a treadmill shifts the fields by the lattice's "
+                f"cell width; geometry.kind {geo.kind!r} is not a lattice "
+                f"({', '.join(LATTICE_KINDS)}): leave treadmill_path out"
+            )
+        if self.solver.elements not in ("P1P1", "P1_compressible"):
+            raise ValueError(
+                f"loading.treadmill_path: the shift interpolates P1 fields; "
+                f"solver.elements {self.solver.elements} is not P1 (use P1P1 or "
+                f"P1_compressible, or leave treadmill_path out)"
+            )
+        width = cell_size(geo.kind, geo.ligament_length)[0]
+        ahead = geo.length - geo.precrack_length
+        if ahead < 3 * width:
+            raise ValueError(
+                f"loading.treadmill_path: the strip ahead of the pre-crack "
+                f"({ahead:.4g} r, geometry.length - precrack_length) must hold at least "
+                f"3 cells of {width:.4g} r for the tip's period and the far field's"
             )
 
     def _field_interval_checks(self) -> None:

@@ -64,10 +64,15 @@ class RuptureTracker:
         self._populated = total > 0
         self.ruptured = np.zeros(len(self.ligaments), dtype=bool)
         self.events: list[dict] = []
+        # How far a treadmill (solve/treadmill.py) has moved the material back along x:
+        # the ligaments are where they are in the mesh, events and the tip in the
+        # material's own frame (mesh x + offset).
+        self.offset = 0.0
 
     def reset(self) -> None:
         self.ruptured[:] = False
         self.events = []
+        self.offset = 0.0
 
     def update(self, t: float) -> list[dict]:
         """Record the ligaments that broke since the last call; returns the new events."""
@@ -91,12 +96,13 @@ class RuptureTracker:
             if (xm, ym) in reported:
                 continue
             reported.add((xm, ym))
+            x = xm + self.offset
             event = {
                 "t": t,
-                "x": xm,
+                "x": x,
                 "y": ym,
                 "ligament": k,
-                "precracked": bool(xm < self.precrack and abs(ym) < 1e-9),
+                "precracked": bool(x < self.precrack and abs(ym) < 1e-9),
             }
             new.append(event)
             self.events.append(event)
@@ -115,6 +121,7 @@ class RuptureTracker:
         )
 
     def tip(self) -> float:
-        """The farthest undeformed x of a ruptured ligament (the pre-crack tip at least)."""
-        xs = [x for (x, _, _, _), r in zip(self.ligaments, self.ruptured) if r]
+        """The farthest undeformed x of a ruptured ligament (the pre-crack tip at least), in
+        the material's frame."""
+        xs = [x + self.offset for (x, _, _, _), r in zip(self.ligaments, self.ruptured) if r]
         return max([self.precrack, *xs])

@@ -157,21 +157,35 @@ class StripModel(ABC):
         self.bdf_c = fem.Constant(msh, 0.0)
         self.top_displacement = fem.Constant(msh, 0.0)
 
-    def _scatter(self, name: str = "modulus_factor"):
-        """The material's scatter fields (P1): a factor of the moduli, and one of the
-        intrinsic fracture energy sqrt(kappa Wc) (kappa and Wc scaled together, so r stays
-        fixed); the second is kept as self.toughness."""
+    def _scatter(self, name: str = "modulus_factor", scale: float = 1.0):
+        """The material's scatter fields (P1): a factor of the moduli (times scale), and
+        one of the intrinsic fracture energy sqrt(kappa Wc) (kappa and Wc scaled together,
+        so r stays fixed); the second is kept as self.toughness."""
         V1 = fem.functionspace(self.mesh, ("Lagrange", 1))
         sc = self.case.material.scatter
         modulus = fem.Function(V1, name=name)
-        modulus.interpolate(
-            scatter_factor(sc.seed, sc.correlation_length, sc.modes, sc.relative_std, 0)
-        )
         self.toughness = fem.Function(V1, name="toughness_factor")
-        self.toughness.interpolate(
-            scatter_factor(sc.seed, sc.correlation_length, sc.modes, sc.relative_std, 1)
-        )
+        self._scattered = [
+            (modulus, scatter_factor(*self._scatter_args(sc), 0), scale),
+            (self.toughness, scatter_factor(*self._scatter_args(sc), 1), 1.0),
+        ]
+        self.shift_material(0.0)
         return modulus
+
+    @staticmethod
+    def _scatter_args(sc) -> tuple:
+        return sc.seed, sc.correlation_length, sc.modes, sc.relative_std
+
+    def shift_material(self, offset: float) -> None:
+        """Sample the scatter fields at X + offset along x: the material a treadmill
+        (solve/treadmill.py) has moved back by offset."""
+        for function, values, scale in self._scattered:
+            function.interpolate(
+                lambda x, values=values, scale=scale: (
+                    scale * values(x + np.array([[offset], [0.0], [0.0]]))
+                )
+            )
+            function.x.scatter_forward()
 
     # ------------------------------------------------------------------ dof bookkeeping
     def _index_fields(self) -> None:

@@ -51,8 +51,7 @@ class FoamModel(StripModel):
             self._continuum()
 
         # Material fields: 1 % scatter of mu and of the intrinsic fracture energy.
-        self.mu = self._scatter(name="mu")
-        self.mu.x.array[:] *= mat.shear_modulus
+        self.mu = self._scatter(name="mu", scale=mat.shear_modulus)
         Wc = mat.fracture_energy_density * self.toughness
         kappa = mat.kappa * self.toughness
         K = fem.Constant(msh, mat.bulk_modulus)

@@ -658,6 +658,13 @@ class TimeIntegrator:
             self.dt = min(self.dt, cfg.dt_max)
             return t + dt, dt
 
+    def shifted(self) -> None:
+        """The state was moved (a treadmill's shift): no kept factorisation or analysis
+        stands for the new matrix."""
+        self._refactorise = True
+        if self.own_newton:
+            self._forget_factorisation()
+
     def _forget_factorisation(self) -> None:
         """fixed_pattern and reduced_kept: drop the kept factorisation (and reduced_kept's
         submatrix), so that the next solve analyses its matrix afresh."""

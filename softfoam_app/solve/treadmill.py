@@ -1,0 +1,200 @@
+"""A treadmill over a periodic lattice: the crack held near the pre-crack tip.
+
+A lattice strip is periodic along the crack line with its cell width P. When the crack tip
+has advanced one period, every field is shifted back by one: the state at X becomes the
+state that was at X + P, so the tip is where it was one period earlier and the strip ahead
+of it is as long as before. The wake's first period leaves the strip on the left; the last
+period on the right, which has no source, keeps its own state (the uncracked far field,
+periodic with P). So a strip a few cells longer than the tip's zone holds a crack over any
+path (loading.treadmill_path).
+
+The shift is the P1 interpolation of each field at X + P (the lattice meshes of two cells
+differ, so a node's image lies inside a cell of the other mesh, not on a node); a point
+that falls just outside the meshed walls (a polygonal fillet) takes the nearest cell's
+value. The shifted state, its previous step and the predictor's rate all move; the
+material's scatter is the same random field sampled at X + total shift, exactly. The
+strain and crack energies jump at a shift (the wake's period leaves, a far-field period
+enters): the runner adds each jump back (offsets), so their histories read as those of
+an infinitely long strip and G_released and the band energy are measured as without
+shifts.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse
+from dolfinx import geometry
+
+from softfoam_app.geometry import lattice_layout
+
+ENERGIES = ("strain_energy", "crack_energy")
+
+
+def period(case) -> float:
+    """The strip's period along the crack line: one cell width."""
+    geo = case.geometry
+    return lattice_layout.cell_size(geo.kind, geo.ligament_length)[0]
+
+
+def _barycentric(mesh, cells: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """(n, 3) barycentric coordinates of points in the triangles cells, clipped into them
+    (a point outside its cell, the nearest one, takes the cell's closest convex weights)."""
+    nodes = mesh.geometry.x[mesh.geometry.dofmaps[0][cells], :2]  # (n, 3, 2)
+    v0 = nodes[:, 0]
+    T = np.stack([nodes[:, 1] - v0, nodes[:, 2] - v0], axis=2)  # columns: edges
+    xi = np.linalg.solve(T, (points[:, :2] - v0)[..., None])[..., 0]
+    lam = np.column_stack([1.0 - xi.sum(axis=1), xi])
+    lam = np.clip(lam, 0.0, None)
+    return lam / lam.sum(axis=1, keepdims=True)
+
+
+def _cells_of(mesh, points: np.ndarray) -> np.ndarray:
+    """The cell each point lies in (the nearest cell where it lies in none)."""
+    tdim = mesh.topology.dim
+    tree = geometry.bb_tree(mesh, tdim)
+    candidates = geometry.compute_collisions_points(tree, points)
+    colliding = geometry.compute_colliding_cells(mesh, candidates, points)
+    cells = np.full(points.shape[0], -1, dtype=np.int32)
+    for i in range(points.shape[0]):
+        links = colliding.links(i)
+        if links.size:
+            cells[i] = links[0]
+    outside = np.nonzero(cells < 0)[0]
+    if outside.size:
+        n_local = mesh.topology.index_map(tdim).size_local
+        midpoints = geometry.create_midpoint_tree(mesh, tdim, np.arange(n_local, dtype=np.int32))
+        cells[outside] = geometry.compute_closest_entity(tree, midpoints, mesh, points[outside])
+    return cells
+
+
+def shift_matrix(V, length: float, shift: float) -> scipy.sparse.csr_matrix:
+    """The map of a P1 space V's dof values onto their values at X + shift (along x): row
+    i interpolates dof i's image; dofs whose image lies beyond x = length keep their own."""
+    mesh = V.mesh
+    X = V.tabulate_dof_coordinates()
+    n = X.shape[0]
+    source = X + np.array([shift, 0.0, 0.0])
+    beyond = source[:, 0] > length * (1 + 1e-12)
+    inside = np.nonzero(~beyond)[0]
+    cells = _cells_of(mesh, source[inside])
+    lam = _barycentric(mesh, cells, source[inside])
+    # P1 on triangles: a cell's dofs follow its geometry nodes' (reference vertex) order
+    cols = V.dofmap.list[cells]  # (m, 3)
+    rows = np.concatenate([np.repeat(inside, 3), np.nonzero(beyond)[0]])
+    cols = np.concatenate([cols.reshape(-1), np.nonzero(beyond)[0]])
+    vals = np.concatenate([lam.reshape(-1), np.ones(int(beyond.sum()))])
+    return scipy.sparse.csr_matrix((vals, (rows, cols)), shape=(n, n))
+
+
+def _leaves(W, fields: dict) -> list:
+    """The scalar P1 subspaces of the mixed space W (each component of a vector field)."""
+    leaves = []
+    for index in fields.values():
+        if index is None:
+            continue
+        sub = W.sub(index)
+        size = sub.num_sub_spaces
+        leaves.extend([sub.sub(c) for c in range(size)] if size else [sub])
+    return leaves
+
+
+class Treadmill:
+    """Shifts a lattice strip's state back one period each time the tip advances one."""
+
+    def __init__(self, model, tracker):
+        case = model.case
+        if model.mesh.comm.size > 1:
+            raise ValueError("loading.treadmill_path runs on one rank")
+        self.period = period(case)
+        self.length = case.geometry.length
+        self.shifts = 0
+        self.offsets = dict.fromkeys(ENERGIES, 0.0)
+        W = model.W
+        rows, cols, vals = [], [], []
+        for leaf in _leaves(W, model.fields):
+            V, parent = leaf.collapse()
+            parent = np.asarray(parent, dtype=np.int64).reshape(-1)
+            M = shift_matrix(V, self.length, self.period).tocoo()
+            rows.append(parent[M.row])
+            cols.append(parent[M.col])
+            vals.append(M.data)
+        n = W.dofmap.index_map.size_local * W.dofmap.index_map_bs
+        self.matrix = scipy.sparse.csr_matrix(
+            (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
+        )
+        # u_x of the shifted dofs (their images within the strip), and of those a period
+        # before the last, whose images lie in the far field's last period
+        V, parent = W.sub(model.fields["u"]).sub(0).collapse()
+        parent = np.asarray(parent, dtype=np.int64).reshape(-1)
+        x = V.tabulate_dof_coordinates()[:, 0]
+        self._ux_shifted = parent[x + self.period <= self.length * (1 + 1e-12)]
+        before_last = (x >= self.length - 2 * self.period) & (x < self.length - self.period)
+        self._ux_far = parent[before_last]
+        # the tip's anchor: the first ligament on the crack line beyond the pre-crack tip
+        ahead = [x for x, y, _, _ in tracker.ligaments if abs(y) < 1e-9 and x > tracker.precrack]
+        if not ahead:
+            raise ValueError("loading.treadmill_path: no watched ligament ahead of the pre-crack")
+        self.anchor = min(ahead)
+        self._ligament_map = self._ligaments(tracker)
+
+    @property
+    def offset(self) -> float:
+        """How far the material has moved back: shifts times the period."""
+        return self.shifts * self.period
+
+    def _ligaments(self, tracker) -> np.ndarray:
+        """For each watched ligament, the one a period further along x (itself if none)."""
+        keys = {}
+        for k, (x, y, _, _) in enumerate(tracker.ligaments):
+            keys.setdefault((round(x / self.period, 6), round(y / self.period, 6)), []).append(k)
+        image = np.arange(len(tracker.ligaments))
+        for k, (x, y, _, _) in enumerate(tracker.ligaments):
+            found = keys.get((round((x + self.period) / self.period, 6), round(y / self.period, 6)))
+            if found:
+                image[k] = found[0]
+        return image
+
+    def due(self, tracker) -> bool:
+        """The tip (in the mesh) has advanced a period past the anchor."""
+        return tracker.tip() - tracker.offset >= self.anchor + self.period - 1e-9 * self.period
+
+    def reset(self, model, tracker) -> None:
+        """A new level: no shifts yet."""
+        self.restore({"shifts": 0, "offsets": dict.fromkeys(ENERGIES, 0.0)}, model, tracker)
+
+    def shift(self, model, integrator, tracker) -> None:
+        """Shift the state back one period; the strain and crack energies' jumps go to the
+        offsets."""
+        forms = {name: getattr(model, f"{name}_form") for name in ENERGIES}
+        before = {name: model.assemble_scalar(form) for name, form in forms.items()}
+        for f in (model.w, model.w_old, integrator.rate):
+            shifted = self.matrix @ f.x.array
+            if f is not integrator.rate:
+                # The far field shrinks sideways (u_x = e_x (x - L) from the right edge's
+                # rollers), so a period's image is e_x P further along x: take it off, or
+                # the shifted strip would be displaced against the last period's.
+                drift = np.mean(shifted[self._ux_far] - f.x.array[self._ux_far])
+                shifted[self._ux_shifted] -= drift
+            f.x.array[:] = shifted
+            f.x.scatter_forward()
+        tracker.ruptured[:] = tracker.ruptured[self._ligament_map]
+        self.shifts += 1
+        tracker.offset = self.offset
+        self.shift_material(model)
+        integrator.shifted()
+        for name, form in forms.items():
+            self.offsets[name] += before[name] - model.assemble_scalar(form)
+
+    def shift_material(self, model) -> None:
+        """The material's scatter at the material's present place (X + offset)."""
+        if hasattr(model, "shift_material"):
+            model.shift_material(self.offset)
+
+    def state(self) -> dict:
+        return {"shifts": self.shifts, "offsets": dict(self.offsets)}
+
+    def restore(self, state: dict, model, tracker) -> None:
+        self.shifts = int(state["shifts"])
+        self.offsets = {name: float(state["offsets"][name]) for name in ENERGIES}
+        tracker.offset = self.offset
+        self.shift_material(model)

@@ -1,0 +1,120 @@
+"""The treadmill (loading.treadmill_path): the shift map against closed forms, and a crack
+carried past the end of a tiny honeycomb strip, stopped and resumed."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+from conftest import set_args, softfoam
+from dolfinx import fem, mesh
+from mpi4py import MPI
+
+from softfoam_app.solve.treadmill import shift_matrix
+
+CASE = Path(__file__).parents[1] / "cases" / "tiny_honeycomb.yaml"
+PERIOD = 3**0.5 * 4.2  # the zigzag cell's width at l = 4.2 r
+PATH = 50.0
+SETTINGS = [
+    f"loading.treadmill_path={PATH}",
+    "loading.hold_stretches=[3.2]",
+    "loading.max_time=200",
+]
+
+
+def test_shift_matrix_interpolates_a_linear_field_exactly():
+    """P1 interpolation is exact for a linear field: every dof whose image lies in the
+    strip takes f(X + P), on an unstructured mesh whose nodes the shift does not map onto
+    nodes; the last period keeps its own values."""
+    L, P = 10.0, 1.7
+    msh = mesh.create_rectangle(
+        MPI.COMM_SELF,
+        [[0.0, 0.0], [L, 2.0]],
+        [23, 5],
+        mesh.CellType.triangle,
+        diagonal=mesh.DiagonalType.crossed,
+    )
+    V = fem.functionspace(msh, ("Lagrange", 1))
+    f = fem.Function(V)
+    f.interpolate(lambda x: 0.3 + 2.0 * x[0] - 1.5 * x[1])
+    X = V.tabulate_dof_coordinates()
+    shifted = shift_matrix(V, L, P) @ f.x.array
+    inside = X[:, 0] + P <= L
+    assert inside.sum() > 0 and (~inside).sum() > 0
+    np.testing.assert_allclose(
+        shifted[inside], 0.3 + 2.0 * (X[inside, 0] + P) - 1.5 * X[inside, 1], atol=1e-12
+    )
+    np.testing.assert_array_equal(shifted[~inside], f.x.array[~inside])
+
+
+def _command(tmp: Path, *extra: str) -> list[str]:
+    return softfoam("run", CASE, *set_args(f"mesh.cache_dir={tmp / 'meshes'}", *SETTINGS), *extra)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("treadmill")
+    proc = subprocess.run(
+        _command(tmp, "--out", str(tmp / "ref")), capture_output=True, text=True, timeout=600
+    )
+    assert proc.returncode == 0, proc.stderr
+    return tmp, json.loads((tmp / "ref" / "summary.json").read_text())
+
+
+def test_the_crack_runs_past_the_strips_end(reference):
+    tmp, summary = reference
+    level = summary["levels"][0]
+    length = summary["lattice"]["length"]
+    precrack = summary["lattice"]["precrack_length"]
+    assert level["status"] == "steady" and level["run_status"] == "reached_end"
+    # The ruptures, in the material's frame, one wall a period apart, past the strip's end.
+    xs = [e["x"] for e in level["ruptures"] if abs(e["y"]) < 1e-9]
+    np.testing.assert_allclose(np.diff(xs), PERIOD, rtol=1e-9)
+    assert xs[-1] >= precrack + PATH > length
+    assert level["treadmill"]["shifts"] == pytest.approx((xs[-1] - xs[1]) / PERIOD, abs=1)
+    history = np.loadtxt(tmp / "ref" / "level_00" / "history.csv", delimiter=",", skiprows=1)
+    assert np.all(np.diff(history[:, 1]) >= 0)  # the tip never moves back
+    # The energy the strip releases per unit advance, with the shifts' jumps added back,
+    # is the G of its far field, as on a strip without shifts (the same case 12 cells
+    # long, no treadmill, releases 1.363 at G = 1.391).
+    assert level["G_released"] == pytest.approx(level["G"], rel=0.05)
+
+
+def test_stopped_and_resumed_treadmill_matches_uninterrupted(reference):
+    tmp, ref = reference
+    out = tmp / "stopped"
+    proc = subprocess.Popen(_command(tmp, "--out", str(out)), stderr=subprocess.PIPE, text=True)
+    checkpoint, deadline, shifts = out / "level_00" / "checkpoint.h5", time.monotonic() + 300, 0
+    while shifts < 2:  # a checkpoint written after the second shift
+        assert proc.poll() is None, proc.stderr.read()
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+        try:
+            with h5py.File(checkpoint, "r") as f:
+                shifts = json.loads(f.attrs["state"])["treadmill"]["shifts"]
+        except (OSError, KeyError):
+            continue
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=300)
+    assert proc.returncode == 128 + signal.SIGTERM, err
+    resumed = subprocess.run(
+        _command(tmp, "--resume", str(out)), capture_output=True, text=True, timeout=600
+    )
+    assert resumed.returncode == 0, resumed.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    level, expected = summary["levels"][0], ref["levels"][0]
+    assert summary["resumes"][0]["level"] == 0
+    assert level["treadmill"] == expected["treadmill"]
+    assert level["v"] == pytest.approx(expected["v"], rel=1e-9)
+    assert level["G_released"] == pytest.approx(expected["G_released"], rel=1e-9)
+    history = np.loadtxt(out / "level_00" / "history.csv", delimiter=",", skiprows=1)
+    reference_history = np.loadtxt(
+        tmp / "ref" / "level_00" / "history.csv", delimiter=",", skiprows=1
+    )
+    np.testing.assert_allclose(history, reference_history, rtol=1e-9, atol=1e-12)
