@@ -290,6 +290,12 @@ class Case(Section):
                 f"a graded continuum starts to grow; mesh.continuum_growth is 0, so nothing "
                 f"grows (give mesh.continuum_growth, or leave mesh.continuum_growth_from out)"
             )
+        if self.mesh.periodic and self.geometry.kind not in LATTICE_KINDS:
+            raise ValueError(
+                f"mesh.periodic: meshes a lattice strip as translates of one cell column; "
+                f"geometry.kind {self.geometry.kind!r} is not a lattice (leave mesh.periodic "
+                f"out)"
+            )
         if self.mesh.cell_block != 1 and self.geometry.kind not in LATTICE_KINDS:
             raise ValueError(
                 f"mesh.cell_block: a block of {self.mesh.cell_block} x {self.mesh.cell_block} "
@@ -439,6 +445,7 @@ class Case(Section):
                 # the default pattern keeps the keys of meshes cached before it was a key
                 | ({"band_pattern"} if self.mesh.band_pattern == "unstructured" else set())
                 | ({"cell_block"} if self.mesh.cell_block == 1 else set())
+                | ({"periodic"} if not self.mesh.periodic else set())
                 | ({"continuum_growth"} if self.mesh.continuum_growth == 0 else set())
                 | ({"continuum_growth_from"} if self.mesh.continuum_growth_from == 0 else set()),
             ),

@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from softfoam_app.case.geometry import Lattice, MeshSpec
 from softfoam_app.geometry.lattice_layout import (
     CONTINUUM_TAG,
@@ -128,9 +130,13 @@ def generate(gmsh, geometry: Lattice, mesh: MeshSpec) -> None:
     """
     lay = layout(geometry)
     tol = 1e-6 * geometry.ligament_length
+    period = cell_size(geometry.kind, geometry.ligament_length)[0] if mesh.periodic else None
     if not geometry.reduced:
         surfaces = _solid(gmsh, lay, 0.0, lay.bottom, geometry.length, lay.top)
-        mesh_strip(gmsh, surfaces, lay, geometry, mesh, tol)
+        if period:
+            cuts = [(period / 4, lay.bottom - 1.0, lay.top + 1.0)]
+            surfaces = _cut_columns(gmsh, surfaces, period, geometry.length, cuts)
+        mesh_strip(gmsh, surfaces, lay, geometry, mesh, tol, period=period)
         return
     edge = band_height(geometry.kind, geometry.ligament_length, geometry.resolved_rows)
     low = lay.bottom if geometry.half_model else -edge
@@ -150,7 +156,71 @@ def generate(gmsh, geometry: Lattice, mesh: MeshSpec) -> None:
     out, _ = occ.fragment([(2, s) for s in band], [(2, b) for b in blocks])
     occ.synchronize()
     surfaces = [tag for dim, tag in out if dim == 2]
-    mesh_strip(gmsh, surfaces, lay, geometry, mesh, tol, continuum_edge=edge)
+    if period:
+        cuts = _band_cuts(period, lay, low, edge, geometry.half_model)
+        surfaces = _cut_columns(gmsh, surfaces, period, geometry.length, cuts)
+    mesh_strip(gmsh, surfaces, lay, geometry, mesh, tol, continuum_edge=edge, period=period)
+
+
+def _cut_columns(gmsh, surfaces, period: float, length: float, cuts) -> list[int]:
+    """Cut the strip's surfaces into columns a cell wide: for each (offset, y0, y1) of cuts,
+    vertical lines at x = offset + k period from y0 to y1; returns the surfaces."""
+    occ = gmsh.model.occ
+    lines = []
+    for offset, y0, y1 in cuts:
+        for x in np.arange(offset % period, length - 1e-9 * period, period):
+            if x > 1e-9 * period:
+                line = occ.addLine(occ.addPoint(x, y0, 0), occ.addPoint(x, y1, 0))
+                lines.append((1, line))
+    out, _ = occ.fragment([(2, s) for s in surfaces], lines)
+    occ.synchronize()
+    surfaces = [tag for dim, tag in out if dim == 2]
+    # the lines' pieces in the pores and beyond the strip bound nothing: drop them
+    bounding = {abs(t) for _, t in gmsh.model.getBoundary([(2, s) for s in surfaces])}
+    loose = [(1, t) for _, t in gmsh.model.getEntities(1) if t not in bounding]
+    occ.remove(loose, recursive=True)
+    occ.synchronize()
+    return surfaces
+
+
+def _band_cuts(period: float, lay, low: float, edge: float, half: bool):
+    """Where a reduced strip's band is cut into columns: a quarter cell from the mirror
+    lines (x = period/4 + k period, where only slanted or horizontal walls cross), the
+    lines stopping short of the band's edges, in the pores. The continuum is not cut: a
+    cut there would end on its edge between two walls' ends (or split a wall's end), and
+    with either the strip stops on the loading ramp (measured on the 8-row zigzag strip at
+    0.5 elements across, 2026-12-25); its coarse mesh is left to gmsh, and a treadmill
+    interpolates its smooth field."""
+    short = 0.05 * lay.ligament_length
+    return [(period / 4, lay.bottom - 1.0 if half else low + short, edge - short)]
+
+
+def _set_periodic(gmsh, surfaces, period: float, tol: float) -> int:
+    """Mesh every surface as a translate of the leftmost surface of the same shape
+    (width, height, area, number of vertices) a whole number of periods to its left;
+    returns how many surfaces follow another."""
+    masters = []  # (shape, x0, surface)
+    count = 0
+    for s in sorted(surfaces, key=lambda s: gmsh.model.getBoundingBox(2, s)[0]):
+        x0, y0, _, x1, y1, _ = gmsh.model.getBoundingBox(2, s)
+        points = gmsh.model.getBoundary([(2, s)], combined=False, recursive=True)
+        shape = np.array(
+            [x1 - x0, y0, y1, gmsh.model.occ.getMass(2, s), len({t for _, t in points})]
+        )
+        for master_shape, master_x0, master in masters:
+            periods = (x0 - master_x0) / period
+            if (
+                abs(periods - round(periods)) < 1e-6
+                and np.abs(shape - master_shape).max() < 100 * tol
+            ):
+                shift = round(periods) * period
+                affine = [1, 0, 0, shift, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]
+                gmsh.model.mesh.setPeriodic(2, [s], [master], affine)
+                count += 1
+                break
+        else:
+            masters.append((shape, x0, s))
+    return count
 
 
 def _is_continuum(gmsh, surface: int, edge: float, tol: float) -> bool:
@@ -202,13 +272,21 @@ def _continuum_sizes(
 
 
 def mesh_strip(
-    gmsh, surfaces, lay, geometry, mesh: MeshSpec, tol: float, continuum_edge: float | None = None
+    gmsh,
+    surfaces,
+    lay,
+    geometry,
+    mesh: MeshSpec,
+    tol: float,
+    continuum_edge: float | None = None,
+    period: float | None = None,
 ) -> None:
     """Mark and mesh a drawn strip of solid (lattice or serpentine): pre-crack, edges, sizes.
 
     lay needs bottom, top and thickness; geometry length, precrack_length and half_model.
     continuum_edge: a reduced strip's band edge |y|; the surfaces beyond it are the continuum
-    (cell tag CONTINUUM_TAG, meshed at about a cell's size).
+    (cell tag CONTINUUM_TAG, meshed at about a cell's size). period: the surfaces are cut
+    into columns this wide (_cut_columns), each meshed as a translate of its first.
     """
     L, a = geometry.length, geometry.precrack_length
     occ = gmsh.model.occ
@@ -248,6 +326,8 @@ def mesh_strip(
             mesh.continuum_growth,
             mesh.continuum_growth_from,
         )
+    if period:
+        _set_periodic(gmsh, surfaces, period, tol)
     gmsh.model.mesh.generate(2)
 
 

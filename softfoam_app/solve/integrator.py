@@ -163,6 +163,9 @@ class Statistics:
         }
 
 
+SHIFT_STEP = 1 / 8  # the step after a treadmill's shift, as a fraction of the one before
+
+
 class TimeIntegrator:
     def __init__(self, model: StripModel, prefix: str = "softfoam_"):
         self.model = model
@@ -247,6 +250,7 @@ class TimeIntegrator:
         self.stats = Statistics(direct_solver=self.direct)
         self._unconverged_change = None
         self._refactorise = True  # lagged_lu: the next solve starts from a fresh LU
+        self._after_shift = None  # the step size before a treadmill's shift
         self.rate.x.array[:] = 0.0
 
     def _predict(self, dt: float) -> None:
@@ -656,12 +660,19 @@ class TimeIntegrator:
             elif growth < 1:
                 self.dt = min(self.dt, dt * growth)
             self.dt = min(self.dt, cfg.dt_max)
+            if self._after_shift is not None:
+                self.dt = min(max(self.dt, self._after_shift), cfg.dt_max)
+                self._after_shift = None
             return t + dt, dt
 
     def shifted(self) -> None:
         """The state was moved (a treadmill's shift): no kept factorisation or analysis
-        stands for the new matrix."""
+        stands for the new matrix, and the interpolated state is not quite in equilibrium:
+        the next step is an eighth of the present one, the one after it the present one
+        again (SHIFT_STEP)."""
         self._refactorise = True
+        self._after_shift = self.dt
+        self.dt = self.dt * SHIFT_STEP
         if self.own_newton:
             self._forget_factorisation()
 

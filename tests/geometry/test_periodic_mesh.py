@@ -1,0 +1,47 @@
+"""mesh.periodic: a lattice strip meshed as translates of one cell column. Every node of a
+full column of the lattice (a reduced strip's band; its continuum is meshed as a whole)
+whose image a cell width further lies in a full column of the same kind has a node there,
+to round-off; gmsh's mesh of the whole strip has no such correspondence (on
+the coarse 8-row reduced strip 30 of its 2 765 interior nodes miss by up to 0.39 r,
+2026-12-25), so the test fails without the columns. Fully resolved and reduced strips."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import tiny_honeycomb
+from scipy.spatial import cKDTree
+
+from softfoam_app.geometry.cache import build_domain
+from softfoam_app.geometry.lattice_layout import band_height, band_start, cell_size
+
+STRIPS = {
+    "resolved": ["geometry.cells_x=7", "geometry.cells_y=2", "geometry.volume_fraction=0.09"],
+    "reduced": [
+        "geometry.cells_x=8",
+        "geometry.cells_y=4",
+        "geometry.precrack_cells=3",
+        "geometry.volume_fraction=0.09",
+        "geometry.resolved_rows=2",
+        "geometry.resolved_behind=2",
+        "mesh.band_half_height=1.0",
+        "loading.hold_stretches=[2.0]",
+    ],
+}
+
+
+@pytest.mark.parametrize("strip", STRIPS)
+def test_every_full_column_is_a_translate_of_its_neighbour(tmp_path, strip):
+    case = tiny_honeycomb(tmp_path, [*STRIPS[strip], "mesh.periodic=true"])
+    geo = case.geometry
+    x = build_domain(case).mesh.geometry.x[:, :2]
+    P = cell_size(geo.kind, geo.ligament_length)[0]
+    # full columns [P/4 + k P, P/4 + (k + 1) P] whose image column is full too; on a
+    # reduced strip, from the first full column in the band
+    first = P / 4 + (np.ceil((band_start(geo) - P / 4) / P) * P if geo.reduced else 0.0)
+    inner = (x[:, 0] >= first - 1e-9) & (x[:, 0] + P <= geo.length - 3 * P / 4 + 1e-9)
+    if geo.reduced:  # the band's nodes (the continuum is meshed as a whole)
+        inner &= x[:, 1] <= band_height(geo.kind, geo.ligament_length, geo.resolved_rows) + 1e-9
+    assert inner.sum() > 100
+    miss, _ = cKDTree(x).query(x[inner] + [P, 0.0])
+    assert miss.max() < 1e-9 * geo.length
