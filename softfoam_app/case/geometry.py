@@ -445,12 +445,12 @@ class MeshSpec(Section):
     (length, precrack_length and band_half_height must then be whole multiples of
     size_band)."""
     periodic: bool = False
-    """Lattices: mesh the resolved lattice as translates of one cell column (columns cut a
-    quarter cell from the mirror lines, across slanted or horizontal walls), so that a
+    """Lattices: mesh the strip as translates of one cell column (the lattice cut a
+    quarter cell from the mirror lines, across slanted or horizontal walls; a reduced
+    strip's continuum from the corner of a wall's end on the band's edge), so that a
     shift by a cell width maps every node of a full column onto a node; loading.
-    treadmill_path then shifts the lattice's fields exactly instead of interpolating them
-    (a reduced strip's continuum is meshed as a whole, and its smooth field interpolated).
-    false: gmsh meshes the strip as a whole."""
+    treadmill_path then shifts the fields exactly instead of interpolating them. false:
+    gmsh meshes the strip as a whole."""
     cell_block: Annotated[int, Field(ge=1, le=8)] = 1
     """Lattices: W_eff (and a reduced strip's continuum) are measured on a block of
     cell_block x cell_block mirror cells, meshed as one. 1: the smallest mirror cell,

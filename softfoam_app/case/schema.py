@@ -71,7 +71,8 @@ class Loading(Section):
     r) on a treadmill, whose every field is shifted back one cell width each time the tip
     has advanced one, so the tip stays near the pre-crack tip and a short strip holds any
     path; steady_window is then a fraction of this path, and stop_before_end does not
-    apply. One rank, P1 elements. null: no shifts, the crack runs to the far end."""
+    apply. Needs mesh.periodic, one rank and P1 elements. null: no shifts, the crack runs
+    to the far end."""
 
     @model_validator(mode="after")
     def _consistent(self) -> Loading:
@@ -374,13 +375,22 @@ class Case(Section):
                 f"solver.elements {self.solver.elements} is not P1 (use P1P1 or "
                 f"P1_compressible, or leave treadmill_path out)"
             )
+        if not self.mesh.periodic:
+            # Measured (docs/theory/reduced_strip.md, "A treadmill"): on gmsh's mesh of the
+            # whole strip the interpolated state is out of balance where the shift ends.
+            raise ValueError(
+                "loading.treadmill_path: a treadmill needs mesh.periodic: true (a mesh whose "
+                "columns are translates, which its shift maps node onto node)"
+            )
         width = cell_size(geo.kind, geo.ligament_length)[0]
         ahead = geo.length - geo.precrack_length
-        if ahead < 3 * width:
+        if ahead < 6 * width:
+            # the tip moves within two periods of the pre-crack's tip, and the far end's
+            # last two full columns are extrapolated from: they must lie clear of it
             raise ValueError(
                 f"loading.treadmill_path: the strip ahead of the pre-crack "
                 f"({ahead:.4g} r, geometry.length - precrack_length) must hold at least "
-                f"3 cells of {width:.4g} r for the tip's period and the far field's"
+                f"6 cells of {width:.4g} r: the tip's two and the far field's"
             )
 
     def _field_interval_checks(self) -> None:

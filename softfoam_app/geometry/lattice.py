@@ -157,7 +157,7 @@ def generate(gmsh, geometry: Lattice, mesh: MeshSpec) -> None:
     occ.synchronize()
     surfaces = [tag for dim, tag in out if dim == 2]
     if period:
-        cuts = _band_cuts(period, lay, low, edge, geometry.half_model)
+        cuts = _band_cuts(gmsh, surfaces, period, lay, low, edge, geometry.half_model)
         surfaces = _cut_columns(gmsh, surfaces, period, geometry.length, cuts)
     mesh_strip(gmsh, surfaces, lay, geometry, mesh, tol, continuum_edge=edge, period=period)
 
@@ -183,16 +183,27 @@ def _cut_columns(gmsh, surfaces, period: float, length: float, cuts) -> list[int
     return surfaces
 
 
-def _band_cuts(period: float, lay, low: float, edge: float, half: bool):
-    """Where a reduced strip's band is cut into columns: a quarter cell from the mirror
-    lines (x = period/4 + k period, where only slanted or horizontal walls cross), the
-    lines stopping short of the band's edges, in the pores. The continuum is not cut: a
-    cut there would end on its edge between two walls' ends (or split a wall's end), and
-    with either the strip stops on the loading ramp (measured on the 8-row zigzag strip at
-    0.5 elements across, 2026-12-25); its coarse mesh is left to gmsh, and a treadmill
-    interpolates its smooth field."""
+def _band_cuts(gmsh, surfaces, period: float, lay, low: float, edge: float, half: bool):
+    """Where a reduced strip is cut into columns: the band a quarter cell from the mirror
+    lines (x = period/4 + k period, where only slanted or horizontal walls cross), its
+    lines stopping short of the band's edges, in the pores; the continuum from the left
+    corner of a wall's end on the band's edge, so that no cut puts a node on the
+    continuum's edge between two walls' ends (one straight element edge spans each gap:
+    a free node there would let the continuum fold)."""
+    band = [s for s in surfaces if gmsh.model.getBoundingBox(2, s)[4] <= edge + 1e-6 * period]
+    corners = []
+    for _, c in gmsh.model.getBoundary([(2, s) for s in band], oriented=False):
+        x0, y0, _, x1, y1, _ = gmsh.model.getBoundingBox(1, abs(c))
+        if abs(y0 - edge) < 1e-6 * period and abs(y1 - edge) < 1e-6 * period:
+            corners.append(x0)
+    if not corners:
+        raise ValueError("mesh.periodic: no wall ends on the resolved band's edge")
     short = 0.05 * lay.ligament_length
-    return [(period / 4, lay.bottom - 1.0 if half else low + short, edge - short)]
+    cuts = [(period / 4, lay.bottom - 1.0 if half else low + short, edge - short)]
+    cuts.append((min(corners), edge, lay.top + 1.0))
+    if not half:
+        cuts.append((min(corners), lay.bottom - 1.0, -edge))
+    return cuts
 
 
 def _set_periodic(gmsh, surfaces, period: float, tol: float) -> int:

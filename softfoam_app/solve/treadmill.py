@@ -3,20 +3,23 @@
 A lattice strip is periodic along the crack line with its cell width P. When the crack tip
 has advanced one period, every field is shifted back by one: the state at X becomes the
 state that was at X + P, so the tip is where it was one period earlier and the strip ahead
-of it is as long as before. The wake's first period leaves the strip on the left; the last
-period on the right, which has no source, keeps its own state (the uncracked far field,
-periodic with P). So a strip a few cells longer than the tip's zone holds a crack over any
-path (loading.treadmill_path).
+of it is as long as before. The wake's first period leaves the strip on the left; on the
+right, where the image lies past the last full column, the field is extrapolated along x
+from X and X - P (2 f(X) - f(X - P), the far field's own state where it is periodic), and
+the partial column at the end keeps its own. So a strip a few cells longer than the tip's
+zone holds a crack over any path (loading.treadmill_path).
 
-The shift is the P1 interpolation of each field at X + P (the lattice meshes of two cells
-differ, so a node's image lies inside a cell of the other mesh, not on a node); a point
-that falls just outside the meshed walls (a polygonal fillet) takes the nearest cell's
-value. The shifted state, its previous step and the predictor's rate all move; the
-material's scatter is the same random field sampled at X + total shift, exactly. The
-strain and crack energies jump at a shift (the wake's period leaves, a far-field period
-enters): the runner adds each jump back (offsets), so their histories read as those of
-an infinitely long strip and G_released and the band energy are measured as without
-shifts.
+The shift is the P1 interpolation of each field at X + P. On a mesh whose columns are
+translates of one another (mesh.periodic, which a treadmill needs) every node of a full
+column has a node at X + P, so the state moves exactly, up to the far field's uniform
+sideways shrinking (u_x = e_x (x - L) from the right edge's rollers), taken off as a drift;
+a node whose image is no node (in the partial columns at the ends, or in the wake where the
+band starts) takes its cell's interpolant, or the nearest cell's just outside the walls.
+The shifted state, its previous step and the predictor's rate all move; the material's
+scatter is the same random field sampled at X + total shift, exactly. The strain and crack
+energies jump at a shift (the wake's period leaves, a far-field period enters): the runner
+adds each jump back (offsets), so their histories read as those of an infinitely long
+strip, and G_released and the band energy are measured as without shifts.
 """
 
 from __future__ import annotations
@@ -67,23 +70,46 @@ def _cells_of(mesh, points: np.ndarray) -> np.ndarray:
     return cells
 
 
-def shift_matrix(V, length: float, shift: float) -> scipy.sparse.csr_matrix:
-    """The map of a P1 space V's dof values onto their values at X + shift (along x): row
-    i interpolates dof i's image; dofs whose image lies beyond x = length keep their own."""
+def _interpolation(V, points: np.ndarray, rows: np.ndarray) -> scipy.sparse.coo_matrix:
+    """Rows `rows` of the map of V's dof values onto their P1 interpolant at points."""
     mesh = V.mesh
-    X = V.tabulate_dof_coordinates()
-    n = X.shape[0]
-    source = X + np.array([shift, 0.0, 0.0])
-    beyond = source[:, 0] > length * (1 + 1e-12)
-    inside = np.nonzero(~beyond)[0]
-    cells = _cells_of(mesh, source[inside])
-    lam = _barycentric(mesh, cells, source[inside])
+    cells = _cells_of(mesh, points)
+    lam = _barycentric(mesh, cells, points)
     # P1 on triangles: a cell's dofs follow its geometry nodes' (reference vertex) order
     cols = V.dofmap.list[cells]  # (m, 3)
-    rows = np.concatenate([np.repeat(inside, 3), np.nonzero(beyond)[0]])
-    cols = np.concatenate([cols.reshape(-1), np.nonzero(beyond)[0]])
-    vals = np.concatenate([lam.reshape(-1), np.ones(int(beyond.sum()))])
-    return scipy.sparse.csr_matrix((vals, (rows, cols)), shape=(n, n))
+    n = V.dofmap.index_map.size_local * V.dofmap.index_map_bs
+    return scipy.sparse.coo_matrix(
+        (lam.reshape(-1), (np.repeat(rows, 3), cols.reshape(-1))), shape=(n, n)
+    )
+
+
+def shift_matrix(V, limit: float, shift: float) -> scipy.sparse.csr_matrix:
+    """The map of a P1 space V's dof values onto their values at X + shift (along x): row
+    i interpolates dof i's image. Where the image lies beyond x = limit (where the last
+    full column ends), the field is extrapolated along x from X and X - shift:
+    2 f(X) - f(X - shift), exact for a field linear in x, and the far field's own value
+    where it is periodic in x up to a drift; dofs beyond the limit themselves (the partial
+    column at the end, whose nodes are no translates) keep their values."""
+    X = V.tabulate_dof_coordinates()
+    n = X.shape[0]
+    step = np.array([shift, 0.0, 0.0])
+    tol = 1e-9 * shift
+    beyond = X[:, 0] + shift > limit + tol
+    end = X[:, 0] > limit + tol
+    inside = np.nonzero(~beyond)[0]
+    outside = np.nonzero(beyond & ~end)[0]
+    kept = np.nonzero(end)[0]
+    M = _interpolation(V, X[inside] + step, inside)
+    back = _interpolation(V, X[outside] - step, outside)
+    twice = scipy.sparse.coo_matrix((np.full(outside.size, 2.0), (outside, outside)), (n, n))
+    twice += scipy.sparse.coo_matrix((np.ones(kept.size), (kept, kept)), (n, n))
+    return (M + twice - back).tocsr()
+
+
+def last_column_end(length: float, period: float) -> float:
+    """Where the last full column of a periodic mesh ends (mesh.periodic cuts its lattice
+    at x = period/4 + k period): the limit of shift_matrix."""
+    return period / 4 + np.floor((length - period / 4) / period - 1e-9) * period
 
 
 def _leaves(W, fields: dict) -> list:
@@ -107,6 +133,7 @@ class Treadmill:
             raise ValueError("loading.treadmill_path runs on one rank")
         self.period = period(case)
         self.length = case.geometry.length
+        self.limit = last_column_end(self.length, self.period)
         self.shifts = 0
         self.offsets = dict.fromkeys(ENERGIES, 0.0)
         W = model.W
@@ -114,7 +141,7 @@ class Treadmill:
         for leaf in _leaves(W, model.fields):
             V, parent = leaf.collapse()
             parent = np.asarray(parent, dtype=np.int64).reshape(-1)
-            M = shift_matrix(V, self.length, self.period).tocoo()
+            M = shift_matrix(V, self.limit, self.period).tocoo()
             rows.append(parent[M.row])
             cols.append(parent[M.col])
             vals.append(M.data)
@@ -122,14 +149,14 @@ class Treadmill:
         self.matrix = scipy.sparse.csr_matrix(
             (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
         )
-        # u_x of the shifted dofs (their images within the strip), and of those a period
-        # before the last, whose images lie in the far field's last period
+        # u_x: the dofs that move (not those past the limit), and those a period before
+        # the last full one, whose drift measures the far field's sideways shrinking
         V, parent = W.sub(model.fields["u"]).sub(0).collapse()
         parent = np.asarray(parent, dtype=np.int64).reshape(-1)
         x = V.tabulate_dof_coordinates()[:, 0]
-        self._ux_shifted = parent[x + self.period <= self.length * (1 + 1e-12)]
-        before_last = (x >= self.length - 2 * self.period) & (x < self.length - self.period)
-        self._ux_far = parent[before_last]
+        P, limit = self.period, self.limit
+        self._ux = parent[x <= limit + 1e-9 * P]
+        self._ux_far = parent[(x >= limit - 2 * P) & (x < limit - P)]
         # the tip's anchor: the first ligament on the crack line beyond the pre-crack tip
         ahead = [x for x, y, _, _ in tracker.ligaments if abs(y) < 1e-9 and x > tracker.precrack]
         if not ahead:
@@ -174,7 +201,7 @@ class Treadmill:
                 # rollers), so a period's image is e_x P further along x: take it off, or
                 # the shifted strip would be displaced against the last period's.
                 drift = np.mean(shifted[self._ux_far] - f.x.array[self._ux_far])
-                shifted[self._ux_shifted] -= drift
+                shifted[self._ux] -= drift
             f.x.array[:] = shifted
             f.x.scatter_forward()
         tracker.ruptured[:] = tracker.ruptured[self._ligament_map]

@@ -1,9 +1,9 @@
 """mesh.periodic: a lattice strip meshed as translates of one cell column. Every node of a
-full column of the lattice (a reduced strip's band; its continuum is meshed as a whole)
-whose image a cell width further lies in a full column of the same kind has a node there,
-to round-off; gmsh's mesh of the whole strip has no such correspondence (on
-the coarse 8-row reduced strip 30 of its 2 765 interior nodes miss by up to 0.39 r,
-2026-12-25), so the test fails without the columns. Fully resolved and reduced strips."""
+full column (of the lattice, or of a reduced strip's continuum) whose image a cell width
+further lies in a full column of the same kind has a node there, to round-off. gmsh's
+mesh of the whole strip has no such correspondence (these strips fail the test without
+mesh.periodic; on the 8-row reduced strip at 0.5 elements across, 30 of its 2 765
+interior nodes miss by up to 0.39 r, 2026-12-25). Fully resolved and reduced strips."""
 
 from __future__ import annotations
 
@@ -40,8 +40,10 @@ def test_every_full_column_is_a_translate_of_its_neighbour(tmp_path, strip):
     # reduced strip, from the first full column in the band
     first = P / 4 + (np.ceil((band_start(geo) - P / 4) / P) * P if geo.reduced else 0.0)
     inner = (x[:, 0] >= first - 1e-9) & (x[:, 0] + P <= geo.length - 3 * P / 4 + 1e-9)
-    if geo.reduced:  # the band's nodes (the continuum is meshed as a whole)
-        inner &= x[:, 1] <= band_height(geo.kind, geo.ligament_length, geo.resolved_rows) + 1e-9
+    if geo.reduced:  # the continuum's columns start elsewhere: one more period off the ends
+        edge = band_height(geo.kind, geo.ligament_length, geo.resolved_rows)
+        beyond = x[:, 1] > edge + 1e-9
+        inner &= ~beyond | ((x[:, 0] >= first + P) & (x[:, 0] + 2 * P <= geo.length))
     assert inner.sum() > 100
     miss, _ = cKDTree(x).query(x[inner] + [P, 0.0])
     assert miss.max() < 1e-9 * geo.length
