@@ -29,6 +29,7 @@ from softfoam_app.geometry.lattice_layout import (
     band_height,
     band_start,
     cell_size,
+    column_offset,
     element_sizes,
     layout,
     mirror_cell,
@@ -134,7 +135,7 @@ def generate(gmsh, geometry: Lattice, mesh: MeshSpec) -> None:
     if not geometry.reduced:
         surfaces = _solid(gmsh, lay, 0.0, lay.bottom, geometry.length, lay.top)
         if period:
-            cuts = [(period / 4, lay.bottom - 1.0, lay.top + 1.0)]
+            cuts = [(column_offset(geometry), lay.bottom - 1.0, lay.top + 1.0)]
             surfaces = _cut_columns(gmsh, surfaces, period, geometry.length, cuts)
         mesh_strip(gmsh, surfaces, lay, geometry, mesh, tol, period=period)
         return
@@ -157,7 +158,8 @@ def generate(gmsh, geometry: Lattice, mesh: MeshSpec) -> None:
     occ.synchronize()
     surfaces = [tag for dim, tag in out if dim == 2]
     if period:
-        cuts = _band_cuts(gmsh, surfaces, period, lay, low, edge, geometry.half_model)
+        offset = column_offset(geometry)
+        cuts = _band_cuts(gmsh, surfaces, period, offset, lay, low, edge, geometry.half_model)
         surfaces = _cut_columns(gmsh, surfaces, period, geometry.length, cuts)
     mesh_strip(gmsh, surfaces, lay, geometry, mesh, tol, continuum_edge=edge, period=period)
 
@@ -183,7 +185,9 @@ def _cut_columns(gmsh, surfaces, period: float, length: float, cuts) -> list[int
     return surfaces
 
 
-def _band_cuts(gmsh, surfaces, period: float, lay, low: float, edge: float, half: bool):
+def _band_cuts(
+    gmsh, surfaces, period: float, offset: float, lay, low: float, edge: float, half: bool
+):
     """Where a reduced strip is cut into columns: the band a quarter cell from the mirror
     lines (x = period/4 + k period, where only slanted or horizontal walls cross), its
     lines stopping short of the band's edges, in the pores; the continuum from the left
@@ -199,7 +203,7 @@ def _band_cuts(gmsh, surfaces, period: float, lay, low: float, edge: float, half
     if not corners:
         raise ValueError("mesh.periodic: no wall ends on the resolved band's edge")
     short = 0.05 * lay.ligament_length
-    cuts = [(period / 4, lay.bottom - 1.0 if half else low + short, edge - short)]
+    cuts = [(offset, lay.bottom - 1.0 if half else low + short, edge - short)]
     cuts.append((min(corners), edge, lay.top + 1.0))
     if not half:
         cuts.append((min(corners), lay.bottom - 1.0, -edge))

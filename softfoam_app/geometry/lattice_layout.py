@@ -127,6 +127,16 @@ def band_height(kind: str, l: float, rows: int) -> float:
     return strip_height(kind, l, rows) / 2
 
 
+def column_offset(geometry) -> float:
+    """x (modulo a cell width) of the lines that cut a periodic mesh's lattice into
+    columns (mesh.periodic): the band's start where it starts behind the pre-crack's tip
+    (a line a quarter cell from the mirror lines, between the walls' ends), so that its
+    first column is whole; else a quarter cell."""
+    width = cell_size(geometry.kind, geometry.ligament_length)[0]
+    start = band_start(geometry) if getattr(geometry, "reduced", False) else 0.0
+    return start % width if start > 0 else width / 4
+
+
 def band_start(geometry) -> float:
     """x of the left edge of a reduced strip's band (0: the band runs the whole length).
 

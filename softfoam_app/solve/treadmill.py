@@ -106,10 +106,10 @@ def shift_matrix(V, limit: float, shift: float) -> scipy.sparse.csr_matrix:
     return (M + twice - back).tocsr()
 
 
-def last_column_end(length: float, period: float) -> float:
+def last_column_end(length: float, period: float, offset: float) -> float:
     """Where the last full column of a periodic mesh ends (mesh.periodic cuts its lattice
-    at x = period/4 + k period): the limit of shift_matrix."""
-    return period / 4 + np.floor((length - period / 4) / period - 1e-9) * period
+    at x = offset + k period): the limit of shift_matrix."""
+    return offset + np.floor((length - offset) / period - 1e-9) * period
 
 
 def _leaves(W, fields: dict) -> list:
@@ -133,7 +133,13 @@ class Treadmill:
             raise ValueError("loading.treadmill_path runs on one rank")
         self.period = period(case)
         self.length = case.geometry.length
-        self.limit = last_column_end(self.length, self.period)
+        self.limit = last_column_end(
+            self.length, self.period, lattice_layout.column_offset(case.geometry)
+        )
+        if getattr(case.geometry, "reduced", False):
+            # the continuum's columns start at a wall's end, not a quarter period: stop a
+            # period earlier, where both kinds of column are whole
+            self.limit -= self.period
         self.shifts = 0
         self.offsets = dict.fromkeys(ENERGIES, 0.0)
         W = model.W

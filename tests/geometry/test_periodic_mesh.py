@@ -7,13 +7,13 @@ interior nodes miss by up to 0.39 r, 2026-12-25). Fully resolved and reduced str
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 from conftest import tiny_honeycomb
 from scipy.spatial import cKDTree
 
 from softfoam_app.geometry.cache import build_domain
-from softfoam_app.geometry.lattice_layout import band_height, band_start, cell_size
+from softfoam_app.geometry.lattice_layout import band_height, band_start, cell_size, column_offset
+from softfoam_app.solve.treadmill import last_column_end
 
 STRIPS = {
     "resolved": ["geometry.cells_x=7", "geometry.cells_y=2", "geometry.volume_fraction=0.09"],
@@ -36,14 +36,16 @@ def test_every_full_column_is_a_translate_of_its_neighbour(tmp_path, strip):
     geo = case.geometry
     x = build_domain(case).mesh.geometry.x[:, :2]
     P = cell_size(geo.kind, geo.ligament_length)[0]
-    # full columns [P/4 + k P, P/4 + (k + 1) P] whose image column is full too; on a
-    # reduced strip, from the first full column in the band
-    first = P / 4 + (np.ceil((band_start(geo) - P / 4) / P) * P if geo.reduced else 0.0)
-    inner = (x[:, 0] >= first - 1e-9) & (x[:, 0] + P <= geo.length - 3 * P / 4 + 1e-9)
+    # full columns [c + k P, c + (k + 1) P] whose image column is full too; on a reduced
+    # strip from the band's start, which is a cut
+    c = column_offset(geo)
+    first = band_start(geo) if geo.reduced else c
+    last = last_column_end(geo.length, P, c)
+    inner = (x[:, 0] >= first - 1e-9) & (x[:, 0] + P <= last + 1e-9)
     if geo.reduced:  # the continuum's columns start elsewhere: one more period off the ends
         edge = band_height(geo.kind, geo.ligament_length, geo.resolved_rows)
         beyond = x[:, 1] > edge + 1e-9
-        inner &= ~beyond | ((x[:, 0] >= first + P) & (x[:, 0] + 2 * P <= geo.length))
+        inner &= ~beyond | ((x[:, 0] >= first + P) & (x[:, 0] + 2 * P <= last))
     assert inner.sum() > 100
     miss, _ = cKDTree(x).query(x[inner] + [P, 0.0])
     assert miss.max() < 1e-9 * geo.length
