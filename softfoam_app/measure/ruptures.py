@@ -16,6 +16,11 @@ from softfoam_app.geometry import lattice_layout, serpentine_layout
 
 
 class RuptureTracker:
+    offset = 0.0
+    """How far a treadmill (solve/treadmill.py) has moved the material back along x: the
+    ligaments are where they are in the mesh, events and the tip in the material's own
+    frame (mesh x + offset)."""
+
     def __init__(self, model, threshold: float, band: float):
         case = model.case
         geo = case.geometry
@@ -64,10 +69,6 @@ class RuptureTracker:
         self._populated = total > 0
         self.ruptured = np.zeros(len(self.ligaments), dtype=bool)
         self.events: list[dict] = []
-        # How far a treadmill (solve/treadmill.py) has moved the material back along x:
-        # the ligaments are where they are in the mesh, events and the tip in the
-        # material's own frame (mesh x + offset).
-        self.offset = 0.0
 
     def reset(self) -> None:
         self.ruptured[:] = False
