@@ -188,12 +188,12 @@ def _cut_columns(gmsh, surfaces, period: float, length: float, cuts) -> list[int
 def _band_cuts(
     gmsh, surfaces, period: float, offset: float, lay, low: float, edge: float, half: bool
 ):
-    """Where a reduced strip is cut into columns: the band a quarter cell from the mirror
-    lines (x = period/4 + k period, where only slanted or horizontal walls cross), its
-    lines stopping short of the band's edges, in the pores; the continuum from the left
-    corner of a wall's end on the band's edge, so that no cut puts a node on the
-    continuum's edge between two walls' ends (one straight element edge spans each gap:
-    a free node there would let the continuum fold)."""
+    """Where a reduced strip is cut into columns: the band at x = offset + k period (its
+    start, a quarter cell from the mirror lines, where only slanted or horizontal walls
+    cross), its lines stopping short of the band's edges, in the pores; the continuum from
+    the left corner of a wall's end on the band's edge, so that no cut puts a node on the
+    continuum's edge between two walls' ends (one straight element edge spans each gap: a
+    free node there would let the continuum fold)."""
     band = [s for s in surfaces if gmsh.model.getBoundingBox(2, s)[4] <= edge + 1e-6 * period]
     corners = []
     for _, c in gmsh.model.getBoundary([(2, s) for s in band], oriented=False):

@@ -165,16 +165,13 @@ class StripModel(ABC):
         sc = self.case.material.scatter
         modulus = fem.Function(V1, name=name)
         self.toughness = fem.Function(V1, name="toughness_factor")
+        args = (sc.seed, sc.correlation_length, sc.modes, sc.relative_std)
         self._scattered = [
-            (modulus, scatter_factor(*self._scatter_args(sc), 0), scale),
-            (self.toughness, scatter_factor(*self._scatter_args(sc), 1), 1.0),
+            (modulus, scatter_factor(*args, 0), scale),
+            (self.toughness, scatter_factor(*args, 1), 1.0),
         ]
         self.shift_material(0.0)
         return modulus
-
-    @staticmethod
-    def _scatter_args(sc) -> tuple:
-        return sc.seed, sc.correlation_length, sc.modes, sc.relative_std
 
     def shift_material(self, offset: float) -> None:
         """Sample the scatter fields at X + offset along x: the material a treadmill

@@ -128,17 +128,15 @@ class Treadmill:
     """Shifts a lattice strip's state back one period each time the tip advances one."""
 
     def __init__(self, model, tracker):
-        case = model.case
-        if model.mesh.comm.size > 1:
-            raise ValueError("loading.treadmill_path runs on one rank")
+        case = model.case  # one rank (the runner refuses more before meshing)
         self.period = period(case)
         self.length = case.geometry.length
         self.limit = last_column_end(
             self.length, self.period, lattice_layout.column_offset(case.geometry)
         )
         if getattr(case.geometry, "reduced", False):
-            # the continuum's columns start at a wall's end, not a quarter period: stop a
-            # period earlier, where both kinds of column are whole
+            # the continuum's columns start at a wall's end, not where the lattice's do:
+            # stop a period earlier, where both kinds of column are whole
             self.limit -= self.period
         self.shifts = 0
         self.offsets = dict.fromkeys(ENERGIES, 0.0)
@@ -213,15 +211,10 @@ class Treadmill:
         tracker.ruptured[:] = tracker.ruptured[self._ligament_map]
         self.shifts += 1
         tracker.offset = self.offset
-        self.shift_material(model)
+        model.shift_material(self.offset)
         integrator.shifted()
         for name, form in forms.items():
             self.offsets[name] += before[name] - model.assemble_scalar(form)
-
-    def shift_material(self, model) -> None:
-        """The material's scatter at the material's present place (X + offset)."""
-        if hasattr(model, "shift_material"):
-            model.shift_material(self.offset)
 
     def state(self) -> dict:
         return {"shifts": self.shifts, "offsets": dict(self.offsets)}
@@ -230,4 +223,4 @@ class Treadmill:
         self.shifts = int(state["shifts"])
         self.offsets = {name: float(state["offsets"][name]) for name in ENERGIES}
         tracker.offset = self.offset
-        self.shift_material(model)
+        model.shift_material(self.offset)
