@@ -468,12 +468,6 @@ def _run_case(
                 f"is not (docs/theory/reduced_strip.md): compare with a resolved strip before "
                 f"trusting it"
             )
-    if case.loading.treadmill_path is not None and comm.size > 1:
-        raise CaseError(
-            f"loading.treadmill_path: a treadmill runs on one rank (its shift interpolates "
-            f"the fields in serial), not {comm.size}; run without mpiexec, or leave "
-            f"treadmill_path out"
-        )
     mesh_start = time.perf_counter()
     domain = build_domain(case, comm)
     log.info(

@@ -71,7 +71,7 @@ class Loading(Section):
     r) on a treadmill, whose every field is shifted back one cell width each time the tip
     has advanced one, so the tip stays near the pre-crack tip and a short strip holds any
     path; steady_window is then a fraction of this path, and stop_before_end does not
-    apply. Needs mesh.periodic, one rank and P1 elements. null: no shifts, the crack runs
+    apply. Needs mesh.periodic and P1 elements. null: no shifts, the crack runs
     to the far end."""
 
     @model_validator(mode="after")

@@ -24,9 +24,11 @@ strip, and G_released and the band energy are measured as without shifts.
 
 from __future__ import annotations
 
+import basix.ufl
 import numpy as np
 import scipy.sparse
-from dolfinx import geometry
+from dolfinx import fem, geometry, mesh
+from mpi4py import MPI
 
 from softfoam_app.geometry import lattice_layout
 
@@ -124,11 +126,54 @@ def _leaves(W, fields: dict) -> list:
     return leaves
 
 
+def _node_of_dof(V) -> np.ndarray:
+    """The geometry node of each of a P1 space's dofs (local numbering): a cell's dofs
+    follow its geometry nodes' (reference vertex) order."""
+    node = np.empty(V.dofmap.index_map.size_local + V.dofmap.index_map.num_ghosts, np.int64)
+    node[V.dofmap.list] = V.mesh.geometry.dofmaps[0]
+    return node
+
+
+def _whole_mesh(msh):
+    """The whole of a (distributed) mesh on rank 0, on COMM_SELF, and the sorted input
+    indices of the nodes it was made from (its geometry's input index k is the input node
+    ids[k]); (None, None) elsewhere."""
+    comm, tdim = msh.comm, msh.topology.dim
+    ids = np.asarray(msh.geometry.input_global_indices, dtype=np.int64)
+    n_cells = msh.topology.index_map(tdim).size_local
+    cells = ids[msh.geometry.dofmaps[0][:n_cells]]
+    parts = comm.gather((ids, msh.geometry.x[:, : msh.geometry.dim], cells), root=0)
+    if comm.rank:
+        return None, None
+    ids, x, cells = (np.concatenate(p) for p in zip(*parts))
+    ids, first = np.unique(ids, return_index=True)
+    # a new coordinate element: msh's own ufl domain would make the two meshes one to ufl
+    element = basix.ufl.element("Lagrange", msh.basix_cell(), 1, shape=(msh.geometry.dim,))
+    cells = np.searchsorted(ids, cells)
+    whole = mesh.create_mesh(MPI.COMM_SELF, cells, element, np.ascontiguousarray(x[first]))
+    return whole, ids
+
+
+def _global_dofs(leaf, W) -> tuple[np.ndarray, np.ndarray]:
+    """Each owned dof of a scalar subspace of W, on this rank: its geometry node's input
+    index and its global index in W (owned dofs are numbered rank after rank)."""
+    V, parent = leaf.collapse()
+    parent = np.asarray(parent, dtype=np.int64).reshape(-1)
+    ids = np.asarray(V.mesh.geometry.input_global_indices, dtype=np.int64)[_node_of_dof(V)]
+    imap, bs = W.dofmap.index_map, W.dofmap.index_map_bs
+    owned = parent < imap.size_local * bs
+    return ids[owned], imap.local_range[0] * bs + parent[owned]
+
+
 class Treadmill:
-    """Shifts a lattice strip's state back one period each time the tip advances one."""
+    """Shifts a lattice strip's state back one period each time the tip advances one.
+
+    The shift is built and applied on rank 0, over the whole mesh: the owned dof values
+    of every rank are gathered there in W's global numbering, mapped, and scattered back,
+    so a run on any number of ranks shifts exactly as on one."""
 
     def __init__(self, model, tracker):
-        case = model.case  # one rank (the runner refuses more before meshing)
+        case = model.case
         self.period = period(case)
         self.length = case.geometry.length
         self.limit = last_column_end(
@@ -140,33 +185,60 @@ class Treadmill:
             self.limit -= self.period
         self.shifts = 0
         self.offsets = dict.fromkeys(ENERGIES, 0.0)
-        W = model.W
-        rows, cols, vals = [], [], []
-        for leaf in _leaves(W, model.fields):
-            V, parent = leaf.collapse()
-            parent = np.asarray(parent, dtype=np.int64).reshape(-1)
-            M = shift_matrix(V, self.limit, self.period).tocoo()
-            rows.append(parent[M.row])
-            cols.append(parent[M.col])
-            vals.append(M.data)
-        n = W.dofmap.index_map.size_local * W.dofmap.index_map_bs
-        self.matrix = scipy.sparse.csr_matrix(
-            (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
-        )
-        # u_x: the dofs that move (not those past the limit), and those a period before
-        # the last full one, whose drift measures the far field's sideways shrinking
-        V, parent = W.sub(model.fields["u"]).sub(0).collapse()
-        parent = np.asarray(parent, dtype=np.int64).reshape(-1)
-        x = V.tabulate_dof_coordinates()[:, 0]
-        P, limit = self.period, self.limit
-        self._ux = parent[x <= limit + 1e-9 * P]
-        self._ux_far = parent[(x >= limit - 2 * P) & (x < limit - P)]
+        W, self.comm = model.W, model.mesh.comm
+        imap, bs = W.dofmap.index_map, W.dofmap.index_map_bs
+        self._owned = imap.size_local * bs
+        self._sizes = self.comm.gather(self._owned, root=0)
+        leaves = _leaves(W, model.fields)
+        dofs = [self.comm.gather(_global_dofs(leaf, W), root=0) for leaf in leaves]
+        ux_dofs = self.comm.gather(_global_dofs(W.sub(model.fields["u"]).sub(0), W), root=0)
+        whole, ids = _whole_mesh(model.mesh)
+        if self.comm.rank == 0:
+            # one map of node values, the same for every scalar leaf
+            self.matrix, self._ux, self._ux_far = self._build(whole, ids, dofs, ux_dofs)
         # the tip's anchor: the first ligament on the crack line beyond the pre-crack tip
         ahead = [x for x, y, _, _ in tracker.ligaments if abs(y) < 1e-9 and x > tracker.precrack]
         if not ahead:
             raise ValueError("loading.treadmill_path: no watched ligament ahead of the pre-crack")
         self.anchor = min(ahead)
         self._ligament_map = self._ligaments(tracker)
+
+    def _build(self, whole, ids, dofs, ux_dofs):
+        """On rank 0: W's shift matrix in its global numbering, the u_x dofs that move and
+        those a period before the last full column (whose drift is taken off)."""
+        V = fem.functionspace(whole, ("Lagrange", 1))
+        S = shift_matrix(V, self.limit, self.period).tocoo()
+        # each dof's node, numbered as ids (the whole mesh may have reordered them)
+        inputs = np.asarray(whole.geometry.input_global_indices, dtype=np.int64)
+        node = inputs[_node_of_dof(V)]
+        rows, cols, vals = [], [], []
+        n = sum(self._sizes)
+
+        def numbering(parts):
+            """The global W dof of each whole-mesh node, for one scalar leaf."""
+            where = np.full(ids.size, -1, dtype=np.int64)
+            for node_ids, global_dofs in parts:
+                where[np.searchsorted(ids, node_ids)] = global_dofs
+            assert (where >= 0).all()
+            return where
+
+        for parts in dofs:
+            of_node = numbering(parts)
+            rows.append(of_node[node[S.row]])
+            cols.append(of_node[node[S.col]])
+            vals.append(S.data)
+        matrix = scipy.sparse.csr_matrix(
+            (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
+        )
+        # u_x: the dofs that move (not those past the limit), and those a period before
+        # the last full one, whose drift measures the far field's sideways shrinking
+        of_node = numbering(ux_dofs)
+        x = np.empty(ids.size)
+        x[inputs] = whole.geometry.x[:, 0]
+        P, limit = self.period, self.limit
+        moving = np.sort(of_node[x <= limit + 1e-9 * P])
+        far = np.sort(of_node[(x >= limit - 2 * P) & (x < limit - P)])
+        return matrix, moving, far
 
     @property
     def offset(self) -> float:
@@ -199,15 +271,7 @@ class Treadmill:
         forms = {name: getattr(model, f"{name}_form") for name in ENERGIES}
         before = {name: model.assemble_scalar(form) for name, form in forms.items()}
         for f in (model.w, model.w_old, integrator.rate):
-            shifted = self.matrix @ f.x.array
-            if f is not integrator.rate:
-                # The far field shrinks sideways (u_x = e_x (x - L) from the right edge's
-                # rollers), so a period's image is e_x P further along x: take it off, or
-                # the shifted strip would be displaced against the last period's.
-                drift = np.mean(shifted[self._ux_far] - f.x.array[self._ux_far])
-                shifted[self._ux] -= drift
-            f.x.array[:] = shifted
-            f.x.scatter_forward()
+            self._shift(f, drift=f is not integrator.rate)
         tracker.ruptured[:] = tracker.ruptured[self._ligament_map]
         self.shifts += 1
         tracker.offset = self.offset
@@ -215,6 +279,22 @@ class Treadmill:
         integrator.shifted()
         for name, form in forms.items():
             self.offsets[name] += before[name] - model.assemble_scalar(form)
+
+    def _shift(self, f, drift: bool) -> None:
+        """Shift one function of W: gathered on rank 0, mapped, scattered back."""
+        parts = self.comm.gather(f.x.array[: self._owned].copy(), root=0)
+        pieces = None
+        if self.comm.rank == 0:
+            values = np.concatenate(parts)
+            shifted = self.matrix @ values
+            if drift:
+                # The far field shrinks sideways (u_x = e_x (x - L) from the right edge's
+                # rollers), so a period's image is e_x P further along x: take it off, or
+                # the shifted strip would be displaced against the last period's.
+                shifted[self._ux] -= np.mean(shifted[self._ux_far] - values[self._ux_far])
+            pieces = np.split(shifted, np.cumsum(self._sizes)[:-1])
+        f.x.array[: self._owned] = self.comm.scatter(pieces, root=0)
+        f.x.scatter_forward()
 
     def state(self) -> dict:
         return {"shifts": self.shifts, "offsets": dict(self.offsets)}

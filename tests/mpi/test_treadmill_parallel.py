@@ -1,0 +1,56 @@
+"""The treadmill (loading.treadmill_path) on every rank of the MPI run against one rank: the
+shift is built and applied over the whole mesh on rank 0, so the same ligaments break at
+the same times, before and after the shifts, up to the round-off that a bursty crack
+amplifies over many events (the lattice's own run does the same without shifts)."""
+
+import gc
+from pathlib import Path
+
+import numpy as np
+import pytest
+from mpi4py import MPI
+
+pytestmark = pytest.mark.mpi
+
+CASE = Path(__file__).parents[1] / "cases" / "tiny_honeycomb.yaml"
+
+
+def _run(comm, folder: Path):
+    from softfoam_app.case.loading import load_case
+    from softfoam_app.runner import run_case
+
+    case = load_case(
+        CASE,
+        [
+            "loading.treadmill_path=30.0",
+            "loading.hold_stretches=[3.2]",
+            "loading.max_time=200",
+            "mesh.periodic=true",
+            "geometry.cells_x=8",
+            "output.fields=false",
+            f"mesh.cache_dir={folder / 'meshes'}",
+        ],
+    )
+    return run_case(case, str(folder / "out"), comm)
+
+
+def test_treadmill_matches_serial(tmp_path):
+    world = MPI.COMM_WORLD
+    folder = Path(world.bcast(str(tmp_path), root=0))
+    parallel = _run(world, folder / "world")
+    gc.collect()
+    world.Barrier()
+    if world.rank == 0:
+        serial = _run(MPI.COMM_SELF, folder / "self")
+        par, ser = parallel["levels"][0], serial["levels"][0]
+        assert par["run_status"] == ser["run_status"] == "reached_end"
+        assert par["treadmill"]["shifts"] == ser["treadmill"]["shifts"] >= 2
+        events_par, events_ser = par["ruptures"], ser["ruptures"]
+        assert len(events_par) == len(events_ser) >= 4
+        for a, b in zip(events_par, events_ser):
+            assert (a["ligament"], a["x"], a["y"]) == (b["ligament"], b["x"], b["y"])
+        np.testing.assert_allclose(
+            [e["t"] for e in events_par], [e["t"] for e in events_ser], rtol=1e-6
+        )
+        assert par["G_released"] == pytest.approx(ser["G_released"], rel=1e-4)
+    world.Barrier()
