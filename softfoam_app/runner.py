@@ -18,7 +18,7 @@ from mpi4py import MPI
 from softfoam_app import log
 from softfoam_app.case.geometry import is_lattice
 from softfoam_app.case.schema import Case
-from softfoam_app.errors import CaseError, SoftfoamError
+from softfoam_app.errors import SoftfoamError
 from softfoam_app.geometry.cache import build_domain
 from softfoam_app.io import restart, results
 from softfoam_app.io.checkpoint import readable
@@ -44,6 +44,7 @@ from softfoam_app.steady import run_steady
 # Lattices whose reduced strip (geometry.resolved_rows) has been validated against the
 # resolved one (docs/theory/reduced_strip.md).
 VALIDATED_REDUCED = ("honeycomb_zigzag",)
+TREADMILL_ROWS = 8  # the tallest strip the treadmill is validated on
 
 # level_NN/history.csv, a row per accepted step: the time, the tip, the crack band's and
 # the strain energy, and the energy the viscous stress and the phase kinetics have
@@ -448,6 +449,15 @@ def _run_case(
             f"not validated; on the 32-row zigzag strip it ran the crack 6-10 % slower than "
             f"the uniform one (growth 0.01-0.2), 4.6-15 % with mesh.continuum_growth_from "
             f"4-8 rows (docs/theory/reduced_strip.md, 'A graded continuum')"
+        )
+    if case.loading.treadmill_path is not None and case.geometry.cells_y > TREADMILL_ROWS:
+        log.warn(
+            f"loading.treadmill_path: the treadmill is validated on strips of up to "
+            f"{TREADMILL_ROWS} rows; on 16 and 32 rows ({case.geometry.cells_y} here) it ran "
+            f"the crack 10 % and 25-35 % slower than the strip without shifts, because each "
+            f"shift puts the band's start and the far end out of balance "
+            f"(docs/theory/reduced_strip.md, 'A treadmill'): compare with a strip without "
+            f"shifts before trusting it"
         )
     continuum = None
     if getattr(case.geometry, "reduced", False):  # refused before meshing if it misses

@@ -64,3 +64,25 @@ def test_a_reduced_strip_of_a_lattice_it_is_not_validated_for_warns(
     err = capsys.readouterr().err
     message = "validated against the resolved lattice for honeycomb_zigzag only"
     assert (message in err) == warned, err
+
+
+@pytest.mark.parametrize("rows, warned", [(16, True), (8, False)])
+def test_a_treadmill_on_a_strip_taller_than_it_is_validated_for_warns(
+    rows, warned, monkeypatch, tmp_path, capsys
+):
+    from mpi4py import MPI
+
+    from softfoam_app import runner
+
+    settings = ["loading.treadmill_path=30", "mesh.periodic=true", "geometry.cells_x=8"]
+    case = load_case(str(TINY_HONEYCOMB), [*settings, f"geometry.cells_y={rows}"])
+    monkeypatch.setattr(runner, "hold_levels", lambda case, comm: ([3.2], None))
+
+    def meshing(case, comm):
+        raise _Meshing
+
+    monkeypatch.setattr(runner, "build_domain", meshing)
+    with pytest.raises(_Meshing):
+        runner._run_case(case, tmp_path / "out", MPI.COMM_WORLD, None, "softfoam run", False)
+    err = capsys.readouterr().err
+    assert ("the treadmill is validated on strips of up to 8 rows" in err) == warned, err
