@@ -454,7 +454,7 @@ def _run_case(
         log.warn(
             f"loading.treadmill_path: the treadmill is validated on strips of up to "
             f"{TREADMILL_ROWS} rows; on 16 and 32 rows ({case.geometry.cells_y} here) it ran "
-            f"the crack 10 % and 25-35 % slower than the strip without shifts, because each "
+            f"the crack 10 % and 21-35 % slower than the strip without shifts, because each "
             f"shift puts the band's start and the far end out of balance "
             f"(docs/theory/reduced_strip.md, 'A treadmill'): compare with a strip without "
             f"shifts before trusting it"

@@ -31,6 +31,22 @@ class _Meshing(Exception):
     """Raised where the run would mesh: what comes before it is all the test needs."""
 
 
+def _warnings_before_meshing(case, stretches, monkeypatch, tmp_path, capsys) -> str:
+    """What a run of case prints before it would mesh (its hold levels given)."""
+    from mpi4py import MPI
+
+    from softfoam_app import runner
+
+    def meshing(case, comm):
+        raise _Meshing
+
+    monkeypatch.setattr(runner, "hold_levels", lambda case, comm: (stretches, None))
+    monkeypatch.setattr(runner, "build_domain", meshing)
+    with pytest.raises(_Meshing):
+        runner._run_case(case, tmp_path / "out", MPI.COMM_WORLD, None, "softfoam run", False)
+    return capsys.readouterr().err
+
+
 @pytest.mark.parametrize(
     "kind, warned", [("honeycomb_armchair", True), ("honeycomb_zigzag", False)]
 )
@@ -38,8 +54,6 @@ def test_a_reduced_strip_of_a_lattice_it_is_not_validated_for_warns(
     kind, warned, monkeypatch, tmp_path, capsys
 ):
     from types import SimpleNamespace
-
-    from mpi4py import MPI
 
     from softfoam_app import runner
 
@@ -52,16 +66,8 @@ def test_a_reduced_strip_of_a_lattice_it_is_not_validated_for_warns(
         law=SimpleNamespace(knots=[1.0, 3.6]),
         stretches=[3.6],
     )
-    monkeypatch.setattr(runner, "hold_levels", lambda case, comm: ([3.2, 3.6], None))
     monkeypatch.setattr(runner, "fit_for_case", lambda case, stretches, comm: fit)
-
-    def meshing(case, comm):
-        raise _Meshing
-
-    monkeypatch.setattr(runner, "build_domain", meshing)
-    with pytest.raises(_Meshing):
-        runner._run_case(case, tmp_path / "out", MPI.COMM_WORLD, None, "softfoam run", False)
-    err = capsys.readouterr().err
+    err = _warnings_before_meshing(case, [3.2, 3.6], monkeypatch, tmp_path, capsys)
     message = "validated against the resolved lattice for honeycomb_zigzag only"
     assert (message in err) == warned, err
 
@@ -70,19 +76,7 @@ def test_a_reduced_strip_of_a_lattice_it_is_not_validated_for_warns(
 def test_a_treadmill_on_a_strip_taller_than_it_is_validated_for_warns(
     rows, warned, monkeypatch, tmp_path, capsys
 ):
-    from mpi4py import MPI
-
-    from softfoam_app import runner
-
     settings = ["loading.treadmill_path=30", "mesh.periodic=true", "geometry.cells_x=8"]
     case = load_case(str(TINY_HONEYCOMB), [*settings, f"geometry.cells_y={rows}"])
-    monkeypatch.setattr(runner, "hold_levels", lambda case, comm: ([3.2], None))
-
-    def meshing(case, comm):
-        raise _Meshing
-
-    monkeypatch.setattr(runner, "build_domain", meshing)
-    with pytest.raises(_Meshing):
-        runner._run_case(case, tmp_path / "out", MPI.COMM_WORLD, None, "softfoam run", False)
-    err = capsys.readouterr().err
+    err = _warnings_before_meshing(case, [3.2], monkeypatch, tmp_path, capsys)
     assert ("the treadmill is validated on strips of up to 8 rows" in err) == warned, err
