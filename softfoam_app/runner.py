@@ -7,6 +7,7 @@ rewritten after each level, so a run that stops keeps every level it finished.
 from __future__ import annotations
 
 import gc
+import math
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -20,6 +21,7 @@ from softfoam_app.case.geometry import is_lattice
 from softfoam_app.case.schema import Case
 from softfoam_app.errors import SoftfoamError
 from softfoam_app.geometry.cache import build_domain
+from softfoam_app.geometry.lattice_layout import band_start, cell_size
 from softfoam_app.io import restart, results
 from softfoam_app.io.checkpoint import readable
 from softfoam_app.io.plots import plot_results
@@ -44,7 +46,9 @@ from softfoam_app.steady import run_steady
 # Lattices whose reduced strip (geometry.resolved_rows) has been validated against the
 # resolved one (docs/theory/reduced_strip.md).
 VALIDATED_REDUCED = ("honeycomb_zigzag",)
-TREADMILL_ROWS = 8  # the tallest strip the treadmill is validated on
+# A treadmill's reduced band must start at least this fraction of the strip's height
+# behind the pre-crack's tip (docs/theory/reduced_strip.md, "A treadmill").
+TREADMILL_BEHIND = 0.28
 
 # level_NN/history.csv, a row per accepted step: the time, the tip, the crack band's and
 # the strain energy, and the energy the viscous stress and the phase kinetics have
@@ -277,6 +281,28 @@ def run_level(
     return level
 
 
+def treadmill_band_start_problem(case: Case) -> str | None:
+    """Why a treadmill's reduced band starts too close behind the tip, or None: each shift
+    moves the state of its loaded first walls onto the continuum left of its start, whose
+    bottom edge is free, and the imbalance slows the crack."""
+    geo = case.geometry
+    if case.loading.treadmill_path is None or getattr(geo, "resolved_behind", None) is None:
+        return None
+    behind = geo.precrack_length - band_start(geo)
+    if behind >= TREADMILL_BEHIND * geo.height:
+        return None
+    width = cell_size(geo.kind, geo.ligament_length)[0]
+    needed = math.ceil(TREADMILL_BEHIND * geo.height / width - 1e-9)
+    return (
+        f"geometry.resolved_behind ({geo.resolved_behind}): a treadmill's band starts "
+        f"{behind:.3g} r behind the pre-crack's tip, {behind / geo.height:.2f} H; it is "
+        f"validated from {TREADMILL_BEHIND:g} H behind (8 and 32 rows), and 0.08-0.15 H "
+        f"behind ran the crack 10-35 % slow on 16 and 32 rows "
+        f"(docs/theory/reduced_strip.md, 'A treadmill'): set resolved_behind to {needed} "
+        f"or more"
+    )
+
+
 def path_end(case: Case) -> float:
     """Where the crack's path ends, in the material's frame: the strip's far end, or on a
     treadmill the pre-crack tip plus loading.treadmill_path."""
@@ -450,15 +476,9 @@ def _run_case(
             f"the uniform one (growth 0.01-0.2), 4.6-15 % with mesh.continuum_growth_from "
             f"4-8 rows (docs/theory/reduced_strip.md, 'A graded continuum')"
         )
-    if case.loading.treadmill_path is not None and case.geometry.cells_y > TREADMILL_ROWS:
-        log.warn(
-            f"loading.treadmill_path: the treadmill is validated on strips of up to "
-            f"{TREADMILL_ROWS} rows; on 16 and 32 rows ({case.geometry.cells_y} here) it ran "
-            f"the crack 10 % and 21-35 % slower than the strip without shifts, because each "
-            f"shift puts the band's start and the far end out of balance "
-            f"(docs/theory/reduced_strip.md, 'A treadmill'): compare with a strip without "
-            f"shifts before trusting it"
-        )
+    short = treadmill_band_start_problem(case)
+    if short:
+        log.warn(short)
     continuum = None
     if getattr(case.geometry, "reduced", False):  # refused before meshing if it misses
         continuum = fit_for_case(case, stretches, comm)

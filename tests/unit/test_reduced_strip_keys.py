@@ -1,6 +1,8 @@
 """The reduced strip's case keys: refused where they cannot be used, and a run's own
 case.resolved.yaml (every default written out) read back as the same case."""
 
+from pathlib import Path
+
 import pytest
 from conftest import TINY_HONEYCOMB
 
@@ -72,11 +74,32 @@ def test_a_reduced_strip_of_a_lattice_it_is_not_validated_for_warns(
     assert (message in err) == warned, err
 
 
-@pytest.mark.parametrize("rows, warned", [(16, True), (8, False)])
-def test_a_treadmill_on_a_strip_taller_than_it_is_validated_for_warns(
-    rows, warned, monkeypatch, tmp_path, capsys
-):
-    settings = ["loading.treadmill_path=30", "mesh.periodic=true", "geometry.cells_x=8"]
-    case = load_case(str(TINY_HONEYCOMB), [*settings, f"geometry.cells_y={rows}"])
-    err = _warnings_before_meshing(case, [3.2], monkeypatch, tmp_path, capsys)
-    assert ("the treadmill is validated on strips of up to 8 rows" in err) == warned, err
+@pytest.mark.parametrize(
+    "rows, behind, warned", [(8, 4, False), (16, 4, True), (32, 4, True), (32, 16, False)]
+)
+def test_a_treadmill_whose_band_starts_close_behind_the_tip_warns(rows, behind, warned):
+    """The band's start at least 0.28 H behind the pre-crack's tip: 4 cells on 8 rows, 16
+    on 32 (docs/theory/reduced_strip.md, "A treadmill")."""
+    from softfoam_app.runner import treadmill_band_start_problem
+
+    case = load_case(
+        str(Path(__file__).parents[2] / "cases" / "honeycomb_zigzag.yaml"),
+        [
+            "geometry.resolved_rows=4",
+            f"geometry.cells_y={rows}",
+            f"geometry.resolved_behind={behind}",
+            "geometry.precrack_cells=32",
+            "geometry.cells_x=44",
+            "mesh.periodic=true",
+            "loading.treadmill_path=100",
+        ],
+    )
+    problem = treadmill_band_start_problem(case)
+    assert (problem is not None) == warned, problem
+    if warned:
+        assert problem.startswith("geometry.resolved_behind (4): a treadmill's band starts")
+        assert problem.endswith(f"set resolved_behind to {4 * rows // 8} or more")
+    no_treadmill = case.model_copy(
+        update={"loading": case.loading.model_copy(update={"treadmill_path": None})}
+    )
+    assert treadmill_band_start_problem(no_treadmill) is None
