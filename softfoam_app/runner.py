@@ -47,8 +47,10 @@ from softfoam_app.steady import run_steady
 # resolved one (docs/theory/reduced_strip.md).
 VALIDATED_REDUCED = ("honeycomb_zigzag",)
 # A treadmill's reduced band must start at least this fraction of the strip's height
-# behind the pre-crack's tip (docs/theory/reduced_strip.md, "A treadmill").
+# behind the pre-crack's tip, and the strip reach this far ahead of it, for the strips it
+# is validated on (docs/theory/reduced_strip.md, "A treadmill").
 TREADMILL_BEHIND = 0.28
+TREADMILL_AHEAD = 0.5
 
 # level_NN/history.csv, a row per accepted step: the time, the tip, the crack band's and
 # the strain energy, and the energy the viscous stress and the phase kinetics have
@@ -281,26 +283,41 @@ def run_level(
     return level
 
 
-def treadmill_band_start_problem(case: Case) -> str | None:
-    """Why a treadmill's reduced band starts too close behind the tip, or None: each shift
-    moves the state of its loaded first walls onto the continuum left of its start, whose
-    bottom edge is free, and the imbalance slows the crack."""
+def treadmill_problems(case: Case) -> list[str]:
+    """Where a treadmill's strip is laid out unlike the ones it is validated on
+    (docs/theory/reduced_strip.md, "A treadmill"): a reduced band that starts less than
+    TREADMILL_BEHIND H behind the pre-crack's tip (each shift moves the state of its loaded
+    first walls onto the continuum left of its start, whose bottom edge is free, and the
+    crack slows), or less than TREADMILL_AHEAD H of strip ahead of it (the far end, always
+    that close to the tip, speeds the crack up)."""
     geo = case.geometry
-    if case.loading.treadmill_path is None or getattr(geo, "resolved_behind", None) is None:
-        return None
-    behind = geo.precrack_length - band_start(geo)
-    if behind >= TREADMILL_BEHIND * geo.height:
-        return None
+    if case.loading.treadmill_path is None:
+        return []
+    H = geo.height
     width = cell_size(geo.kind, geo.ligament_length)[0]
-    needed = math.ceil(TREADMILL_BEHIND * geo.height / width - 1e-9)
-    return (
-        f"geometry.resolved_behind ({geo.resolved_behind}): a treadmill's band starts "
-        f"{behind:.3g} r behind the pre-crack's tip, {behind / geo.height:.2f} H; it is "
-        f"validated from {TREADMILL_BEHIND:g} H behind (8 and 32 rows), and 0.08-0.15 H "
-        f"behind ran the crack 10-35 % slow on 16 and 32 rows "
-        f"(docs/theory/reduced_strip.md, 'A treadmill'): set resolved_behind to {needed} "
-        f"or more"
-    )
+    problems = []
+    if getattr(geo, "resolved_behind", None) is not None:
+        behind = geo.precrack_length - band_start(geo)
+        if behind < TREADMILL_BEHIND * H:
+            needed = math.ceil(TREADMILL_BEHIND * H / width - 1e-9)
+            problems.append(
+                f"geometry.resolved_behind ({geo.resolved_behind}): a treadmill's band starts "
+                f"{behind:.3g} r behind the pre-crack's tip, {behind / H:.2f} H; it is "
+                f"validated from {TREADMILL_BEHIND:g} H behind, and 0.08-0.15 H behind ran "
+                f"the crack 10-35 % slow on 16 and 32 rows: set resolved_behind to {needed} "
+                f"or more (docs/theory/reduced_strip.md, 'A treadmill')"
+            )
+    ahead = geo.length - geo.precrack_length
+    if ahead < TREADMILL_AHEAD * H:
+        needed = math.ceil(TREADMILL_AHEAD * H / width - 1e-9)
+        problems.append(
+            f"geometry.cells_x ({geo.cells_x}): a treadmill's strip runs {ahead:.3g} r ahead "
+            f"of the pre-crack's tip, {ahead / H:.2f} H; it is validated from "
+            f"{TREADMILL_AHEAD:g} H ahead, and 0.22 H ahead ran the crack 22 % fast on 32 "
+            f"rows: give cells_x of precrack_cells + {needed} or more "
+            f"(docs/theory/reduced_strip.md, 'A treadmill')"
+        )
+    return problems
 
 
 def path_end(case: Case) -> float:
@@ -476,9 +493,8 @@ def _run_case(
             f"the uniform one (growth 0.01-0.2), 4.6-15 % with mesh.continuum_growth_from "
             f"4-8 rows (docs/theory/reduced_strip.md, 'A graded continuum')"
         )
-    short = treadmill_band_start_problem(case)
-    if short:
-        log.warn(short)
+    for problem in treadmill_problems(case):
+        log.warn(problem)
     continuum = None
     if getattr(case.geometry, "reduced", False):  # refused before meshing if it misses
         continuum = fit_for_case(case, stretches, comm)

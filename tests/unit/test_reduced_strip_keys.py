@@ -75,12 +75,20 @@ def test_a_reduced_strip_of_a_lattice_it_is_not_validated_for_warns(
 
 
 @pytest.mark.parametrize(
-    "rows, behind, warned", [(8, 4, False), (16, 4, True), (32, 4, True), (32, 16, False)]
+    "rows, behind, ahead, warned",
+    [
+        (8, 4, 8, []),
+        (16, 4, 16, ["resolved_behind"]),
+        (16, 12, 16, []),
+        (32, 4, 12, ["resolved_behind", "cells_x"]),
+        (32, 16, 12, ["cells_x"]),
+        (32, 16, 28, []),
+    ],
 )
-def test_a_treadmill_whose_band_starts_close_behind_the_tip_warns(rows, behind, warned):
-    """The band's start at least 0.28 H behind the pre-crack's tip: 4 cells on 8 rows, 16
-    on 32 (docs/theory/reduced_strip.md, "A treadmill")."""
-    from softfoam_app.runner import treadmill_band_start_problem
+def test_a_treadmill_strip_unlike_the_validated_ones_warns(rows, behind, ahead, warned):
+    """The band's start at least 0.28 H behind the pre-crack's tip (4 cells on 8 rows, 16
+    on 32) and the strip 0.5 H ahead of it (docs/theory/reduced_strip.md, "A treadmill")."""
+    from softfoam_app.runner import treadmill_problems
 
     case = load_case(
         str(Path(__file__).parents[2] / "cases" / "honeycomb_zigzag.yaml"),
@@ -89,17 +97,18 @@ def test_a_treadmill_whose_band_starts_close_behind_the_tip_warns(rows, behind, 
             f"geometry.cells_y={rows}",
             f"geometry.resolved_behind={behind}",
             "geometry.precrack_cells=32",
-            "geometry.cells_x=44",
+            f"geometry.cells_x={32 + ahead}",
             "mesh.periodic=true",
             "loading.treadmill_path=100",
         ],
     )
-    problem = treadmill_band_start_problem(case)
-    assert (problem is not None) == warned, problem
-    if warned:
-        assert problem.startswith("geometry.resolved_behind (4): a treadmill's band starts")
-        assert problem.endswith(f"set resolved_behind to {4 * rows // 8} or more")
+    problems = treadmill_problems(case)
+    assert [p.split(" ")[0].split(".")[1] for p in problems] == warned, problems
+    if "resolved_behind" in warned:
+        assert f"set resolved_behind to {4 * rows // 8} or more" in problems[0]
+    if "cells_x" in warned:
+        assert "give cells_x of precrack_cells + 28 or more" in problems[-1]
     no_treadmill = case.model_copy(
         update={"loading": case.loading.model_copy(update={"treadmill_path": None})}
     )
-    assert treadmill_band_start_problem(no_treadmill) is None
+    assert treadmill_problems(no_treadmill) == []
