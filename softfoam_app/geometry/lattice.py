@@ -210,12 +210,10 @@ def _band_cuts(
     return cuts
 
 
-def _set_periodic(gmsh, surfaces, period: float, tol: float) -> int:
+def _set_periodic(gmsh, surfaces, period: float, tol: float) -> None:
     """Mesh every surface as a translate of the leftmost surface of the same shape
-    (width, height, area, number of vertices) a whole number of periods to its left;
-    returns how many surfaces follow another."""
+    (width, height, area, number of vertices) a whole number of periods to its left."""
     masters = []  # (shape, x0, surface)
-    count = 0
     for s in sorted(surfaces, key=lambda s: gmsh.model.getBoundingBox(2, s)[0]):
         x0, y0, _, x1, y1, _ = gmsh.model.getBoundingBox(2, s)
         points = gmsh.model.getBoundary([(2, s)], combined=False, recursive=True)
@@ -231,11 +229,9 @@ def _set_periodic(gmsh, surfaces, period: float, tol: float) -> int:
                 shift = round(periods) * period
                 affine = [1, 0, 0, shift, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]
                 gmsh.model.mesh.setPeriodic(2, [s], [master], affine)
-                count += 1
                 break
         else:
             masters.append((shape, x0, s))
-    return count
 
 
 def _is_continuum(gmsh, surface: int, edge: float, tol: float) -> bool:
