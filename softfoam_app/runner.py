@@ -313,8 +313,9 @@ def treadmill_problems(case: Case) -> list[str]:
         problems.append(
             f"geometry.cells_x ({geo.cells_x}): a treadmill's strip runs {ahead:.3g} r ahead "
             f"of the pre-crack's tip, {ahead / H:.2f} H; it is validated from "
-            f"{TREADMILL_AHEAD:g} H ahead, and 0.22 H ahead ran the crack 22 % fast on 32 "
-            f"rows: give cells_x of precrack_cells + {needed} or more "
+            f"{TREADMILL_AHEAD:g} H ahead on 8 and 16 rows, and 0.22 H ahead ran the crack "
+            f"22 % fast on 32 rows (0.5 H ahead 10 %): give cells_x of precrack_cells + "
+            f"{needed} or more "
             f"(docs/theory/reduced_strip.md, 'A treadmill')"
         )
     return problems
