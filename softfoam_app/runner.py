@@ -276,7 +276,7 @@ def run_level(
         case, stretch, w_eff, history, status, message, events, far_field, model.far_field_window
     )
     if treadmill:
-        level["treadmill"] = {"period": treadmill.period, "shifts": treadmill.shifts}
+        level["treadmill"] = treadmill.summary()
     model.level_extras(level)
     if control.resumed_from:
         level["resumed_from"] = control.resumed_from

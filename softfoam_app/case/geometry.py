@@ -81,6 +81,10 @@ class Continuum(Section):
     measured on the cell's free path)."""
 
 
+MIN_AHEAD = 4
+"""The fewest cells a band may end ahead of the pre-crack's tip (geometry.resolved_ahead)."""
+
+
 class Lattice(Section):
     """A strip of a periodic foam of straight ligaments, pre-cracked from its left edge.
 
@@ -128,6 +132,15 @@ class Lattice(Section):
     is tall to start, and that part of the band only hangs, unloaded, from the continuum
     above it, which moves there as a rigid body. Half models only; null: the band runs the
     whole length."""
+    resolved_ahead: Annotated[int, Field(ge=1)] | None = None
+    """Reduced strip: end the band at least this many cells ahead of the pre-crack's tip
+    (4 or more; at the first column cut beyond, a whole number of cells after the band's
+    start, which crosses the slanted walls between their ends) and stand the continuum for
+    the strip beyond it, crack line included. Only with a treadmill
+    (loading.treadmill_path), which holds the tip within two cells of the pre-crack's tip,
+    so the crack never reaches the continuum; after each shift the walls that enter the
+    band are relaxed at once (docs/theory/reduced_strip.md, "A band that ends ahead of the
+    tip"). Half models only; null: the band runs to the strip's end."""
     continuum: Continuum = Continuum()
     """The reduced strip's continuum fit (used only with resolved_rows)."""
 
@@ -167,6 +180,35 @@ class Lattice(Section):
                     "resolved_behind: a band that starts behind the pre-crack's tip is "
                     "built for a half model only (the pre-crack on its free bottom edge); "
                     "set half_model: true or leave resolved_behind out"
+                )
+        if self.resolved_ahead is not None:
+            if not self.reduced:
+                raise ValueError(
+                    "resolved_ahead: only a reduced strip (resolved_rows below cells_y) has "
+                    "a continuum to stand for the strip beyond a shortened band; give "
+                    "resolved_rows or leave resolved_ahead out"
+                )
+            if not self.half_model:
+                raise ValueError(
+                    "resolved_ahead: a band that ends ahead of the pre-crack's tip is built "
+                    "for a half model only; set half_model: true or leave resolved_ahead out"
+                )
+            if self.resolved_ahead < MIN_AHEAD:
+                # Measured (docs/theory/reduced_strip.md, "A band that ends ahead"): with 2
+                # the 8-row strip stops at its first shift, the tip's broken walls a cell
+                # from the band's end; 4 runs.
+                raise ValueError(
+                    f"resolved_ahead ({self.resolved_ahead}): the band must end at least "
+                    f"{MIN_AHEAD} cells ahead of the pre-crack's tip (the treadmill holds the "
+                    f"tip up to two cells beyond it, and the walls it breaks must stay clear "
+                    f"of the band's end); give {MIN_AHEAD} or more"
+                )
+            room = self.cells_x - self.precrack_cells
+            if self.resolved_ahead >= room:
+                raise ValueError(
+                    f"resolved_ahead ({self.resolved_ahead}) must be smaller than the cells "
+                    f"ahead of the pre-crack, cells_x - precrack_cells ({room}): give at "
+                    f"most {room - 1}, or leave it out to resolve the band to the end"
                 )
         # (the defaults themselves are accepted: case.resolved.yaml writes them out)
         if self.resolved_rows is None and self.continuum != Continuum():

@@ -40,18 +40,22 @@ def _format_error(source: str, err: dict, root: type[BaseModel] | None = None) -
     def model_at(path: list[str]) -> type[BaseModel] | None:
         """The section class that the dotted path points into (None: not a section)."""
         cls: type[BaseModel] = root
+        given = err.get("input")
         for part in path:
             field = cls.model_fields.get(part)
             if field is None:
                 return None
             ann = field.annotation
             subs = _models_in(ann)
-            if len(subs) > 1 and tag is not None:  # a tagged union: pick the kind written
+            given = given.get(part) if isinstance(given, dict) else None
+            # a tagged union: pick the kind written (in the path, or in the section given)
+            kind = tag if tag is not None else (given or {}).get("kind")
+            if len(subs) > 1 and isinstance(kind, str):
                 subs = [
                     t
                     for t in subs
                     if t.model_fields.get("kind")
-                    and tag in typing.get_args(t.model_fields["kind"].annotation)
+                    and kind in typing.get_args(t.model_fields["kind"].annotation)
                 ] or subs
             if not subs:
                 return None

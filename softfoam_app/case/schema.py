@@ -314,6 +314,13 @@ class Case(Section):
             )
         if self.loading.treadmill_path is not None:
             self._treadmill_checks()
+        elif getattr(self.geometry, "resolved_ahead", None) is not None:
+            raise ValueError(
+                "geometry.resolved_ahead: a band that ends ahead of the pre-crack's tip needs "
+                "a treadmill (loading.treadmill_path) to hold the tip there, or the crack "
+                "would run into the continuum, which cannot break; give treadmill_path or "
+                "leave resolved_ahead out"
+            )
         path = self.geometry.length - self.geometry.precrack_length
         if self.loading.treadmill_path is None and self.loading.stop_before_end >= path:
             raise ValueError(
@@ -447,7 +454,12 @@ class Case(Section):
         """A stable hash of what determines the mesh (geometry and mesh sections)."""
         payload = {
             # The continuum's fit settings do not change the mesh.
-            "geometry": self.geometry.model_dump(mode="json", exclude={"continuum"}),
+            # (a band to the strip's end keeps the keys of meshes cached before resolved_ahead)
+            "geometry": self.geometry.model_dump(
+                mode="json",
+                exclude={"continuum"}
+                | ({"resolved_ahead"} if _band_to_the_end(self.geometry) else set()),
+            ),
             # line_grading moves the file's nodes after reading (geometry.grading).
             "mesh": self.mesh.model_dump(
                 mode="json",
@@ -465,6 +477,11 @@ class Case(Section):
         }
         text = json.dumps(payload, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _band_to_the_end(geometry) -> bool:
+    """A lattice strip whose band runs to the strip's end (no geometry.resolved_ahead)."""
+    return getattr(geometry, "resolved_ahead", 0) is None
 
 
 SECTIONS = ("geometry", "mesh", "material", "loading", "solver", "output")

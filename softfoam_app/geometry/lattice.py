@@ -26,6 +26,7 @@ from softfoam_app.geometry.lattice_layout import (
     SOLID_TAG,
     Layout,
     Pore,
+    band_end,
     band_height,
     band_start,
     cell_size,
@@ -141,37 +142,38 @@ def generate(gmsh, geometry: Lattice, mesh: MeshSpec) -> None:
         return
     edge = band_height(geometry.kind, geometry.ligament_length, geometry.resolved_rows)
     low = lay.bottom if geometry.half_model else -edge
-    start = band_start(geometry)
-    band = _solid(
-        gmsh,
-        layout(geometry, window=(start, low, geometry.length, edge)),
-        start,
-        low,
-        geometry.length,
-        edge,
-    )
+    start, end = band_start(geometry), band_end(geometry)
+    band = _solid(gmsh, layout(geometry, window=(start, low, end, edge)), start, low, end, edge)
     occ = gmsh.model.occ
-    blocks = [occ.addRectangle(0.0, edge, 0, geometry.length, lay.top - edge)]
+    L = geometry.length
+    blocks = [occ.addRectangle(0.0, edge, 0, L, lay.top - edge)]
     if not geometry.half_model:
-        blocks.append(occ.addRectangle(0.0, lay.bottom, 0, geometry.length, low - lay.bottom))
+        blocks.append(occ.addRectangle(0.0, lay.bottom, 0, L, low - lay.bottom))
+    if end < L:  # the continuum beyond the band's end, on the crack line
+        blocks.append(occ.addRectangle(end, low, 0, L - end, edge - low))
     out, _ = occ.fragment([(2, s) for s in band], [(2, b) for b in blocks])
     occ.synchronize()
     surfaces = [tag for dim, tag in out if dim == 2]
     if period:
         offset = column_offset(geometry)
-        cuts = _band_cuts(gmsh, surfaces, period, offset, lay, low, edge, geometry.half_model)
-        surfaces = _cut_columns(gmsh, surfaces, period, geometry.length, cuts)
+        cuts = _band_cuts(
+            gmsh, surfaces, period, offset, lay, low, edge, geometry.half_model, end, L
+        )
+        surfaces = _cut_columns(gmsh, surfaces, period, L, cuts)
     mesh_strip(gmsh, surfaces, lay, geometry, mesh, tol, continuum_edge=edge, period=period)
 
 
 def _cut_columns(gmsh, surfaces, period: float, length: float, cuts) -> list[int]:
     """Cut the strip's surfaces into columns a cell wide: for each (offset, y0, y1) of cuts,
-    vertical lines at x = offset + k period from y0 to y1; returns the surfaces."""
+    vertical lines at x = offset + k period from y0 to y1 (for (offset, y0, y1, x0, x1),
+    only those with x0 < x < x1); returns the surfaces."""
     occ = gmsh.model.occ
     lines = []
-    for offset, y0, y1 in cuts:
-        for x in np.arange(offset % period, length - 1e-9 * period, period):
-            if x > 1e-9 * period:
+    tol = 1e-9 * period
+    for offset, y0, y1, *span in cuts:
+        x0, x1 = span if span else (0.0, length)
+        for x in np.arange(offset % period, length - tol, period):
+            if max(x0, 0.0) + tol < x < x1 - tol:
                 line = occ.addLine(occ.addPoint(x, y0, 0), occ.addPoint(x, y1, 0))
                 lines.append((1, line))
     out, _ = occ.fragment([(2, s) for s in surfaces], lines)
@@ -186,15 +188,30 @@ def _cut_columns(gmsh, surfaces, period: float, length: float, cuts) -> list[int
 
 
 def _band_cuts(
-    gmsh, surfaces, period: float, offset: float, lay, low: float, edge: float, half: bool
+    gmsh,
+    surfaces,
+    period: float,
+    offset: float,
+    lay,
+    low: float,
+    edge: float,
+    half: bool,
+    end: float,
+    length: float,
 ):
     """Where a reduced strip is cut into columns: the band at x = offset + k period (its
     start, a quarter cell from the mirror lines, where only slanted or horizontal walls
     cross), its lines stopping short of the band's edges, in the pores; the continuum from
     the left corner of a wall's end on the band's edge, so that no cut puts a node on the
     continuum's edge between two walls' ends (one straight element edge spans each gap: a
-    free node there would let the continuum fold)."""
-    band = [s for s in surfaces if gmsh.model.getBoundingBox(2, s)[4] <= edge + 1e-6 * period]
+    free node there would let the continuum fold). Beyond the band's end (end < length)
+    the continuum's cuts run down to the crack line."""
+    band = [
+        s
+        for s in surfaces
+        if gmsh.model.getBoundingBox(2, s)[4] <= edge + 1e-6 * period
+        and gmsh.model.getBoundingBox(2, s)[3] <= end + 1e-6 * period
+    ]
     corners = []
     for _, c in gmsh.model.getBoundary([(2, s) for s in band], oriented=False):
         x0, y0, _, x1, y1, _ = gmsh.model.getBoundingBox(1, abs(c))
@@ -203,10 +220,12 @@ def _band_cuts(
     if not corners:
         raise ValueError("mesh.periodic: no wall ends on the resolved band's edge")
     short = 0.05 * lay.ligament_length
-    cuts = [(offset, lay.bottom - 1.0 if half else low + short, edge - short)]
+    cuts = [(offset, lay.bottom - 1.0 if half else low + short, edge - short, 0.0, end)]
     cuts.append((min(corners), edge, lay.top + 1.0))
     if not half:
         cuts.append((min(corners), lay.bottom - 1.0, -edge))
+    if end < length:
+        cuts.append((min(corners), lay.bottom - 1.0, edge, end, length))
     return cuts
 
 
@@ -234,10 +253,10 @@ def _set_periodic(gmsh, surfaces, period: float, tol: float) -> None:
             masters.append((shape, x0, s))
 
 
-def _is_continuum(gmsh, surface: int, edge: float, tol: float) -> bool:
-    """A surface beyond the band's edge |y| = edge."""
-    _, y0, _, _, y1, _ = gmsh.model.getBoundingBox(2, surface)
-    return y0 >= edge - tol or y1 <= -edge + tol
+def _is_continuum(gmsh, surface: int, edge: float, end: float, tol: float) -> bool:
+    """A surface beyond the band's edge |y| = edge, or beyond its end x = end."""
+    x0, y0, _, _, y1, _ = gmsh.model.getBoundingBox(2, surface)
+    return y0 >= edge - tol or y1 <= -edge + tol or x0 >= end - tol
 
 
 def continuum_size(geometry, mesh: MeshSpec) -> float:
@@ -318,7 +337,8 @@ def mesh_strip(
     groups["precrack"] += embedded
     continuum = []
     if continuum_edge is not None:
-        continuum = [s for s in surfaces if _is_continuum(gmsh, s, continuum_edge, tol)]
+        end = band_end(geometry)
+        continuum = [s for s in surfaces if _is_continuum(gmsh, s, continuum_edge, end, tol)]
         gmsh.model.addPhysicalGroup(2, continuum, CONTINUUM_TAG, name="continuum")
     band = [s for s in surfaces if s not in continuum]
     gmsh.model.addPhysicalGroup(2, band, SOLID_TAG, name="solid")

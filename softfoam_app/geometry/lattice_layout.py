@@ -158,6 +158,25 @@ def band_start(geometry) -> float:
     return float(candidates[int(np.argmax(clearance))])
 
 
+def band_end(geometry) -> float:
+    """x of the right edge of a reduced strip's band (the strip's length: the band runs to
+    the end).
+
+    With geometry.resolved_ahead the band ends at least that many cells ahead of the
+    pre-crack's tip, a whole number of cells after the periodic mesh's column cuts
+    (column_offset, the band's start), so that its last column is whole; beyond it the
+    continuum stands for the strip, crack line included. The line is one of the band
+    start's kind: it cuts walls between their ends (on the zigzag, the slanted walls at
+    their midpoints)."""
+    ahead = getattr(geometry, "resolved_ahead", None)
+    if ahead is None:
+        return float(geometry.length)
+    width = cell_size(geometry.kind, geometry.ligament_length)[0]
+    offset = column_offset(geometry)
+    target = geometry.precrack_length + ahead * width
+    return float(offset + np.ceil((target - offset) / width - 1e-9) * width)
+
+
 def resolved_rows_problem(resolved_rows: int, cells_y: int) -> str | None:
     """Why a band of resolved_rows rows does not fit a strip of cells_y rows, or None."""
     if resolved_rows < 1:

@@ -40,9 +40,12 @@ class RuptureTracker:
         self.ligaments = []  # (x, y of the reported position, first section, sections)
         bins = np.full(X.shape[0], -1, dtype=np.int64)
         n_bins = 0
+        # the lattice's extent along x: a band that ends short of the strip's end
+        # (geometry.resolved_ahead) has no walls beyond it
+        end = lattice_layout.band_end(geo)
         for seg in segments:
             xm, ym = seg.position
-            if abs(ym) > band or not 0.0 <= xm <= geo.length:
+            if abs(ym) > band or not 0.0 <= xm <= end:
                 continue
             p0 = np.asarray(seg.start, float)
             d = np.asarray(seg.end, float) - p0

@@ -22,7 +22,9 @@ def lattice_report(case: Case, model: FoamModel) -> dict:
     strip = geo.length * (lay.top - lay.bottom)
     if model.resolved is not None:  # a reduced strip: the fraction of its resolved band
         edge = lattice_layout.band_height(geo.kind, geo.ligament_length, geo.resolved_rows)
-        strip = geo.length * (edge - (lay.bottom if geo.half_model else -edge))
+        # the band's own extent along x (geometry.resolved_behind, resolved_ahead)
+        extent = lattice_layout.band_end(geo) - lattice_layout.band_start(geo)
+        strip = extent * (edge - (lay.bottom if geo.half_model else -edge))
     h_in, h_out = lattice_layout.element_sizes(lay, case.mesh)
     return {
         "wall_thickness": lay.thickness,

@@ -26,6 +26,7 @@ import ufl
 from dolfinx import fem
 from mpi4py import MPI
 
+from softfoam_app.geometry import lattice_layout
 from softfoam_app.geometry.lattice_layout import CONTINUUM_TAG, SOLID_TAG
 from softfoam_app.materials.scatter import scatter_factor
 from softfoam_app.models.kernels import JIT_OPTIONS
@@ -351,6 +352,12 @@ class StripModel(ABC):
         V1 = fem.functionspace(self.mesh, ("Lagrange", 1))
         lattice, touched = self._lattice_touched(V1)
         fan = (~lattice) & (touched[V1.dofmap.list].max(axis=1) > 0)
+        # Not those beyond the band's end (geometry.resolved_ahead): there the walls' ends
+        # lie on a vertical line, and the continuum's lateral stretch is its own, the one
+        # that ties it to the band along the crack line.
+        end = lattice_layout.band_end(self.case.geometry)
+        midpoints = self.mesh.geometry.x[self.mesh.geometry.dofmaps[0], 0].mean(axis=1)
+        fan &= midpoints < end - 1e-9 * end
         self.lateral_weight = fem.Function(V0, name="lateral_weight")
         self.lateral_weight.x.array[:] = 1.0
         self.lateral_weight.x.array[V0.dofmap.list[fan, 0]] = 0.0

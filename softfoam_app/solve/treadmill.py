@@ -27,6 +27,7 @@ from __future__ import annotations
 import basix.ufl
 import numpy as np
 import scipy.sparse
+import scipy.spatial
 from dolfinx import fem, geometry, mesh
 from mpi4py import MPI
 
@@ -108,6 +109,214 @@ def shift_matrix(V, limit: float, shift: float) -> scipy.sparse.csr_matrix:
     return (M + twice - back).tocsr()
 
 
+def tie_band_end(V, S, end: float, edge: float, shift: float) -> scipy.sparse.csr_matrix:
+    """S with the rows of a band's last column replaced, for a band that ends at x = end
+    ahead of the tip (geometry.resolved_ahead), the continuum beyond it; y <= edge.
+
+    The last column's images lie in the continuum, whose interpolant alone would stretch
+    the walls entering the band affinely, far out of balance (the band's end then
+    relaxes, viscously, after every shift). Its dofs (those with a node a period behind
+    them) take instead the lattice's own extrapolation E = 2 f(X) - f(X - P) from the
+    column behind, which keeps the walls' state, plus a smooth tie to the continuum:
+    w (I - E)(y) with w rising linearly in x from 0 at the column's left cut (whose nodes
+    move exactly) to 1 at the band's end, and (I - E)(y) the difference between the
+    continuum's interpolant I = f(X + P) and E at the walls' ends on x = end,
+    interpolated linearly in y between them (the nearest one's beyond them). So the walls'
+    ends take the continuum's own image, where E alone leaves them P^2 f'' apart from the
+    continuum's nodes beside them, enough to fold the thin cells between a wall's end
+    and the continuum, and a field linear in x moves exactly."""
+    X = V.tabulate_dof_coordinates()
+    n = X.shape[0]
+    P, tol = shift, 1e-9 * shift
+    step = np.array([shift, 0.0, 0.0])
+    last = (X[:, 0] + P > end + tol) & (X[:, 0] <= end + tol) & (X[:, 1] <= edge + tol)
+    miss, _ = scipy.spatial.cKDTree(X[:, :2]).query(X[:, :2] - [P, 0.0])
+    last = np.nonzero(last & (miss < 1e-6 * P))[0]
+    ends = last[np.abs(X[last, 0] - end) < tol]
+    ends = ends[np.argsort(X[ends, 1])]
+    if ends.size == 0:
+        raise ValueError("geometry.resolved_ahead: no walls' ends on the band's end")
+    rows = np.arange(last.size)
+
+    def at(dofs, offset):
+        """The interpolation rows of f(X + offset) at these dofs: (len(dofs), n)."""
+        return _interpolation(V, X[dofs] + offset, np.arange(dofs.size)).tocsr()[: dofs.size]
+
+    E = scipy.sparse.csr_matrix((np.full(last.size, 2.0), (rows, last)), (last.size, n))
+    E = E - at(last, -step)
+    gap = at(ends, step) - E[np.searchsorted(last, ends)]
+    # (I - E)(y): linear in y between the walls' ends, the nearest one's beyond them
+    y, ye = X[last, 1], X[ends, 1]
+    k = np.clip(np.searchsorted(ye, y) - 1, 0, ye.size - 1)
+    k1 = np.minimum(k + 1, ye.size - 1)
+    span = np.where(ye[k1] - ye[k] > tol, ye[k1] - ye[k], np.inf)
+    a = np.clip((y - ye[k]) / span, 0.0, 1.0)
+    w = np.clip((X[last, 0] - (end - P)) / P, 0.0, 1.0)
+    Y = scipy.sparse.csr_matrix(
+        (
+            np.concatenate([w * (1 - a), w * a]),
+            (np.concatenate([rows, rows]), np.concatenate([k, k1])),
+        ),
+        (last.size, ends.size),
+    )
+    tied = (E + Y @ gap).tocoo()
+    others = np.ones(n)
+    others[last] = 0.0
+    S = scipy.sparse.diags(others) @ S
+    return (S + scipy.sparse.coo_matrix((tied.data, (last[tied.row], tied.col)), (n, n))).tocsr()
+
+
+RELAXED = 1
+"""Relaxation: the window about a band's end that is brought to equilibrium after each shift,
+in periods on each side: the band's last column and the continuum's first (two periods
+reach within a cell or two of the tip, whose viscous state they would take away)."""
+# Relaxation's pseudo-time steps (in the model's time unit) and Newton in each
+PSEUDO_FIRST, PSEUDO_LAST, PSEUDO_GROWTH, PSEUDO_BACK = 1e-3, 1e6, 10.0, 100.0
+NEWTON_ITS, NEWTON_RTOL, PSEUDO_RTOL = 8, 1e-9, 0.3
+
+
+class Relaxation:
+    """Brings the displacement (and pressure) in a window x0 <= x <= x1 to quasi-static
+    equilibrium, everything else held: the phase field, the rest of the strip, the
+    boundary conditions. A band that ends ahead of the tip (geometry.resolved_ahead)
+    takes, at each shift, walls from the continuum's state, which are out of balance with
+    it; relaxed at once, their excess energy counts in the shift's jump (the treadmill's
+    offsets), where relaxing through the viscous steps would count it as energy the crack
+    released, and dissipated (on 8 rows, 24 x 8 cells, 4 ahead: G_released 1.5-2.1 G
+    unrelaxed, 2026-12-25), and the next step starts from a balanced state."""
+
+    def __init__(self, model, x0: float, x1: float):
+        W = model.W
+        self.x0, self.x1 = x0, x1
+        n = W.dofmap.index_map.size_local + W.dofmap.index_map.num_ghosts
+        free = np.zeros(n * W.dofmap.index_map_bs, dtype=bool)
+        for name in ("u", "p"):
+            index = model.fields.get(name)
+            if index is None:
+                continue
+            sub = W.sub(index)
+            leaves = (
+                [sub.sub(c) for c in range(sub.num_sub_spaces)] if sub.num_sub_spaces else [sub]
+            )
+            for leaf in leaves:
+                V, parent = leaf.collapse()
+                x = V.tabulate_dof_coordinates()[:, 0]
+                parent = np.asarray(parent, dtype=np.int64).reshape(-1)
+                free[parent[(x >= x0) & (x <= x1)]] = True
+        self.held_values = fem.Function(W)
+        held = np.nonzero(~free)[0].astype(np.int32)
+        self.bcs = [*model.bcs, fem.dirichletbc(self.held_values, held)]
+        owned = W.dofmap.index_map.size_local * W.dofmap.index_map_bs
+        self.free = free
+        self.fixed = np.zeros(owned, dtype=bool)
+        for bc in self.bcs:
+            dofs, count = bc.dof_indices()
+            self.fixed[dofs[:count]] = True
+        self.owned = owned
+        self.solved_local = np.nonzero(free[:owned] & ~self.fixed)[0].astype(np.int32)
+        from petsc4py import PETSc
+
+        first = W.dofmap.index_map.local_range[0] * W.dofmap.index_map_bs
+        self.solved = PETSc.IS().createGeneral(
+            (first + self.solved_local).astype(PETSc.IntType), comm=model.mesh.comm
+        )
+        self._forms = None
+
+    def relax(self, model) -> dict:
+        """Viscous relaxation in the window by implicit steps of growing length (pseudo-time,
+        from dt_first by a factor PSEUDO_GROWTH to a quasi-static step), each solved by
+        Newton; w_old takes the relaxed state there. Returns the steps, Newton iterations
+        and the quasi-static residual's norm before and after; the state is left as it was
+        where a step fails."""
+        from dolfinx.fem import petsc as fem_petsc
+        from petsc4py import PETSc
+
+        if self._forms is None:
+            self._forms = fem.form(model.residual), fem.form(model.jacobian)
+        residual, jacobian = self._forms
+        saved = {c: c.value.copy() for c in (model.dt, model.bdf_a, model.bdf_c)}
+        start = model.w.x.array.copy()
+        model.bdf_a.value, model.bdf_c.value = 1.0, 0.0
+        self.held_values.x.array[:] = model.w.x.array
+        ksp = PETSc.KSP().create(model.mesh.comm)
+        ksp.setType("preonly")
+        ksp.getPC().setType("lu")
+        ksp.getPC().setFactorSolverType("mumps")
+
+        def norm_of_residual() -> float:
+            b = fem_petsc.assemble_vector(residual)
+            b.ghostUpdate(PETSc.InsertMode.ADD, PETSc.ScatterMode.REVERSE)
+            b.array[self.fixed] = 0.0
+            value = b.norm()
+            b.destroy()
+            return value
+
+        def newton(dt: float, rtol: float) -> tuple[bool, int]:
+            """One implicit step of length dt from w_old = w in the window."""
+            model.dt.value = dt
+            model.w_old.x.array[self.free] = model.w.x.array[self.free]
+            first = None
+            for its in range(NEWTON_ITS + 1):
+                b = fem_petsc.assemble_vector(residual)
+                b.ghostUpdate(PETSc.InsertMode.ADD, PETSc.ScatterMode.REVERSE)
+                b.array[self.fixed] = 0.0
+                norm = b.norm()
+                first = norm if first is None else first
+                if not np.isfinite(norm):
+                    b.destroy()
+                    return False, its
+                if norm <= rtol * first or norm < 1e-12:
+                    b.destroy()
+                    return True, its
+                if its == NEWTON_ITS:
+                    break
+                # the window's own block: its free dofs' rows and columns
+                A = fem_petsc.assemble_matrix(jacobian, bcs=self.bcs)
+                A.assemble()
+                block = A.createSubMatrix(self.solved, self.solved)
+                ksp.setOperators(block)
+                rhs, dx = block.createVecs()
+                rhs.array[:] = b.array[self.solved_local]
+                ksp.solve(rhs, dx)
+                model.w.x.array[self.solved_local] -= dx.array
+                model.w.x.scatter_forward()
+                for obj in (A, block, rhs, dx, b):
+                    obj.destroy()
+            b.destroy()
+            return False, NEWTON_ITS
+
+        model.dt.value = 1e12
+        before = norm_of_residual()
+        steps, its_total, ok = 0, 0, True
+        try:
+            dt = PSEUDO_FIRST
+            while dt < PSEUDO_LAST * PSEUDO_GROWTH:
+                kept = model.w.x.array.copy()
+                last = dt >= PSEUDO_LAST
+                converged, its = newton(min(dt, PSEUDO_LAST), NEWTON_RTOL if last else PSEUDO_RTOL)
+                its_total += its
+                if not converged:
+                    model.w.x.array[:] = kept
+                    dt /= PSEUDO_BACK
+                    if dt < PSEUDO_FIRST / 1e3:
+                        ok = False
+                        break
+                    continue
+                steps += 1
+                dt *= PSEUDO_GROWTH
+            model.dt.value = 1e12
+            after = norm_of_residual()
+        finally:
+            ksp.destroy()
+            for c, value in saved.items():
+                c.value = value
+        if not ok:
+            model.w.x.array[:] = start
+            after = before
+        model.w_old.x.array[self.free] = model.w.x.array[self.free]
+        return {"steps": steps, "its": its_total, "before": before, "after": after, "ok": ok}
+
+
 def last_column_end(length: float, period: float, offset: float) -> float:
     """Where the last full column of a periodic mesh ends (mesh.periodic cuts its lattice
     at x = offset + k period): the limit of shift_matrix."""
@@ -173,7 +382,7 @@ class Treadmill:
     so a run on any number of ranks shifts exactly as on one."""
 
     def __init__(self, model, tracker):
-        case = model.case
+        case = self.case = model.case
         self.period = period(case)
         self.length = case.geometry.length
         self.limit = last_column_end(
@@ -202,12 +411,25 @@ class Treadmill:
             raise ValueError("loading.treadmill_path: no watched ligament ahead of the pre-crack")
         self.anchor = min(ahead)
         self._ligament_map = self._ligaments(tracker)
+        end = lattice_layout.band_end(case.geometry)
+        self._relaxed = None
+        if end < self.length:
+            self._relaxed = Relaxation(
+                model, end - RELAXED * self.period, end + RELAXED * self.period
+            )
+        self.relaxed_record: dict | None = None  # the level's relaxations (Relaxation)
 
     def _build(self, whole, ids, dofs, ux_dofs):
         """On rank 0: W's shift matrix in its global numbering, the u_x dofs that move and
         those a period before the last full column (whose drift is taken off)."""
         V = fem.functionspace(whole, ("Lagrange", 1))
-        S = shift_matrix(V, self.limit, self.period).tocoo()
+        S = shift_matrix(V, self.limit, self.period)
+        geo = self.case.geometry
+        end = lattice_layout.band_end(geo)
+        if end < self.length:
+            edge = lattice_layout.band_height(geo.kind, geo.ligament_length, geo.resolved_rows)
+            S = tie_band_end(V, S, end, edge, self.period)
+        S = S.tocoo()
         # each dof's node, numbered as ids (the whole mesh may have reordered them)
         inputs = np.asarray(whole.geometry.input_global_indices, dtype=np.int64)
         node = inputs[_node_of_dof(V)]
@@ -276,6 +498,8 @@ class Treadmill:
         self.shifts += 1
         tracker.offset = self.offset
         model.shift_material(self.offset)
+        if self._relaxed is not None:
+            self._record(self._relaxed.relax(model))
         integrator.shifted()
         for name, form in forms.items():
             self.offsets[name] += before[name] - model.assemble_scalar(form)
@@ -296,11 +520,40 @@ class Treadmill:
         f.x.array[: self._owned] = self.comm.scatter(pieces, root=0)
         f.x.scatter_forward()
 
+    def _record(self, relaxed: dict) -> None:
+        """Add one relaxation to the level's record (kept in checkpoints)."""
+        record = self.relaxed_record or {
+            "shifts_relaxed": 0,
+            "failed": 0,
+            "newton_max": 0,
+            "residual_before_max": 0.0,
+            "residual_after_max": 0.0,
+        }
+        record["shifts_relaxed"] += 1
+        record["failed"] += int(not relaxed["ok"])
+        record["newton_max"] = max(record["newton_max"], relaxed["its"])
+        record["residual_before_max"] = max(record["residual_before_max"], relaxed["before"])
+        record["residual_after_max"] = max(record["residual_after_max"], relaxed["after"])
+        self.relaxed_record = record
+
+    def summary(self) -> dict:
+        """What a level's summary records of its treadmill."""
+        out = {"period": self.period, "shifts": self.shifts}
+        if self.relaxed_record:
+            window = [self._relaxed.x0, self._relaxed.x1]
+            out["relaxation"] = {"window": window, **self.relaxed_record}
+        return out
+
     def state(self) -> dict:
-        return {"shifts": self.shifts, "offsets": dict(self.offsets)}
+        state = {"shifts": self.shifts, "offsets": dict(self.offsets)}
+        if self.relaxed_record:
+            state["relaxation"] = dict(self.relaxed_record)
+        return state
 
     def restore(self, state: dict, model, tracker) -> None:
         self.shifts = int(state["shifts"])
+        record = state.get("relaxation")
+        self.relaxed_record = dict(record) if record else None
         self.offsets = {name: float(state["offsets"][name]) for name in ENERGIES}
         tracker.offset = self.offset
         model.shift_material(self.offset)

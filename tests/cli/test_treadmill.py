@@ -16,7 +16,7 @@ from conftest import set_args, softfoam
 from dolfinx import fem, mesh
 from mpi4py import MPI
 
-from softfoam_app.solve.treadmill import shift_matrix
+from softfoam_app.solve.treadmill import shift_matrix, tie_band_end
 
 CASE = Path(__file__).parents[1] / "cases" / "tiny_honeycomb.yaml"
 PERIOD = 3**0.5 * 4.2  # the zigzag cell's width at l = 4.2 r
@@ -50,6 +50,26 @@ def test_shift_matrix_interpolates_a_linear_field_exactly():
     inside = X[:, 0] + P <= L
     assert inside.sum() > 0 and (~inside).sum() > 0
     np.testing.assert_allclose(shifted, 0.3 + 2.0 * (X[:, 0] + P) - 1.5 * X[:, 1], atol=1e-12)
+    # a band that ends ahead of the tip (geometry.resolved_ahead) at x = 3 P, y <= 1: its
+    # last column extrapolates from the column behind, tied to the interpolation at the
+    # band's end: exact for the linear field too, the band's end's rows the plain ones,
+    # the column's left cut untouched
+    end = 3 * P
+    tied = tie_band_end(V, shift_matrix(V, L, P), end, 1.0, P)
+    np.testing.assert_allclose(tied @ f.x.array, shifted, atol=1e-12)
+    plain = shift_matrix(V, L, P)
+    last = (X[:, 0] > 2 * P + 1e-9) & (X[:, 0] <= end + 1e-9) & (X[:, 1] <= 1.0 + 1e-9)
+    ends = np.nonzero(last & np.isclose(X[:, 0], end))[0]
+    assert ends.size == 3 and abs(tied[ends] - plain[ends]).max() < 1e-12
+    assert abs(tied[np.nonzero(~last)[0]] - plain[np.nonzero(~last)[0]]).max() == 0.0
+    # inside the column, a field curved in x moves by the column behind's difference
+    g = fem.Function(V)
+    g.interpolate(lambda x: x[0] ** 2)
+    inner = np.nonzero(last & (X[:, 0] < end - 1e-9) & np.isclose(X[:, 1], 0.0))[0]
+    x = X[inner, 0]
+    w = (x - 2 * P) / P
+    expected = (2 * x**2 - (x - P) ** 2) + w * ((end + P) ** 2 - (2 * end**2 - (end - P) ** 2))
+    np.testing.assert_allclose((tied @ g.x.array)[inner], expected, atol=1e-12)
 
 
 def _command(tmp: Path, *extra: str) -> list[str]:
@@ -117,3 +137,43 @@ def test_stopped_and_resumed_treadmill_matches_uninterrupted(reference):
         tmp / "ref" / "level_00" / "history.csv", delimiter=",", skiprows=1
     )
     np.testing.assert_allclose(history, reference_history, rtol=1e-9, atol=1e-12)
+
+
+def test_a_band_that_ends_ahead_of_the_tip(tmp_path):
+    """geometry.resolved_ahead: the band ends 4 cells ahead of the pre-crack's tip and the
+    continuum stands for the strip beyond it. The walls that enter the band at each shift
+    are relaxed at once (Relaxation), so the strip releases its far field's G per unit
+    advance: 0.95 G on this tiny 14 x 4 strip with 2 resolved rows; 1.25 G without the
+    relaxation, whose excess the band's end then gives up through the viscous steps
+    (2026-12-25)."""
+    settings = [
+        "geometry.cells_y=4",
+        "geometry.resolved_rows=2",
+        "geometry.resolved_behind=2",
+        "geometry.precrack_cells=4",
+        "geometry.cells_x=14",
+        "geometry.resolved_ahead=4",
+        "mesh.periodic=true",
+        "loading.treadmill_path=40",
+        "loading.hold_stretches=[2.7]",
+        "loading.max_time=200",
+        "output.fields=false",
+        f"mesh.cache_dir={tmp_path / 'meshes'}",
+    ]
+    out = tmp_path / "ahead"
+    proc = subprocess.run(
+        softfoam("run", CASE, *set_args(*settings), "--out", str(out)),
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert proc.returncode == 0, proc.stderr
+    level = json.loads((out / "summary.json").read_text())["levels"][0]
+    assert level["status"] == "steady" and level["run_status"] == "reached_end"
+    xs = [e["x"] for e in level["ruptures"] if abs(e["y"]) < 1e-9]
+    np.testing.assert_allclose(np.diff(xs), PERIOD, rtol=1e-9)
+    relaxation = level["treadmill"]["relaxation"]
+    assert level["treadmill"]["shifts"] >= 3
+    assert relaxation["shifts_relaxed"] == level["treadmill"]["shifts"]
+    assert relaxation["failed"] == 0 and relaxation["residual_after_max"] < 1e-9
+    assert level["G_released"] == pytest.approx(level["G"], rel=0.10)
