@@ -20,6 +20,12 @@ scatter is the same random field sampled at X + total shift, exactly. The strain
 energies jump at a shift (the wake's period leaves, a far-field period enters): the runner
 adds each jump back (offsets), so their histories read as those of an infinitely long
 strip, and G_released and the band energy are measured as without shifts.
+
+A band that ends ahead of the tip (geometry.resolved_ahead), the continuum beyond it: its
+last column's images lie in the continuum, so it takes the lattice's own extrapolation
+from the column behind, tied to the continuum at the band's end (tie_band_end), and the
+walls so entering the band are relaxed at once, the rest held (Relaxation), so that their
+excess energy counts in the shift's jump, not as energy the crack released.
 """
 
 from __future__ import annotations
@@ -170,9 +176,14 @@ RELAXED = 1
 """Relaxation: the window about a band's end that is brought to equilibrium after each shift,
 in periods on each side: the band's last column and the continuum's first (two periods
 reach within a cell or two of the tip, whose viscous state they would take away)."""
-# Relaxation's pseudo-time steps (in the model's time unit) and Newton in each
+# Relaxation's pseudo-time steps (in the model's time unit): from PSEUDO_FIRST, each
+# PSEUDO_GROWTH times the last (twice, after a step failed), a failed one retried
+# PSEUDO_BACK times shorter, to the quasi-static PSEUDO_LAST. Newton in each: at most
+# PSEUDO_ITS iterations to a residual PSEUDO_RTOL of its first (the last step: NEWTON_ITS
+# to NEWTON_RTOL), an update halved up to HALVINGS times where it folds a cell. On the
+# 8-row strip's checkpoint every setting tried gives the same state to 3e-13 (2026-12-25).
 PSEUDO_FIRST, PSEUDO_LAST, PSEUDO_GROWTH, PSEUDO_BACK = 1e-3, 1e6, 10.0, 100.0
-NEWTON_ITS, NEWTON_RTOL, PSEUDO_RTOL = 8, 1e-9, 0.3
+NEWTON_ITS, NEWTON_RTOL, PSEUDO_ITS, PSEUDO_RTOL, HALVINGS = 8, 1e-9, 4, 0.3, 6
 
 
 class Relaxation:
@@ -251,12 +262,12 @@ class Relaxation:
             b.destroy()
             return value
 
-        def newton(dt: float, rtol: float) -> tuple[bool, int]:
+        def newton(dt: float, rtol: float, limit: int) -> tuple[bool, int]:
             """One implicit step of length dt from w_old = w in the window."""
             model.dt.value = dt
             model.w_old.x.array[self.free] = model.w.x.array[self.free]
             first = None
-            for its in range(NEWTON_ITS + 1):
+            for its in range(limit + 1):
                 b = fem_petsc.assemble_vector(residual)
                 b.ghostUpdate(PETSc.InsertMode.ADD, PETSc.ScatterMode.REVERSE)
                 b.array[self.fixed] = 0.0
@@ -268,7 +279,7 @@ class Relaxation:
                 if norm <= rtol * first or norm < 1e-12:
                     b.destroy()
                     return True, its
-                if its == NEWTON_ITS:
+                if its == limit:
                     break
                 # the window's own block: its free dofs' rows and columns
                 A = fem_petsc.assemble_matrix(jacobian, bcs=self.bcs)
@@ -278,32 +289,44 @@ class Relaxation:
                 rhs, dx = block.createVecs()
                 rhs.array[:] = b.array[self.solved_local]
                 ksp.solve(rhs, dx)
-                model.w.x.array[self.solved_local] -= dx.array
-                model.w.x.scatter_forward()
+                base = model.w.x.array[self.solved_local].copy()
+                step = dx.array.copy()
+                for _ in range(HALVINGS):  # a full step may fold a cell: no finite residual
+                    model.w.x.array[self.solved_local] = base - step
+                    model.w.x.scatter_forward()
+                    if np.isfinite(norm_of_residual()):
+                        break
+                    step /= 2
                 for obj in (A, block, rhs, dx, b):
                     obj.destroy()
             b.destroy()
-            return False, NEWTON_ITS
+            return False, limit
 
         model.dt.value = 1e12
         before = norm_of_residual()
         steps, its_total, ok = 0, 0, True
         try:
-            dt = PSEUDO_FIRST
+            dt, failed_at = PSEUDO_FIRST, np.inf
             while dt < PSEUDO_LAST * PSEUDO_GROWTH:
                 kept = model.w.x.array.copy()
                 last = dt >= PSEUDO_LAST
-                converged, its = newton(min(dt, PSEUDO_LAST), NEWTON_RTOL if last else PSEUDO_RTOL)
+                converged, its = newton(
+                    min(dt, PSEUDO_LAST),
+                    NEWTON_RTOL if last else PSEUDO_RTOL,
+                    NEWTON_ITS if last else PSEUDO_ITS,
+                )
                 its_total += its
                 if not converged:
                     model.w.x.array[:] = kept
+                    failed_at = min(failed_at, dt)
                     dt /= PSEUDO_BACK
                     if dt < PSEUDO_FIRST / 1e3:
                         ok = False
                         break
                     continue
                 steps += 1
-                dt *= PSEUDO_GROWTH
+                # after a failed step, slowly: the state passes a snap (Newton cycles there)
+                dt *= PSEUDO_GROWTH if failed_at == np.inf else 2.0
             model.dt.value = 1e12
             after = norm_of_residual()
         finally:
