@@ -178,11 +178,12 @@ in periods on each side: the band's last column and the continuum's first (two p
 reach within a cell or two of the tip, whose viscous state they would take away)."""
 # Relaxation's pseudo-time steps (in the model's time unit): from PSEUDO_FIRST, each
 # PSEUDO_GROWTH times the last (twice, after a step failed), a failed one retried
-# PSEUDO_BACK times shorter, to the quasi-static PSEUDO_LAST. Newton in each: at most
+# PSEUDO_BACK times shorter, to the quasi-static PSEUDO_LAST (straight there once a step
+# starts at rest); given up after PSEUDO_TRIES steps. Newton in each: at most
 # PSEUDO_ITS iterations to a residual PSEUDO_RTOL of its first (the last step: NEWTON_ITS
 # to NEWTON_RTOL), an update halved up to HALVINGS times where it folds a cell. On the
 # 8-row strip's checkpoint every setting tried gives the same state to 3e-13 (2026-12-25).
-PSEUDO_FIRST, PSEUDO_LAST, PSEUDO_GROWTH, PSEUDO_BACK = 1e-3, 1e6, 10.0, 100.0
+PSEUDO_FIRST, PSEUDO_LAST, PSEUDO_GROWTH, PSEUDO_BACK, PSEUDO_TRIES = 1e-3, 1e6, 10.0, 100.0, 300
 NEWTON_ITS, NEWTON_RTOL, PSEUDO_ITS, PSEUDO_RTOL, HALVINGS = 8, 1e-9, 4, 0.3, 6
 
 
@@ -254,30 +255,30 @@ class Relaxation:
         ksp.getPC().setType("lu")
         ksp.getPC().setFactorSolverType("mumps")
 
-        def norm_of_residual() -> float:
+        def assembled() -> np.ndarray:
+            """The residual's owned entries, zero at the held and boundary dofs."""
             b = fem_petsc.assemble_vector(residual)
             b.ghostUpdate(PETSc.InsertMode.ADD, PETSc.ScatterMode.REVERSE)
-            b.array[self.fixed] = 0.0
-            value = b.norm()
+            r = b.array.copy()
             b.destroy()
-            return value
+            r[self.fixed] = 0.0
+            return r
+
+        def norm_of(r: np.ndarray) -> float:
+            return float(np.sqrt(model.mesh.comm.allreduce(float(np.dot(r, r)))))
 
         def newton(dt: float, rtol: float, limit: int) -> tuple[bool, int]:
             """One implicit step of length dt from w_old = w in the window."""
             model.dt.value = dt
             model.w_old.x.array[self.free] = model.w.x.array[self.free]
+            r = assembled()
             first = None
             for its in range(limit + 1):
-                b = fem_petsc.assemble_vector(residual)
-                b.ghostUpdate(PETSc.InsertMode.ADD, PETSc.ScatterMode.REVERSE)
-                b.array[self.fixed] = 0.0
-                norm = b.norm()
+                norm = norm_of(r)
                 first = norm if first is None else first
                 if not np.isfinite(norm):
-                    b.destroy()
                     return False, its
                 if norm <= rtol * first or norm < 1e-12:
-                    b.destroy()
                     return True, its
                 if its == limit:
                     break
@@ -287,26 +288,26 @@ class Relaxation:
                 block = A.createSubMatrix(self.solved, self.solved)
                 ksp.setOperators(block)
                 rhs, dx = block.createVecs()
-                rhs.array[:] = b.array[self.solved_local]
+                rhs.array[:] = r[self.solved_local]
                 ksp.solve(rhs, dx)
                 base = model.w.x.array[self.solved_local].copy()
                 step = dx.array.copy()
+                for obj in (A, block, rhs, dx):
+                    obj.destroy()
                 for _ in range(HALVINGS):  # a full step may fold a cell: no finite residual
                     model.w.x.array[self.solved_local] = base - step
                     model.w.x.scatter_forward()
-                    if np.isfinite(norm_of_residual()):
+                    r = assembled()
+                    if np.isfinite(norm_of(r)):
                         break
                     step /= 2
-                for obj in (A, block, rhs, dx, b):
-                    obj.destroy()
-            b.destroy()
             return False, limit
 
         model.dt.value = 1e12
-        before = norm_of_residual()
+        before = norm_of(assembled())
         steps, its_total, ok = 0, 0, True
         try:
-            dt, failed_at = PSEUDO_FIRST, np.inf
+            dt, failed_at, tries = PSEUDO_FIRST, np.inf, 0
             while dt < PSEUDO_LAST * PSEUDO_GROWTH:
                 kept = model.w.x.array.copy()
                 last = dt >= PSEUDO_LAST
@@ -316,19 +317,25 @@ class Relaxation:
                     NEWTON_ITS if last else PSEUDO_ITS,
                 )
                 its_total += its
+                tries += 1
                 if not converged:
                     model.w.x.array[:] = kept
                     failed_at = min(failed_at, dt)
                     dt /= PSEUDO_BACK
-                    if dt < PSEUDO_FIRST / 1e3:
+                    if dt < PSEUDO_FIRST / 1e3 or tries >= PSEUDO_TRIES:
                         ok = False
                         break
                     continue
                 steps += 1
+                if last:
+                    break
+                if its == 0:  # at rest already: straight to the quasi-static step
+                    dt = PSEUDO_LAST
+                    continue
                 # after a failed step, slowly: the state passes a snap (Newton cycles there)
                 dt *= PSEUDO_GROWTH if failed_at == np.inf else 2.0
             model.dt.value = 1e12
-            after = norm_of_residual()
+            after = norm_of(assembled())
         finally:
             ksp.destroy()
             for c, value in saved.items():

@@ -15,22 +15,36 @@ pytestmark = pytest.mark.mpi
 CASE = Path(__file__).parents[1] / "cases" / "tiny_honeycomb.yaml"
 
 
-def _run(comm, folder: Path):
+SETTINGS = [
+    "loading.treadmill_path=30.0",
+    "loading.hold_stretches=[3.2]",
+    "loading.max_time=200",
+    "mesh.periodic=true",
+    "geometry.cells_x=8",
+    "output.fields=false",
+]
+# A reduced strip whose band ends 4 cells ahead of the pre-crack's tip: the walls that
+# enter it are relaxed after each shift (solve/treadmill.Relaxation)
+AHEAD = [
+    "geometry.cells_y=4",
+    "geometry.resolved_rows=2",
+    "geometry.resolved_behind=2",
+    "geometry.precrack_cells=4",
+    "geometry.cells_x=14",
+    "geometry.resolved_ahead=4",
+    "mesh.periodic=true",
+    "loading.treadmill_path=40",
+    "loading.hold_stretches=[2.7]",
+    "loading.max_time=200",
+    "output.fields=false",
+]
+
+
+def _run(comm, folder: Path, settings=SETTINGS):
     from softfoam_app.case.loading import load_case
     from softfoam_app.runner import run_case
 
-    case = load_case(
-        CASE,
-        [
-            "loading.treadmill_path=30.0",
-            "loading.hold_stretches=[3.2]",
-            "loading.max_time=200",
-            "mesh.periodic=true",
-            "geometry.cells_x=8",
-            "output.fields=false",
-            f"mesh.cache_dir={folder / 'meshes'}",
-        ],
-    )
+    case = load_case(CASE, [*settings, f"mesh.cache_dir={folder / 'meshes'}"])
     return run_case(case, str(folder / "out"), comm)
 
 
@@ -53,4 +67,28 @@ def test_treadmill_matches_serial(tmp_path):
             [e["t"] for e in events_par], [e["t"] for e in events_ser], rtol=1e-6
         )
         assert par["G_released"] == pytest.approx(ser["G_released"], rel=1e-4)
+    world.Barrier()
+
+
+def test_a_band_that_ends_ahead_matches_serial(tmp_path):
+    """The relaxation of the band's end on 2 ranks: the same ligaments break, and the speed
+    and released energy agree with one rank's. Looser than above: the relaxation passes
+    snaps (its Newton fails at some step lengths), where one rank's round-off and two's
+    may part (on this strip the third rupture 0.1 % later on 2 ranks, v 0.23 %, G_released
+    1.9 %, 2026-12-25)."""
+    world = MPI.COMM_WORLD
+    folder = Path(world.bcast(str(tmp_path), root=0))
+    parallel = _run(world, folder / "world", AHEAD)
+    gc.collect()
+    world.Barrier()
+    if world.rank == 0:
+        serial = _run(MPI.COMM_SELF, folder / "self", AHEAD)
+        par, ser = parallel["levels"][0], serial["levels"][0]
+        assert par["run_status"] == ser["run_status"] == "reached_end"
+        assert par["treadmill"]["shifts"] == ser["treadmill"]["shifts"] >= 3
+        assert par["treadmill"]["relaxation"]["failed"] == 0
+        events_par, events_ser = par["ruptures"], ser["ruptures"]
+        assert [(e["x"], e["y"]) for e in events_par] == [(e["x"], e["y"]) for e in events_ser]
+        assert par["v"] == pytest.approx(ser["v"], rel=0.01)
+        assert par["G_released"] == pytest.approx(ser["G_released"], rel=0.05)
     world.Barrier()
