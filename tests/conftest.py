@@ -60,6 +60,24 @@ def tiny_strip(cache_dir, solver=None, *, material=None, loading=None, output=No
     )
 
 
+# The tiny honeycomb as a reduced strip whose band ends 4 cells ahead of the pre-crack's
+# tip (geometry.resolved_ahead), on a treadmill: tests/cli/test_treadmill.py and
+# tests/mpi/test_treadmill_parallel.py.
+TREADMILL_AHEAD = [
+    "geometry.cells_y=4",
+    "geometry.resolved_rows=2",
+    "geometry.resolved_behind=2",
+    "geometry.precrack_cells=4",
+    "geometry.cells_x=14",
+    "geometry.resolved_ahead=4",
+    "mesh.periodic=true",
+    "loading.treadmill_path=40",
+    "loading.hold_stretches=[2.7]",
+    "loading.max_time=200",
+    "output.fields=false",
+]
+
+
 def tiny_honeycomb(cache_dir, overrides=()):
     """tests/cases/tiny_honeycomb.yaml with its mesh cache in cache_dir and --set overrides."""
     return load_case(TINY_HONEYCOMB, [f"mesh.cache_dir={cache_dir}", *overrides])

@@ -12,7 +12,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 import pytest
-from conftest import set_args, softfoam
+from conftest import TREADMILL_AHEAD, set_args, softfoam
 from dolfinx import fem, mesh
 from mpi4py import MPI
 
@@ -146,20 +146,7 @@ def test_a_band_that_ends_ahead_of_the_tip(tmp_path):
     advance: 0.95 G on this tiny 14 x 4 strip with 2 resolved rows; 1.25 G without the
     relaxation, whose excess the band's end then gives up through the viscous steps
     (2026-12-25)."""
-    settings = [
-        "geometry.cells_y=4",
-        "geometry.resolved_rows=2",
-        "geometry.resolved_behind=2",
-        "geometry.precrack_cells=4",
-        "geometry.cells_x=14",
-        "geometry.resolved_ahead=4",
-        "mesh.periodic=true",
-        "loading.treadmill_path=40",
-        "loading.hold_stretches=[2.7]",
-        "loading.max_time=200",
-        "output.fields=false",
-        f"mesh.cache_dir={tmp_path / 'meshes'}",
-    ]
+    settings = [*TREADMILL_AHEAD, f"mesh.cache_dir={tmp_path / 'meshes'}"]
     out = tmp_path / "ahead"
     proc = subprocess.run(
         softfoam("run", CASE, *set_args(*settings), "--out", str(out)),

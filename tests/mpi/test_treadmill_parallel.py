@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import TREADMILL_AHEAD
 from mpi4py import MPI
 
 pytestmark = pytest.mark.mpi
@@ -21,21 +22,6 @@ SETTINGS = [
     "loading.max_time=200",
     "mesh.periodic=true",
     "geometry.cells_x=8",
-    "output.fields=false",
-]
-# A reduced strip whose band ends 4 cells ahead of the pre-crack's tip: the walls that
-# enter it are relaxed after each shift (solve/treadmill.Relaxation)
-AHEAD = [
-    "geometry.cells_y=4",
-    "geometry.resolved_rows=2",
-    "geometry.resolved_behind=2",
-    "geometry.precrack_cells=4",
-    "geometry.cells_x=14",
-    "geometry.resolved_ahead=4",
-    "mesh.periodic=true",
-    "loading.treadmill_path=40",
-    "loading.hold_stretches=[2.7]",
-    "loading.max_time=200",
     "output.fields=false",
 ]
 
@@ -78,11 +64,11 @@ def test_a_band_that_ends_ahead_matches_serial(tmp_path):
     1.9 %, 2026-12-25)."""
     world = MPI.COMM_WORLD
     folder = Path(world.bcast(str(tmp_path), root=0))
-    parallel = _run(world, folder / "world", AHEAD)
+    parallel = _run(world, folder / "world", TREADMILL_AHEAD)
     gc.collect()
     world.Barrier()
     if world.rank == 0:
-        serial = _run(MPI.COMM_SELF, folder / "self", AHEAD)
+        serial = _run(MPI.COMM_SELF, folder / "self", TREADMILL_AHEAD)
         par, ser = parallel["levels"][0], serial["levels"][0]
         assert par["run_status"] == ser["run_status"] == "reached_end"
         assert par["treadmill"]["shifts"] == ser["treadmill"]["shifts"] >= 3
