@@ -35,7 +35,9 @@ import numpy as np
 import scipy.sparse
 import scipy.spatial
 from dolfinx import fem, geometry, mesh
+from dolfinx.fem import petsc as fem_petsc
 from mpi4py import MPI
+from petsc4py import PETSc
 
 from softfoam_app.geometry import lattice_layout
 
@@ -226,8 +228,6 @@ class Relaxation:
             self.fixed[dofs[:count]] = True
         self.owned = owned
         self.solved_local = np.nonzero(free[:owned] & ~self.fixed)[0].astype(np.int32)
-        from petsc4py import PETSc
-
         first = W.dofmap.index_map.local_range[0] * W.dofmap.index_map_bs
         self.solved = PETSc.IS().createGeneral(
             (first + self.solved_local).astype(PETSc.IntType), comm=model.mesh.comm
@@ -240,9 +240,6 @@ class Relaxation:
         Newton; w_old takes the relaxed state there. Returns the steps, Newton iterations
         and the quasi-static residual's norm before and after; the state is left as it was
         where a step fails."""
-        from dolfinx.fem import petsc as fem_petsc
-        from petsc4py import PETSc
-
         if self._forms is None:
             self._forms = fem.form(model.residual), fem.form(model.jacobian)
         residual, jacobian = self._forms
