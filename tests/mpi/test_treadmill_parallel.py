@@ -63,6 +63,8 @@ def test_a_band_that_ends_ahead_matches_serial(tmp_path):
     may part (on this strip the third rupture 0.1 % later on 2 ranks, v 0.23 %, G_released
     1.9 %, 2026-12-25)."""
     world = MPI.COMM_WORLD
+    if world.size < 2:  # one rank against one: nothing to compare (the serial suite's run)
+        pytest.skip("compares a run on several ranks with one rank's")
     folder = Path(world.bcast(str(tmp_path), root=0))
     parallel = _run(world, folder / "world", TREADMILL_AHEAD)
     gc.collect()
