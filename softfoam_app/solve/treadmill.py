@@ -34,12 +34,14 @@ import basix.ufl
 import numpy as np
 import scipy.sparse
 import scipy.spatial
+import ufl
 from dolfinx import fem, geometry, mesh
 from dolfinx.fem import petsc as fem_petsc
 from mpi4py import MPI
 from petsc4py import PETSc
 
 from softfoam_app.geometry import lattice_layout
+from softfoam_app.models.kernels import JIT_OPTIONS
 
 ENERGIES = ("strain_energy", "crack_energy")
 
@@ -189,6 +191,39 @@ PSEUDO_FIRST, PSEUDO_LAST, PSEUDO_GROWTH, PSEUDO_BACK, PSEUDO_TRIES = 1e-3, 1e6,
 NEWTON_ITS, NEWTON_RTOL, PSEUDO_ITS, PSEUDO_RTOL, HALVINGS = 8, 1e-9, 4, 0.3, 6
 
 
+# the tag of a window cell that had none (a strip without cell tags)
+UNTAGGED = 1_000_000
+
+
+def restricted(form: ufl.Form, msh, cells: np.ndarray, tags) -> ufl.Form:
+    """The form's cell integrals over the given (owned, local) cells alone, each over those
+    of its own cell tag: the integrals are the form's own, tagged by a new meshtags that
+    marks the given cells with their tags (UNTAGGED where tags is None or has none), and
+    those over every cell take every tag the window has."""
+    values = np.full(cells.size, UNTAGGED, dtype=np.int32)
+    if tags is not None:
+        where = np.searchsorted(tags.indices, cells)
+        found = where < tags.indices.size
+        found[found] = tags.indices[where[found]] == cells[found]
+        values[found] = tags.values[where[found]]
+    order = np.argsort(cells)
+    window = mesh.meshtags(msh, msh.topology.dim, cells[order], values[order])
+    every = tuple(sorted({int(v) for part in msh.comm.allgather(np.unique(values)) for v in part}))
+    integrals = []
+    for integral in form.integrals():
+        if integral.integral_type() != "cell":
+            integrals.append(integral)
+            continue
+        sid = integral.subdomain_id()
+        integrals.append(
+            integral.reconstruct(
+                subdomain_id=every if sid in ("everywhere", "otherwise") else sid,
+                subdomain_data=window,
+            )
+        )
+    return ufl.Form(integrals)
+
+
 class Relaxation:
     """Brings the displacement (and pressure) in a window x0 <= x <= x1 to quasi-static
     equilibrium, everything else held: the phase field, the rest of the strip, the
@@ -232,7 +267,22 @@ class Relaxation:
         self.solved = PETSc.IS().createGeneral(
             (first + self.solved_local).astype(PETSc.IntType), comm=model.mesh.comm
         )
+        # the cells the window's residual and Jacobian need: those with a free dof
+        dofmap, bs = W.dofmap.list, W.dofmap.index_map_bs
+        touched = free.reshape(-1, bs).any(axis=1)[dofmap].any(axis=1)
+        n_cells = model.mesh.topology.index_map(model.mesh.topology.dim).size_local
+        self.cells = np.nonzero(touched[:n_cells])[0].astype(np.int32)
         self._forms = None
+
+    def forms(self, model) -> tuple:
+        """The residual and Jacobian over the window's cells (compiled once)."""
+        if self._forms is None:
+            tags = getattr(getattr(model, "domain", None), "cell_tags", None)
+            self._forms = tuple(
+                fem.form(restricted(form, model.mesh, self.cells, tags), jit_options=JIT_OPTIONS)
+                for form in (model.residual, model.jacobian)
+            )
+        return self._forms
 
     def relax(self, model) -> dict:
         """Viscous relaxation in the window by implicit steps of growing length (pseudo-time,
@@ -240,9 +290,7 @@ class Relaxation:
         Newton; w_old takes the relaxed state there. Returns the steps, Newton iterations
         and the quasi-static residual's norm before and after; the state is left as it was
         where a step fails."""
-        if self._forms is None:
-            self._forms = fem.form(model.residual), fem.form(model.jacobian)
-        residual, jacobian = self._forms
+        residual, jacobian = self.forms(model)
         saved = {c: c.value.copy() for c in (model.dt, model.bdf_a, model.bdf_c)}
         start = model.w.x.array.copy()
         model.bdf_a.value, model.bdf_c.value = 1.0, 0.0
@@ -279,8 +327,9 @@ class Relaxation:
                     return True, its
                 if its == limit:
                     break
-                # the window's own block: its free dofs' rows and columns
-                A = fem_petsc.assemble_matrix(jacobian, bcs=self.bcs)
+                # the window's own block: its free dofs' rows and columns (the held dofs'
+                # rows and columns, which boundary conditions would zero, are left out)
+                A = fem_petsc.assemble_matrix(jacobian)
                 A.assemble()
                 block = A.createSubMatrix(self.solved, self.solved)
                 ksp.setOperators(block)

@@ -12,11 +12,17 @@ from pathlib import Path
 import h5py
 import numpy as np
 import pytest
-from conftest import TREADMILL_AHEAD, set_args, softfoam
+from conftest import TREADMILL_AHEAD, set_args, softfoam, tiny_honeycomb
 from dolfinx import fem, mesh
+from dolfinx.fem import petsc as fem_petsc
 from mpi4py import MPI
+from petsc4py import PETSc
 
-from softfoam_app.solve.treadmill import shift_matrix, tie_band_end
+from softfoam_app.geometry import lattice_layout
+from softfoam_app.geometry.cache import build_domain
+from softfoam_app.measure.homogenise import fit_for_case
+from softfoam_app.models.foam import FoamModel
+from softfoam_app.solve.treadmill import Relaxation, shift_matrix, tie_band_end
 
 CASE = Path(__file__).parents[1] / "cases" / "tiny_honeycomb.yaml"
 PERIOD = 3**0.5 * 4.2  # the zigzag cell's width at l = 4.2 r
@@ -137,6 +143,43 @@ def test_stopped_and_resumed_treadmill_matches_uninterrupted(reference):
         tmp / "ref" / "level_00" / "history.csv", delimiter=",", skiprows=1
     )
     np.testing.assert_allclose(history, reference_history, rtol=1e-9, atol=1e-12)
+
+
+def test_the_relaxation_assembles_the_window_alone(tmp_path):
+    """The relaxation's residual and Jacobian are integrated over the window's cells alone
+    (those with a free dof): at the free dofs they are the whole strip's, to round-off, on a
+    stretched strip with a random state, from fewer than half of its cells."""
+    settings = [s for s in TREADMILL_AHEAD if not s.startswith("output")]
+    case = tiny_honeycomb(tmp_path / "meshes", settings)
+    model = FoamModel(build_domain(case), case, fit_for_case(case, [2.7], MPI.COMM_WORLD).law)
+    model.initial_state()
+    rng = np.random.default_rng(7)
+    V, u = model.W.sub(model.fields["u"]).sub(1).collapse()
+    y = V.tabulate_dof_coordinates()[:, 1]
+    model.w.x.array[u] = 0.3 * y + 0.01 * rng.standard_normal(len(u))
+    model.w.x.scatter_forward()
+    end = lattice_layout.band_end(case.geometry)
+    period = 3**0.5 * case.geometry.ligament_length
+    relaxation = Relaxation(model, end - period, end + period)
+    n_cells = model.mesh.topology.index_map(2).size_local
+    assert 0 < relaxation.cells.size < n_cells / 2
+    window_residual, window_jacobian = relaxation.forms(model)
+    free = relaxation.solved_local
+    vectors = [fem_petsc.assemble_vector(fem.form(model.residual)), None]
+    vectors[1] = fem_petsc.assemble_vector(window_residual)
+    for b in vectors:
+        b.ghostUpdate(PETSc.InsertMode.ADD, PETSc.ScatterMode.REVERSE)
+    whole, window = (b.array[free] for b in vectors)
+    assert np.abs(whole).max() > 1e-3
+    np.testing.assert_allclose(window, whole, rtol=0, atol=1e-12 * np.abs(whole).max())
+    blocks = []
+    for form in (fem.form(model.jacobian), window_jacobian):
+        A = fem_petsc.assemble_matrix(form)
+        A.assemble()
+        blocks.append(A.createSubMatrix(relaxation.solved, relaxation.solved))
+    scale = blocks[0].norm()
+    blocks[1].axpy(-1.0, blocks[0])
+    assert blocks[1].norm() < 1e-12 * scale
 
 
 def test_a_band_that_ends_ahead_of_the_tip(tmp_path):
