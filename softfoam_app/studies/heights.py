@@ -96,7 +96,8 @@ def check_heights(case_file: str, base: Case, heights: list[float]) -> None:
 
 
 def height_overrides(base: Case, height: float, keep_path: bool) -> list[str]:
-    """The --set overrides that put base at this height (pre-crack, path, times scaled)."""
+    """The --set overrides that put base at this height (pre-crack, path, times scaled;
+    a reduced strip's band start behind the tip and a treadmill's path too)."""
     geo, load = base.geometry, base.loading
     if is_rows(base):
         rows = int(height)
@@ -108,6 +109,16 @@ def height_overrides(base: Case, height: float, keep_path: bool) -> list[str]:
         sets = [f"geometry.cells_y={rows}", f"geometry.precrack_cells={pre}"]
         sets.append(f"geometry.cells_x={pre + ahead}")
         path_ratio = ahead / (geo.cells_x - geo.precrack_cells)
+        if getattr(geo, "resolved_behind", None) is not None:
+            # the band's start stays as many heights behind the tip (a treadmill's needs
+            # 0.3 H: docs/theory/reduced_strip.md, "A treadmill"); resolved_ahead, the
+            # tip's own zone, stays as given
+            # (within the pre-crack, as the key requires, where rounding would reach it)
+            behind = min(round(geo.resolved_behind * ratio), pre - 1)
+            sets.append(f"geometry.resolved_behind={max(1, behind)}")
+        if load.treadmill_path is not None:
+            # the treadmill's path is the strip's length ahead of a strip without shifts
+            sets.append(f"loading.treadmill_path={load.treadmill_path * path_ratio:.10g}")
     else:
         ratio = height / geo.height
         pre = geo.precrack_length * ratio

@@ -48,6 +48,38 @@ def test_a_lattice_scales_in_whole_cells():
     assert int(sets["geometry.cells_x"]) == 2 * geo.cells_x
 
 
+def test_a_treadmill_strip_scales_its_band_start_and_path():
+    """A reduced treadmill strip: the band's start behind the tip and the treadmill's path
+    scale with the height (the path as the strip ahead would), the band's end ahead stays."""
+    settings = [
+        "geometry.cells_y=4",
+        "geometry.resolved_rows=1",
+        "geometry.resolved_behind=2",
+        "geometry.precrack_cells=4",
+        "geometry.cells_x=14",
+        "geometry.resolved_ahead=4",
+        "mesh.periodic=true",
+        "loading.treadmill_path=40",
+    ]
+    base = load_case(TINY_HONEYCOMB, settings)
+    sets = _overrides_as_dict(height_overrides(base, 8, keep_path=False))
+    assert int(sets["geometry.precrack_cells"]) == 8 and int(sets["geometry.cells_x"]) == 28
+    assert int(sets["geometry.resolved_behind"]) == 4
+    assert float(sets["loading.treadmill_path"]) == 80.0
+    assert "geometry.resolved_ahead" not in sets
+    kept = _overrides_as_dict(height_overrides(base, 8, keep_path=True))
+    assert float(kept["loading.treadmill_path"]) == 40.0
+    # every scaled case is valid (load_case checks the band's start against the pre-crack)
+    for rows in (3, 8):
+        load_case(TINY_HONEYCOMB, [*settings, *height_overrides(base, rows, keep_path=False)])
+    # where rounding would put the band's start at the pre-crack's tip (3 of 4 cells
+    # behind, halved: 2 of 2), it stays inside
+    late = load_case(TINY_HONEYCOMB, [*settings, "geometry.resolved_behind=3"])
+    halved = _overrides_as_dict(height_overrides(late, 2, keep_path=False))
+    assert int(halved["geometry.precrack_cells"]) == 2
+    assert int(halved["geometry.resolved_behind"]) == 1
+
+
 def test_level_shift_follows_the_log_linear_prediction():
     assert predicted_shift([], 8.0) == 0.0
     assert predicted_shift([(4.0, 1.0)], 8.0) == 0.0
