@@ -111,9 +111,9 @@ def height_overrides(base: Case, height: float, keep_path: bool) -> list[str]:
         path_ratio = ahead / (geo.cells_x - geo.precrack_cells)
         if getattr(geo, "resolved_behind", None) is not None:
             # the band's start stays as many heights behind the tip (a treadmill's needs
-            # 0.3 H: docs/theory/reduced_strip.md, "A treadmill"); resolved_ahead, the
+            # 0.3 H: docs/theory/reduced_strip.md, "A treadmill"), within the pre-crack as
+            # the key requires where rounding would reach its tip; resolved_ahead, the
             # tip's own zone, stays as given
-            # (within the pre-crack, as the key requires, where rounding would reach it)
             behind = min(round(geo.resolved_behind * ratio), pre - 1)
             sets.append(f"geometry.resolved_behind={max(1, behind)}")
         if load.treadmill_path is not None:

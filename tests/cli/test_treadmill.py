@@ -165,8 +165,7 @@ def test_the_relaxation_assembles_the_window_alone(tmp_path):
     assert 0 < relaxation.cells.size < n_cells / 2
     window_residual, window_jacobian = relaxation.forms(model)
     free = relaxation.solved_local
-    vectors = [fem_petsc.assemble_vector(fem.form(model.residual)), None]
-    vectors[1] = fem_petsc.assemble_vector(window_residual)
+    vectors = [fem_petsc.assemble_vector(f) for f in (fem.form(model.residual), window_residual)]
     for b in vectors:
         b.ghostUpdate(PETSc.InsertMode.ADD, PETSc.ScatterMode.REVERSE)
     whole, window = (b.array[free] for b in vectors)

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import TINY_HONEYCOMB, TINY_STRIP
+from conftest import TINY_HONEYCOMB, TINY_STRIP, TREADMILL_AHEAD
 
 from softfoam_app.case.loading import load_case
 from softfoam_app.studies.heights import (
@@ -51,16 +51,7 @@ def test_a_lattice_scales_in_whole_cells():
 def test_a_treadmill_strip_scales_its_band_start_and_path():
     """A reduced treadmill strip: the band's start behind the tip and the treadmill's path
     scale with the height (the path as the strip ahead would), the band's end ahead stays."""
-    settings = [
-        "geometry.cells_y=4",
-        "geometry.resolved_rows=1",
-        "geometry.resolved_behind=2",
-        "geometry.precrack_cells=4",
-        "geometry.cells_x=14",
-        "geometry.resolved_ahead=4",
-        "mesh.periodic=true",
-        "loading.treadmill_path=40",
-    ]
+    settings = TREADMILL_AHEAD  # 4 rows, pre-crack 4, band from 2 behind to 4 ahead, path 40
     base = load_case(TINY_HONEYCOMB, settings)
     sets = _overrides_as_dict(height_overrides(base, 8, keep_path=False))
     assert int(sets["geometry.precrack_cells"]) == 8 and int(sets["geometry.cells_x"]) == 28
